@@ -1,0 +1,128 @@
+# structface canonical landmarks: the anatomical points every face exposes.
+#
+# Positions are the default head's, in millimetres, in the head frame:
+#   origin midway between the pupils on the corneal plane,
+#   +x toward the subject's LEFT (the viewer's right), +y up, +z out of the face toward a frontal viewer.
+# Each landmark rides on one minimal region of the region database (regions.yaml) and moves with it.
+#
+# `bilateral` entries are written for the subject's LEFT side (+x) and instanced as `left-NAME` and
+# `right-NAME` (x mirrored); `midline` entries keep their name. Region names are written without the
+# side prefix; the landmark's own side is used.
+#
+# Proportions (approximate adult averages; Farkas, "Anthropometry of the Head and Face", 1994;
+# DESIGN.md): interpupillary 63 mm, eye fissure about 30 mm, intercanthal about 33 mm, nose width at
+# the alae 34 mm, mouth width 50 mm, nasion to menton 121 mm, head breadth 150 mm.
+format: structface-landmarks/1
+units: mm
+
+bilateral:
+  pupil:               {at: [31.5,   0.0,   0.0], region: eyeball}
+  eyeball-centre:      {at: [31.5,   0.0, -12.0], region: eyeball}
+  eye-inner-corner:    {at: [16.0,  -1.0,  -7.0], region: eye-inner-canthus}
+  eye-outer-corner:    {at: [46.0,   1.5, -14.0], region: eye-outer-canthus}
+  upper-lid-inner:     {at: [25.0,   4.5,  -2.0], region: upper-lid}
+  upper-lid-mid:       {at: [31.5,   5.0,  -1.0], region: upper-lid}
+  upper-lid-outer:     {at: [38.0,   4.8,  -3.5], region: upper-lid}
+  lower-lid-inner:     {at: [25.0,  -4.0,  -2.5], region: lower-lid}
+  lower-lid-mid:       {at: [31.5,  -4.5,  -2.0], region: lower-lid}
+  lower-lid-outer:     {at: [38.0,  -3.5,  -4.0], region: lower-lid}
+  eye-cover-fold-inner: {at: [24.0, 12.0,  -0.5], region: eye-cover-fold-medial}
+  eye-cover-fold-outer: {at: [40.0, 12.0,  -5.0], region: eye-cover-fold-lateral}
+  brow-head:           {at: [17.0,  20.0,   6.0], region: brow-medial}
+  brow-inner-mid:      {at: [26.0,  24.0,   4.0], region: brow-medial}
+  brow-peak:           {at: [36.0,  26.5,   1.0], region: brow-central}
+  brow-outer-mid:      {at: [46.0,  24.5,  -5.0], region: brow-lateral}
+  brow-tail:           {at: [55.0,  19.0, -14.0], region: brow-lateral}
+  above-brow-inner:    {at: [18.0,  31.0,   6.5], region: above-brow-medial}
+  above-brow-mid:      {at: [34.0,  35.0,   2.5], region: above-brow-central}
+  above-brow-outer:    {at: [50.0,  32.0,  -9.0], region: above-brow-lateral}
+  forehead-inner:      {at: [21.0,  50.0,   3.0], region: forehead-medial}
+  forehead-outer:      {at: [46.0,  46.0, -11.0], region: forehead-lateral}
+  temple:              {at: [62.0,  18.0, -34.0], region: temple}
+  nose-side:           {at: [11.0, -14.0,  12.0], region: nose-bridge-side}
+  alare:               {at: [17.0, -37.0,   4.0], region: nose-wing}
+  nostril-outer:       {at: [13.0, -42.0,   9.0], region: nose-wing}
+  nostril-inner:       {at: [ 6.0, -44.0,  14.0], region: nose-wing}
+  infraorbital:        {at: [28.0, -17.0,   1.0], region: infraorbital}
+  cheekbone:           {at: [44.0, -20.0,  -4.0], region: malar}
+  zygion:              {at: [68.0, -10.0, -28.0], region: lateral-cheek}
+  nasolabial-top:      {at: [20.0, -42.0,   5.0], region: nasolabial-furrow-upper}
+  nasolabial-mid:      {at: [26.0, -54.0,   2.0], region: nasolabial-furrow-middle}
+  nasolabial-end:      {at: [31.0, -67.0,  -2.0], region: nasolabial-furrow-lower}
+  philtrum-side:       {at: [ 8.0, -52.0,  12.5], region: upper-lip-medial}
+  upper-lip-skin-outer: {at: [17.0, -53.0,   9.0], region: upper-lip-lateral}
+  upper-lip-peak:      {at: [ 6.0, -57.0,  13.0], region: upper-lip-red-medial}
+  upper-lip-lateral:   {at: [15.0, -60.0,   9.5], region: upper-lip-red-lateral}
+  mouth-corner:        {at: [25.0, -66.0,   3.0], region: lip-corner}
+  inner-mouth-corner:  {at: [21.0, -66.0,   5.0], region: lip-corner}
+  inner-upper-lip:     {at: [ 9.0, -65.7,  10.0], region: upper-lip-red-medial}
+  inner-lower-lip:     {at: [ 9.0, -66.3,  10.0], region: lower-lip-red-medial}
+  lower-lip-lateral:   {at: [15.0, -72.0,   9.0], region: lower-lip-red-lateral}
+  lower-lip-medial:    {at: [ 6.0, -75.0,  11.5], region: lower-lip-red-medial}
+  lower-lip-skin-outer: {at: [14.0, -82.0,   5.0], region: lower-lip-skin-lateral}
+  buccal:              {at: [36.0, -67.0,  -5.0], region: buccal}
+  below-corner:        {at: [26.0, -82.0,   1.0], region: below-corner}
+  masseter:            {at: [58.0, -55.0, -38.0], region: masseter}
+  gonion:              {at: [57.0, -78.0, -52.0], region: masseter}
+  tragion:             {at: [73.0, -12.0, -82.0], region: ear}
+  ear-top:             {at: [76.0,  14.0, -88.0], region: ear}
+  ear-lobe:            {at: [72.0, -40.0, -84.0], region: ear}
+  eurion:              {at: [75.0,  35.0, -92.0], region: scalp}
+  neck-side:           {at: [38.0,-128.0, -48.0], region: neck-side}
+  contour-1:           {at: [71.0,  -2.0, -48.0], region: lateral-cheek}
+  contour-2:           {at: [70.0, -20.0, -46.0], region: lateral-cheek}
+  contour-3:           {at: [68.0, -37.0, -42.0], region: masseter}
+  contour-4:           {at: [64.0, -53.0, -36.0], region: masseter}
+  contour-5:           {at: [57.0, -68.0, -27.0], region: masseter}
+  contour-6:           {at: [47.0, -82.0, -16.0], region: below-corner}
+  contour-7:           {at: [35.0, -95.0,  -6.0], region: below-corner}
+  contour-8:           {at: [19.0,-106.0,   0.0], region: chin-boss}
+
+midline:
+  trichion:            {at: [0.0,  72.0,  -4.0], region: forehead-central}
+  forehead-mid:        {at: [0.0,  48.0,   5.0], region: forehead-central}
+  glabella:            {at: [0.0,  19.0,  10.0], region: between-brow}
+  nasion:              {at: [0.0,  10.0,   8.5], region: nose-root}
+  nose-bridge-upper:   {at: [0.0,  -4.0,  14.0], region: nose-bridge}
+  nose-bridge-lower:   {at: [0.0, -18.0,  21.0], region: nose-bridge}
+  nose-tip:            {at: [0.0, -34.0,  29.0], region: nose-tip}
+  subnasale:           {at: [0.0, -46.0,  13.0], region: nose-tip}
+  philtrum:            {at: [0.0, -51.0,  13.5], region: upper-lip-central}
+  upper-lip-top:       {at: [0.0, -58.0,  13.5], region: upper-lip-red-central}
+  inner-upper-lip-mid: {at: [0.0, -65.7,  11.0], region: upper-lip-red-central}
+  stomion:             {at: [0.0, -66.0,  11.0], region: upper-lip-red-central}
+  inner-lower-lip-mid: {at: [0.0, -66.3,  11.0], region: lower-lip-red-central}
+  lower-lip-bottom:    {at: [0.0, -76.0,  12.0], region: lower-lip-red-central}
+  lower-lip-skin:      {at: [0.0, -81.0,   8.5], region: lower-lip-skin-central}
+  sublabiale:          {at: [0.0, -86.0,   6.5], region: mentolabial-furrow}
+  pogonion:            {at: [0.0,-100.0,  10.0], region: chin-boss}
+  menton:              {at: [0.0,-112.0,   1.0], region: chin-boss}
+  tongue-tip:          {at: [0.0, -67.0,  -3.0], region: tongue}
+  jaw-joint:           {at: [0.0, -14.0, -72.0], region: jaw}
+  head-pivot:          {at: [0.0, -48.0, -92.0], region: skull}
+  vertex:              {at: [0.0, 102.0, -78.0], region: scalp}
+  opisthocranion:      {at: [0.0,  40.0,-182.0], region: scalp}
+  neck-front:          {at: [0.0,-135.0, -30.0], region: neck-front}
+
+# The 68-point iBUG / 300-W scheme (as used by dlib and OpenFace), 0-based order. Image-left points
+# (indices 0-7, 17-21, 31-32, 36-41, 48-50, 58-61, 67) are on the subject's right.
+ibug68: [
+  right-contour-1, right-contour-2, right-contour-3, right-contour-4, right-contour-5,
+  right-contour-6, right-contour-7, right-contour-8, menton,
+  left-contour-8, left-contour-7, left-contour-6, left-contour-5, left-contour-4,
+  left-contour-3, left-contour-2, left-contour-1,
+  right-brow-tail, right-brow-outer-mid, right-brow-peak, right-brow-inner-mid, right-brow-head,
+  left-brow-head, left-brow-inner-mid, left-brow-peak, left-brow-outer-mid, left-brow-tail,
+  nasion, nose-bridge-upper, nose-bridge-lower, nose-tip,
+  right-nostril-outer, right-nostril-inner, subnasale, left-nostril-inner, left-nostril-outer,
+  right-eye-outer-corner, right-upper-lid-outer, right-upper-lid-inner, right-eye-inner-corner,
+  right-lower-lid-inner, right-lower-lid-outer,
+  left-eye-inner-corner, left-upper-lid-inner, left-upper-lid-outer, left-eye-outer-corner,
+  left-lower-lid-outer, left-lower-lid-inner,
+  right-mouth-corner, right-upper-lip-lateral, right-upper-lip-peak, upper-lip-top,
+  left-upper-lip-peak, left-upper-lip-lateral, left-mouth-corner,
+  left-lower-lip-lateral, left-lower-lip-medial, lower-lip-bottom, right-lower-lip-medial,
+  right-lower-lip-lateral,
+  right-inner-mouth-corner, right-inner-upper-lip, inner-upper-lip-mid, left-inner-upper-lip,
+  left-inner-mouth-corner, left-inner-lower-lip, inner-lower-lip-mid, right-inner-lower-lip,
+]

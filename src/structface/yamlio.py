@@ -1,0 +1,93 @@
+"""Reading YAML data files with line numbers kept, so that errors can point at the bad line."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import yaml
+
+from structface.errors import StructfaceError
+
+
+class LineDict(dict):
+    """A dict that remembers the 1-based line of itself and of each of its keys."""
+
+    line: int = 0
+    key_lines: dict
+
+    def line_of(self, key) -> int:
+        return self.key_lines.get(key, self.line)
+
+
+class LineList(list):
+    """A list that remembers the 1-based line of itself and of each item."""
+
+    line: int = 0
+    item_lines: list
+
+    def line_of(self, index: int) -> int:
+        return self.item_lines[index] if index < len(self.item_lines) else self.line
+
+
+class _Loader(yaml.SafeLoader):
+    pass
+
+
+def _construct_mapping(loader: _Loader, node: yaml.MappingNode) -> LineDict:
+    loader.flatten_mapping(node)
+    result = LineDict()
+    result.line = node.start_mark.line + 1
+    result.key_lines = {}
+    for key_node, value_node in node.value:
+        key = loader.construct_object(key_node, deep=True)
+        if not isinstance(key, (str, int, float, bool)) or key is None:
+            raise StructfaceError("mapping keys must be plain names", line=key_node.start_mark.line + 1,
+                                  value=key)
+        if key in result:
+            raise StructfaceError("duplicate key", line=key_node.start_mark.line + 1, value=key)
+        result[key] = loader.construct_object(value_node, deep=True)
+        result.key_lines[key] = key_node.start_mark.line + 1
+    return result
+
+
+def _construct_sequence(loader: _Loader, node: yaml.SequenceNode) -> LineList:
+    result = LineList(loader.construct_object(child, deep=True) for child in node.value)
+    result.line = node.start_mark.line + 1
+    result.item_lines = [child.start_mark.line + 1 for child in node.value]
+    return result
+
+
+_Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
+_Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _construct_sequence)
+
+
+def read_text(path: Path) -> str:
+    """Read a UTF-8 text file, turning OS and encoding failures into :class:`StructfaceError`."""
+    try:
+        return Path(path).read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise StructfaceError("file not found", source=str(path)) from None
+    except IsADirectoryError:
+        raise StructfaceError("expected a file, found a folder", source=str(path)) from None
+    except UnicodeDecodeError as exc:
+        raise StructfaceError(f"not UTF-8 text (byte {exc.start})", source=str(path)) from None
+    except OSError as exc:
+        raise StructfaceError(f"cannot read: {exc.strerror}", source=str(path)) from None
+
+
+def load_yaml(text: str, *, source: str) -> LineDict:
+    """Parse YAML text whose top level is a mapping; every mapping and list keeps its lines."""
+    try:
+        data = yaml.load(text, Loader=_Loader)  # noqa: S506 - SafeLoader subclass
+    except StructfaceError as exc:
+        raise exc.at(source=source) from None
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        line = mark.line + 1 if mark is not None else None
+        raise StructfaceError(f"malformed YAML: {exc.problem or exc.context}", source=source,
+                              line=line) from None
+    except yaml.YAMLError as exc:
+        raise StructfaceError(f"malformed YAML: {exc}", source=source) from None
+    if not isinstance(data, LineDict):
+        raise StructfaceError("the file must hold a mapping at its top level", source=source, line=1)
+    return data
