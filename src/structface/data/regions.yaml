@@ -273,7 +273,7 @@ types:
     rigid:
       pivot: jaw-joint
       max_rotation: {down: 27, up: 0, left: 0, right: 0, tilt-left: 0, tilt-right: 0}
-      glide_per_degree: {down: [0.0, 0.0, 0.4]}   # the condyle glides forward as the jaw opens
+      glide_per_degree: {down: [0.0, 0.0, 0.6]}   # the condyle glides forward (about 16 mm at full opening)
   eyeball:
     parent: bone
     description: the eyeball, a separate figure that rotates (AU61-66)

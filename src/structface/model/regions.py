@@ -375,7 +375,21 @@ def _instance_hierarchy(raw, types, landmarks: LandmarkSet, source: str):
 
     for key, body in raw.items():
         visit(key, body, (0,), (), raw.line_of(key))
+    _add_both_sides_groups(regions, groups)
     return regions, {k: tuple(v) for k, v in groups.items()}
+
+
+def _add_both_sides_groups(regions: dict, groups: dict) -> None:
+    """`lip-corner` names both `left-lip-corner` and `right-lip-corner` (regions or groups)."""
+    def members(name):
+        return [name] if name in regions else list(groups[name])
+
+    for name in list(regions) + list(groups):
+        if not name.startswith("left-"):
+            continue
+        base, twin = name[len("left-"):], "right-" + name[len("left-"):]
+        if (twin in regions or twin in groups) and base not in regions and base not in groups:
+            groups[base] = members(name) + members(twin)
 
 
 def _make_region(full, base, side, body, enclosing, types, landmarks, source, line, regions):

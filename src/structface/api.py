@@ -1,0 +1,198 @@
+"""The library entry point: pose a face from a FACS event.
+
+>>> from structface import api
+>>> p = api.pose("1+2+5B+26")
+>>> p.displacement("left-brow-medial")        # mm, head frame
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from structface import __version__
+from structface.errors import StructfaceError
+from structface.geometry.skin import bind_points, skin
+from structface.model.bundle import Model, load_model
+from structface.model.descriptions import Check, check_au
+from structface.model.facs import AUTerm, format_facs, parse_facs
+from structface.model.regions import landmark_region
+from structface.solve.ual import Action, FaceState, Rejection, initialise, resolve, rigid_transform
+
+FRAME = ("right-handed, millimetres; origin midway between the pupils on the corneal plane; "
+         "+x toward the subject's left, +y up, +z out of the face")
+NECK_GROUP = "neck"
+NECK_SHARE = 0.5      # the neck takes half of the head's rotation
+
+
+@dataclass(frozen=True)
+class Pose:
+    """A resolved face for one FACS event."""
+
+    model: Model
+    terms: tuple[AUTerm, ...]
+    actions: tuple[Action, ...]
+    rejected: tuple[Rejection, ...]
+    state: FaceState
+    checks: tuple[Check, ...]
+    landmarks: Mapping[str, np.ndarray]     # world positions (head pose applied), mm
+    ibug68: np.ndarray                      # (68, 3)
+
+    @property
+    def facs(self) -> str:
+        return format_facs(self.terms, self.model.aus)
+
+    def displacement(self, region: str) -> np.ndarray:
+        return np.asarray(self.state.displacement[self.state.index(region)])
+
+    def to_json(self) -> dict:
+        return pose_to_json(self)
+
+
+def _terms(expression, model: Model) -> tuple[AUTerm, ...]:
+    if isinstance(expression, str):
+        return parse_facs(expression, model.aus)
+    terms = tuple(expression)
+    if not all(isinstance(t, AUTerm) for t in terms):
+        raise StructfaceError("an expression is a FACS string or a sequence of AUTerm values",
+                              value=expression)
+    return parse_facs(format_facs(terms, model.aus, continuous=True), model.aus)
+
+
+def face_frame(model: Model, landmark_positions: Mapping[str, np.ndarray] | None = None):
+    """Region homes and rigid pivots on a face (the canonical head by default)."""
+    if landmark_positions is None:
+        landmark_positions = {n: np.array(lm.position) for n, lm in model.landmarks.landmarks.items()}
+    return model.regions.homes(landmark_positions), model.regions.pivots(landmark_positions)
+
+
+def solve(expression, *, model: Model | None = None) -> tuple[FaceState, tuple, tuple, tuple]:
+    """Resolve an event: (state, UAL actions, rejected actions, terms)."""
+    model = model or load_model()
+    terms = _terms(expression, model)
+    actions, rejected = initialise(terms, regions=model.regions, macros=model.macros,
+                                   catalog=model.aus)
+    homes, pivots = face_frame(model)
+    state = resolve(actions, regions=model.regions, homes=homes, pivots=pivots)
+    return state, actions, rejected, terms
+
+
+def pose(expression: str | Sequence[AUTerm], *, model: Model | None = None,
+         strict: bool = False) -> Pose:
+    """Pose the default face for a FACS event (``"0"`` is neutral).
+
+    With ``strict=True`` an AU whose description predicates or mandatory clause fail on the result
+    raises StructfaceError instead of being reported in ``checks``.
+    """
+    model = model or load_model()
+    state, actions, rejected, terms = solve(expression, model=model)
+    checks = _check(terms, state, model)
+    if strict:
+        failed = [c for c in checks if not c.ok]
+        if failed:
+            raise StructfaceError("; ".join(_describe_failure(c) for c in failed),
+                                  source="AU descriptions " + model.descriptions.source)
+    homes, pivots = face_frame(model)
+    names, points, world = _landmarks(model, state, homes, pivots)
+    named = MappingProxyType({n: world[i] for i, n in enumerate(names)})
+    ibug = np.array([named[n] for n in model.landmarks.ibug68])
+    return Pose(model, terms, actions, rejected, state, tuple(checks), named, ibug)
+
+
+def _describe_failure(check: Check) -> str:
+    where = f"AU{check.au}" + (f" ({check.side})" if check.side else "")
+    parts = []
+    if check.violated:
+        parts.append("predicates " + ", ".join(check.violated) + " do not hold")
+    if not check.mandatory_met:
+        parts.append("its mandatory clause is not met (too weak to be visible?)")
+    return f"{where}: " + " and ".join(parts)
+
+
+def _check(terms, state, model: Model) -> list[Check]:
+    checks = []
+    for term in terms:
+        description = model.descriptions.get(term.au)
+        if description is None:
+            continue
+        if not description.sided:
+            checks.append(check_au(description, None, state, model.regions))
+            continue
+        sides = {"L": ("left",), "R": ("right",)}.get(term.side, ("left", "right"))
+        checks.extend(check_au(description, side, state, model.regions) for side in sides)
+    return checks
+
+
+def _landmarks(model: Model, state: FaceState, homes: dict, pivots: dict):
+    names = model.landmarks.names
+    points = model.landmarks.positions()
+    regions = [landmark_region(model.landmarks.landmarks[n], model.regions.regions) for n in names]
+    binding = bind_points(points, regions, model.regions, homes)
+    local = skin(points, binding, state, model.regions, pivots)
+    return names, local, _head_pose(local, regions, state, model, pivots)
+
+
+def _head_pose(points, point_regions, state: FaceState, model: Model, pivots) -> np.ndarray:
+    """Apply the skull's rotation and translation (AU51-58); the neck takes a share of it."""
+    skull = [r for r in model.regions.regions.values() if r.is_rigid and not r.groups]
+    if not skull:
+        return points
+    skull = skull[0]
+    k = state.index(skull.name)
+    rotation, translation = np.asarray(state.rotation[k]), np.asarray(state.translation[k])
+    if not rotation.any() and not translation.any():
+        return points
+    neck = set(model.regions.members(NECK_GROUP) or ())
+    share = np.array([NECK_SHARE if r in neck else 1.0 for r in point_regions])
+    out = np.empty_like(points)
+    for value in np.unique(share):
+        mask = share == value
+        out[mask] = rigid_transform(skull, pivots[skull.name], rotation * value,
+                                    translation * value, points[mask])
+    return out
+
+
+def _num(value: float) -> float:
+    value = round(float(value), 4)
+    return 0.0 if value == 0 else value
+
+
+def _vec(values) -> list[float]:
+    return [_num(v) for v in values]
+
+
+def pose_to_json(p: Pose) -> dict:
+    """The JSON form printed by ``structface pose --json``."""
+    model, state = p.model, p.state
+    regions = model.regions.regions
+    out = {
+        "structface": __version__,
+        "expression": p.facs,
+        "aus": [{"au": t.au, "side": t.side, "intensity": _num(t.intensity(model.aus)),
+                 "letter": t.letter or (model.aus.letter_for(t.value) if t.value is not None
+                                        else None),
+                 "name": model.aus.aus[t.au].name} for t in p.terms],
+        "units": "mm",
+        "frame": FRAME,
+        "regions": {n: _vec(state.displacement[i]) for i, n in enumerate(state.names)},
+        "wrinkles": {n: _num(state.wrinkle[i]) for i, n in enumerate(state.names)
+                     if regions[n].wrinkle_capacity > 0},
+        "lines": {n: _num(state.line[i]) for i, n in enumerate(state.names)
+                  if regions[n].line_capacity > 0},
+        "furrows": {n: _num(state.furrow[i]) for i, n in enumerate(state.names)
+                    if regions[n].is_furrow},
+        "rigid": {n: {"rotation_deg": _vec(state.rotation[i]),
+                      "translation_mm": _vec(state.translation[i])}
+                  for i, n in enumerate(state.names) if regions[n].is_rigid},
+        "landmarks": {"ibug68": [_vec(v) for v in p.ibug68],
+                      **{n: _vec(v) for n, v in p.landmarks.items()}},
+        "checks": [{"au": c.au, "side": c.side, "present": list(c.present),
+                    "violated": list(c.violated), "mandatory_met": c.mandatory_met, "ok": c.ok}
+                   for c in p.checks],
+        "rejected": [{"region": r.region, "action": r.action, "macro": r.source,
+                      "reason": r.reason} for r in p.rejected],
+    }
+    return out

@@ -1,0 +1,171 @@
+"""The structface command line: parses, validates, wires. The library does the work.
+
+Exit codes: 0 success; 1 bad input (a data file, FACS string or path the user gave); 2 wrong usage
+(unknown option, missing argument); 3 an AU failed its description check under ``--strict``.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import sys
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from structface import __version__
+from structface.errors import StructfaceError
+
+EXIT_INPUT = 1
+EXIT_STRICT = 3
+
+app = typer.Typer(
+    name="structface",
+    help="Structure-based animation of the human face (after Platt et al., 1991).\n\n"
+         "Examples:\n\n"
+         "  structface pose 1+2+5B+26 --json\n\n"
+         "  structface pose R12A+L14 --json --regions my_regions.yaml\n\n"
+         "  structface export-data my-model/",
+    no_args_is_help=True,
+    add_completion=True,
+    pretty_exceptions_enable=False,
+)
+
+RegionsOpt = typer.Option(None, "--regions", help="Region database (YAML) to use instead of the "
+                          "built-in one.", dir_okay=False)
+ActionsOpt = typer.Option(None, "--actions", help="Action macro file to use instead of the "
+                          "built-in one.", dir_okay=False)
+DescriptionsOpt = typer.Option(None, "--descriptions", help="AU description file (paper Figure 7 "
+                               "format).", dir_okay=False)
+AusOpt = typer.Option(None, "--aus", help="AU catalogue (YAML).", dir_okay=False)
+LandmarksOpt = typer.Option(None, "--landmarks", help="Landmark catalogue (YAML).", dir_okay=False)
+
+
+def _version(value: bool):
+    if value:
+        typer.echo(f"structface {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def main_options(version: bool = typer.Option(False, "--version", callback=_version,
+                                              is_eager=True, help="Print the version and exit.")):
+    """structface command line."""
+
+
+def _model(regions, actions, descriptions, aus, landmarks):
+    from structface.model.bundle import load_model
+    return load_model(regions=regions, actions=actions, descriptions=descriptions, aus=aus,
+                      landmarks=landmarks)
+
+
+@app.command()
+def pose(
+    expression: str = typer.Argument(..., help="A FACS event, e.g. 1+2+5B+26, R12A+L14, 12@0.4, "
+                                     "or 0 for neutral."),
+    as_json: bool = typer.Option(False, "--json", help="Print the full result as JSON."),
+    strict: bool = typer.Option(False, "--strict", help="Fail (exit 3) when an AU's description "
+                                "predicates or mandatory clause do not hold."),
+    regions: Optional[Path] = RegionsOpt,
+    actions: Optional[Path] = ActionsOpt,
+    descriptions: Optional[Path] = DescriptionsOpt,
+    aus: Optional[Path] = AusOpt,
+    landmarks: Optional[Path] = LandmarksOpt,
+):
+    """Pose the face for a FACS event and report region displacements and landmarks.
+
+    Examples:
+
+      structface pose 1+2+5B+26 --json
+
+      structface pose 6+12+25 --json | jq '.regions["left-lip-corner"]'
+    """
+    from structface import api
+    model = _model(regions, actions, descriptions, aus, landmarks)
+    result = api.pose(expression, model=model)
+    failed = [c for c in result.checks if not c.ok]
+    if as_json:
+        typer.echo(json.dumps(result.to_json(), indent=1))
+    else:
+        _print_summary(result)
+    for check in failed:
+        typer.echo(f"warning: {api._describe_failure(check)}", err=True)
+    if strict and failed:
+        raise typer.Exit(EXIT_STRICT)
+
+
+def _print_summary(result) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    import numpy as np
+
+    console = Console()
+    model = result.model
+    table = Table(title=f"structface pose {result.facs}", show_lines=False)
+    for column in ("region", "dx", "dy", "dz", "|d| mm"):
+        table.add_column(column, justify="right" if column != "region" else "left")
+    state = result.state
+    moved = [(n, state.displacement[i]) for i, n in enumerate(state.names)
+             if np.linalg.norm(state.displacement[i]) >= 0.05]
+    for name, d in sorted(moved, key=lambda item: -np.linalg.norm(item[1])):
+        table.add_row(name, *(f"{v:+.2f}" for v in d), f"{np.linalg.norm(d):.2f}")
+    console.print(table)
+    furrows = {n: state.furrow[i] for i, n in enumerate(state.names) if abs(state.furrow[i]) > 0.05}
+    if furrows:
+        console.print("furrows (mm deeper): " + ", ".join(f"{n} {v:+.2f}" for n, v in furrows.items()))
+    rigid = {n: state.rotation[i] for i, n in enumerate(state.names)
+             if model.regions.regions[n].is_rigid and np.abs(state.rotation[i]).max() > 0.01}
+    if rigid:
+        console.print("rotations (deg about x, y, z): " + ", ".join(
+            f"{n} [{', '.join(f'{v:+.1f}' for v in r)}]" for n, r in rigid.items()))
+    if not moved:
+        console.print("neutral face: no region moves")
+
+
+@app.command("export-data")
+def export_data(
+    folder: Path = typer.Argument(..., help="Folder to write the built-in data files into."),
+    force: bool = typer.Option(False, "--force", help="Overwrite files that already exist."),
+):
+    """Write the built-in region, action, AU and landmark files to FOLDER, to edit and pass back
+    with --regions, --actions, --descriptions, --aus and --landmarks."""
+    from structface.model.bundle import DATA_FILES
+    from structface.model.landmarks import default_path
+
+    if folder.exists() and not folder.is_dir():
+        raise StructfaceError("exists and is not a folder", source=str(folder))
+    clashes = [name for name in DATA_FILES if (folder / name).exists()]
+    if clashes and not force:
+        raise StructfaceError("would overwrite " + ", ".join(clashes) + " (use --force)",
+                              source=str(folder))
+    folder.mkdir(parents=True, exist_ok=True)
+    for name in DATA_FILES:
+        shutil.copyfile(default_path(name), folder / name)
+        typer.echo(str(folder / name))
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the CLI; user mistakes print one line to stderr and exit non-zero, never a traceback."""
+    try:
+        app(args=argv, standalone_mode=False)
+    except StructfaceError as exc:
+        typer.echo(f"error: {exc}", err=True)
+        return EXIT_INPUT
+    except typer.Exit as exc:
+        return exc.exit_code
+    except typer.Abort:
+        typer.echo("aborted", err=True)
+        return 130
+    except Exception as exc:  # click usage errors
+        import click
+        if isinstance(exc, click.ClickException):
+            exc.show()
+            return exc.exit_code
+        raise
+    return 0
+
+
+def entry() -> None:
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Geometry: point sets bound to regions, skin stretching, rigid figures."""

@@ -1,0 +1,53 @@
+"""One loaded model: region database, macros, AU descriptions, AU catalogue and landmarks."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+from structface.model.aus import AUCatalog, load_aus
+from structface.model.descriptions import DescriptionSet, load_descriptions
+from structface.model.landmarks import LandmarkSet, load_landmarks
+from structface.model.macros import MacroSet, load_macros
+from structface.model.regions import RegionDB, load_regions
+
+DATA_FILES = ("regions.yaml", "actions.macros", "au_descriptions.txt", "aus.yaml",
+              "landmarks.yaml")
+
+
+@dataclass(frozen=True)
+class Model:
+    regions: RegionDB
+    macros: MacroSet
+    descriptions: DescriptionSet
+    aus: AUCatalog
+    landmarks: LandmarkSet
+
+
+def load_model(*, regions: Path | None = None, actions: Path | None = None,
+               descriptions: Path | None = None, aus: Path | None = None,
+               landmarks: Path | None = None) -> Model:
+    """Load every data file (the built-in one where a path is None), validated together.
+
+    Nothing half-loaded is kept: any error raises StructfaceError and returns nothing.
+    """
+    key = tuple(None if p is None else str(Path(p).resolve())
+                for p in (regions, actions, descriptions, aus, landmarks))
+    if all(k is None for k in key):
+        return _default_model()
+    return _load(*key)
+
+
+@lru_cache(maxsize=1)
+def _default_model() -> Model:
+    return _load(None, None, None, None, None)
+
+
+def _load(regions, actions, descriptions, aus, landmarks) -> Model:
+    landmark_set = load_landmarks(landmarks)
+    region_db = load_regions(regions, landmarks=landmark_set)
+    catalog = load_aus(aus)
+    macros = load_macros(actions, regions=region_db)
+    described = load_descriptions(descriptions, regions=region_db, catalog=catalog)
+    return Model(region_db, macros, described, catalog, landmark_set)

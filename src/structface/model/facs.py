@@ -1,0 +1,185 @@
+"""FACS notation both ways: coder strings such as ``1+2+5B+26`` or ``R12A+L14``.
+
+Grammar (FACS_REFERENCE.md 1.4, with a continuous extension)::
+
+    event     = "0" | term { "+" term }
+    term      = [side] code [letter | "@" number]
+    side      = L | R (subject's left/right) | T | B (top/bottom lip) | U (one side, unspecified)
+              | A (asymmetric) | S (symmetric)
+    letter    = A | B | C | D | E      (trace .. maximum)
+    number    = intensity in [0, 1], e.g. 12@0.35
+
+``0`` is the neutral face.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+
+from structface.errors import StructfaceError
+from structface.model.aus import LETTERS, AUCatalog
+
+SIDES = "LRTBUAS"
+_TERM = re.compile(r"^(?P<side>[LRTBUAS])?(?P<au>\d{1,2})"
+                   r"(?:(?P<letter>[A-E])|@(?P<value>[-+0-9.eE]+|nan|inf))?$", re.IGNORECASE)
+SOURCE = "FACS string"
+
+
+@dataclass(frozen=True)
+class AUTerm:
+    """One AU of an event: code, optional side, optional letter or continuous intensity."""
+
+    au: int
+    side: str | None = None
+    letter: str | None = None
+    value: float | None = None
+
+    def intensity(self, catalog: AUCatalog) -> float:
+        if self.value is not None:
+            return self.value
+        if self.letter is not None:
+            return catalog.letters[self.letter]
+        return catalog.default_intensity(self.au)
+
+    @property
+    def bilateral(self) -> bool:
+        return self.side in (None, "A", "S")
+
+    def label(self) -> str:
+        return f"{self.side or ''}{self.au}"
+
+
+def parse_facs(text: str, catalog: AUCatalog) -> tuple[AUTerm, ...]:
+    """Parse a coder string; ``0`` gives the empty (neutral) event.
+
+    Raises StructfaceError naming the term and its position for unknown AUs, sides an AU cannot
+    take, intensities outside [0, 1], repeated AUs and FACS's mutually exclusive pairs.
+    """
+    if not isinstance(text, str):
+        raise StructfaceError("a FACS string must be text", source=SOURCE, value=text)
+    cleaned = text.strip()
+    if not cleaned:
+        raise StructfaceError("empty FACS string (write 0 for the neutral face)", source=SOURCE,
+                              value=text)
+    if cleaned == "0":
+        return ()
+    terms = []
+    for position, raw in enumerate(cleaned.split("+"), start=1):
+        terms.append(_parse_term(raw.strip(), position, text, catalog))
+    _check_repeats(terms, text)
+    _check_exclusive(terms, text, catalog)
+    return tuple(terms)
+
+
+def _parse_term(raw: str, position: int, text: str, catalog: AUCatalog) -> AUTerm:
+    where = f"term {position} of {text.strip()!r}"
+    match = _TERM.match(raw)
+    if not match:
+        raise StructfaceError(f"{where} is not [side]AU[intensity], e.g. 12, R12A, 25B, 12@0.4",
+                              source=SOURCE, value=raw)
+    code = int(match["au"])
+    info = catalog.info(code)
+    if info is None:
+        raise StructfaceError(f"{where}: AU{code} is not in the AU catalogue", source=SOURCE,
+                              value=raw)
+    side = match["side"].upper() if match["side"] else None
+    if side in ("L", "R", "U") and not info.unilateral:
+        raise StructfaceError(f"{where}: AU{code} ({info.name}) has no one-sided form",
+                              source=SOURCE, value=raw)
+    if side in ("T", "B") and not info.lips:
+        raise StructfaceError(f"{where}: AU{code} ({info.name}) has no top/bottom-lip form",
+                              source=SOURCE, value=raw)
+    if side in (None, "A", "S") and not info.bilateral:
+        raise StructfaceError(f"{where}: AU{code} ({info.name}) is one-sided: write L{code} or "
+                              f"R{code}", source=SOURCE, value=raw)
+    value = None
+    if match["value"] is not None:
+        try:
+            value = float(match["value"])
+        except ValueError:
+            raise StructfaceError(f"{where}: intensity after @ must be a number", source=SOURCE,
+                                  value=raw) from None
+        if not math.isfinite(value) or not 0.0 <= value <= 1.0:
+            raise StructfaceError(f"{where}: intensity must be from 0 to 1", source=SOURCE,
+                                  value=raw)
+    letter = match["letter"].upper() if match["letter"] else None
+    return AUTerm(code, side, letter, value)
+
+
+def _sides_covered(term: AUTerm) -> set[str]:
+    if term.side in ("L", "R"):
+        return {term.side}
+    if term.side in ("T", "B"):
+        return {term.side}
+    if term.side == "U":
+        return {"U"}
+    return {"L", "R", "T", "B"}
+
+
+def _check_repeats(terms: list[AUTerm], text: str) -> None:
+    seen: dict[int, list[AUTerm]] = {}
+    for term in terms:
+        for other in seen.get(term.au, []):
+            if _sides_covered(term) & _sides_covered(other) or "U" in (term.side, other.side):
+                raise StructfaceError(f"AU{term.au} appears twice in {text.strip()!r} "
+                                      f"({other.label()} and {term.label()})", source=SOURCE,
+                                      value=term.label())
+        seen.setdefault(term.au, []).append(term)
+
+
+def _matches(pattern, term: AUTerm, catalog: AUCatalog) -> bool:
+    if pattern.au != term.au:
+        return False
+    if pattern.side == "S" and not term.bilateral:
+        return False
+    if pattern.side in ("T", "B") and term.side not in (pattern.side, None, "A", "S"):
+        return False
+    if pattern.letter is not None and term.intensity(catalog) < catalog.letters[pattern.letter]:
+        return False
+    return True
+
+
+def _check_exclusive(terms: list[AUTerm], text: str, catalog: AUCatalog) -> None:
+    for rule in catalog.exclusions:
+        firsts = [t for t in terms if _matches(rule.first, t, catalog)]
+        seconds = [t for t in terms if _matches(rule.second, t, catalog)]
+        for a in firsts:
+            for b in seconds:
+                if a is not b and _same_place(a, b):
+                    raise StructfaceError(
+                        f"{text.strip()!r} combines {rule.first.text} and {rule.second.text}, "
+                        f"which FACS scores as mutually exclusive "
+                        f"({catalog.aus[a.au].name} / {catalog.aus[b.au].name})",
+                        source=SOURCE, value=f"{format_term(a, catalog)}+{format_term(b, catalog)}")
+
+
+def _same_place(a: AUTerm, b: AUTerm) -> bool:
+    """Two one-sided terms on opposite sides do not collide (L5 with R43 is a valid event)."""
+    if a.side in ("L", "R") and b.side in ("L", "R"):
+        return a.side == b.side
+    return True
+
+
+def format_term(term: AUTerm, catalog: AUCatalog | None = None, *, continuous: bool = False) -> str:
+    text = f"{term.side or ''}{term.au}"
+    if term.letter is not None and (term.value is None or not continuous):
+        return text + term.letter
+    if term.value is not None:
+        if continuous or catalog is None:
+            return text + "@" + f"{term.value:.4f}".rstrip("0").rstrip(".").replace("@", "")
+        return text + catalog.letter_for(term.value)
+    return text
+
+
+def format_facs(terms, catalog: AUCatalog | None = None, *, continuous: bool = False) -> str:
+    """Print an event as a coder string; the neutral event prints as ``0``.
+
+    Continuous intensities print as the letter whose band holds them, or as ``@value`` with
+    ``continuous=True``.
+    """
+    terms = tuple(terms)
+    if not terms:
+        return "0"
+    return "+".join(format_term(t, catalog, continuous=continuous) for t in terms)

@@ -1,0 +1,1 @@
+"""The application process of the paper (section 7): UAL initialisation and resolution."""
