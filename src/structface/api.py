@@ -24,6 +24,7 @@ from structface.solve.ual import Action, FaceState, Rejection, initialise, resol
 
 FRAME = ("right-handed, millimetres; origin midway between the pupils on the corneal plane; "
          "+x toward the subject's left, +y up, +z out of the face")
+HEAD_FIGURE = "skull"  # the rigid figure that carries the whole head (AU51-58)
 NECK_GROUP = "neck"
 NECK_SHARE = 0.5      # the neck takes half of the head's rotation
 
@@ -137,10 +138,9 @@ def _landmarks(model: Model, state: FaceState, homes: dict, pivots: dict):
 
 def _head_pose(points, point_regions, state: FaceState, model: Model, pivots) -> np.ndarray:
     """Apply the skull's rotation and translation (AU51-58); the neck takes a share of it."""
-    skull = [r for r in model.regions.regions.values() if r.is_rigid and not r.groups]
-    if not skull:
+    skull = model.regions.regions.get(HEAD_FIGURE)
+    if skull is None or not skull.is_rigid:
         return points
-    skull = skull[0]
     k = state.index(skull.name)
     rotation, translation = np.asarray(state.rotation[k]), np.asarray(state.translation[k])
     if not rotation.any() and not translation.any():
