@@ -149,7 +149,9 @@ def export_data(
 def main(argv: list[str] | None = None) -> int:
     """Run the CLI; user mistakes print one line to stderr and exit non-zero, never a traceback."""
     try:
-        app(args=argv, standalone_mode=False)
+        result = app(args=argv, standalone_mode=False)
+        if isinstance(result, int):
+            return result
     except StructfaceError as exc:
         typer.echo(f"error: {exc}", err=True)
         return EXIT_INPUT

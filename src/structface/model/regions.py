@@ -361,9 +361,9 @@ def _instance_hierarchy(raw, types, landmarks: LandmarkSet, source: str):
                                             source=source, line=body.line_of("children"))
                 members: list[str] = []
                 for child_key, child_body in children.items():
-                    child_members = visit(child_key, child_body, (side,),
-                                          enclosing + ((full,),), children.line_of(child_key))
-                    members.extend(child_members[0])
+                    for per_side in visit(child_key, child_body, (side,),
+                                          enclosing + ((full,),), children.line_of(child_key)):
+                        members.extend(per_side)
                 add_group(full, members, line)
             else:
                 members = [_make_region(full, base, side, body, enclosing, types, landmarks,

@@ -1,0 +1,3 @@
+from structface.cli import entry
+
+entry()

@@ -1,0 +1,121 @@
+"""The command line: JSON output, user data files, errors without tracebacks, exit codes."""
+
+import json
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+from structface.cli import EXIT_INPUT, EXIT_STRICT, main
+
+
+def run(capsys, *args):
+    code = main(list(args))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_pose_json_has_regions_and_landmarks(capsys):
+    code, out, err = run(capsys, "pose", "1+2+5B+26", "--json")
+    assert code == 0, err
+    data = json.loads(out)
+    assert data["expression"] == "1+2+5B+26"
+    assert data["regions"]["left-brow-medial"][1] > 2.0
+    assert len(data["regions"]["left-brow-medial"]) == 3
+    assert len(data["landmarks"]["ibug68"]) == 68
+    assert all(len(p) == 3 for p in data["landmarks"]["ibug68"])
+    assert data["landmarks"]["nose-tip"][2] > 20
+    assert "between-brow" in data["wrinkles"] and "left-nasolabial-furrow-upper" in data["furrows"]
+    assert data["units"] == "mm"
+
+
+def test_neutral_face_moves_nothing(capsys):
+    code, out, _ = run(capsys, "pose", "0", "--json")
+    data = json.loads(out)
+    assert code == 0
+    assert all(v == [0.0, 0.0, 0.0] for v in data["regions"].values())
+
+
+def test_the_mouth_opens_for_26_in_landmarks(capsys):
+    _, out, _ = run(capsys, "pose", "26E", "--json")
+    lm = json.loads(out)["landmarks"]["ibug68"]
+    _, out, _ = run(capsys, "pose", "0", "--json")
+    rest = json.loads(out)["landmarks"]["ibug68"]
+    gap_open = lm[62][1] - lm[66][1]           # inner upper lip above inner lower lip
+    gap_rest = rest[62][1] - rest[66][1]
+    assert gap_open > gap_rest + 8
+
+
+def test_human_readable_summary(capsys):
+    code, out, _ = run(capsys, "pose", "R12A+L14")
+    assert code == 0
+    assert "right-lip-corner" in out and "left-lip-corner" in out
+
+
+@pytest.mark.parametrize("args,fragment", [
+    (["pose", "26+27"], "mutually exclusive"),
+    (["pose", "1+2+99"], "AU99"),
+    (["pose", "12@nan"], "from 0 to 1"),
+    (["pose", "1", "--regions", "/nonexistent/regions.yaml"], "file not found"),
+])
+def test_bad_input_prints_one_line_and_exits_non_zero(capsys, args, fragment):
+    code, out, err = run(capsys, *args)
+    assert code == EXIT_INPUT
+    assert fragment in err
+    assert "Traceback" not in err
+    assert err.startswith("error: ") and err.count("\n") == 1
+    assert out == ""
+
+
+def test_strict_exit_code(capsys):
+    code, _, err = run(capsys, "pose", "12@0.001", "--strict")
+    assert code == EXIT_STRICT
+    assert "mandatory" in err
+
+
+def test_export_then_edit_then_use(tmp_path, capsys):
+    folder = tmp_path / "model"
+    code, out, _ = run(capsys, "export-data", str(folder))
+    assert code == 0
+    assert (folder / "regions.yaml").exists() and (folder / "actions.macros").exists()
+    code, _, err = run(capsys, "export-data", str(folder))
+    assert code == EXIT_INPUT and "--force" in err
+    # tighten the brows: halve their maximal upward motion, and see the same AU move them less
+    regions = folder / "regions.yaml"
+    text = regions.read_text().replace("max_motion: {up: 10, down: 6, med: 3, lat: 2, fwd: 2, back: 2}",
+                                       "max_motion: {up: 5, down: 6, med: 3, lat: 2, fwd: 2, back: 2}")
+    regions.write_text(text)
+    _, out, _ = run(capsys, "pose", "2E", "--json")
+    before = json.loads(out)["regions"]["left-brow-central"][1]
+    code, out, err = run(capsys, "pose", "2E", "--json", "--regions", str(regions),
+                         "--actions", str(folder / "actions.macros"))
+    assert code == 0, err
+    after = json.loads(out)["regions"]["left-brow-central"][1]
+    assert after <= 5.0 + 1e-9 < before
+
+
+def test_bad_user_region_file_names_its_line(tmp_path, capsys):
+    run(capsys, "export-data", str(tmp_path))
+    regions = tmp_path / "regions.yaml"
+    lines = regions.read_text().splitlines()
+    number = next(i for i, l in enumerate(lines) if l.split()[:3] == ["brow-medial", "--", "brow-central"])
+    lines[number] = lines[number].replace("0.5", "half")
+    regions.write_text("\n".join(lines) + "\n")
+    code, _, err = run(capsys, "pose", "1", "--regions", str(regions))
+    assert code == EXIT_INPUT
+    assert f"regions.yaml, line {number + 1}" in err and "'half'" in err
+
+
+@pytest.mark.skipif(shutil.which("structface") is None, reason="the package is not installed")
+def test_installed_command():
+    done = subprocess.run(["structface", "pose", "1+2+5B+26", "--json"], capture_output=True,
+                          text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert "ibug68" in json.loads(done.stdout)["landmarks"]
+    bad = subprocess.run(["structface", "pose", "26+27"], capture_output=True, text=True,
+                         timeout=120)
+    assert bad.returncode == EXIT_INPUT and "Traceback" not in bad.stderr
+    version = subprocess.run([sys.executable, "-m", "structface", "--version"],
+                             capture_output=True, text=True, timeout=120)
+    assert version.returncode == 0 and version.stdout.startswith("structface ")

@@ -1,0 +1,104 @@
+"""FACS notation both ways."""
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from strategies import MODEL, sides_for
+from structface.errors import StructfaceError
+from structface.model.facs import AUTerm, format_facs, parse_facs
+
+CAT = MODEL.aus
+
+
+@pytest.mark.parametrize("text,expected", [
+    ("1+2+5B+26", [(1, None, None), (2, None, None), (5, None, "B"), (26, None, None)]),
+    ("R12A+L14", [(12, "R", "A"), (14, "L", None)]),
+    ("6+12+25", [(6, None, None), (12, None, None), (25, None, None)]),
+    ("1+4+15B+54+64", [(1, None, None), (4, None, None), (15, None, "B"), (54, None, None),
+                       (64, None, None)]),
+    (" l12a + r12c ", [(12, "L", "A"), (12, "R", "C")]),
+    ("B28", [(28, "B", None)]),
+])
+def test_coder_strings_parse(text, expected):
+    terms = parse_facs(text, CAT)
+    assert [(t.au, t.side, t.letter) for t in terms] == expected
+
+
+def test_neutral_is_zero_both_ways():
+    assert parse_facs("0", CAT) == ()
+    assert format_facs((), CAT) == "0"
+
+
+def test_letters_map_to_documented_numbers():
+    assert [CAT.letters[l] for l in "ABCDE"] == [0.10, 0.25, 0.50, 0.75, 1.00]
+    [term] = parse_facs("12", CAT)
+    assert term.intensity(CAT) == CAT.unscored
+    [closed] = parse_facs("43", CAT)
+    assert closed.intensity(CAT) == 1.0           # "eyes closed" unscored means closed
+
+
+def test_continuous_intensity_prints_as_its_band_or_its_value():
+    terms = parse_facs("12@0.3+6@0.9", CAT)
+    assert format_facs(terms, CAT) == "12B+6E"
+    assert format_facs(terms, CAT, continuous=True) == "12@0.3+6@0.9"
+
+
+@pytest.mark.parametrize("text,fragment", [
+    ("26+27", "mutually exclusive"),
+    ("51+52", "mutually exclusive"),
+    ("63+64", "mutually exclusive"),
+    ("5+7E", "mutually exclusive"),
+    ("16+B28", "mutually exclusive"),
+    ("1+1", "appears twice"),
+    ("L12+12", "appears twice"),
+    ("99", "not in the AU catalogue"),
+    ("3", "not in the AU catalogue"),
+    ("R26", "no one-sided form"),
+    ("46", "is one-sided"),
+    ("T12", "no top/bottom-lip form"),
+    ("12F", "is not [side]AU[intensity]"),
+    ("12@1.2", "from 0 to 1"),
+    ("12@nan", "from 0 to 1"),
+    ("12@-0.1", "from 0 to 1"),
+    ("", "empty"),
+    ("1++2", "term 2"),
+])
+def test_impossible_strings_are_refused_clearly(text, fragment):
+    with pytest.raises(StructfaceError) as info:
+        parse_facs(text, CAT)
+    assert fragment in str(info.value)
+    assert info.value.source == "FACS string"
+
+
+def test_one_sided_exclusive_pairs_only_collide_on_the_same_side():
+    assert len(parse_facs("L5+R43", CAT)) == 2
+    with pytest.raises(StructfaceError):
+        parse_facs("L5+L43", CAT)
+
+
+@st.composite
+def lettered_terms(draw):
+    codes = draw(st.lists(st.sampled_from(sorted(CAT.aus)), min_size=1, max_size=6, unique=True))
+    return [AUTerm(c, draw(st.sampled_from(sides_for(c))), draw(st.sampled_from([None, *"ABCDE"])))
+            for c in codes]
+
+
+@settings(max_examples=200, deadline=None)
+@given(lettered_terms())
+def test_print_then_parse_is_the_identity(terms):
+    try:
+        parsed = parse_facs(format_facs(terms, CAT), CAT)
+    except StructfaceError as exc:
+        assert "exclusive" in str(exc)
+        return
+    assert list(parsed) == terms
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.text(alphabet="0123456789+LRTBUASCDE@.-x ", max_size=16))
+def test_any_string_parses_or_raises_our_error(text):
+    try:
+        parse_facs(text, CAT)
+    except StructfaceError:
+        pass
