@@ -11,6 +11,12 @@ from strategies import MODEL, bilateral_codes, events
 from structface import api
 from structface.model.directions import axis_limits, rotation_limits
 from structface.model.facs import AUTerm
+from structface.model.macros import expand
+from structface.solve.ual import macro_names
+
+
+def _macros(term):
+    return macro_names(term, MODEL.macros)
 
 SETTINGS = settings(max_examples=60, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
@@ -46,6 +52,22 @@ def test_clipping_is_never_exceeded(terms):
         if region.is_furrow:
             assert -region.furrow.max_flatten - TOL <= state.furrow[i] <= region.furrow.max_depth + TOL
         assert 0.0 <= state.wrinkle[i] <= 1.0 and 0.0 <= state.line[i] <= 1.0
+
+
+@SETTINGS
+@given(events())
+def test_below_every_limit_the_solve_is_linear_in_intensity(terms):
+    """Without clipping, gated lines, curves or rotations (rotation is not linear in its angle)
+    the solve scales exactly with intensity."""
+    half = [AUTerm(t.au, t.side, None, t.intensity(MODEL.aus) / 2) for t in terms]
+    full, halved = _state(terms), _state(half)
+    gated = any(p.above > 0 for t in terms for name in _macros(t)
+                for p in expand(MODEL.macros, name, MODEL.regions))
+    curved = any(MODEL.aus.aus[t.au].curve for t in terms)
+    turned = bool(np.any(full.rotation))
+    if full.clipped.any() or gated or curved or turned:
+        return
+    assert np.allclose(halved.displacement, full.displacement / 2, atol=1e-9)
 
 
 TURNS = {51, 52, 55, 56, 61, 62}   # turning or tilting toward one side: symmetric by no means
@@ -87,22 +109,7 @@ def test_zero_intensity_is_the_neutral_face(terms):
 
 
 def _clipped(state) -> bool:
-    for i, name in enumerate(state.names):
-        region = MODEL.regions.regions[name]
-        low, high = LIMITS[name]
-        own = state.translation[i] if region.is_rigid else state.own[i]
-        if np.any((own != 0) & ((own >= high - 1e-9) | (own <= low + 1e-9))):
-            return True
-        if region.is_rigid:
-            rlow, rhigh = rotation_limits(region.rigid.max_rotation, region.side)
-            rot = state.rotation[i]
-            if np.any((rot != 0) & ((rot >= rhigh - 1e-9) | (rot <= rlow + 1e-9))):
-                return True
-        if region.is_furrow and state.furrow[i] != 0 and (
-                state.furrow[i] >= region.furrow.max_depth - 1e-9
-                or state.furrow[i] <= -region.furrow.max_flatten + 1e-9):
-            return True
-    return bool(np.any(state.wrinkle >= 1.0) or np.any(state.line >= 1.0))
+    return bool(state.clipped.any())
 
 
 @SETTINGS

@@ -192,6 +192,7 @@ def pose_to_json(p: Pose) -> dict:
         "checks": [{"au": c.au, "side": c.side, "present": list(c.present),
                     "violated": list(c.violated), "mandatory_met": c.mandatory_met, "ok": c.ok}
                    for c in p.checks],
+        "clipped": [n for i, n in enumerate(state.names) if state.clipped[i]],
         "rejected": [{"region": r.region, "action": r.action, "macro": r.source,
                       "reason": r.reason} for r in p.rejected],
     }

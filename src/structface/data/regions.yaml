@@ -38,7 +38,6 @@ units: mm
 
 propagation:
   max_hops: 3          # how far (in connections) a primary motion can spread
-  min_move_mm: 0.005   # propagated moves smaller than this are dropped
 
 presence:              # when a change counts as present (AU description predicates)
   move_fraction: 0.05  # a move of at least 5% of the region's maximal motion in that direction

@@ -96,7 +96,6 @@ class RegionDB:
     types: Mapping[str, Mapping]
     connections: tuple[Connection, ...]
     max_hops: int
-    min_move_mm: float
     presence_move_fraction: float
     presence_scalar: float
 
@@ -173,8 +172,6 @@ def load_regions(path: Path | None = None, *, landmarks: LandmarkSet) -> RegionD
         types=MappingProxyType(types),
         connections=tuple(connections),
         max_hops=int(max_hops),
-        min_move_mm=validate.number(prop.get("min_move_mm", 0.005), what="min_move_mm",
-                                    source=source, line=line_of(prop, "min_move_mm"), low=0),
         presence_move_fraction=validate.number(pres.get("move_fraction", 0.05),
                                                what="move_fraction", source=source,
                                                line=line_of(pres, "move_fraction"), low=0, high=1),

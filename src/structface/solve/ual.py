@@ -48,6 +48,7 @@ class Action:
     amount: float                # mm of depth (deepen) or capacity fraction (wrinkle, line)
     angle: float | None
     source: str                  # the macro that asked for it, e.g. "AU12L"
+    origin: str = ""             # the propagation origin (the macro; its gated lines apart)
 
 
 @dataclass(frozen=True)
@@ -78,6 +79,7 @@ class FaceState:
     line: np.ndarray              # (n,)
     line_angle: np.ndarray        # (n,)
     furrow: np.ndarray            # (n,) mm; positive deepens, negative flattens
+    clipped: np.ndarray           # (n,) bool: the region hit a limit during resolution
 
     def index(self, name: str) -> int:
         return self.names.index(name)
@@ -136,26 +138,30 @@ def initialise(terms, *, regions: RegionDB, macros: MacroSet, catalog: AUCatalog
                 if reason is not None:
                     rejected.append(Rejection(prim.region, prim.primitive, name, reason))
                     continue
-                actions.extend(_actions_for(prim, region, amount, name))
+                # Lines that engage only above an intensity spread as an origin of their own, so
+                # that engaging them cannot cut off what the rest of the macro propagates.
+                origin = name if prim.above <= 0 else f"{name}>{prim.above:g}"
+                actions.extend(_actions_for(prim, region, amount, name, origin))
     return tuple(actions), tuple(rejected)
 
 
-def _actions_for(prim: Primitive, region, amount: float, source: str) -> list[Action]:
+def _actions_for(prim: Primitive, region, amount: float, source: str, origin: str
+                 ) -> list[Action]:
     zero = (0.0, 0.0, 0.0)
     if prim.primitive in SCALAR_ACTIONS:
         capacity = region.wrinkle_capacity if prim.primitive == "wrinkle" else region.line_capacity
         return [Action(region.name, prim.primitive, zero, min(amount, 1.5) * capacity,
-                       prim.angle, source)]
+                       prim.angle, source, origin)]
     if prim.primitive == "furrow" and region.furrow is not None:
         return [Action(region.name, "deepen", zero, amount * region.furrow.max_depth, None,
-                       source)]
+                       source, origin)]
     if prim.primitive == "rotate":
         axis, sign = rotation_axis(prim.direction, region.side)
         low, high = rotation_limits(region.rigid.max_rotation, region.side)
         limit = high[axis] if sign > 0 else -low[axis]
         vector = [0.0, 0.0, 0.0]
         vector[axis] = sign * amount * limit
-        return [Action(region.name, "rotate", tuple(vector), 0.0, None, source)]
+        return [Action(region.name, "rotate", tuple(vector), 0.0, None, source, origin)]
     directions = (prim.direction,) if prim.primitive == "move" else region.primitives[prim.primitive]
     low, high = axis_limits(region.max_motion, region.side)
     out = []
@@ -163,7 +169,7 @@ def _actions_for(prim: Primitive, region, amount: float, source: str) -> list[Ac
         axis_vector = unit(direction, region.side)
         out.append(Action(region.name, "move",
                           tuple(axis_vector * amount * reach(axis_vector, low, high)), 0.0, None,
-                          source))
+                          source, origin))
     return out
 
 
@@ -250,6 +256,7 @@ def resolve(actions, *, regions: RegionDB, homes: dict, pivots: dict) -> FaceSta
     furrow = np.zeros(n)
     wrinkle, wrinkle_angle = np.zeros(n), np.zeros(n)
     line, line_angle = np.zeros(n), np.zeros(n)
+    clipped = np.zeros(n, dtype=bool)
 
     moves: dict[int, dict[str, list[np.ndarray]]] = defaultdict(lambda: defaultdict(list))
     rigid_moves: dict[int, list[np.ndarray]] = defaultdict(list)
@@ -262,22 +269,22 @@ def resolve(actions, *, regions: RegionDB, homes: dict, pivots: dict) -> FaceSta
             if i in g.pivots:
                 rigid_moves[i].append(vector)
             else:
-                moves[i][act.source].append(vector)
+                moves[i][act.origin or act.source].append(vector)
         elif act.action == "rotate":
             rigid_turns[i].append(vector)
         elif act.action == "deepen":
             furrow[i] += act.amount
         else:
             scalars[act.action][i].append((act.amount, act.angle))
-    _apply_scalars(scalars["wrinkle"], wrinkle, wrinkle_angle)
-    _apply_scalars(scalars["line"], line, line_angle)
+    clipped |= _apply_scalars(scalars["wrinkle"], wrinkle, wrinkle_angle)
+    clipped |= _apply_scalars(scalars["line"], line, line_angle)
 
     reached: dict[str, set[int]] = defaultdict(set)
-    frontier = _apply_moves(moves, own, g, reached, averaged=False)
+    frontier = _apply_moves(moves, own, g, reached, clipped, averaged=False)
     for target, by_origin in moves.items():
         for origin in by_origin:
             reached[origin].add(target)
-    carries = _move_rigid(rigid_turns, rigid_moves, rotation, translation, g)
+    carries = _move_rigid(rigid_turns, rigid_moves, rotation, translation, g, clipped)
     for hop in range(1, g.db.max_hops + 1):
         arriving: dict[int, dict[str, list[np.ndarray]]] = defaultdict(lambda: defaultdict(list))
         deepening: dict[int, dict[str, list[float]]] = defaultdict(lambda: defaultdict(list))
@@ -289,9 +296,10 @@ def resolve(actions, *, regions: RegionDB, homes: dict, pivots: dict) -> FaceSta
                     deepening[target][origin].append(float(np.abs(actual) @ np.where(
                         actual > 0, pos, neg)))
                     continue
-                passed = np.where(actual > 0, actual * pos, actual * neg) * g.flex[target]
-                if np.abs(passed).max() >= g.db.min_move_mm:
-                    arriving[target][origin].append(passed)
+                # Every connection passes its share, however small: which regions a macro reaches
+                # must not depend on its intensity, or the face would not grow monotonely with it.
+                arriving[target][origin].append(
+                    np.where(actual > 0, actual * pos, actual * neg) * g.flex[target])
         for target, by_origin in deepening.items():
             for origin, amounts in by_origin.items():
                 furrow[target] += sum(amounts) / len(amounts)
@@ -299,7 +307,7 @@ def resolve(actions, *, regions: RegionDB, homes: dict, pivots: dict) -> FaceSta
         next_frontier = []
         if hop == 1:
             next_frontier.extend(_apply_carries(carries, carried, g, reached))
-        next_frontier.extend(_apply_moves(arriving, own, g, reached, averaged=True))
+        next_frontier.extend(_apply_moves(arriving, own, g, reached, clipped, averaged=True))
         frontier = next_frontier
         if not frontier:
             break
@@ -307,24 +315,31 @@ def resolve(actions, *, regions: RegionDB, homes: dict, pivots: dict) -> FaceSta
     for i, name in enumerate(g.names):
         spec = g.db.regions[name].furrow
         if spec is not None:
+            clipped[i] = not -spec.max_flatten <= furrow[i] <= spec.max_depth
             furrow[i] = np.clip(furrow[i], -spec.max_flatten, spec.max_depth)
     displacement = own + carried
     for i in g.pivots:
         displacement[i] = g.transform(i, rotation[i], translation[i], g.homes[i]) - g.homes[i]
     _furrow_follow(displacement, g)
+    clipped.setflags(write=False)
     return FaceState(g.names, *(_frozen(a) for a in (displacement, own, carried, rotation,
                                                        translation, wrinkle, wrinkle_angle, line,
-                                                       line_angle, furrow)))
+                                                       line_angle, furrow)), clipped)
 
 
-def _apply_scalars(requests, values, angles) -> None:
+def _apply_scalars(requests, values, angles) -> np.ndarray:
+    """Sum wrinkle or line requests and clip at 1; the strongest request gives the angle."""
+    hit = np.zeros(len(values), dtype=bool)
     for i, items in requests.items():
-        values[i] = min(1.0, sum(a for a, _ in items)) if items else 0.0
+        total = sum(a for a, _ in items)
+        hit[i] = total > 1.0
+        values[i] = min(1.0, total)
         strongest = max(items, key=lambda item: item[0])
         angles[i] = strongest[1] if strongest[1] is not None else 0.0
+    return hit
 
 
-def _apply_moves(requests, own, g: _Graph, reached, *, averaged: bool):
+def _apply_moves(requests, own, g: _Graph, reached, clipped, *, averaged: bool):
     """Sum the moves arriving at each region, clip, and share the actual motion back per origin."""
     frontier = []
     for target in sorted(requests):
@@ -332,7 +347,9 @@ def _apply_moves(requests, own, g: _Graph, reached, *, averaged: bool):
         origins = sorted(by_origin)
         parts = [sum(by_origin[o]) / (len(by_origin[o]) if averaged else 1) for o in origins]
         total = np.sum(parts, axis=0)
-        new = np.clip(own[target] + total, g.low[target], g.high[target])
+        wanted = own[target] + total
+        new = np.clip(wanted, g.low[target], g.high[target])
+        clipped[target] |= bool(np.any(new != wanted))
         actual = new - own[target]
         own[target] = new
         ratio = np.divide(actual, total, out=np.ones(3), where=np.abs(total) > 1e-12)
@@ -342,15 +359,16 @@ def _apply_moves(requests, own, g: _Graph, reached, *, averaged: bool):
     return frontier
 
 
-def _move_rigid(turns, moves, rotation, translation, g: _Graph):
+def _move_rigid(turns, moves, rotation, translation, g: _Graph, clipped):
     """Rotate and translate rigid figures (clipped); return each one's old and new transform."""
     moved = []
     for i in sorted(set(turns) | set(moves)):
         old_rotation, old_translation = rotation[i].copy(), translation[i].copy()
-        rotation[i] = np.clip(rotation[i] + np.sum(turns.get(i, [np.zeros(3)]), axis=0),
-                              g.rot_low[i], g.rot_high[i])
-        translation[i] = np.clip(translation[i] + np.sum(moves.get(i, [np.zeros(3)]), axis=0),
-                                 g.low[i], g.high[i])
+        turn = rotation[i] + np.sum(turns.get(i, [np.zeros(3)]), axis=0)
+        shift = translation[i] + np.sum(moves.get(i, [np.zeros(3)]), axis=0)
+        rotation[i] = np.clip(turn, g.rot_low[i], g.rot_high[i])
+        translation[i] = np.clip(shift, g.low[i], g.high[i])
+        clipped[i] = bool(np.any(rotation[i] != turn) or np.any(translation[i] != shift))
         moved.append((i, old_rotation, old_translation, rotation[i].copy(), translation[i].copy()))
     return moved
 
