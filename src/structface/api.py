@@ -18,7 +18,7 @@ from structface.errors import StructfaceError
 from structface.geometry.skin import bind_points, skin
 from structface.model.bundle import Model, load_model
 from structface.model.descriptions import Check, check_au
-from structface.model.facs import AUTerm, format_facs, parse_facs
+from structface.model.facs import AUTerm, format_facs, parse_facs, validate_terms
 from structface.model.regions import landmark_region
 from structface.solve.ual import Action, FaceState, Rejection, initialise, resolve, rigid_transform
 
@@ -56,11 +56,12 @@ class Pose:
 def _terms(expression, model: Model) -> tuple[AUTerm, ...]:
     if isinstance(expression, str):
         return parse_facs(expression, model.aus)
-    terms = tuple(expression)
-    if not all(isinstance(t, AUTerm) for t in terms):
+    try:
+        terms = tuple(expression)
+    except TypeError:
         raise StructfaceError("an expression is a FACS string or a sequence of AUTerm values",
-                              value=expression)
-    return parse_facs(format_facs(terms, model.aus, continuous=True), model.aus)
+                              value=expression) from None
+    return validate_terms(terms, model.aus)
 
 
 def face_frame(model: Model, landmark_positions: Mapping[str, np.ndarray] | None = None):

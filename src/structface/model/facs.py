@@ -73,6 +73,39 @@ def parse_facs(text: str, catalog: AUCatalog) -> tuple[AUTerm, ...]:
     return tuple(terms)
 
 
+def validate_terms(terms, catalog: AUCatalog) -> tuple[AUTerm, ...]:
+    """Check AUTerm values built in code by the same rules as a parsed string, keeping their
+    intensities exactly."""
+    terms = tuple(terms)
+    text = format_facs(terms, catalog, continuous=True) if all(
+        isinstance(t, AUTerm) for t in terms) else repr(terms)
+    checked = []
+    for position, term in enumerate(terms, start=1):
+        if not isinstance(term, AUTerm):
+            raise StructfaceError(f"term {position} is not an AUTerm", source=SOURCE, value=term)
+        value = term.value
+        if value is not None and (isinstance(value, bool) or not isinstance(value, (int, float))):
+            raise StructfaceError(f"term {position}: intensity must be a number", source=SOURCE,
+                                  value=value)
+        if term.letter is not None and term.letter not in LETTERS:
+            raise StructfaceError(f"term {position}: intensity letters are A to E", source=SOURCE,
+                                  value=term.letter)
+        if term.side is not None and (not isinstance(term.side, str) or term.side not in SIDES):
+            raise StructfaceError(f"term {position}: sides are {', '.join(SIDES)}", source=SOURCE,
+                                  value=term.side)
+        raw = format_facs([AUTerm(term.au, term.side, term.letter, None)], catalog) \
+            if isinstance(term.au, int) and not isinstance(term.au, bool) else str(term.au)
+        parsed = _parse_term(raw, position, text, catalog)
+        if value is not None and (not math.isfinite(value) or not 0.0 <= value <= 1.0):
+            raise StructfaceError(f"term {position}: intensity must be from 0 to 1", source=SOURCE,
+                                  value=value)
+        checked.append(AUTerm(parsed.au, parsed.side, parsed.letter,
+                              None if value is None else float(value)))
+    _check_repeats(checked, text)
+    _check_exclusive(checked, text, catalog)
+    return tuple(checked)
+
+
 def _parse_term(raw: str, position: int, text: str, catalog: AUCatalog) -> AUTerm:
     where = f"term {position} of {text.strip()!r}"
     match = _TERM.match(raw)
