@@ -1,0 +1,106 @@
+"""Meshes: vertices, triangles and per-vertex attributes, as an immutable value."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Mapping
+
+import numpy as np
+
+MATERIAL_SKIN, MATERIAL_EYE, MATERIAL_TEETH, MATERIAL_MOUTH = 0, 1, 2, 3
+
+
+def _ro(array, dtype):
+    array = np.ascontiguousarray(array, dtype=dtype)
+    array.setflags(write=False)
+    return array
+
+
+@dataclass(frozen=True)
+class Mesh:
+    """A face mesh. ``part`` names each vertex's part (skin, left-eyeball, upper-teeth, ...);
+    ``landmarks`` maps landmark names to vertex indices."""
+
+    name: str
+    vertices: np.ndarray          # (n, 3) mm, head frame
+    triangles: np.ndarray         # (m, 3)
+    colors: np.ndarray            # (n, 3) linear RGB
+    material: np.ndarray          # (n,)
+    part: np.ndarray              # (n,) index into part_names
+    part_names: tuple[str, ...]
+    landmarks: Mapping[str, int] = field(default_factory=dict)
+
+    def __post_init__(self):
+        n = len(self.vertices)
+        object.__setattr__(self, "vertices", _ro(self.vertices, float))
+        object.__setattr__(self, "triangles", _ro(self.triangles, np.int64))
+        object.__setattr__(self, "colors", _ro(self.colors, float))
+        object.__setattr__(self, "material", _ro(self.material, np.int64))
+        object.__setattr__(self, "part", _ro(self.part, np.int64))
+        object.__setattr__(self, "landmarks", MappingProxyType(dict(self.landmarks)))
+        assert self.colors.shape == (n, 3) and self.part.shape == (n,)
+
+    @property
+    def points(self) -> int:
+        return len(self.vertices)
+
+    def part_mask(self, name: str) -> np.ndarray:
+        return self.part == self.part_names.index(name) if name in self.part_names else \
+            np.zeros(self.points, dtype=bool)
+
+
+class MeshBuilder:
+    """Accumulates parts into one mesh."""
+
+    def __init__(self):
+        self.vertices, self.triangles, self.colors, self.material, self.part = [], [], [], [], []
+        self.part_names: list[str] = []
+        self.count = 0
+
+    def add(self, part: str, vertices, triangles, colors, material: int) -> np.ndarray:
+        """Add a part; return the global indices of its vertices."""
+        vertices = np.asarray(vertices, dtype=float)
+        if part not in self.part_names:
+            self.part_names.append(part)
+        index = self.part_names.index(part)
+        colors = np.broadcast_to(np.asarray(colors, dtype=float), vertices.shape)
+        self.vertices.append(vertices)
+        self.triangles.append(np.asarray(triangles, dtype=np.int64) + self.count)
+        self.colors.append(colors)
+        self.material.append(np.full(len(vertices), material))
+        self.part.append(np.full(len(vertices), index))
+        ids = np.arange(self.count, self.count + len(vertices))
+        self.count += len(vertices)
+        return ids
+
+    def build(self, name: str, landmarks: Mapping[str, int]) -> Mesh:
+        return Mesh(name, np.concatenate(self.vertices), np.concatenate(self.triangles),
+                    np.concatenate(self.colors), np.concatenate(self.material),
+                    np.concatenate(self.part), tuple(self.part_names), landmarks)
+
+
+def grid_triangles(rows: int, cols: int, *, wrap: bool = False, offset: int = 0) -> np.ndarray:
+    """Two triangles per cell of a rows x cols vertex grid (row-major), counter-clockwise when
+    rows go up and columns go right as seen from outside."""
+    r, c = np.meshgrid(np.arange(rows - 1), np.arange(cols if wrap else cols - 1), indexing="ij")
+    a = r * cols + c
+    b = r * cols + (c + 1) % cols
+    d = (r + 1) * cols + c
+    e = (r + 1) * cols + (c + 1) % cols
+    tris = np.concatenate([np.stack([a, b, e], -1).reshape(-1, 3),
+                           np.stack([a, e, d], -1).reshape(-1, 3)])
+    return tris + offset
+
+
+def uv_sphere(centre, radius, rows: int, cols: int):
+    """A latitude-longitude sphere with its poles on the z axis; returns vertices, triangles and
+    each vertex's angle from +z (radians)."""
+    polar = np.linspace(0.0, np.pi, rows)
+    azimuth = np.linspace(0.0, 2 * np.pi, cols, endpoint=False)
+    p, a = np.meshgrid(polar, azimuth, indexing="ij")
+    local = np.stack([np.sin(p) * np.cos(a), np.sin(p) * np.sin(a), np.cos(p)], -1).reshape(-1, 3)
+    tris = grid_triangles(rows, cols, wrap=True)
+    # orient outward: the grid runs from +z (polar 0) toward -z
+    tris = tris[:, ::-1]
+    return np.asarray(centre) + radius * local, tris, p.reshape(-1)

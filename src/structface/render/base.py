@@ -1,0 +1,96 @@
+"""The renderer interface, cameras for the standard views, and lighting defaults."""
+
+from __future__ import annotations
+
+import abc
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from structface.errors import StructfaceError
+
+VIEWS = ("front", "three-quarter", "profile")
+MAX_SIZE = 8192
+
+
+@dataclass(frozen=True)
+class RenderSettings:
+    width: int = 512
+    height: int = 512
+    view: str = "front"
+    background: tuple[float, float, float] = (0.93, 0.94, 0.95)
+    supersample: int = 3               # anti-aliasing: samples per pixel along each axis
+    wrinkle_wavelength_mm: float = 3.2
+
+    def checked(self) -> "RenderSettings":
+        if self.view not in VIEWS:
+            raise StructfaceError(f"unknown view; expected one of {', '.join(VIEWS)}",
+                                  value=self.view)
+        for name in ("width", "height"):
+            value = getattr(self, name)
+            if not isinstance(value, int) or not 16 <= value <= MAX_SIZE:
+                raise StructfaceError(f"image {name} must be a whole number from 16 to "
+                                      f"{MAX_SIZE}", value=value)
+        if not 1 <= self.supersample <= 4:
+            raise StructfaceError("supersample must be 1 to 4", value=self.supersample)
+        if len(self.background) != 3 or not all(0 <= c <= 1 for c in self.background):
+            raise StructfaceError("background must be three numbers from 0 to 1",
+                                  value=self.background)
+        return self
+
+
+@dataclass(frozen=True)
+class Camera:
+    """A pinhole camera: world-to-camera rotation and position, vertical field of view."""
+
+    rotation: np.ndarray     # (3, 3) rows are the camera's right, up, backward axes in world
+    position: np.ndarray     # (3,)
+    fov_deg: float
+
+
+VIEW_YAW = {"front": 0.0, "three-quarter": 40.0, "profile": 90.0}
+TARGET = np.array([0.0, -22.0, -30.0])
+DISTANCE = 720.0
+FOV = 21.0
+
+
+def view_camera(view: str, *, target=TARGET, distance: float = DISTANCE, fov: float = FOV
+                ) -> Camera:
+    """The standard views, looking at the face from the subject's front, turned toward the
+    subject's left by 40 degrees (three-quarter) or 90 degrees (profile)."""
+    yaw = np.radians(VIEW_YAW[view])
+    backward = np.array([np.sin(yaw), 0.0, np.cos(yaw)])    # from target toward the camera
+    up = np.array([0.0, 1.0, 0.0])
+    right = np.cross(up, backward)
+    right /= np.linalg.norm(right)
+    up = np.cross(backward, right)
+    position = np.asarray(target, dtype=float) + distance * backward
+    return Camera(np.stack([right, up, backward]), position, fov)
+
+
+@dataclass(frozen=True)
+class Scene:
+    """What a renderer draws: one triangle mesh with per-vertex attributes."""
+
+    vertices: np.ndarray     # (n, 3) mm
+    triangles: np.ndarray    # (m, 3) int
+    colors: np.ndarray       # (n, 3) linear RGB 0-1
+    material: np.ndarray     # (n,) int: 0 skin, 1 eye (glossy), 2 teeth, 3 mouth interior
+    wrinkle: np.ndarray      # (n,) 0-1 wrinkle strength
+    wrinkle_angle: np.ndarray  # (n,) degrees from horizontal
+    shade: np.ndarray        # (n,) 0-1 darkening (furrow depth, creases)
+
+
+class Renderer(abc.ABC):
+    name: str
+
+    @abc.abstractmethod
+    def render(self, scene: Scene, settings: RenderSettings) -> np.ndarray:
+        """An sRGB image, (height, width, 3) uint8."""
+
+
+def get_renderer(name: str = "raster") -> Renderer:
+    if name == "raster":
+        from structface.render.raster import RasterRenderer
+        return RasterRenderer()
+    raise StructfaceError("unknown renderer backend", value=name)

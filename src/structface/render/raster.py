@@ -1,0 +1,179 @@
+"""The default backend: a z-buffer rasteriser compiled with numba, pip-only, no GPU or OpenGL.
+
+Deferred: a first pass keeps, per sample, the nearest triangle and its perspective-correct
+barycentrics; a second pass shades each sample once (two-sided wrapped diffuse, Blinn-Phong
+specular, rim light, wrinkle normal ripples, furrow darkening); supersampled samples are then
+box-filtered into pixels and encoded as sRGB.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from structface.render.base import Renderer, RenderSettings, Scene, view_camera
+
+# lights in camera space (x right, y up, z toward the viewer): key from upper left, fill from
+# the right, rim from behind above
+KEY = np.array([-0.55, 0.55, 0.63])
+FILL = np.array([0.75, 0.05, 0.66])
+RIM = np.array([0.35, 0.55, -0.76])
+# per material: wrap, specular strength, specular exponent, rim strength
+MATERIALS = np.array([
+    [0.35, 0.10, 24.0, 0.22],    # skin
+    [0.05, 1.20, 400.0, 0.05],   # eye (glossy cornea)
+    [0.20, 0.35, 60.0, 0.05],    # teeth
+    [0.00, 0.02, 8.0, 0.00],     # mouth interior
+], dtype=np.float64)
+
+
+def vertex_normals(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """Area-weighted vertex normals (n, 3), unit length."""
+    v = vertices[triangles]
+    face = np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0])
+    normals = np.zeros_like(vertices)
+    for k in range(3):
+        np.add.at(normals, triangles[:, k], face)
+    length = np.linalg.norm(normals, axis=1, keepdims=True)
+    return normals / np.where(length > 0, length, 1.0)
+
+
+@njit(cache=True)
+def _rasterise(sx, sy, depth, tris, width, height, zbuf, tid, b0, b1):
+    for t in range(tris.shape[0]):
+        i0, i1, i2 = tris[t, 0], tris[t, 1], tris[t, 2]
+        if depth[i0] <= 1.0 or depth[i1] <= 1.0 or depth[i2] <= 1.0:
+            continue
+        x0, y0, x1, y1, x2, y2 = sx[i0], sy[i0], sx[i1], sy[i1], sx[i2], sy[i2]
+        area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
+        if abs(area) < 1e-12:
+            continue
+        xmin = max(int(np.floor(min(x0, min(x1, x2)))), 0)
+        xmax = min(int(np.ceil(max(x0, max(x1, x2)))), width - 1)
+        ymin = max(int(np.floor(min(y0, min(y1, y2)))), 0)
+        ymax = min(int(np.ceil(max(y0, max(y1, y2)))), height - 1)
+        if xmin > xmax or ymin > ymax:
+            continue
+        inv = 1.0 / area
+        w0i, w1i, w2i = 1.0 / depth[i0], 1.0 / depth[i1], 1.0 / depth[i2]
+        for py in range(ymin, ymax + 1):
+            cy = py + 0.5
+            for px in range(xmin, xmax + 1):
+                cx = px + 0.5
+                e0 = ((x1 - cx) * (y2 - cy) - (x2 - cx) * (y1 - cy)) * inv
+                e1 = ((x2 - cx) * (y0 - cy) - (x0 - cx) * (y2 - cy)) * inv
+                e2 = 1.0 - e0 - e1
+                if e0 < 0.0 or e1 < 0.0 or e2 < 0.0:
+                    continue
+                wsum = e0 * w0i + e1 * w1i + e2 * w2i
+                z = 1.0 / wsum
+                if z < zbuf[py, px]:
+                    zbuf[py, px] = z
+                    tid[py, px] = t
+                    b0[py, px] = e0 * w0i * z
+                    b1[py, px] = e1 * w1i * z
+
+
+@njit(cache=True, parallel=True)
+def _shade(tid, b0, b1, tris, pos, nrm, col, mat, wrk, wang, shade, cam_pos, key, fill, rim,
+           materials, background, wavelength, out):
+    height, width = tid.shape
+    for py in prange(height):
+        for px in range(width):
+            t = tid[py, px]
+            if t < 0:
+                out[py, px, 0] = background[0]
+                out[py, px, 1] = background[1]
+                out[py, px, 2] = background[2]
+                continue
+            i0, i1, i2 = tris[t, 0], tris[t, 1], tris[t, 2]
+            a, b = b0[py, px], b1[py, px]
+            c = 1.0 - a - b
+            p = a * pos[i0] + b * pos[i1] + c * pos[i2]
+            n = a * nrm[i0] + b * nrm[i1] + c * nrm[i2]
+            base = a * col[i0] + b * col[i1] + c * col[i2]
+            m = mat[i0]
+            wr = a * wrk[i0] + b * wrk[i1] + c * wrk[i2]
+            sh = a * shade[i0] + b * shade[i1] + c * shade[i2]
+            v = cam_pos - p
+            v = v / np.sqrt((v * v).sum())
+            nl = np.sqrt((n * n).sum())
+            if nl > 0:
+                n = n / nl
+            if (n * v).sum() < 0.0:
+                n = -n
+            if wr > 1e-3:
+                ang = np.radians(a * wang[i0] + b * wang[i1] + c * wang[i2])
+                perp = np.array([-np.sin(ang), np.cos(ang), 0.0])
+                tang = perp - (perp * n).sum() * n
+                tl = np.sqrt((tang * tang).sum())
+                if tl > 1e-6:
+                    tang = tang / tl
+                    phase = 2.0 * np.pi * (p * perp).sum() / wavelength
+                    n = n + (0.55 * wr * np.sin(phase)) * tang
+                    n = n / np.sqrt((n * n).sum())
+                    sh = sh + 0.18 * wr * max(0.0, np.cos(phase))
+            wrap, spec, expo, rim_k = materials[m, 0], materials[m, 1], materials[m, 2], \
+                materials[m, 3]
+            dk = max(0.0, ((n * key).sum() + wrap) / (1.0 + wrap))
+            df = max(0.0, ((n * fill).sum() + wrap) / (1.0 + wrap))
+            h = key + v
+            h = h / np.sqrt((h * h).sum())
+            sp = spec * max(0.0, (n * h).sum()) ** expo
+            h2 = fill + v
+            h2 = h2 / np.sqrt((h2 * h2).sum())
+            sp += 0.35 * spec * max(0.0, (n * h2).sum()) ** expo
+            rimv = rim_k * (1.0 - max(0.0, (n * v).sum())) ** 3 * max(0.0, (n * rim).sum() + 0.3)
+            light = 0.22 + 0.95 * dk + 0.32 * df
+            occl = max(0.0, 1.0 - 0.6 * min(sh, 1.0))
+            for k in range(3):
+                out[py, px, k] = (base[k] * light + sp + rimv) * occl
+
+
+def _srgb(linear: np.ndarray) -> np.ndarray:
+    linear = np.clip(linear, 0.0, 1.0)
+    encoded = np.where(linear <= 0.0031308, 12.92 * linear, 1.055 * linear ** (1 / 2.4) - 0.055)
+    return np.round(encoded * 255.0).astype(np.uint8)
+
+
+class RasterRenderer(Renderer):
+    name = "raster"
+
+    def render(self, scene: Scene, settings: RenderSettings) -> np.ndarray:
+        settings = settings.checked()
+        s = settings.supersample
+        width, height = settings.width * s, settings.height * s
+        camera = view_camera(settings.view)
+        verts = np.ascontiguousarray(scene.vertices, dtype=np.float64)
+        tris = np.ascontiguousarray(scene.triangles, dtype=np.int64)
+        local = (verts - camera.position) @ camera.rotation.T
+        depth = -local[:, 2]
+        focal = 0.5 * height / np.tan(np.radians(camera.fov_deg) / 2)
+        safe = np.where(depth > 1e-6, depth, 1e-6)
+        sx = width / 2 + focal * local[:, 0] / safe
+        sy = height / 2 - focal * local[:, 1] / safe
+        zbuf = np.full((height, width), np.inf)
+        tid = np.full((height, width), -1, dtype=np.int64)
+        b0 = np.zeros((height, width))
+        b1 = np.zeros((height, width))
+        _rasterise(sx, sy, depth, tris, width, height, zbuf, tid, b0, b1)
+        normals = vertex_normals(verts, tris)
+        to_world = camera.rotation.T
+        lights = [to_world @ (l / np.linalg.norm(l)) for l in (KEY, FILL, RIM)]
+        out = np.empty((height, width, 3))
+        _shade(tid, b0, b1, tris, verts, normals,
+               np.ascontiguousarray(scene.colors, dtype=np.float64),
+               np.ascontiguousarray(scene.material, dtype=np.int64),
+               np.ascontiguousarray(scene.wrinkle, dtype=np.float64),
+               np.ascontiguousarray(scene.wrinkle_angle, dtype=np.float64),
+               np.ascontiguousarray(scene.shade, dtype=np.float64),
+               camera.position.astype(np.float64), *lights, MATERIALS,
+               _linear(np.array(settings.background, dtype=np.float64)),
+               float(settings.wrinkle_wavelength_mm), out)
+        if s > 1:
+            out = out.reshape(settings.height, s, settings.width, s, 3).mean(axis=(1, 3))
+        return _srgb(out)
+
+
+def _linear(srgb: np.ndarray) -> np.ndarray:
+    return np.where(srgb <= 0.04045, srgb / 12.92, ((srgb + 0.055) / 1.055) ** 2.4)
