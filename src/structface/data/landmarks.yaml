@@ -16,93 +16,102 @@ format: structface-landmarks/1
 units: mm
 
 bilateral:
-  pupil:               {at: [31.5,   0.0,   0.0], region: eyeball}
-  eyeball-centre:      {at: [31.5,   0.0, -12.0], region: eyeball}
-  eye-inner-corner:    {at: [16.0,  -1.0,  -7.0], region: eye-inner-canthus}
-  eye-outer-corner:    {at: [46.0,   1.5, -14.0], region: eye-outer-canthus}
-  upper-lid-inner:     {at: [25.0,   4.5,  -2.0], region: upper-lid}
-  upper-lid-mid:       {at: [31.5,   5.0,  -1.0], region: upper-lid}
-  upper-lid-outer:     {at: [38.0,   4.8,  -3.5], region: upper-lid}
-  lower-lid-inner:     {at: [25.0,  -4.0,  -2.5], region: lower-lid}
-  lower-lid-mid:       {at: [31.5,  -4.5,  -2.0], region: lower-lid}
-  lower-lid-outer:     {at: [38.0,  -3.5,  -4.0], region: lower-lid}
-  eye-cover-fold-inner: {at: [24.0, 12.0,  -0.5], region: eye-cover-fold-medial}
-  eye-cover-fold-outer: {at: [40.0, 12.0,  -5.0], region: eye-cover-fold-lateral}
-  brow-head:           {at: [17.0,  20.0,   6.0], region: brow-medial}
-  brow-inner-mid:      {at: [26.0,  24.0,   4.0], region: brow-medial}
-  brow-peak:           {at: [36.0,  26.5,   1.0], region: brow-central}
-  brow-outer-mid:      {at: [46.0,  24.5,  -5.0], region: brow-lateral}
-  brow-tail:           {at: [55.0,  19.0, -14.0], region: brow-lateral}
-  above-brow-inner:    {at: [18.0,  31.0,   6.5], region: above-brow-medial}
-  above-brow-mid:      {at: [34.0,  35.0,   2.5], region: above-brow-central}
-  above-brow-outer:    {at: [50.0,  32.0,  -9.0], region: above-brow-lateral}
-  forehead-inner:      {at: [21.0,  50.0,   3.0], region: forehead-medial}
-  forehead-outer:      {at: [46.0,  46.0, -11.0], region: forehead-lateral}
-  temple:              {at: [62.0,  18.0, -34.0], region: temple}
-  nose-side:           {at: [11.0, -14.0,  12.0], region: nose-bridge-side}
-  alare:               {at: [17.0, -37.0,   4.0], region: nose-wing}
-  nostril-outer:       {at: [13.0, -42.0,   9.0], region: nose-wing}
-  nostril-inner:       {at: [ 6.0, -44.0,  14.0], region: nose-wing}
-  infraorbital:        {at: [28.0, -17.0,   1.0], region: infraorbital}
-  cheekbone:           {at: [44.0, -20.0,  -4.0], region: malar}
-  zygion:              {at: [68.0, -10.0, -28.0], region: lateral-cheek}
-  nasolabial-top:      {at: [20.0, -42.0,   5.0], region: nasolabial-furrow-upper}
-  nasolabial-mid:      {at: [26.0, -54.0,   2.0], region: nasolabial-furrow-middle}
-  nasolabial-end:      {at: [31.0, -67.0,  -2.0], region: nasolabial-furrow-lower}
-  philtrum-side:       {at: [ 8.0, -52.0,  12.5], region: upper-lip-medial}
-  upper-lip-skin-outer: {at: [17.0, -53.0,   9.0], region: upper-lip-lateral}
-  upper-lip-peak:      {at: [ 6.0, -57.0,  13.0], region: upper-lip-red-medial}
-  upper-lip-lateral:   {at: [15.0, -60.0,   9.5], region: upper-lip-red-lateral}
-  mouth-corner:        {at: [25.0, -66.0,   3.0], region: lip-corner}
-  inner-mouth-corner:  {at: [21.0, -66.0,   5.0], region: lip-corner}
-  inner-upper-lip:     {at: [ 9.0, -65.7,  10.0], region: upper-lip-red-medial}
-  inner-lower-lip:     {at: [ 9.0, -66.3,  10.0], region: lower-lip-red-medial}
-  lower-lip-lateral:   {at: [15.0, -72.0,   9.0], region: lower-lip-red-lateral}
-  lower-lip-medial:    {at: [ 6.0, -75.0,  11.5], region: lower-lip-red-medial}
-  lower-lip-skin-outer: {at: [14.0, -82.0,   5.0], region: lower-lip-skin-lateral}
-  buccal:              {at: [36.0, -67.0,  -5.0], region: buccal}
-  below-corner:        {at: [26.0, -82.0,   1.0], region: below-corner}
-  masseter:            {at: [58.0, -55.0, -38.0], region: masseter}
-  gonion:              {at: [57.0, -78.0, -52.0], region: masseter}
-  tragion:             {at: [73.0, -12.0, -82.0], region: ear}
-  ear-top:             {at: [76.0,  14.0, -88.0], region: ear}
-  ear-lobe:            {at: [72.0, -40.0, -84.0], region: ear}
-  eurion:              {at: [75.0,  35.0, -92.0], region: scalp}
-  neck-side:           {at: [38.0,-128.0, -48.0], region: neck-side}
-  contour-1:           {at: [71.0,  -2.0, -48.0], region: lateral-cheek}
-  contour-2:           {at: [70.0, -20.0, -46.0], region: lateral-cheek}
-  contour-3:           {at: [68.0, -37.0, -42.0], region: masseter}
-  contour-4:           {at: [64.0, -53.0, -36.0], region: masseter}
-  contour-5:           {at: [57.0, -68.0, -27.0], region: masseter}
-  contour-6:           {at: [47.0, -82.0, -16.0], region: below-corner}
-  contour-7:           {at: [35.0, -95.0,  -6.0], region: below-corner}
-  contour-8:           {at: [19.0,-106.0,   0.0], region: chin-boss}
+  pupil:               {at: [  31.5,    0.0,    0.7], region: eyeball}
+  eyeball-centre:      {at: [  31.5,    0.0,  -12.0], region: eyeball}
+  eye-inner-corner:    {at: [  16.0,   -1.0,    8.5], region: eye-inner-canthus}
+  eye-outer-corner:    {at: [  46.0,    1.5,   -8.8], region: eye-outer-canthus}
+  upper-lid-inner:     {at: [  24.4,    4.3,   -1.9], region: upper-lid}
+  upper-lid-mid:       {at: [  31.5,    5.6,   -0.2], region: upper-lid}
+  upper-lid-outer:     {at: [  37.9,    4.9,   -1.7], region: upper-lid}
+  lower-lid-inner:     {at: [  24.4,   -3.4,   -1.5], region: lower-lid}
+  lower-lid-mid:       {at: [  31.5,   -4.0,    0.5], region: lower-lid}
+  lower-lid-outer:     {at: [  37.9,   -2.7,   -0.9], region: lower-lid}
+  eye-cover-fold-inner: {at: [  24.0,   12.0,    6.8], region: eye-cover-fold-medial}
+  eye-cover-fold-outer: {at: [  40.0,   12.0,   -5.2], region: eye-cover-fold-lateral}
+  glabella-line-top:   {at: [   7.0,   24.0,   12.4], region: glabellar-furrow}
+  glabella-line-bottom: {at: [   6.0,   13.0,   12.2], region: glabellar-furrow}
+  upper-lid-crease-inner: {at: [  22.0,    9.5,   -6.5], region: upper-lid-crease}
+  upper-lid-crease-mid: {at: [  31.5,   10.5,   -3.8], region: upper-lid-crease}
+  upper-lid-crease-outer: {at: [  42.0,    8.5,   -7.2], region: upper-lid-crease}
+  lower-lid-furrow-inner: {at: [  23.0,   -8.0,   -4.7], region: lower-lid-furrow}
+  lower-lid-furrow-mid: {at: [  31.5,   -9.5,   -2.3], region: lower-lid-furrow}
+  lower-lid-furrow-outer: {at: [  41.0,   -7.5,   -5.0], region: lower-lid-furrow}
+  mentolabial-side:    {at: [  13.0,  -86.0,    2.2], region: mentolabial-furrow}
+  brow-head:           {at: [  17.0,   20.0,   11.5], region: brow-medial}
+  brow-inner-mid:      {at: [  26.0,   24.0,    8.0], region: brow-medial}
+  brow-peak:           {at: [  36.0,   26.5,    3.0], region: brow-central}
+  brow-outer-mid:      {at: [  46.0,   24.5,   -2.8], region: brow-lateral}
+  brow-tail:           {at: [  55.0,   19.0,   -8.7], region: brow-lateral}
+  above-brow-inner:    {at: [  18.0,   31.0,    9.7], region: above-brow-medial}
+  above-brow-mid:      {at: [  34.0,   35.0,    2.9], region: above-brow-central}
+  above-brow-outer:    {at: [  50.0,   32.0,   -8.0], region: above-brow-lateral}
+  forehead-inner:      {at: [  21.0,   50.0,    4.6], region: forehead-medial}
+  forehead-outer:      {at: [  46.0,   46.0,   -7.8], region: forehead-lateral}
+  temple:              {at: [  66.0,   17.7,  -32.6], region: temple}
+  nose-side:           {at: [  11.0,  -14.0,   10.0], region: nose-bridge-side}
+  alare:               {at: [  17.0,  -37.0,   10.0], region: nose-wing}
+  nostril-outer:       {at: [  13.0,  -42.0,   11.2], region: nose-wing}
+  nostril-inner:       {at: [   6.0,  -44.0,   10.5], region: nose-wing}
+  infraorbital:        {at: [  28.0,  -17.0,    5.9], region: infraorbital}
+  cheekbone:           {at: [  44.0,  -20.0,    3.1], region: malar}
+  zygion:              {at: [  63.9,  -10.4,  -27.5], region: lateral-cheek}
+  nasolabial-top:      {at: [  20.0,  -42.0,    7.7], region: nasolabial-furrow-upper}
+  nasolabial-mid:      {at: [  26.0,  -54.0,    6.1], region: nasolabial-furrow-middle}
+  nasolabial-end:      {at: [  31.0,  -67.0,    0.5], region: nasolabial-furrow-lower}
+  philtrum-side:       {at: [   8.0,  -52.0,   10.7], region: upper-lip-medial}
+  upper-lip-skin-outer: {at: [  17.0,  -53.0,    8.9], region: upper-lip-lateral}
+  upper-lip-peak:      {at: [   6.0,  -57.0,   12.5], region: upper-lip-red-medial}
+  upper-lip-lateral:   {at: [  15.0,  -60.0,   11.7], region: upper-lip-red-lateral}
+  mouth-corner:        {at: [  25.0,  -66.8,    4.0], region: lip-corner}
+  inner-mouth-corner:  {at: [  22.0,  -66.6,    5.8], region: lip-corner}
+  inner-upper-lip:     {at: [   9.0,  -66.1,   10.9], region: upper-lip-red-medial}
+  inner-lower-lip:     {at: [   9.0,  -66.1,   10.9], region: lower-lip-red-medial}
+  lower-lip-lateral:   {at: [  15.0,  -72.0,    9.4], region: lower-lip-red-lateral}
+  lower-lip-medial:    {at: [   6.0,  -75.0,   10.4], region: lower-lip-red-medial}
+  lower-lip-skin-outer: {at: [  14.0,  -82.0,    1.5], region: lower-lip-skin-lateral}
+  buccal:              {at: [  36.0,  -67.0,   -2.3], region: buccal}
+  below-corner:        {at: [  26.0,  -82.0,   -6.8], region: below-corner}
+  masseter:            {at: [  57.2,  -54.9,  -38.1], region: masseter}
+  gonion:              {at: [  59.0,  -79.0,  -51.6], region: masseter}
+  tragion:             {at: [  76.3,  -12.2,  -82.6], region: ear}
+  ear-top:             {at: [  77.6,   14.7,  -87.7], region: ear}
+  ear-lobe:            {at: [  72.0,  -40.4,  -84.0], region: ear}
+  eurion:              {at: [  73.2,   34.7,  -91.9], region: scalp}
+  neck-side:           {at: [  41.6, -128.0,  -45.3], region: neck-side}
+  contour-1:           {at: [  68.0,   -1.6,  -48.7], region: lateral-cheek}
+  contour-2:           {at: [  65.1,  -19.3,  -47.1], region: lateral-cheek}
+  contour-3:           {at: [  61.6,  -36.0,  -43.1], region: masseter}
+  contour-4:           {at: [  57.7,  -52.0,  -36.6], region: masseter}
+  contour-5:           {at: [  52.7,  -66.5,  -28.1], region: masseter}
+  contour-6:           {at: [  47.0,  -82.0,  -26.2], region: below-corner}
+  contour-7:           {at: [  35.0,  -95.0,  -15.7], region: below-corner}
+  contour-8:           {at: [  19.0, -106.0,   -0.5], region: chin-boss}
 
 midline:
-  trichion:            {at: [0.0,  72.0,  -4.0], region: forehead-central}
-  forehead-mid:        {at: [0.0,  48.0,   5.0], region: forehead-central}
-  glabella:            {at: [0.0,  19.0,  10.0], region: between-brow}
-  nasion:              {at: [0.0,  10.0,   8.5], region: nose-root}
-  nose-bridge-upper:   {at: [0.0,  -4.0,  14.0], region: nose-bridge}
-  nose-bridge-lower:   {at: [0.0, -18.0,  21.0], region: nose-bridge}
-  nose-tip:            {at: [0.0, -34.0,  29.0], region: nose-tip}
-  subnasale:           {at: [0.0, -46.0,  13.0], region: nose-tip}
-  philtrum:            {at: [0.0, -51.0,  13.5], region: upper-lip-central}
-  upper-lip-top:       {at: [0.0, -58.0,  13.5], region: upper-lip-red-central}
-  inner-upper-lip-mid: {at: [0.0, -65.7,  11.0], region: upper-lip-red-central}
-  stomion:             {at: [0.0, -66.0,  11.0], region: upper-lip-red-central}
-  inner-lower-lip-mid: {at: [0.0, -66.3,  11.0], region: lower-lip-red-central}
-  lower-lip-bottom:    {at: [0.0, -76.0,  12.0], region: lower-lip-red-central}
-  lower-lip-skin:      {at: [0.0, -81.0,   8.5], region: lower-lip-skin-central}
-  sublabiale:          {at: [0.0, -86.0,   6.5], region: mentolabial-furrow}
-  pogonion:            {at: [0.0,-100.0,  10.0], region: chin-boss}
-  menton:              {at: [0.0,-112.0,   1.0], region: chin-boss}
-  tongue-tip:          {at: [0.0, -67.0,  -3.0], region: tongue}
-  jaw-joint:           {at: [0.0, -14.0, -72.0], region: jaw}
-  head-pivot:          {at: [0.0, -48.0, -92.0], region: skull}
-  vertex:              {at: [0.0, 102.0, -78.0], region: scalp}
-  opisthocranion:      {at: [0.0,  40.0,-182.0], region: scalp}
-  neck-front:          {at: [0.0,-135.0, -30.0], region: neck-front}
+  trichion:            {at: [   0.0,   72.0,   -3.7], region: forehead-central}
+  forehead-mid:        {at: [   0.0,   48.0,    8.5], region: forehead-central}
+  glabella:            {at: [   0.0,   19.0,   12.4], region: between-brow}
+  nasion:              {at: [   0.0,   10.0,   12.3], region: nose-root}
+  nose-bridge-upper:   {at: [   0.0,   -4.0,   16.0], region: nose-bridge}
+  nose-bridge-lower:   {at: [   0.0,  -18.0,   23.2], region: nose-bridge}
+  nose-tip:            {at: [   0.0,  -34.0,   29.3], region: nose-tip}
+  subnasale:           {at: [   0.0,  -46.0,   15.3], region: nose-tip}
+  philtrum:            {at: [   0.0,  -51.0,   11.5], region: upper-lip-central}
+  upper-lip-top:       {at: [   0.0,  -58.0,   13.3], region: upper-lip-red-central}
+  inner-upper-lip-mid: {at: [   0.0,  -66.0,   11.8], region: upper-lip-red-central}
+  stomion:             {at: [   0.0,  -66.0,   11.8], region: upper-lip-red-central}
+  inner-lower-lip-mid: {at: [   0.0,  -66.0,   11.8], region: lower-lip-red-central}
+  lower-lip-bottom:    {at: [   0.0,  -76.0,    9.8], region: lower-lip-red-central}
+  lower-lip-skin:      {at: [   0.0,  -81.0,    5.0], region: lower-lip-skin-central}
+  sublabiale:          {at: [   0.0,  -86.0,    5.5], region: mentolabial-furrow}
+  pogonion:            {at: [   0.0, -100.0,    9.7], region: chin-boss}
+  menton:              {at: [   0.0, -112.0,   -2.3], region: chin-boss}
+  tongue-tip:          {at: [   0.0,  -67.0,   -3.0], region: tongue}
+  jaw-joint:           {at: [   0.0,  -14.0,  -72.0], region: jaw}
+  head-pivot:          {at: [   0.0,  -48.0,  -92.0], region: skull}
+  vertex:              {at: [   0.0,  105.7,  -77.7], region: scalp}
+  opisthocranion:      {at: [   0.0,   39.1, -178.8], region: scalp}
+  neck-front:          {at: [   0.0, -135.0,  -24.0], region: neck-front}
 
 # The 68-point iBUG / 300-W scheme (as used by dlib and OpenFace), 0-based order. Image-left points
 # (indices 0-7, 17-21, 31-32, 36-41, 48-50, 58-61, 67) are on the subject's right.

@@ -22,6 +22,8 @@
 #   movement_class    high | regular | low: the smoothing class of the animation layer (paper 7.5).
 #   dynamics          contract_ms / relax_ms: first-order time constants of the tissue's muscles,
 #                     used by the animation and speech layers (paper 8.2.2).
+#   smoothing         how far (mm) skin stretching blends a vertex with its neighbours on a mesh
+#                     (small for the lids and lips, whose edges must follow them closely).
 #   wrinkle_capacity, line_capacity
 #                     how deep surface wrinkles / lines can become (0 = the region cannot wrinkle).
 #   primitives        what each of the paper's shape primitives means here as a move direction
@@ -30,6 +32,8 @@
 #                     region and is rejected at initialisation (paper 7.1). `none` removes one.
 #   furrow            makes the region a furrow: a barrier pseudo-region that never passes motion on;
 #                     motion arriving at it deepens it (max_depth) or flattens it (max_flatten), mm.
+#                     On a mesh it is the strip of skin within width/2 mm of its `path` (landmark
+#                     names joined by +, in order), which skin stretching never blends across.
 #   rigid             a rigid figure (skull, jaw, eyeballs): it rotates about `pivot` (a landmark
 #                     site) within max_rotation (degrees per direction), translates within
 #                     max_motion, and carries the regions connected to it with `carry`.
@@ -50,6 +54,7 @@ types:
     flexibility: 1.0
     movement_class: regular
     dynamics: {contract_ms: 80, relax_ms: 150}
+    smoothing: 5.0
     wrinkle_capacity: 0.0
     line_capacity: 0.0
     primitives:
@@ -126,9 +131,10 @@ types:
   lid:
     parent: eye-part
     dynamics: {contract_ms: 30, relax_ms: 55}
+    smoothing: 2.0
   upper-lid:
     parent: lid
-    max_motion: {up: 3, down: 10, med: 1, lat: 1, fwd: 1, back: 1}
+    max_motion: {up: 3, down: 12, med: 1, lat: 1, fwd: 1, back: 1}
     primitives: {narrow: down, widen: up, tighten: down}
   lower-lid:
     parent: lid
@@ -176,7 +182,7 @@ types:
     parent: region
     description: a furrow, modelled as a barrier pseudo-region (paper 7.4)
     max_motion: {up: 0, down: 0, med: 0, lat: 0, fwd: 0, back: 0}
-    furrow: {max_depth: 3.0, max_flatten: 1.0}
+    furrow: {max_depth: 3.0, max_flatten: 1.0, width: 3.0}
   nasolabial-furrow:
     parent: furrow
     description: the nasolabial furrow; its furrowing properties are inherited by its parts
@@ -204,6 +210,7 @@ types:
     parent: lip
     description: the red part of a lip
     max_motion: {up: 8, down: 6, med: 5, lat: 6, fwd: 8, back: 6}
+    smoothing: 1.5
     primitives: {narrow: back, tighten: back+med, flatten: back}
   upper-lip-red-central: {parent: lip-red, max_motion: {lat: 1}, primitives: {narrow: back, widen: fwd, tighten: back, stretch: none, puff: none}}
   upper-lip-red-medial: {parent: lip-red}
@@ -315,7 +322,8 @@ hierarchy:
                 children:
                   between-brow: {site: glabella}
                   nose-root: {site: nasion}
-                  glabellar-furrow: {bilateral: true, site: glabella + brow-head, offset: [0, -3, 0]}
+                  glabellar-furrow: {bilateral: true, site: glabella-line-top + glabella-line-bottom,
+                                     path: glabella-line-top + glabella-line-bottom}
               eye:
                 bilateral: true
                 children:
@@ -323,10 +331,12 @@ hierarchy:
                     children:
                       eye-cover-fold-medial: {site: eye-cover-fold-inner}
                       eye-cover-fold-lateral: {site: eye-cover-fold-outer}
-                  upper-lid-crease: {site: upper-lid-mid, offset: [0, 4, -1]}
+                  upper-lid-crease: {site: upper-lid-crease-mid,
+                                     path: upper-lid-crease-inner + upper-lid-crease-mid + upper-lid-crease-outer}
                   upper-lid: {site: upper-lid-inner + upper-lid-mid + upper-lid-outer}
                   lower-lid: {site: lower-lid-inner + lower-lid-mid + lower-lid-outer}
-                  lower-lid-furrow: {site: lower-lid-mid, offset: [0, -5, 0]}
+                  lower-lid-furrow: {site: lower-lid-furrow-mid,
+                                     path: lower-lid-furrow-inner + lower-lid-furrow-mid + lower-lid-furrow-outer}
                   eye-inner-canthus: {site: eye-inner-corner}
                   eye-outer-canthus: {site: eye-outer-corner, offset: [3, 0, -2]}
                   eyeball: {site: eyeball-centre}
@@ -347,9 +357,9 @@ hierarchy:
               nasolabial-furrow:
                 bilateral: true
                 children:
-                  nasolabial-furrow-upper: {site: nasolabial-top}
-                  nasolabial-furrow-middle: {site: nasolabial-mid}
-                  nasolabial-furrow-lower: {site: nasolabial-end}
+                  nasolabial-furrow-upper: {site: nasolabial-top, path: alare + nasolabial-top}
+                  nasolabial-furrow-middle: {site: nasolabial-mid, path: nasolabial-top + nasolabial-mid}
+                  nasolabial-furrow-lower: {site: nasolabial-end, path: nasolabial-mid + nasolabial-end}
           lower-face:
             children:
               upper-lip:
@@ -379,7 +389,8 @@ hierarchy:
                   below-corner: {site: below-corner}
               chin:
                 children:
-                  mentolabial-furrow: {site: sublabiale}
+                  mentolabial-furrow: {site: sublabiale,
+                                       path: right-mentolabial-side + sublabiale + left-mentolabial-side}
                   chin-boss: {site: pogonion + menton}
               jaw: {site: left-gonion + right-gonion + menton}
               masseter: {bilateral: true, site: masseter}
@@ -396,6 +407,8 @@ hierarchy:
 # A connection into a furrow passes nothing on: `deepen=up:0.6,lat:-0.3` says how many mm of depth each
 # mm of motion toward each direction adds (negative flattens). From a rigid figure, `carry` connections
 # make the region ride along with the bone (FACTOR of the bone's motion at the region's home).
+# `A ~~ B` passes no motion: it only lets the skin of A stretch across to B on a mesh (the lids
+# slide over the eyeball under the fold above them).
 connections: |
   # forehead and scalp
   forehead-central   -- forehead-medial       0.4
@@ -442,6 +455,9 @@ connections: |
   eye-outer-canthus  -- malar                  0.3
   eye-outer-canthus  -- temple                 0.3
   nose-bridge-side   -- eye-inner-canthus      0.2
+  upper-lid          ~~ eye-cover-fold-medial
+  upper-lid          ~~ eye-cover-fold-lateral
+  lower-lid          ~~ infraorbital
   eyeball            -> upper-lid              carry up:0.7,down:1.0,med:0.2,lat:0.2,fwd:0.3,back:0.3
   eyeball            -> lower-lid              carry up:0.2,down:0.3,med:0.2,lat:0.2,fwd:0.1,back:0.1
   # cheeks

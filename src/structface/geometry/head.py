@@ -284,12 +284,15 @@ def build_head(name: str = DEFAULT_FACE) -> Mesh:
     res = RESOLUTIONS[name]
     vertices, tris = _skin_grid(res)
     edges_by_hole = []
+    margins = {}
     for side in (1, -1):
-        tris, vertices, edges, _ = _cut(
+        tris, vertices, edges, flags = _cut(
             vertices, tris, lambda xy, z, s=side: _inside_eye(xy, z, s),
-            lambda n, s=side: tuple(np.concatenate(m) for m in zip(eye_margins(
-                np.linspace(0, 1, n), s))) if False else eye_margins(np.linspace(0, 1, n), s))
+            lambda n, s=side: eye_margins(np.linspace(0, 1, n), s))
         edges_by_hole.append(("eye", side, edges))
+        prefix = "left" if side > 0 else "right"
+        margins[f"{prefix}-upper-lid"] = [v for v, up in flags.items() if up]
+        margins[f"{prefix}-lower-lid"] = [v for v, up in flags.items() if not up]
     row_spacing = 120.0 / res.rows
     half = max(1.0, 0.75 * row_spacing)
     tris, vertices, mouth_edges, upper = _cut(
@@ -327,11 +330,53 @@ def build_head(name: str = DEFAULT_FACE) -> Mesh:
     inner = np.arange(n_skin, len(vertices))
     near_mouth = vertices[inner, 1] < -50
     colours[inner] = np.where(near_mouth[:, None], LIP * 0.8, LID_RIM)
+    margins["upper-lip"] = [v for v, up in upper.items() if up]
+    margins["lower-lip"] = [v for v, up in upper.items() if not up]
     builder = MeshBuilder()
     builder.add("skin", vertices, np.concatenate(extra_tris), colours, MATERIAL_SKIN)
-    _eyeball(builder, 1, res)
-    _eyeball(builder, -1, res)
+    eyes = {"left": _eyeball(builder, 1, res), "right": _eyeball(builder, -1, res)}
     _teeth(builder, res)
     _mouth_parts(builder, res)
     mesh = builder.build(name, {})
-    return mesh
+    landmarks = _landmark_vertices(mesh, n_skin, margins, eyes)
+    return Mesh(mesh.name, mesh.vertices, mesh.triangles, mesh.colors, mesh.material, mesh.part,
+                mesh.part_names, landmarks)
+
+
+LID_LANDMARKS = {"upper-lid-inner": "upper-lid", "upper-lid-mid": "upper-lid",
+                 "upper-lid-outer": "upper-lid", "lower-lid-inner": "lower-lid",
+                 "lower-lid-mid": "lower-lid", "lower-lid-outer": "lower-lid"}
+LIP_LANDMARKS = {"inner-upper-lip": "upper-lip", "inner-upper-lip-mid": "upper-lip",
+                 "stomion": "upper-lip", "inner-lower-lip": "lower-lip",
+                 "inner-lower-lip-mid": "lower-lip"}
+INTERIOR = ("eyeball-centre", "jaw-joint", "head-pivot", "tongue-tip")
+
+
+def _landmark_vertices(mesh: Mesh, n_skin: int, margins: dict, eyes: dict) -> dict:
+    """Each catalogue landmark's vertex: lid and lip landmarks on their own margin, pupils on
+    the eyeball, the rest on the outer skin."""
+    from structface.model.landmarks import load_landmarks
+
+    catalogue = load_landmarks()
+    outer = np.arange(n_skin)
+    found = {}
+    for name, lm in catalogue.landmarks.items():
+        base = name.split("-", 1)[1] if lm.side else name
+        prefix = name.split("-", 1)[0] if lm.side else ""
+        if base in INTERIOR:
+            continue
+        if base == "pupil":
+            candidates = eyes[prefix]
+        elif base in LID_LANDMARKS:
+            candidates = np.array(margins[f"{prefix}-{LID_LANDMARKS[base]}"])
+        elif base in LIP_LANDMARKS:
+            candidates = np.array(margins[LIP_LANDMARKS[base]])
+        elif base in ("eye-inner-corner", "eye-outer-corner"):
+            candidates = np.array(margins[f"{prefix}-upper-lid"] + margins[f"{prefix}-lower-lid"])
+        elif base in ("mouth-corner", "inner-mouth-corner"):
+            candidates = np.array(margins["upper-lip"] + margins["lower-lip"])
+        else:
+            candidates = outer
+        distance = np.linalg.norm(mesh.vertices[candidates] - np.array(lm.position), axis=1)
+        found[name] = int(candidates[np.argmin(distance)])
+    return found

@@ -31,7 +31,7 @@ def skin_neighbours(regions: RegionDB) -> dict[str, set[str]]:
     furrow's strip blends with the regions bordering it. Rigid figures blend with nothing."""
     out: dict[str, set[str]] = {name: set() for name in regions.names}
     for conn in regions.connections:
-        if conn.kind == "skin":
+        if conn.kind in ("skin", "blend"):
             out[conn.source].add(conn.target)
             out[conn.target].add(conn.source)
         elif conn.kind == "furrow":

@@ -27,7 +27,7 @@ MOVEMENT_CLASSES = ("high", "regular", "low")
 PRIMITIVES = ("bulge", "bag", "pouch", "elongate", "de-elongate", "protrude", "flatten", "tighten",
               "stretch", "narrow", "widen", "puff", "furrow")
 TYPE_KEYS = {"parent", "description", "max_motion", "flexibility", "movement_class", "dynamics",
-             "wrinkle_capacity", "line_capacity", "primitives", "furrow", "rigid"}
+             "smoothing", "wrinkle_capacity", "line_capacity", "primitives", "furrow", "rigid"}
 MERGED_KEYS = ("max_motion", "primitives", "dynamics", "furrow", "rigid")
 
 
@@ -35,6 +35,7 @@ MERGED_KEYS = ("max_motion", "primitives", "dynamics", "furrow", "rigid")
 class FurrowSpec:
     max_depth: float
     max_flatten: float
+    width: float = 3.0                            # mm, the strip of skin on a mesh
 
 
 @dataclass(frozen=True)
@@ -53,9 +54,11 @@ class Region:
     side: int                                     # +1 left, -1 right, 0 midline
     groups: tuple[str, ...]                       # enclosing groups, outermost first
     site: tuple[str, ...]                         # landmark names, resolved to this side
+    path: tuple[str, ...]                         # furrows: landmark polyline of the strip
     offset: tuple[float, float, float]            # mm, already mirrored for the side
     max_motion: Mapping[str, float]
     flexibility: float
+    smoothing: float                              # mm of skin blending on a mesh
     movement_class: str
     contract_ms: float
     relax_ms: float
@@ -81,7 +84,7 @@ class Connection:
 
     source: str
     target: str
-    kind: str                                     # "skin", "carry" or "furrow"
+    kind: str                                     # "skin", "carry", "furrow" or "blend"
     factors: Mapping[str, float]                  # per direction (all six for a plain number)
     deepen: Mapping[str, float]                   # furrow only: mm of depth per mm toward a direction
     side: int                                     # frame for med/lat in factors and deepen
@@ -248,6 +251,8 @@ def _check_type(name: str, props: dict, body: LineDict, source: str) -> None:
     for key in ("wrinkle_capacity", "line_capacity"):
         validate.number(props.get(key, 0.0), what=f"type {name} {key}", source=source,
                         line=line(key), low=0, high=1)
+    validate.number(props.get("smoothing", 5.0), what=f"type {name} smoothing", source=source,
+                    line=line("smoothing"), low=0, high=50)
     if props.get("movement_class", "regular") not in MOVEMENT_CLASSES:
         raise StructfaceError(f"type {name}: movement_class must be one of "
                               f"{', '.join(MOVEMENT_CLASSES)}", source=source,
@@ -269,9 +274,9 @@ def _check_type(name: str, props: dict, body: LineDict, source: str) -> None:
     if "furrow" in props and props["furrow"] is not None:
         furrow = validate.mapping(props["furrow"], what=f"type {name} furrow", source=source,
                                   line=line("furrow"))
-        validate.known_keys(furrow, {"max_depth", "max_flatten"}, what=f"type {name} furrow",
-                            source=source)
-        for key in ("max_depth", "max_flatten"):
+        validate.known_keys(furrow, {"max_depth", "max_flatten", "width"},
+                            what=f"type {name} furrow", source=source)
+        for key in ("max_depth", "max_flatten", "width"):
             validate.number(furrow.get(key, 0.0), what=f"type {name} furrow.{key}", source=source,
                             line=line("furrow"), low=0, high=50)
     if "rigid" in props and props["rigid"] is not None:
@@ -330,7 +335,7 @@ def _instance_hierarchy(raw, types, landmarks: LandmarkSet, source: str):
     raw = validate.mapping(raw, what="hierarchy", source=source, line=None)
     regions: dict[str, Region] = {}
     groups: dict[str, list[str]] = {}
-    node_keys = {"children", "bilateral", "type", "site", "offset"}
+    node_keys = {"children", "bilateral", "type", "site", "offset", "path"}
 
     def add_group(name: str, members: list[str], line: int) -> None:
         if name in regions or (name in groups and groups[name] != members):
@@ -397,17 +402,13 @@ def _make_region(full, base, side, body, enclosing, types, landmarks, source, li
         raise StructfaceError(f"region {full} has no type (add a type named {type_name} or "
                               f"set `type:`)", source=source, line=line, value=type_name)
     props = types[type_name]
-    site_text = body.get("site")
-    if not isinstance(site_text, str) or not site_text.strip():
-        raise StructfaceError(f"region {full} needs a `site`: landmark names joined by +",
-                              source=source, line=line, value=site_text)
-    site = []
-    for word in site_text.split("+"):
-        resolved = _resolve_landmark(word.strip().lower(), side, landmarks)
-        if resolved is None:
-            raise StructfaceError(f"region {full}: unknown landmark in site", source=source,
-                                  line=line, value=word.strip())
-        site.append(resolved)
+    site = _landmark_list(body.get("site"), "site", full, side, landmarks, source, line)
+    path = ()
+    if "path" in body:
+        path = tuple(_landmark_list(body["path"], "path", full, side, landmarks, source, line))
+        if props.get("furrow") is None:
+            raise StructfaceError(f"region {full}: only furrows have a `path`", source=source,
+                                  line=line)
     offset = body.get("offset", [0.0, 0.0, 0.0])
     offset = validate.vector3(offset, what=f"region {full} offset", source=source, line=line)
     if side < 0:
@@ -434,16 +435,19 @@ def _make_region(full, base, side, body, enclosing, types, landmarks, source, li
     dynamics = props.get("dynamics", {})
     groups = tuple(g[0] for g in enclosing)
     region = Region(
-        name=full, type=type_name, side=side, groups=groups, site=tuple(site), offset=offset,
+        name=full, type=type_name, side=side, groups=groups, site=tuple(site), path=path,
+        offset=offset,
         max_motion=MappingProxyType({k: float(v) for k, v in props.get("max_motion", {}).items()}),
         flexibility=float(props.get("flexibility", 1.0)),
+        smoothing=float(props.get("smoothing", 5.0)),
         movement_class=props.get("movement_class", "regular"),
         contract_ms=float(dynamics.get("contract_ms", 80.0)),
         relax_ms=float(dynamics.get("relax_ms", 150.0)),
         wrinkle_capacity=float(props.get("wrinkle_capacity", 0.0)),
         line_capacity=float(props.get("line_capacity", 0.0)),
         primitives=MappingProxyType(primitives),
-        furrow=FurrowSpec(float(furrow.get("max_depth", 0.0)), float(furrow.get("max_flatten", 0.0)))
+        furrow=FurrowSpec(float(furrow.get("max_depth", 0.0)), float(furrow.get("max_flatten", 0.0)),
+                          float(furrow.get("width", 3.0)))
         if furrow is not None else None,
         rigid=rigid_spec,
         line=line,
@@ -452,7 +456,21 @@ def _make_region(full, base, side, body, enclosing, types, landmarks, source, li
     return full
 
 
-_CONNECTION = re.compile(r"^(?P<a>\S+)\s+(?P<arrow>--|->)\s+(?P<b>\S+)(?P<rest>(\s+\S+)*)\s*$")
+def _landmark_list(text, key, full, side, landmarks, source, line) -> list[str]:
+    if not isinstance(text, str) or not text.strip():
+        raise StructfaceError(f"region {full} needs a `{key}`: landmark names joined by +",
+                              source=source, line=line, value=text)
+    names = []
+    for word in text.split("+"):
+        resolved = _resolve_landmark(word.strip().lower(), side, landmarks)
+        if resolved is None:
+            raise StructfaceError(f"region {full}: unknown landmark in {key}", source=source,
+                                  line=line, value=word.strip())
+        names.append(resolved)
+    return names
+
+
+_CONNECTION = re.compile(r"^(?P<a>\S+)\s+(?P<arrow>--|->|~~)\s+(?P<b>\S+)(?P<rest>(\s+\S+)*)\s*$")
 ALL_SIX = ("up", "down", "med", "lat", "fwd", "back")
 
 
@@ -494,8 +512,22 @@ def _parse_connections(text, first_line: int, regions: dict[str, Region], source
             continue
         match = _CONNECTION.match(body)
         if not match:
-            raise StructfaceError("expected `REGION -- REGION FACTOR` or `REGION -> REGION FACTOR`",
-                                  source=source, line=line, value=body)
+            raise StructfaceError("expected `REGION -- REGION FACTOR`, `REGION -> REGION FACTOR` "
+                                  "or `REGION ~~ REGION`", source=source, line=line, value=body)
+        if match["arrow"] == "~~":
+            if match["rest"].strip():
+                raise StructfaceError("a `~~` (skin only) connection takes no factor",
+                                      source=source, line=line, value=match["rest"].strip())
+            for side, src, dst in _instances(match["a"].lower(), match["b"].lower(), regions,
+                                             source, line):
+                key = (src, dst)
+                if key in seen:
+                    raise StructfaceError(f"connection {src} ~~ {dst} is already given on line "
+                                          f"{seen[key]}", source=source, line=line)
+                seen[key] = line
+                out.append(Connection(src, dst, "blend", MappingProxyType({}),
+                                      MappingProxyType({}), side, line))
+            continue
         factors, deepen, carry = None, None, False
         for token in match["rest"].split():
             if token == "carry":

@@ -110,9 +110,9 @@ def _shade(tid, b0, b1, tris, pos, nrm, col, mat, wrk, wang, shade, cam_pos, key
                 if tl > 1e-6:
                     tang = tang / tl
                     phase = 2.0 * np.pi * (p * perp).sum() / wavelength
-                    n = n + (0.55 * wr * np.sin(phase)) * tang
+                    n = n + (0.32 * wr * np.sin(phase)) * tang
                     n = n / np.sqrt((n * n).sum())
-                    sh = sh + 0.18 * wr * max(0.0, np.cos(phase))
+                    sh = sh + 0.10 * wr * max(0.0, np.cos(phase))
             wrap, spec, expo, rim_k = materials[m, 0], materials[m, 1], materials[m, 2], \
                 materials[m, 3]
             dk = max(0.0, ((n * key).sum() + wrap) / (1.0 + wrap))

@@ -1,0 +1,222 @@
+"""Binding any point set to the region database (paper section 5: physical information).
+
+Region membership and centroids are computed from the mesh and its landmarks, never stored per
+mesh, so one region file drives every resolution and a user's own scan:
+
+1. Furrow strips: the vertices within ``width``/2 of a furrow's landmark path.
+2. The other skin vertices grow outward from each region's home over the mesh's edges (a
+   geodesic Voronoi partition), never through a furrow strip: a furrow parts its two sides.
+3. Skin weights (paper 7.4): a vertex follows its region's centroid and the nearest centroid of a
+   neighbouring region, by closeness. Optionally (the default) these weights are then smoothed over
+   the surface, without crossing furrows, which removes the paper's seams at region borders.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.csgraph import dijkstra
+
+from structface.geometry.mesh import Mesh
+from structface.geometry.skin import skin_neighbours
+from structface.model.regions import RegionDB
+
+RIGID_PARTS = {"left-eyeball": "left-eyeball", "right-eyeball": "right-eyeball",
+               "upper-teeth": "skull", "lower-teeth": "jaw", "tongue": "tongue"}
+
+
+@dataclass(frozen=True)
+class MeshBinding:
+    """How each vertex follows the regions: ``soft`` (n x R sparse) blends region displacements;
+    ``rigid`` lists (region index, vertex indices, weights) that follow a rigid figure."""
+
+    labels: np.ndarray                 # (n,) region index of each vertex
+    furrow_region: np.ndarray          # (n,) the furrow a vertex's groove follows, or -1
+    furrow_profile: np.ndarray         # (n,) groove depth profile, 1 on the path, 0 at its edge
+    soft: sp.csr_matrix                # (n, R)
+    rigid: tuple                       # ((region index, vertices, weights), ...)
+    centroids: np.ndarray              # (R, 3) centroid of each region's vertices (nan if none)
+
+
+def mesh_edges(triangles: np.ndarray) -> np.ndarray:
+    edges = np.concatenate([triangles[:, [0, 1]], triangles[:, [1, 2]], triangles[:, [2, 0]]])
+    return np.unique(np.sort(edges, axis=1), axis=0)
+
+
+def _segment_distance(points: np.ndarray, path: np.ndarray) -> np.ndarray:
+    best = np.full(len(points), np.inf)
+    for a, b in zip(path[:-1], path[1:]):
+        ab = b - a
+        t = np.clip(((points - a) @ ab) / max(ab @ ab, 1e-12), 0.0, 1.0)
+        best = np.minimum(best, np.linalg.norm(points - (a + t[:, None] * ab), axis=1))
+    if len(path) == 1:
+        best = np.linalg.norm(points - path[0], axis=1)
+    return best
+
+
+def furrow_grooves(mesh: Mesh, regions: RegionDB, landmark_positions, labels):
+    """Per vertex: the nearest furrow path within its width (skin only) and a smooth profile."""
+    names = regions.names
+    region = np.full(mesh.points, -1, dtype=np.int64)
+    profile = np.zeros(mesh.points)
+    skin = mesh.part_mask("skin") if "skin" in mesh.part_names else np.ones(mesh.points, bool)
+    for i, name in enumerate(names):
+        spec = regions.regions[name].furrow
+        if spec is None or not regions.regions[name].path:
+            continue
+        path = np.array([landmark_positions[p] for p in regions.regions[name].path])
+        dist = _segment_distance(mesh.vertices, path)
+        value = np.clip(1.0 - (dist / spec.width) ** 2, 0.0, 1.0) * skin
+        better = value > profile
+        region[better] = i
+        profile[better] = value[better]
+    return region, profile
+
+
+def region_labels(mesh: Mesh, regions: RegionDB, landmark_positions, homes) -> np.ndarray:
+    names = regions.names
+    index = {n: i for i, n in enumerate(names)}
+    labels = np.full(mesh.points, -1, dtype=np.int64)
+    v = mesh.vertices
+    for part, region in RIGID_PARTS.items():
+        if region in index:
+            labels[mesh.part_mask(part)] = index[region]
+    mouth = mesh.part_mask("mouth")
+    if mouth.any():
+        upper = v[:, 1] > homes["jaw"][1] + 23.0
+        labels[mouth & upper] = index["skull"]
+        labels[mouth & ~upper] = index["jaw"]
+    skin = labels < 0
+    # furrow strips
+    furrow_distance = np.full(mesh.points, np.inf)
+    for name, region in regions.regions.items():
+        if region.furrow is None or not region.path:
+            continue
+        path = np.array([landmark_positions[p] for p in region.path])
+        dist = _segment_distance(v, path)
+        strip = skin & (dist <= region.furrow.width / 2) & (dist < furrow_distance)
+        labels[strip] = index[name]
+        furrow_distance = np.where(strip, dist, furrow_distance)
+    # grow the other regions over the skin, from their homes, around the furrows
+    free = skin & (labels < 0)
+    seeds, seed_regions = [], []
+    free_ids = np.flatnonzero(free)
+    for name, region in regions.regions.items():
+        if region.is_furrow or name in RIGID_PARTS.values() or name == "skull":
+            continue
+        if region.is_rigid and name != "jaw":
+            continue
+        home = np.asarray(homes[name])
+        nearest = free_ids[np.argmin(np.linalg.norm(v[free_ids] - home, axis=1))]
+        seeds.append(nearest)
+        seed_regions.append(index[name])
+    edges = mesh_edges(mesh.triangles)
+    keep = free[edges[:, 0]] & free[edges[:, 1]]
+    e = edges[keep]
+    length = np.linalg.norm(v[e[:, 0]] - v[e[:, 1]], axis=1) + 1e-9
+    graph = sp.coo_matrix((length, (e[:, 0], e[:, 1])), shape=(mesh.points, mesh.points)).tocsr()
+    dist, _, sources = dijkstra(graph, directed=False, indices=np.array(seeds), min_only=True,
+                                return_predecessors=True)
+    seed_to_region = dict(zip(seeds, seed_regions))
+    reached = free & np.isfinite(dist)
+    labels[reached] = [seed_to_region[s] for s in sources[reached]]
+    stray = free & ~np.isfinite(dist)
+    if stray.any():                        # islands the graph cannot reach: nearest seed
+        d = np.linalg.norm(v[stray][:, None, :] - v[np.array(seeds)][None], axis=2)
+        labels[stray] = np.array(seed_regions)[d.argmin(axis=1)]
+    return labels
+
+
+def bind_mesh(mesh: Mesh, regions: RegionDB, landmark_positions, homes, *,
+              smooth: bool = True) -> MeshBinding:
+    names = regions.names
+    n_regions = len(names)
+    labels = region_labels(mesh, regions, landmark_positions, homes)
+    v = mesh.vertices
+    centroids = np.full((n_regions, 3), np.nan)
+    for r in range(n_regions):
+        members = labels == r
+        centroids[r] = v[members].mean(axis=0) if members.any() else np.asarray(homes[names[r]])
+    neighbours = skin_neighbours(regions)
+    index = {n: i for i, n in enumerate(names)}
+    rows, cols, vals = [], [], []
+    rigid_region = np.array([regions.regions[n].is_rigid for n in names])
+    for r in range(n_regions):
+        members = np.flatnonzero(labels == r)
+        if not len(members):
+            continue
+        candidates = np.array(sorted(index[c] for c in neighbours[names[r]]), dtype=np.int64)
+        if rigid_region[r] or not len(candidates):
+            rows.append(members)
+            cols.append(np.full(len(members), r))
+            vals.append(np.ones(len(members)))
+            continue
+        d_other = np.linalg.norm(v[members][:, None, :] - centroids[candidates][None], axis=2)
+        nearest = candidates[d_other.argmin(axis=1)]
+        d_j = d_other.min(axis=1)
+        d_k = np.linalg.norm(v[members] - centroids[r], axis=1)
+        w = np.where(d_k + d_j > 0, d_j / np.maximum(d_k + d_j, 1e-12), 1.0)
+        rows += [members, members]
+        cols += [np.full(len(members), r), nearest]
+        vals += [w, 1.0 - w]
+    weights = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                            shape=(mesh.points, n_regions))
+    if smooth:
+        weights = _smooth(weights, mesh, labels, regions, rigid_region)
+    rigid = []
+    weights = weights.tocsc()
+    for r in np.flatnonzero(rigid_region):
+        column = weights[:, r].toarray().ravel()
+        verts = np.flatnonzero(column > 0)
+        if len(verts):
+            rigid.append((int(r), verts, column[verts]))
+    soft = weights.tolil()
+    for r in np.flatnonzero(rigid_region):
+        soft[:, r] = 0
+    groove_region, groove_profile = furrow_grooves(mesh, regions, landmark_positions, labels)
+    return MeshBinding(labels, groove_region, groove_profile, soft.tocsr(), tuple(rigid),
+                       centroids)
+
+
+def _smooth(weights, mesh: Mesh, labels, regions: RegionDB, rigid_region) -> sp.csr_matrix:
+    """Average each vertex's weights with its neighbours', a few times, never across a furrow:
+    an ordinary vertex listens only to ordinary vertices of its own or a neighbouring region."""
+    names = regions.names
+    neighbours = skin_neighbours(regions)
+    index = {n: i for i, n in enumerate(names)}
+    allowed = np.zeros((len(names), len(names)), dtype=bool)
+    np.fill_diagonal(allowed, True)
+    for name, others in neighbours.items():
+        for other in others:
+            allowed[index[name], index[other]] = True
+    furrow = np.array([regions.regions[n].is_furrow for n in names])
+    edges = mesh_edges(mesh.triangles)
+    a, b = edges[:, 0], edges[:, 1]
+    la, lb = labels[a], labels[b]
+    ok = allowed[la, lb] & ~rigid_region[la] & ~rigid_region[lb]
+    a_listens = ok & (~furrow[lb] | furrow[la])
+    b_listens = ok & (~furrow[la] | furrow[lb])
+    src = np.concatenate([a[a_listens], b[b_listens]])
+    dst = np.concatenate([b[a_listens], a[b_listens]])
+    n = mesh.points
+    adjacency = sp.coo_matrix((np.ones(len(src)), (src, dst)), shape=(n, n)).tocsr()
+    adjacency = adjacency + sp.identity(n, format="csr")
+    degree = np.asarray(adjacency.sum(axis=1)).ravel()
+    averaging = sp.diags(1.0 / degree) @ adjacency
+    spacing = max(float(np.median(np.linalg.norm(mesh.vertices[a] - mesh.vertices[b], axis=1))),
+                  1e-6)
+    reach = np.array([regions.regions[n].smoothing for n in names])[labels]
+    steps = int(np.clip(round((reach.max() / spacing) ** 2), 0, 60))
+    identity = sp.identity(n, format="csr")
+    for step in range(1, steps + 1):
+        # a vertex keeps blending while the blur radius (~ spacing * sqrt(step)) is within its
+        # region's smoothing distance
+        listening = (spacing * np.sqrt(step) <= reach).astype(float)
+        mix = sp.diags(listening) @ averaging + sp.diags(1.0 - listening) @ identity
+        weights = (mix @ weights).tocsr()
+        weights.data[weights.data < 1e-4] = 0.0
+        weights.eliminate_zeros()
+    totals = np.asarray(weights.sum(axis=1)).ravel()
+    return (sp.diags(1.0 / np.where(totals > 0, totals, 1.0)) @ weights).tocsr()

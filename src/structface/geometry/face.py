@@ -1,0 +1,148 @@
+"""A face: a mesh bound to the region database, which the region solve deforms.
+
+Post-animation (paper 7.4): skin stretching moves every vertex from the region centroids; lids are
+kept outside the eyeballs; furrow strips sink by their depth; wrinkles become shading; then the
+head's own rotation (AU51-58) turns everything, the neck by half.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Mapping
+
+import numpy as np
+
+from structface.geometry import headshape
+from structface.geometry.binding import MeshBinding, bind_mesh
+from structface.geometry.mesh import Mesh
+from structface.model.bundle import Model
+from structface.solve.ual import FaceState, rigid_transform
+
+EYE_CLEARANCE = 0.35
+HEAD_FIGURE = "skull"
+NECK_GROUP = "neck"
+NECK_SHARE = 0.5
+
+
+@dataclass(frozen=True)
+class Face:
+    """A mesh with its landmark positions, region homes and skin binding."""
+
+    mesh: Mesh
+    landmark_positions: Mapping[str, np.ndarray]
+    homes: Mapping[str, np.ndarray]
+    pivots: Mapping[str, np.ndarray]
+    binding: MeshBinding
+    eyes: tuple                      # ((centre, radius, lid vertex indices), ...)
+
+    @property
+    def name(self) -> str:
+        return self.mesh.name
+
+
+@dataclass(frozen=True)
+class Deformed:
+    vertices: np.ndarray             # (n, 3) world
+    wrinkle: np.ndarray              # (n,)
+    wrinkle_angle: np.ndarray        # (n,)
+    shade: np.ndarray                # (n,)
+
+
+def make_face(mesh: Mesh, model: Model, landmark_positions: Mapping[str, np.ndarray], *,
+              smooth: bool = True) -> Face:
+    homes = model.regions.homes(landmark_positions)
+    pivots = model.regions.pivots(landmark_positions)
+    binding = bind_mesh(mesh, model.regions, landmark_positions, homes, smooth=smooth)
+    names = model.regions.names
+    eyes = []
+    for side in ("left", "right"):
+        part = mesh.part_mask(f"{side}-eyeball")
+        if not part.any():
+            continue
+        centre = np.asarray(pivots[f"{side}-eyeball"])
+        radius = float(np.linalg.norm(mesh.vertices[part] - centre, axis=1).max())
+        near = np.linalg.norm(mesh.vertices - centre, axis=1) < radius + 12.0
+        lids = np.flatnonzero(near & mesh.part_mask("skin"))
+        eyes.append((centre, radius, lids))
+    return Face(mesh, dict(landmark_positions), homes, pivots, binding, tuple(eyes))
+
+
+_FACES: dict = {}
+
+
+def default_face(name: str, model: Model) -> Face:
+    """A default head bound to ``model`` (cached per model)."""
+    from structface.geometry.head import build_head
+
+    key = (name, id(model))
+    face = _FACES.get(key)
+    if face is None or face.binding is None:
+        positions = {n: np.array(lm.position) for n, lm in model.landmarks.landmarks.items()}
+        face = make_face(build_head(name), model, positions)
+        if len(_FACES) > 8:
+            _FACES.clear()
+        _FACES[key] = face
+    return face
+
+
+def deform(face: Face, state: FaceState, model: Model) -> Deformed:
+    """Vertex positions for a resolved face state, and the surface attributes to render."""
+    v = face.mesh.vertices
+    names = state.names
+    binding = face.binding
+    moved = v + binding.soft @ np.asarray(state.displacement)
+    for r, verts, weights in binding.rigid:
+        region = model.regions.regions[names[r]]
+        if names[r] == HEAD_FIGURE:
+            continue
+        target = rigid_transform(region, face.pivots[names[r]], state.rotation[r],
+                                 state.translation[r], v[verts])
+        moved[verts] += weights[:, None] * (target - v[verts])
+    for centre, radius, lids in face.eyes:
+        # lids slide over the eyeball: whatever moved must stay outside it (cornea included)
+        lids = lids[np.abs(moved[lids] - v[lids]).max(axis=1) > 0.05]
+        moved[lids] = _outside_sphere(moved[lids], centre, radius + EYE_CLEARANCE)
+    # surface attributes from the regions' scalars, blended like the motion
+    wrinkle = binding.soft @ np.asarray(state.wrinkle) + binding.soft @ (0.6 * np.asarray(state.line))
+    angles = np.where(np.asarray(state.line) > np.asarray(state.wrinkle), state.line_angle,
+                      state.wrinkle_angle)
+    wrinkle_angle = np.asarray(angles)[binding.labels]
+    # furrows: a groove along each strip, as deep as the solve says, softly edged
+    depth = np.asarray(state.furrow)[binding.furrow_region]
+    groove = np.where(binding.furrow_region >= 0, depth * binding.furrow_profile, 0.0)
+    max_depth = np.array([r.furrow.max_depth if r.furrow else 1.0
+                          for r in model.regions.regions.values()])[binding.furrow_region]
+    shade = np.clip(np.where(groove > 0, groove / max_depth, 0.0), 0.0, 1.0) * 0.8
+    if np.any(groove != 0):
+        from structface.render.raster import vertex_normals
+        normals = vertex_normals(moved, face.mesh.triangles)
+        moved -= normals * (0.6 * groove)[:, None]
+    moved = _head_pose(moved, face, state, model)
+    return Deformed(moved, np.clip(wrinkle, 0, 1), wrinkle_angle, shade)
+
+
+def _outside_sphere(points, centre, radius):
+    offset = points - centre
+    dist = np.linalg.norm(offset, axis=1)
+    inside = dist < radius
+    out = points.copy()
+    out[inside] = centre + offset[inside] / np.maximum(dist[inside, None], 1e-9) * radius
+    return out
+
+
+def _head_pose(points, face: Face, state: FaceState, model: Model) -> np.ndarray:
+    skull = model.regions.regions.get(HEAD_FIGURE)
+    if skull is None or not skull.is_rigid:
+        return points
+    k = state.index(HEAD_FIGURE)
+    rotation, translation = np.asarray(state.rotation[k]), np.asarray(state.translation[k])
+    if not rotation.any() and not translation.any():
+        return points
+    neck_ids = [model.regions.names.index(n) for n in (model.regions.members(NECK_GROUP) or ())]
+    share = np.where(np.isin(face.binding.labels, neck_ids), NECK_SHARE, 1.0)
+    out = np.empty_like(points)
+    for value in np.unique(share):
+        mask = share == value
+        out[mask] = rigid_transform(skull, face.pivots[HEAD_FIGURE], rotation * value,
+                                    translation * value, points[mask])
+    return out
