@@ -41,6 +41,8 @@ class Pose:
     checks: tuple[Check, ...]
     landmarks: Mapping[str, np.ndarray]     # world positions (head pose applied), mm
     ibug68: np.ndarray                      # (68, 3)
+    face: object = None                     # the Face deformed, if any
+    deformed: object = None                 # its Deformed vertices and surface attributes
 
     @property
     def facs(self) -> str:
@@ -83,11 +85,13 @@ def solve(expression, *, model: Model | None = None) -> tuple[FaceState, tuple, 
 
 
 def pose(expression: str | Sequence[AUTerm], *, model: Model | None = None,
-         strict: bool = False) -> Pose:
-    """Pose the default face for a FACS event (``"0"`` is neutral).
+         strict: bool = False, face=None) -> Pose:
+    """Pose a face for a FACS event (``"0"`` is neutral).
 
-    With ``strict=True`` an AU whose description predicates or mandatory clause fail on the result
-    raises StructfaceError instead of being reported in ``checks``.
+    Without ``face`` only the region solve and the landmarks are computed; with a Face (see
+    ``structface.geometry.faces.get_face``) its mesh is deformed too, and the landmarks are its
+    vertices. With ``strict=True`` an AU whose description predicates or mandatory clause fail on
+    the result raises StructfaceError instead of being reported in ``checks``.
     """
     model = model or load_model()
     state, actions, rejected, terms = solve(expression, model=model)
@@ -97,11 +101,37 @@ def pose(expression: str | Sequence[AUTerm], *, model: Model | None = None,
         if failed:
             raise StructfaceError("; ".join(_describe_failure(c) for c in failed),
                                   source="AU descriptions " + model.descriptions.source)
-    homes, pivots = face_frame(model)
+    if face is not None:
+        homes, pivots = dict(face.homes), dict(face.pivots)
+        if face.homes is not None:
+            state = resolve(actions, regions=model.regions, homes=homes, pivots=pivots)
+    else:
+        homes, pivots = face_frame(model)
     names, points, world = _landmarks(model, state, homes, pivots)
-    named = MappingProxyType({n: world[i] for i, n in enumerate(names)})
+    named = {n: world[i] for i, n in enumerate(names)}
+    deformed = None
+    if face is not None:
+        from structface.geometry.face import deform
+        deformed = deform(face, state, model)
+        for name, vertex in face.mesh.landmarks.items():
+            named[name] = deformed.vertices[vertex]
+    named = MappingProxyType(named)
     ibug = np.array([named[n] for n in model.landmarks.ibug68])
-    return Pose(model, terms, actions, rejected, state, tuple(checks), named, ibug)
+    return Pose(model, terms, actions, rejected, state, tuple(checks), named, ibug, face,
+                deformed)
+
+
+def render(p: Pose, settings=None):
+    """An sRGB image (h, w, 3) of a posed face (``pose(..., face=...)``)."""
+    from structface.render import RenderSettings, get_renderer
+    from structface.render.base import Scene
+
+    if p.deformed is None:
+        raise StructfaceError("rendering needs a face: pose(..., face=get_face(...))")
+    mesh, d = p.face.mesh, p.deformed
+    scene = Scene(d.vertices, mesh.triangles, mesh.colors, mesh.material, d.wrinkle,
+                  d.wrinkle_angle, d.shade)
+    return get_renderer().render(scene, settings or RenderSettings())
 
 
 def _describe_failure(check: Check) -> str:

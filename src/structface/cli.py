@@ -60,11 +60,61 @@ def _model(regions, actions, descriptions, aus, landmarks):
                       landmarks=landmarks)
 
 
+FaceOpt = typer.Option(None, "--face", help="A built-in face (see `structface faces`) or a mesh "
+                       "file (.obj, .ply, .glb) with a landmark file.")
+FaceLandmarksOpt = typer.Option(None, "--face-landmarks", help="Landmark file (JSON) for a --face "
+                                "mesh; default: MESH.landmarks.json beside it.", dir_okay=False)
+
+
+def _size(text: str) -> tuple[int, int]:
+    try:
+        w, _, h = text.lower().partition("x")
+        width, height = int(w), int(h or w)
+    except ValueError:
+        raise StructfaceError("--size is WIDTHxHEIGHT or one number, e.g. 512x512",
+                              value=text) from None
+    return width, height
+
+
+def _background(text: str) -> tuple[float, float, float]:
+    value = text.strip().lstrip("#")
+    if len(value) != 6 or any(c not in "0123456789abcdefABCDEF" for c in value):
+        raise StructfaceError("--background is a hex colour such as eef0f2", value=text)
+    return tuple(int(value[i:i + 2], 16) / 255.0 for i in (0, 2, 4))
+
+
+@app.command()
+def faces(as_json: bool = typer.Option(False, "--json", help="Print a JSON list.")):
+    """List the built-in faces with their point and triangle counts.
+
+    Example:
+
+      structface faces --json
+    """
+    from structface.geometry.faces import describe_faces
+
+    listing = describe_faces()
+    if as_json:
+        typer.echo(json.dumps([{k: f[k] for k in ("name", "points", "triangles")}
+                               for f in listing], indent=1))
+        return
+    for f in listing:
+        mark = "  (default)" if f["default"] else ""
+        typer.echo(f"{f['name']:<13} {f['points']:>7} points {f['triangles']:>7} triangles{mark}")
+
+
 @app.command()
 def pose(
     expression: str = typer.Argument(..., help="A FACS event, e.g. 1+2+5B+26, R12A+L14, 12@0.4, "
                                      "or 0 for neutral."),
     as_json: bool = typer.Option(False, "--json", help="Print the full result as JSON."),
+    output: Optional[Path] = typer.Option(None, "-o", "--output", help="Write the posed face: "
+                                          ".obj or .ply (mesh) or .png (image).", dir_okay=False),
+    face: Optional[str] = FaceOpt,
+    face_landmarks: Optional[Path] = FaceLandmarksOpt,
+    view: str = typer.Option("front", "--view", help="front, three-quarter or profile (.png)."),
+    size: str = typer.Option("512x512", "--size", help="Image size WIDTHxHEIGHT (.png)."),
+    background: str = typer.Option("eef0f2", "--background", help="Background colour, hex."),
     strict: bool = typer.Option(False, "--strict", help="Fail (exit 3) when an AU's description "
                                 "predicates or mandatory clause do not hold."),
     regions: Optional[Path] = RegionsOpt,
@@ -82,17 +132,51 @@ def pose(
       structface pose 6+12+25 --json | jq '.regions["left-lip-corner"]'
     """
     from structface import api
+    from structface.render import RenderSettings
+
+    settings = None
+    if output is not None:
+        from structface.exchange.atomic import check_writable
+        check_writable(output, (".obj", ".ply", ".png"))
+        if output.suffix.lower() == ".png":
+            width, height = _size(size)
+            settings = RenderSettings(width=width, height=height, view=view,
+                                      background=_background(background)).checked()
     model = _model(regions, actions, descriptions, aus, landmarks)
-    result = api.pose(expression, model=model)
+    the_face, frame = None, None
+    if face is not None or output is not None:
+        from structface.geometry.faces import get_face
+        the_face, frame = get_face(face, model, face_landmarks)
+    result = api.pose(expression, model=model, face=the_face)
+    if output is not None:
+        _write_pose(result, output, settings, frame)
     failed = [c for c in result.checks if not c.ok]
     if as_json:
         typer.echo(json.dumps(result.to_json(), indent=1))
+    elif output is not None:
+        typer.echo(f"wrote {output}")
     else:
         _print_summary(result)
     for check in failed:
         typer.echo(f"warning: {api._describe_failure(check)}", err=True)
     if strict and failed:
         raise typer.Exit(EXIT_STRICT)
+
+
+def _write_pose(result, output: Path, settings, frame) -> None:
+    from structface import api
+    from structface.exchange.meshio import write_mesh
+
+    if output.suffix.lower() == ".png":
+        from structface.exchange.images import write_png
+        write_png(output, api.render(result, settings))
+        return
+    mesh = result.face.mesh
+    vertices = result.deformed.vertices
+    if frame is not None:
+        vertices = frame.to_mesh(vertices)
+    write_mesh(output, vertices, mesh.triangles, mesh.colors,
+               comment=f"structface {result.facs} on {mesh.name}")
 
 
 def _print_summary(result) -> None:

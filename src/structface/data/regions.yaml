@@ -134,7 +134,7 @@ types:
     smoothing: 2.0
   upper-lid:
     parent: lid
-    max_motion: {up: 3, down: 12, med: 1, lat: 1, fwd: 1, back: 1}
+    max_motion: {up: 3, down: 13, med: 1, lat: 1, fwd: 1, back: 1}
     primitives: {narrow: down, widen: up, tighten: down}
   lower-lid:
     parent: lid

@@ -108,10 +108,16 @@ def region_labels(mesh: Mesh, regions: RegionDB, landmark_positions, homes) -> n
             continue
         if region.is_rigid and name != "jaw":
             continue
-        home = np.asarray(homes[name])
-        nearest = free_ids[np.argmin(np.linalg.norm(v[free_ids] - home, axis=1))]
-        seeds.append(nearest)
-        seed_regions.append(index[name])
+        claimed = set(seeds)
+        own = [mesh.landmarks[l] for l in region.site if l in mesh.landmarks]
+        own = [i for i in own if free[i] and i not in claimed]
+        if not own:                 # the nearest vertex to the home that no region has taken
+            home = np.asarray(homes[name])
+            order = free_ids[np.argsort(np.linalg.norm(v[free_ids] - home, axis=1))]
+            own = [next((int(c) for c in order[:64] if int(c) not in claimed), int(order[0]))]
+        for vertex in dict.fromkeys(own):
+            seeds.append(int(vertex))
+            seed_regions.append(index[name])
     edges = mesh_edges(mesh.triangles)
     keep = free[edges[:, 0]] & free[edges[:, 1]]
     e = edges[keep]

@@ -17,6 +17,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from structface.errors import StructfaceError
 from structface.geometry import headshape as shape
 from structface.geometry.mesh import (MATERIAL_EYE, MATERIAL_MOUTH, MATERIAL_SKIN, MATERIAL_TEETH,
                                       Mesh, MeshBuilder, grid_triangles, uv_sphere)
@@ -32,9 +33,9 @@ class Resolution:
 
 
 RESOLUTIONS = {
-    "head-400": Resolution(24, 13, (6, 8), 6, 1),
-    "head-1200": Resolution(42, 24, (8, 12), 10, 1),
-    "head-5000": Resolution(90, 46, (12, 18), 18, 2),
+    "head-400": Resolution(18, 11, (3, 6), 4, 1),
+    "head-1200": Resolution(34, 19, (5, 10), 8, 1),
+    "head-5000": Resolution(80, 42, (10, 16), 16, 2),
     "head-30000": Resolution(224, 118, (20, 32), 40, 2),
     "head-100000": Resolution(412, 218, (28, 44), 64, 2),
 }
@@ -134,7 +135,7 @@ def _boundary_edges(tris: np.ndarray) -> np.ndarray:
     return edges[counts[inverse.ravel()] == 1]
 
 
-def _cut(vertices, tris, inside_fn, margins_fn, samples=400):
+def _cut(vertices, tris, inside_fn, margins_fn, samples=400, split=False):
     """Remove triangles whose centroid is inside; snap the hole's edge onto its margins.
 
     Returns the kept triangles, the moved vertices, the hole's boundary edges and, per boundary
@@ -159,6 +160,15 @@ def _cut(vertices, tris, inside_fn, margins_fn, samples=400):
         targets = curve[nearest]
         moved[boundary] = shape.surface_point(targets, vertices[boundary, 2])
         upper = dict(zip(boundary.tolist(), is_upper_sample[nearest].tolist()))
+    if split and upper:
+        # no triangle may join the two edges of a slit, or opening it would pull a membrane
+        flag = np.zeros(len(vertices), dtype=np.int8)
+        for v, up in upper.items():
+            flag[v] = 1 if up else 2
+        f = flag[kept]
+        kept = kept[~((f == 1).any(axis=1) & (f == 2).any(axis=1))]
+        edges = _boundary_edges(kept)
+        edges = edges[(flag[edges] > 0).all(axis=1)]
     return kept, moved, edges, upper
 
 
@@ -258,8 +268,8 @@ def _teeth(builder: MeshBuilder, res: Resolution):
 
     def colours(verts, gum_y, sign):
         c = np.tile(TOOTH, (len(verts), 1))
-        gap = np.abs(np.sin(np.tile(t, 4) * 7.5)) < 0.18
-        c[gap] *= 0.75
+        gap = np.abs(np.sin(np.tile(t, 4) * 7.5)) < 0.12
+        c[gap] *= 0.88
         gum = sign * (verts[:, 1] - gum_y) > 0
         c[gum] = GUM
         return c
@@ -280,7 +290,16 @@ def _mouth_parts(builder: MeshBuilder, res: Resolution):
 
 @lru_cache(maxsize=8)
 def build_head(name: str = DEFAULT_FACE) -> Mesh:
-    """The default head at one of RESOLUTIONS."""
+    """The default head at one of RESOLUTIONS (generated once, then kept in the disk cache)."""
+    if name not in RESOLUTIONS:
+        raise StructfaceError(f"unknown face; built-in faces are {', '.join(RESOLUTIONS)}",
+                              value=name)
+    from structface.geometry import meshcache
+
+    return meshcache.cached(name, _generate)
+
+
+def _generate(name: str) -> Mesh:
     res = RESOLUTIONS[name]
     vertices, tris = _skin_grid(res)
     edges_by_hole = []
@@ -297,7 +316,7 @@ def build_head(name: str = DEFAULT_FACE) -> Mesh:
     half = max(1.0, 0.75 * row_spacing)
     tris, vertices, mouth_edges, upper = _cut(
         vertices, tris, lambda xy, z: _inside_mouth(xy, z, half),
-        lambda n: mouth_margins(np.linspace(-1, 1, n), half))
+        lambda n: mouth_margins(np.linspace(-1, 1, n), half), split=True)
     # close the mouth: both edges onto the line where the lips meet (separate vertices)
     closing = np.array(sorted(upper))
     if len(closing):
@@ -322,7 +341,7 @@ def build_head(name: str = DEFAULT_FACE) -> Mesh:
 
     def into_mouth(v, f):
         sign = 1.0 if upper_flags.get(v, True) else -1.0
-        return np.array([0.0, sign * 3.0 * f, -9.0 * f])
+        return np.array([0.0, sign * 2.0 * f, -5.0 * f])
 
     vertices, new_tris, _ = _turn_inward(vertices, mouth_edges, into_mouth, res.inner + 1)
     extra_tris.append(new_tris)
@@ -358,7 +377,10 @@ def _landmark_vertices(mesh: Mesh, n_skin: int, margins: dict, eyes: dict) -> di
     from structface.model.landmarks import load_landmarks
 
     catalogue = load_landmarks()
-    outer = np.arange(n_skin)
+    on_margin = np.zeros(n_skin, dtype=bool)
+    for ids in margins.values():
+        on_margin[np.asarray(ids, dtype=np.int64)] = True
+    outer = np.flatnonzero(~on_margin)       # other landmarks never sit on a lid or lip edge
     found = {}
     for name, lm in catalogue.landmarks.items():
         base = name.split("-", 1)[1] if lm.side else name

@@ -94,3 +94,13 @@ def get_renderer(name: str = "raster") -> Renderer:
         from structface.render.raster import RasterRenderer
         return RasterRenderer()
     raise StructfaceError("unknown renderer backend", value=name)
+
+
+def project(points, settings: RenderSettings) -> np.ndarray:
+    """Pixel coordinates (n, 2) of head-frame points in an image rendered with ``settings``."""
+    camera = view_camera(settings.view)
+    local = (np.asarray(points, dtype=float) - camera.position) @ camera.rotation.T
+    focal = 0.5 * settings.height / np.tan(np.radians(camera.fov_deg) / 2)
+    depth = -local[:, 2]
+    return np.column_stack([settings.width / 2 + focal * local[:, 0] / depth,
+                            settings.height / 2 - focal * local[:, 1] / depth])

@@ -1,0 +1,1 @@
+"""Readers and writers: one module per format, and atomic output files."""

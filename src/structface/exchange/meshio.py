@@ -1,0 +1,100 @@
+"""Mesh files: OBJ and PLY written by structface; OBJ, PLY and glTF read through trimesh."""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+
+import numpy as np
+
+from structface.errors import StructfaceError
+from structface.exchange.atomic import atomic_output
+
+MESH_SUFFIXES = (".obj", ".ply")
+READ_SUFFIXES = (".obj", ".ply", ".glb", ".gltf")
+
+
+def _srgb8(linear: np.ndarray) -> np.ndarray:
+    c = np.clip(linear, 0, 1)
+    c = np.where(c <= 0.0031308, 12.92 * c, 1.055 * c ** (1 / 2.4) - 0.055)
+    return np.round(c * 255).astype(np.uint8)
+
+
+def obj_text(vertices: np.ndarray, triangles: np.ndarray, colors: np.ndarray | None = None,
+             comment: str = "") -> str:
+    """Wavefront OBJ with per-vertex colours (the common `v x y z r g b` extension)."""
+    out = io.StringIO()
+    if comment:
+        out.write(f"# {comment}\n")
+    if colors is not None:
+        srgb = _srgb8(colors) / 255.0
+        rows = np.column_stack([vertices, srgb])
+        np.savetxt(out, rows, fmt="v %.5f %.5f %.5f %.4f %.4f %.4f")
+    else:
+        np.savetxt(out, vertices, fmt="v %.5f %.5f %.5f")
+    np.savetxt(out, triangles + 1, fmt="f %d %d %d")
+    return out.getvalue()
+
+
+def ply_bytes(vertices: np.ndarray, triangles: np.ndarray, colors: np.ndarray | None = None,
+              comment: str = "") -> bytes:
+    """Binary little-endian PLY with optional uchar vertex colours."""
+    n, m = len(vertices), len(triangles)
+    header = ["ply", "format binary_little_endian 1.0"]
+    if comment:
+        header.append(f"comment {comment}")
+    header += [f"element vertex {n}", "property float x", "property float y", "property float z"]
+    fields = [("x", "<f4"), ("y", "<f4"), ("z", "<f4")]
+    if colors is not None:
+        header += ["property uchar red", "property uchar green", "property uchar blue"]
+        fields += [("r", "u1"), ("g", "u1"), ("b", "u1")]
+    header += [f"element face {m}", "property list uchar int vertex_indices", "end_header"]
+    vert = np.empty(n, dtype=fields)
+    vert["x"], vert["y"], vert["z"] = vertices[:, 0], vertices[:, 1], vertices[:, 2]
+    if colors is not None:
+        c = _srgb8(colors)
+        vert["r"], vert["g"], vert["b"] = c[:, 0], c[:, 1], c[:, 2]
+    face = np.empty(m, dtype=[("k", "u1"), ("a", "<i4"), ("b", "<i4"), ("c", "<i4")])
+    face["k"] = 3
+    face["a"], face["b"], face["c"] = triangles[:, 0], triangles[:, 1], triangles[:, 2]
+    return ("\n".join(header) + "\n").encode("ascii") + vert.tobytes() + face.tobytes()
+
+
+def write_mesh(path: Path, vertices, triangles, colors=None, comment: str = "") -> None:
+    path = Path(path)
+    suffix = path.suffix.lower()
+    vertices = np.asarray(vertices, dtype=float)
+    triangles = np.asarray(triangles, dtype=np.int64)
+    if suffix == ".obj":
+        data = obj_text(vertices, triangles, colors, comment).encode("utf-8")
+    elif suffix == ".ply":
+        data = ply_bytes(vertices, triangles, colors, comment)
+    else:
+        raise StructfaceError(f"cannot write meshes as {suffix}", source=str(path))
+    with atomic_output(path) as handle:
+        handle.write(data)
+
+
+def read_mesh(path: Path) -> tuple[np.ndarray, np.ndarray]:
+    """Vertices (n, 3) and triangles (m, 3) of an OBJ, PLY or glTF file, as stored (no merging)."""
+    path = Path(path)
+    if path.suffix.lower() not in READ_SUFFIXES:
+        raise StructfaceError(f"a face mesh must be {', '.join(READ_SUFFIXES)}", source=str(path),
+                              value=path.suffix)
+    if not path.is_file():
+        raise StructfaceError("file not found", source=str(path))
+    import trimesh
+
+    try:
+        loaded = trimesh.load(str(path), process=False, force="mesh")
+    except Exception as exc:  # trimesh raises many types for malformed files
+        raise StructfaceError(f"cannot read the mesh: {exc}", source=str(path)) from None
+    vertices = np.asarray(getattr(loaded, "vertices", np.zeros((0, 3))), dtype=float)
+    faces = np.asarray(getattr(loaded, "faces", np.zeros((0, 3))), dtype=np.int64)
+    if len(vertices) < 20 or len(faces) < 20:
+        raise StructfaceError("the mesh has too few vertices or triangles to be a face",
+                              source=str(path), value=(len(vertices), len(faces)))
+    if not np.all(np.isfinite(vertices)):
+        raise StructfaceError("the mesh has vertices that are not finite numbers",
+                              source=str(path))
+    return vertices, faces

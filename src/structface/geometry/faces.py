@@ -1,0 +1,40 @@
+"""Which faces there are, and getting one by name or by path."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from structface.errors import StructfaceError
+from structface.geometry.head import DEFAULT_FACE, RESOLUTIONS, build_head
+
+
+def face_names() -> tuple[str, ...]:
+    return tuple(RESOLUTIONS)
+
+
+def describe_faces() -> list[dict]:
+    """Each built-in face: name, points and triangles."""
+    out = []
+    for name in RESOLUTIONS:
+        mesh = build_head(name)
+        out.append({"name": name, "points": mesh.points, "triangles": int(len(mesh.triangles)),
+                    "default": name == DEFAULT_FACE})
+    return out
+
+
+def get_face(spec: str | None, model, landmarks: Path | None = None):
+    """A face and the similarity back to its own frame (None for built-in heads)."""
+    from structface.geometry.face import default_face
+    from structface.geometry.userface import load_user_face
+
+    spec = spec or DEFAULT_FACE
+    if spec in RESOLUTIONS:
+        if landmarks is not None:
+            raise StructfaceError("--face-landmarks is for a mesh file, not a built-in face",
+                                  value=spec)
+        return default_face(spec, model), None
+    path = Path(spec)
+    if path.suffix.lower() in (".obj", ".ply", ".glb", ".gltf"):
+        return load_user_face(path, model, landmarks)
+    raise StructfaceError(f"unknown face; built-in faces are {', '.join(RESOLUTIONS)}, or give "
+                          f"a mesh file (.obj, .ply, .glb)", value=spec)

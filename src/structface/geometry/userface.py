@@ -1,0 +1,102 @@
+"""Faces users bring: a mesh file plus a landmark file, aligned to the canonical head.
+
+The mesh is moved into the head frame by the similarity (scale, rotation, translation) that best
+maps its 68 iBUG landmarks onto the canonical ones (Umeyama 1991); the remaining named landmarks are
+carried over by a thin-plate warp and settled onto the nearest vertex. Deformed vertices go back
+to the mesh's own frame on export.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy.interpolate import RBFInterpolator
+
+from structface.errors import StructfaceError
+from structface.exchange.landmarkfile import read_landmark_file
+from structface.exchange.meshio import read_mesh
+from structface.geometry.face import Face, make_face
+from structface.geometry.head import INTERIOR, SKIN
+from structface.geometry.mesh import MATERIAL_SKIN, Mesh
+from structface.model.bundle import Model
+
+
+@dataclass(frozen=True)
+class Similarity:
+    """x_head = scale * rotation @ x_mesh + translation."""
+
+    scale: float
+    rotation: np.ndarray
+    translation: np.ndarray
+
+    def to_head(self, points):
+        return self.scale * np.asarray(points) @ self.rotation.T + self.translation
+
+    def to_mesh(self, points):
+        return (np.asarray(points) - self.translation) @ self.rotation / self.scale
+
+
+def umeyama(source: np.ndarray, target: np.ndarray) -> Similarity:
+    """The similarity that maps source points onto target points in the least-squares sense."""
+    mu_s, mu_t = source.mean(axis=0), target.mean(axis=0)
+    a, b = source - mu_s, target - mu_t
+    cov = b.T @ a / len(source)
+    u, d, vt = np.linalg.svd(cov)
+    sign = np.eye(3)
+    if np.linalg.det(u) * np.linalg.det(vt) < 0:
+        sign[2, 2] = -1
+    rotation = u @ sign @ vt
+    variance = (a ** 2).sum() / len(source)
+    if variance <= 1e-12:
+        raise StructfaceError("the landmarks are all at one point")
+    scale = float(np.trace(np.diag(d) @ sign) / variance)
+    return Similarity(scale, rotation, mu_t - scale * rotation @ mu_s)
+
+
+def default_landmark_path(mesh_path: Path) -> Path:
+    return Path(mesh_path).with_suffix(".landmarks.json")
+
+
+def load_user_face(mesh_path: Path, model: Model, landmark_path: Path | None = None
+                   ) -> tuple[Face, Similarity]:
+    mesh_path = Path(mesh_path)
+    vertices, triangles = read_mesh(mesh_path)
+    landmark_path = Path(landmark_path) if landmark_path else default_landmark_path(mesh_path)
+    catalogue = model.landmarks
+    given = read_landmark_file(landmark_path, vertices, catalogue)
+    canonical = {n: np.array(lm.position) for n, lm in catalogue.landmarks.items()}
+    names = list(given)
+    frame = umeyama(np.array([given[n] for n in names]), np.array([canonical[n] for n in names]))
+    head_vertices = frame.to_head(vertices)
+    given_head = {n: frame.to_head(p[None])[0] for n, p in given.items()}
+    residual = np.sqrt(np.mean([np.sum((given_head[n] - canonical[n]) ** 2) for n in names]))
+    if residual > 25.0:
+        raise StructfaceError(f"the landmarks do not fit a face: after alignment they lie "
+                              f"{residual:.0f} mm (RMS) from the canonical head; check their order",
+                              source=str(landmark_path))
+    warp = RBFInterpolator(np.array([canonical[n] for n in names]),
+                           np.array([given_head[n] - canonical[n] for n in names]),
+                           kernel="thin_plate_spline", smoothing=1.0)
+    positions: dict[str, np.ndarray] = {}
+    indices: dict[str, int] = {}
+    others = [n for n in canonical if n not in given_head]
+    warped = canonical_array = np.array([canonical[n] for n in others])
+    if others:
+        warped = canonical_array + warp(canonical_array)
+    for name, point in zip(others, warped):
+        base = name.split("-", 1)[1] if catalogue.landmarks[name].side else name
+        if base in INTERIOR:
+            positions[name] = point
+            continue
+        nearest = int(np.argmin(np.linalg.norm(head_vertices - point, axis=1)))
+        indices[name] = nearest
+        positions[name] = head_vertices[nearest]
+    for name, point in given_head.items():
+        positions[name] = point
+        indices[name] = int(np.argmin(np.linalg.norm(head_vertices - point, axis=1)))
+    n = len(head_vertices)
+    mesh = Mesh(mesh_path.stem, head_vertices, triangles, np.tile(SKIN, (n, 1)),
+                np.full(n, MATERIAL_SKIN), np.zeros(n, dtype=np.int64), ("skin",), indices)
+    return make_face(mesh, model, positions), frame

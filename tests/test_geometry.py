@@ -1,0 +1,222 @@
+"""The default head, region binding, skin stretching, imported meshes."""
+
+import json
+
+import numpy as np
+import pytest
+
+from structface import api
+from structface.errors import StructfaceError
+from structface.exchange.meshio import read_mesh, write_mesh
+from structface.geometry.faces import describe_faces, get_face
+from structface.geometry.head import RESOLUTIONS, build_head
+
+SMALL = ("head-400", "head-1200", "head-5000")
+
+
+def test_four_resolutions_from_about_400_to_30000_points_and_more():
+    counts = {f["name"]: f["points"] for f in describe_faces()}
+    assert 300 <= counts["head-400"] <= 500
+    assert 1000 <= counts["head-1200"] <= 1400
+    assert counts["head-30000"] >= 30000
+    assert len(counts) >= 4
+
+
+@pytest.mark.parametrize("name", SMALL)
+def test_the_head_has_its_parts(name):
+    mesh = build_head(name)
+    for part in ("skin", "left-eyeball", "right-eyeball", "upper-teeth", "lower-teeth",
+                 "tongue", "mouth"):
+        assert mesh.part_mask(part).any(), part
+    assert mesh.triangles.max() < mesh.points
+    assert np.all(np.isfinite(mesh.vertices))
+    assert len(mesh.landmarks) > 60
+
+
+def test_every_resolution_is_the_same_face():
+    """Every resolution samples one surface: the outer skin lies on it, and landmark vertices
+    come closer to the canonical landmarks as the resolution rises."""
+    from structface.geometry.headshape import skin_sdf
+    from structface.model.landmarks import load_landmarks
+    catalogue = load_landmarks()
+    medians = []
+    for name in SMALL:
+        mesh = build_head(name)
+        skin = mesh.vertices[mesh.part_mask("skin")]
+        on_surface = np.abs(skin_sdf(skin)) < 0.3
+        assert on_surface.mean() > 0.85, name
+        errors = [np.linalg.norm(mesh.vertices[v] - catalogue.landmarks[n].position)
+                  for n, v in mesh.landmarks.items()]
+        medians.append(np.median(errors))
+    assert medians == sorted(medians, reverse=True)
+    assert medians[-1] < 2.5
+
+
+def test_landmark_file_lies_on_the_generated_surface():
+    from structface.geometry.headshape import skin_sdf
+    from structface.model.landmarks import load_landmarks
+    interior = ("eyeball-centre", "jaw-joint", "head-pivot", "tongue-tip", "pupil")
+    for name, lm in load_landmarks().landmarks.items():
+        if any(name.endswith(i) for i in interior):
+            continue
+        assert abs(skin_sdf(np.array([lm.position]))[0]) < 0.5, name
+
+
+def test_region_displacements_agree_across_resolutions(model):
+    reference = None
+    for name in SMALL:
+        face, _ = get_face(name, model)
+        p = api.pose("1+2+5B+12+26", model=model, face=face)
+        if reference is None:
+            reference = p.state.displacement
+        assert np.allclose(p.state.displacement, reference)
+
+
+def test_regions_cover_each_resolution(model):
+    for name in SMALL:
+        face, _ = get_face(name, model)
+        labels = face.binding.labels
+        assert (labels >= 0).all()
+        covered = {model.regions.names[i] for i in np.unique(labels)}
+        skin_regions = [n for n, r in model.regions.regions.items()
+                        if not r.is_rigid and not r.is_furrow and n != "tongue"]
+        share = np.mean([n in covered for n in skin_regions])
+        assert share > (0.9 if name == "head-400" else 0.99), (name, share)
+        for region in ("left-brow-medial", "left-lip-corner", "upper-lip-red-central",
+                       "lower-lip-red-central", "chin-boss", "nose-tip", "left-upper-lid"):
+            assert region in covered, (name, region)
+
+
+def test_skin_never_blends_across_a_furrow(model):
+    face, _ = get_face("head-5000", model)
+    names = model.regions.names
+    soft = face.binding.soft.tocsr()
+    cheek = [names.index(n) for n in ("left-infraorbital", "left-malar")]
+    lip = [names.index(n) for n in ("left-upper-lip-lateral", "left-upper-lip-medial")]
+    for r in cheek:
+        rows = np.flatnonzero(face.binding.labels == r)
+        assert rows.size
+        assert soft[rows][:, lip].sum() == 0.0
+
+
+def test_weights_are_a_partition_of_unity(model):
+    face, _ = get_face("head-1200", model)
+    soft = face.binding.soft
+    rigid = np.zeros(face.mesh.points)
+    for _, verts, w in face.binding.rigid:
+        rigid[verts] += w
+    total = np.asarray(soft.sum(axis=1)).ravel() + rigid
+    assert np.allclose(total, 1.0)
+
+
+def test_neutral_pose_leaves_the_mesh_unchanged(model):
+    face, _ = get_face("head-1200", model)
+    p = api.pose("0", model=model, face=face)
+    assert np.allclose(p.deformed.vertices, face.mesh.vertices, atol=1e-9)
+
+
+def test_lids_close_fully_over_the_eyeball(model):
+    face, _ = get_face("head-5000", model)
+    p = api.pose("43E", model=model, face=face)
+    for side in ("left", "right"):
+        upper = p.landmarks[f"{side}-upper-lid-mid"]
+        lower = p.landmarks[f"{side}-lower-lid-mid"]
+        assert upper[1] <= lower[1] + 0.3
+        centre = face.pivots[f"{side}-eyeball"]
+        moved = face.mesh.part_mask("skin") & (np.linalg.norm(
+            p.deformed.vertices - face.mesh.vertices, axis=1) > 1.0)
+        near = moved & (np.linalg.norm(face.mesh.vertices - centre, axis=1) < 25)
+        assert near.sum() > 10
+        assert np.linalg.norm(p.deformed.vertices[near] - centre, axis=1).min() > 12.5
+
+
+def test_mouth_opens_and_shows_the_interior(model):
+    face, _ = get_face("head-1200", model)
+    closed = api.pose("0", model=model, face=face)
+    opened = api.pose("26E", model=model, face=face)
+    gap = lambda p: p.landmarks["inner-upper-lip-mid"][1] - p.landmarks["inner-lower-lip-mid"][1]
+    assert gap(closed) == pytest.approx(0.0, abs=0.5)
+    assert gap(opened) > 10.0
+    lower_teeth = face.mesh.part_mask("lower-teeth")
+    drop = (opened.deformed.vertices[lower_teeth] - face.mesh.vertices[lower_teeth])[:, 1]
+    assert drop.mean() < -8.0
+
+
+def test_eyes_rotate_with_gaze(model):
+    face, _ = get_face("head-1200", model)
+    p = api.pose("61E", model=model, face=face)
+    assert p.landmarks["left-pupil"][0] - face.mesh.vertices[face.mesh.landmarks["left-pupil"]][0] > 5
+
+
+def test_obj_and_ply_round_trip(tmp_path):
+    mesh = build_head("head-400")
+    for suffix in (".obj", ".ply"):
+        path = tmp_path / f"face{suffix}"
+        write_mesh(path, mesh.vertices, mesh.triangles, mesh.colors, comment="test")
+        vertices, triangles = read_mesh(path)
+        assert np.allclose(vertices, mesh.vertices, atol=1e-4)
+        assert np.array_equal(triangles, mesh.triangles)
+
+
+def _icosphere_head(subdivisions=4):
+    """A head of another topology: an icosphere shrink-wrapped onto the skin."""
+    import trimesh
+    from structface.geometry import headshape
+    sphere = trimesh.creation.icosphere(subdivisions=subdivisions, radius=1.0)
+    directions = np.asarray(sphere.vertices)
+    hits = headshape.CENTRE + headshape.raycast(directions)[:, None] * directions
+    return hits, np.asarray(sphere.faces)
+
+
+@pytest.fixture(scope="module")
+def imported(tmp_path_factory, model):
+    folder = tmp_path_factory.mktemp("scan")
+    vertices, faces = _icosphere_head()
+    # in metres, turned and moved: a scanner's frame
+    angle = np.radians(20)
+    rotation = np.array([[np.cos(angle), 0, np.sin(angle)], [0, 1, 0],
+                         [-np.sin(angle), 0, np.cos(angle)]])
+    to_scan = lambda p: (np.asarray(p) @ rotation.T) / 1000.0 + np.array([0.1, 1.6, -0.2])
+    write_mesh(folder / "scan.ply", to_scan(vertices), faces)
+    ibug = [to_scan(model.landmarks.landmarks[n].position).tolist() for n in model.landmarks.ibug68]
+    (folder / "scan.landmarks.json").write_text(json.dumps({"ibug68": ibug}))
+    return folder / "scan.ply", to_scan
+
+
+def test_an_imported_mesh_of_another_topology_is_animated(model, imported):
+    path, to_scan = imported
+    face, frame = get_face(str(path), model)
+    assert frame.scale == pytest.approx(1000.0, rel=0.02)
+    default, _ = get_face("head-5000", model)
+    p = api.pose("12E", model=model, face=face)
+    q = api.pose("12E", model=model, face=default)
+    # the same region and action files drive it: region motion matches the default head's
+    assert np.allclose(p.state.displacement, q.state.displacement, atol=0.5)
+    rise = p.landmarks["left-mouth-corner"][1] - face.landmark_positions["left-mouth-corner"][1]
+    assert rise > 3.0
+    labels = {model.regions.names[i] for i in np.unique(face.binding.labels)}
+    assert {"left-lip-corner", "left-brow-medial", "chin-boss"} <= labels
+
+
+def test_landmark_file_mistakes_are_clear(tmp_path, model):
+    mesh = build_head("head-400")
+    write_mesh(tmp_path / "m.obj", mesh.vertices, mesh.triangles)
+    cases = {
+        "missing": None,
+        "notjson": "{",
+        "short": json.dumps({"ibug68": [[0, 0, 0]] * 10}),
+        "badindex": json.dumps({"ibug68": [10 ** 9] * 68}),
+        "badname": json.dumps({"named": {"nose-tipp": [0, 0, 0]}}),
+    }
+    for name, text in cases.items():
+        landmarks = tmp_path / f"{name}.json"
+        if text is not None:
+            landmarks.write_text(text)
+        with pytest.raises(StructfaceError) as info:
+            get_face(str(tmp_path / "m.obj"), model, landmarks)
+        assert str(landmarks) in str(info.value) or name == "missing"
+
+
+def test_unknown_face_name(model):
+    with pytest.raises(StructfaceError, match="built-in faces"):
+        get_face("head-7", model)

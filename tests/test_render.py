@@ -1,0 +1,100 @@
+"""The renderer: golden images, the standard views, and off-the-shelf face detectors."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from structface import api
+from structface.errors import StructfaceError
+from structface.geometry.faces import get_face
+from structface.render import RenderSettings
+from structface.render.base import project
+
+GOLDEN = Path(__file__).parent / "golden"
+
+
+@pytest.fixture(scope="module")
+def face1200(model):
+    return get_face("head-1200", model)[0]
+
+
+@pytest.fixture(scope="module")
+def face5000(model):
+    return get_face("head-5000", model)[0]
+
+
+@pytest.fixture(scope="module")
+def face30000(model):
+    return get_face("head-30000", model)[0]
+
+
+@pytest.mark.parametrize("name,expr,view", [
+    ("neutral-front", "0", "front"), ("26E-front", "26E", "front"),
+    ("12E-three-quarter", "6+12E", "three-quarter"), ("1+2+4-profile", "1+2+4E", "profile")])
+def test_renders_match_their_golden_images(model, face1200, name, expr, view):
+    from PIL import Image
+    expected = np.asarray(Image.open(GOLDEN / f"{name}.png").convert("RGB"), dtype=float)
+    image = api.render(api.pose(expr, model=model, face=face1200),
+                       RenderSettings(width=128, height=128, view=view)).astype(float)
+    difference = np.abs(image - expected)
+    assert difference.mean() < 1.0
+    assert np.percentile(difference, 99) < 24
+
+
+def test_size_background_and_antialiasing(model, face1200):
+    p = api.pose("0", model=model, face=face1200)
+    image = api.render(p, RenderSettings(width=160, height=96, background=(1.0, 0.0, 0.0)))
+    assert image.shape == (96, 160, 3) and image.dtype == np.uint8
+    assert tuple(image[0, 0]) == (255, 0, 0)
+    # supersampling blends the silhouette: edge pixels take in-between values
+    rough = api.render(p, RenderSettings(width=160, height=96, supersample=1))
+    assert len(np.unique(image.reshape(-1, 3), axis=0)) > len(np.unique(rough.reshape(-1, 3), axis=0))
+
+
+def test_bad_render_settings_are_refused():
+    with pytest.raises(StructfaceError, match="unknown view"):
+        RenderSettings(view="top").checked()
+    with pytest.raises(StructfaceError, match="whole number"):
+        RenderSettings(width=10 ** 6).checked()
+
+
+def test_the_mouth_interior_shows_when_it_opens(model, face5000):
+    settings = RenderSettings(width=256, height=256)
+    closed = api.pose("0", model=model, face=face5000)
+    opened = api.pose("25+26E", model=model, face=face5000)
+    between = (opened.landmarks["inner-upper-lip-mid"] + opened.landmarks["inner-lower-lip-mid"]) / 2
+    x, y = project([between], settings)[0].astype(int)
+    window = (slice(y - 2, y + 3), slice(x - 2, x + 3))
+    a = api.render(closed, settings)[window].astype(float)
+    b = api.render(opened, settings)[window].astype(float)
+    assert np.abs(a - b).mean() > 30
+
+
+def _detectors():
+    cv2 = pytest.importorskip("cv2")
+    root = Path(cv2.data.haarcascades)
+    return cv2, [cv2.CascadeClassifier(str(root / f"haarcascade_{n}.xml"))
+                 for n in ("frontalface_default", "frontalface_alt2", "profileface")]
+
+
+@pytest.mark.parametrize("expr", ["0", "1+2", "6+12", "4+7", "26"])
+@pytest.mark.parametrize("view", ["front", "three-quarter", "profile"])
+def test_a_face_detector_finds_the_face(model, face30000, expr, view):
+    cv2, cascades = _detectors()
+    settings = RenderSettings(width=384, height=384, view=view)
+    p = api.pose(expr, model=model, face=face30000)
+    gray = cv2.cvtColor(api.render(p, settings), cv2.COLOR_RGB2GRAY)
+    # a point well inside the face whichever way it turns (the camera sees the subject's left)
+    inside = project([p.landmarks[n] for n in ("nose-tip", "left-pupil", "left-mouth-corner")],
+                     settings).mean(axis=0)
+    found = []
+    for cascade in cascades:
+        for flip in (False, True):
+            image = cv2.flip(gray, 1) if flip else gray
+            for (x, y, w, h) in cascade.detectMultiScale(image, 1.05, 3, minSize=(60, 60)):
+                if flip:
+                    x = settings.width - x - w
+                found.append((x, y, w, h))
+    assert any(x <= inside[0] <= x + w and y <= inside[1] <= y + h
+               for x, y, w, h in found), (view, expr, found, inside)
