@@ -19,7 +19,7 @@ class RenderSettings:
     height: int = 512
     view: str = "front"
     background: tuple[float, float, float] = (0.93, 0.94, 0.95)
-    supersample: int = 3               # anti-aliasing: samples per pixel along each axis
+    supersample: int = 2               # anti-aliasing: samples per pixel along each axis
     wrinkle_wavelength_mm: float = 3.2
 
     def checked(self) -> "RenderSettings":

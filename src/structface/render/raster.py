@@ -33,7 +33,9 @@ def vertex_normals(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
     face = np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0])
     normals = np.zeros_like(vertices)
     for k in range(3):
-        np.add.at(normals, triangles[:, k], face)
+        for axis in range(3):
+            normals[:, axis] += np.bincount(triangles[:, k], weights=face[:, axis],
+                                            minlength=len(vertices))
     length = np.linalg.norm(normals, axis=1, keepdims=True)
     return normals / np.where(length > 0, length, 1.0)
 
@@ -74,7 +76,12 @@ def _rasterise(sx, sy, depth, tris, width, height, zbuf, tid, b0, b1):
                     b1[py, px] = e1 * w1i * z
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, fastmath=True)
+def _dot(ax, ay, az, bx, by, bz):
+    return ax * bx + ay * by + az * bz
+
+
+@njit(cache=True, parallel=True, fastmath=True)
 def _shade(tid, b0, b1, tris, pos, nrm, col, mat, wrk, wang, shade, cam_pos, key, fill, rim,
            materials, background, wavelength, out):
     height, width = tid.shape
@@ -89,51 +96,73 @@ def _shade(tid, b0, b1, tris, pos, nrm, col, mat, wrk, wang, shade, cam_pos, key
             i0, i1, i2 = tris[t, 0], tris[t, 1], tris[t, 2]
             a, b = b0[py, px], b1[py, px]
             c = 1.0 - a - b
-            p = a * pos[i0] + b * pos[i1] + c * pos[i2]
-            n = a * nrm[i0] + b * nrm[i1] + c * nrm[i2]
-            base = a * col[i0] + b * col[i1] + c * col[i2]
+            px_ = a * pos[i0, 0] + b * pos[i1, 0] + c * pos[i2, 0]
+            py_ = a * pos[i0, 1] + b * pos[i1, 1] + c * pos[i2, 1]
+            pz_ = a * pos[i0, 2] + b * pos[i1, 2] + c * pos[i2, 2]
+            nx = a * nrm[i0, 0] + b * nrm[i1, 0] + c * nrm[i2, 0]
+            ny = a * nrm[i0, 1] + b * nrm[i1, 1] + c * nrm[i2, 1]
+            nz = a * nrm[i0, 2] + b * nrm[i1, 2] + c * nrm[i2, 2]
             m = mat[i0]
             wr = a * wrk[i0] + b * wrk[i1] + c * wrk[i2]
             sh = a * shade[i0] + b * shade[i1] + c * shade[i2]
-            v = cam_pos - p
-            v = v / np.sqrt((v * v).sum())
-            nl = np.sqrt((n * n).sum())
+            vx, vy, vz = cam_pos[0] - px_, cam_pos[1] - py_, cam_pos[2] - pz_
+            vl = np.sqrt(vx * vx + vy * vy + vz * vz)
+            vx, vy, vz = vx / vl, vy / vl, vz / vl
+            nl = np.sqrt(nx * nx + ny * ny + nz * nz)
             if nl > 0:
-                n = n / nl
-            if (n * v).sum() < 0.0:
-                n = -n
+                nx, ny, nz = nx / nl, ny / nl, nz / nl
+            if _dot(nx, ny, nz, vx, vy, vz) < 0.0:
+                nx, ny, nz = -nx, -ny, -nz
             if wr > 1e-3:
                 ang = np.radians(a * wang[i0] + b * wang[i1] + c * wang[i2])
-                perp = np.array([-np.sin(ang), np.cos(ang), 0.0])
-                tang = perp - (perp * n).sum() * n
-                tl = np.sqrt((tang * tang).sum())
+                qx, qy = -np.sin(ang), np.cos(ang)
+                d = qx * nx + qy * ny
+                tx, ty, tz = qx - d * nx, qy - d * ny, -d * nz
+                tl = np.sqrt(tx * tx + ty * ty + tz * tz)
                 if tl > 1e-6:
-                    tang = tang / tl
-                    phase = 2.0 * np.pi * (p * perp).sum() / wavelength
-                    n = n + (0.32 * wr * np.sin(phase)) * tang
-                    n = n / np.sqrt((n * n).sum())
+                    phase = 2.0 * np.pi * (px_ * qx + py_ * qy) / wavelength
+                    k = 0.32 * wr * np.sin(phase) / tl
+                    nx, ny, nz = nx + k * tx, ny + k * ty, nz + k * tz
+                    nl = np.sqrt(nx * nx + ny * ny + nz * nz)
+                    nx, ny, nz = nx / nl, ny / nl, nz / nl
                     sh = sh + 0.10 * wr * max(0.0, np.cos(phase))
             wrap, spec, expo, rim_k = materials[m, 0], materials[m, 1], materials[m, 2], \
                 materials[m, 3]
-            dk = max(0.0, ((n * key).sum() + wrap) / (1.0 + wrap))
-            df = max(0.0, ((n * fill).sum() + wrap) / (1.0 + wrap))
-            h = key + v
-            h = h / np.sqrt((h * h).sum())
-            sp = spec * max(0.0, (n * h).sum()) ** expo
-            h2 = fill + v
-            h2 = h2 / np.sqrt((h2 * h2).sum())
-            sp += 0.35 * spec * max(0.0, (n * h2).sum()) ** expo
-            rimv = rim_k * (1.0 - max(0.0, (n * v).sum())) ** 3 * max(0.0, (n * rim).sum() + 0.3)
+            dk = max(0.0, (_dot(nx, ny, nz, key[0], key[1], key[2]) + wrap) / (1.0 + wrap))
+            df = max(0.0, (_dot(nx, ny, nz, fill[0], fill[1], fill[2]) + wrap) / (1.0 + wrap))
+            hx, hy, hz = key[0] + vx, key[1] + vy, key[2] + vz
+            hl = np.sqrt(hx * hx + hy * hy + hz * hz)
+            sp = spec * max(0.0, _dot(nx, ny, nz, hx, hy, hz) / hl) ** expo
+            hx, hy, hz = fill[0] + vx, fill[1] + vy, fill[2] + vz
+            hl = np.sqrt(hx * hx + hy * hy + hz * hz)
+            sp += 0.35 * spec * max(0.0, _dot(nx, ny, nz, hx, hy, hz) / hl) ** expo
+            nv = max(0.0, _dot(nx, ny, nz, vx, vy, vz))
+            rimv = rim_k * (1.0 - nv) ** 3 * max(0.0, _dot(nx, ny, nz, rim[0], rim[1], rim[2]) + 0.3)
             light = 0.22 + 0.95 * dk + 0.32 * df
             occl = max(0.0, 1.0 - 0.6 * min(sh, 1.0))
             for k in range(3):
-                out[py, px, k] = (base[k] * light + sp + rimv) * occl
+                base = a * col[i0, k] + b * col[i1, k] + c * col[i2, k]
+                out[py, px, k] = (base * light + sp + rimv) * occl
 
 
-def _srgb(linear: np.ndarray) -> np.ndarray:
-    linear = np.clip(linear, 0.0, 1.0)
-    encoded = np.where(linear <= 0.0031308, 12.92 * linear, 1.055 * linear ** (1 / 2.4) - 0.055)
-    return np.round(encoded * 255.0).astype(np.uint8)
+@njit(cache=True, parallel=True, fastmath=True)
+def _resolve(samples, s, image):
+    """Box-filter s x s samples per pixel, then encode sRGB as 8 bits."""
+    height, width = image.shape[0], image.shape[1]
+    inv = 1.0 / (s * s)
+    for y in prange(height):
+        for x in range(width):
+            for k in range(3):
+                total = 0.0
+                for dy in range(s):
+                    for dx in range(s):
+                        total += samples[y * s + dy, x * s + dx, k]
+                c = min(max(total * inv, 0.0), 1.0)
+                if c <= 0.0031308:
+                    e = 12.92 * c
+                else:
+                    e = 1.055 * c ** (1.0 / 2.4) - 0.055
+                image[y, x, k] = np.uint8(min(255.0, e * 255.0 + 0.5))
 
 
 class RasterRenderer(Renderer):
@@ -170,9 +199,9 @@ class RasterRenderer(Renderer):
                camera.position.astype(np.float64), *lights, MATERIALS,
                _linear(np.array(settings.background, dtype=np.float64)),
                float(settings.wrinkle_wavelength_mm), out)
-        if s > 1:
-            out = out.reshape(settings.height, s, settings.width, s, 3).mean(axis=(1, 3))
-        return _srgb(out)
+        image = np.empty((settings.height, settings.width, 3), dtype=np.uint8)
+        _resolve(out, s, image)
+        return image
 
 
 def _linear(srgb: np.ndarray) -> np.ndarray:

@@ -1,0 +1,109 @@
+"""structface benchmarks: `python bench/run.py` prints a table; `--json` prints a report.
+
+Measured here (this grows issue by issue):
+  skin     per face: points, milliseconds per frame of region solve + skin stretching, and of
+           skin stretching alone; `scaling_slope` is how the cost *per point* changes per
+           doubling of points above 5,000 (1.0 = exactly linear; 1.2 = 20% dearer per point).
+  render   frames per second of the default renderer at 512x512 and 1024x1024, per face.
+Each figure is the median of several runs, with min and max, on this machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
+
+from structface import api  # noqa: E402
+from structface.geometry.face import deform  # noqa: E402
+from structface.geometry.faces import get_face  # noqa: E402
+from structface.geometry.head import RESOLUTIONS  # noqa: E402
+from structface.model.bundle import load_model  # noqa: E402
+from structface.render import RenderSettings  # noqa: E402
+
+EXPRESSION = "1+2+5B+6+12+25+26"
+
+
+def timed(fn, repeats: int) -> dict:
+    fn()
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    times = np.array(times) * 1000
+    return {"median_ms": float(np.median(times)), "min_ms": float(times.min()),
+            "max_ms": float(times.max())}
+
+
+def bench_skin(model, faces, repeats):
+    rows = []
+    for name in faces:
+        face, _ = get_face(name, model)
+        state = api.solve(EXPRESSION, model=model)[0]
+        solve = timed(lambda: api.solve(EXPRESSION, model=model), repeats)
+        skin = timed(lambda: deform(face, state, model), repeats)
+        rows.append({"face": name, "points": face.mesh.points, "solve": solve, "skin": skin})
+    return rows
+
+
+def slope(rows, key="skin"):
+    big = [r for r in rows if r["points"] >= 4000]      # head-5000 and up
+    if len(big) < 2:
+        return None
+    a, b = big[0], big[-1]
+    doublings = np.log2(b["points"] / a["points"])
+    per_point = (b[key]["median_ms"] / b["points"]) / (a[key]["median_ms"] / a["points"])
+    return float(per_point ** (1 / doublings))
+
+
+def bench_render(model, faces, sizes, repeats):
+    rows = []
+    for name in faces:
+        face, _ = get_face(name, model)
+        posed = api.pose(EXPRESSION, model=model, face=face)
+        for size in sizes:
+            settings = RenderSettings(width=size, height=size)
+            t = timed(lambda: api.render(posed, settings), repeats)
+            rows.append({"face": name, "points": face.mesh.points, "size": size,
+                         "fps": 1000.0 / t["median_ms"], **t})
+    return rows
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", action="store_true", help="print the report as JSON")
+    parser.add_argument("--repeats", type=int, default=7)
+    parser.add_argument("--quick", action="store_true", help="smaller faces and fewer runs")
+    args = parser.parse_args(argv)
+    model = load_model()
+    faces = [f for f in RESOLUTIONS if not (args.quick and f == "head-100000")]
+    repeats = 3 if args.quick else args.repeats
+    skin = bench_skin(model, faces, repeats)
+    render = bench_render(model, [f for f in faces if f in ("head-5000", "head-30000")],
+                          (512, 1024), repeats)
+    report = {"machine": platform.processor() or platform.machine(), "expression": EXPRESSION,
+              "skin": skin, "scaling_slope": slope(skin), "render": render}
+    if args.json:
+        print(json.dumps(report, indent=1))
+        return
+    print(f"{'face':<13}{'points':>8}{'solve ms':>10}{'skin ms':>10}   (median of {repeats})")
+    for r in skin:
+        print(f"{r['face']:<13}{r['points']:>8}{r['solve']['median_ms']:>10.2f}"
+              f"{r['skin']['median_ms']:>10.2f}")
+    print(f"skin cost per point, ratio per doubling of points above 5,000: "
+          f"{report['scaling_slope']:.2f} (1.00 = linear)")
+    for r in render:
+        print(f"render {r['face']:<12} {r['size']}x{r['size']}: {r['fps']:6.1f} fps "
+              f"({r['min_ms']:.1f}-{r['max_ms']:.1f} ms)")
+
+
+if __name__ == "__main__":
+    main()
