@@ -119,3 +119,47 @@ def test_installed_command():
     version = subprocess.run([sys.executable, "-m", "structface", "--version"],
                              capture_output=True, text=True, timeout=120)
     assert version.returncode == 0 and version.stdout.startswith("structface ")
+
+
+def test_faces_lists_every_resolution(capsys):
+    code, out, _ = run(capsys, "faces", "--json")
+    listing = json.loads(out)
+    assert code == 0
+    assert [f["name"] for f in listing][:4] == ["head-400", "head-1200", "head-5000", "head-30000"]
+    assert all(set(f) == {"name", "points", "triangles"} for f in listing)
+
+
+@pytest.mark.parametrize("suffix", [".obj", ".ply", ".png"])
+def test_pose_writes_meshes_and_images(tmp_path, capsys, suffix):
+    target = tmp_path / f"face{suffix}"
+    code, out, err = run(capsys, "pose", "6+12", "--face", "head-1200", "-o", str(target),
+                         "--view", "three-quarter", "--size", "200x160")
+    assert code == 0, err
+    assert target.is_file() and target.stat().st_size > 1000
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]      # no leftovers
+    if suffix == ".png":
+        from PIL import Image
+        assert Image.open(target).size == (200, 160)
+
+
+@pytest.mark.parametrize("args,fragment", [
+    (["-o", "x.stl"], "must end in"),
+    (["-o", "/nonexistent-folder/x.png"], "does not exist"),
+    (["-o", "x.png", "--view", "top"], "unknown view"),
+    (["-o", "x.png", "--size", "big"], "--size"),
+    (["--face", "head-7"], "built-in faces"),
+    (["--face", "missing.obj"], "file not found"),
+])
+def test_bad_output_options_fail_before_work(tmp_path, capsys, monkeypatch, args, fragment):
+    monkeypatch.chdir(tmp_path)
+    code, _, err = run(capsys, "pose", "12", *args)
+    assert code == EXIT_INPUT and fragment in err and "Traceback" not in err
+    assert not list(tmp_path.iterdir())
+
+
+def test_pose_json_on_a_face_reads_landmarks_from_its_mesh(capsys):
+    code, out, _ = run(capsys, "pose", "26E", "--face", "head-1200", "--json")
+    data = json.loads(out)
+    assert code == 0
+    lm = data["landmarks"]
+    assert lm["inner-upper-lip-mid"][1] - lm["inner-lower-lip-mid"][1] > 10
