@@ -9,7 +9,7 @@ from structface import api
 from structface.errors import StructfaceError
 from structface.exchange.meshio import read_mesh, write_mesh
 from structface.geometry.faces import describe_faces, get_face
-from structface.geometry.head import RESOLUTIONS, build_head
+from structface.geometry.head import build_head
 
 SMALL = ("head-400", "head-1200", "head-5000")
 

@@ -1,7 +1,5 @@
 """Invariants of the region solve, checked on generated events (hypothesis)."""
 
-import random
-
 import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st

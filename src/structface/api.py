@@ -20,13 +20,10 @@ from structface.model.bundle import Model, load_model
 from structface.model.descriptions import Check, check_au
 from structface.model.facs import AUTerm, format_facs, parse_facs, validate_terms
 from structface.model.regions import landmark_region
-from structface.solve.ual import Action, FaceState, Rejection, initialise, resolve, rigid_transform
+from structface.solve.ual import Action, FaceState, Rejection, initialise, resolve
 
 FRAME = ("right-handed, millimetres; origin midway between the pupils on the corneal plane; "
          "+x toward the subject's left, +y up, +z out of the face")
-HEAD_FIGURE = "skull"  # the rigid figure that carries the whole head (AU51-58)
-NECK_GROUP = "neck"
-NECK_SHARE = 0.5      # the neck takes half of the head's rotation
 
 
 @dataclass(frozen=True)
@@ -164,26 +161,9 @@ def _landmarks(model: Model, state: FaceState, homes: dict, pivots: dict):
     regions = [landmark_region(model.landmarks.landmarks[n], model.regions.regions) for n in names]
     binding = bind_points(points, regions, model.regions, homes)
     local = skin(points, binding, state, model.regions, pivots)
-    return names, local, _head_pose(local, regions, state, model, pivots)
-
-
-def _head_pose(points, point_regions, state: FaceState, model: Model, pivots) -> np.ndarray:
-    """Apply the skull's rotation and translation (AU51-58); the neck takes a share of it."""
-    skull = model.regions.regions.get(HEAD_FIGURE)
-    if skull is None or not skull.is_rigid:
-        return points
-    k = state.index(skull.name)
-    rotation, translation = np.asarray(state.rotation[k]), np.asarray(state.translation[k])
-    if not rotation.any() and not translation.any():
-        return points
-    neck = set(model.regions.members(NECK_GROUP) or ())
-    share = np.array([NECK_SHARE if r in neck else 1.0 for r in point_regions])
-    out = np.empty_like(points)
-    for value in np.unique(share):
-        mask = share == value
-        out[mask] = rigid_transform(skull, pivots[skull.name], rotation * value,
-                                    translation * value, points[mask])
-    return out
+    from structface.geometry.face import head_pose
+    labels = np.array([model.regions.names.index(r) for r in regions])
+    return names, local, head_pose(local, labels, state, model, pivots)
 
 
 def _num(value: float) -> float:

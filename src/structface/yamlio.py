@@ -91,3 +91,19 @@ def load_yaml(text: str, *, source: str) -> LineDict:
     if not isinstance(data, LineDict):
         raise StructfaceError("the file must hold a mapping at its top level", source=source, line=1)
     return data
+
+
+def load_data_file(path, default: Path, *, format_tag: str, keys: set[str], what: str
+                   ) -> tuple[str, LineDict]:
+    """Open a YAML data file (the built-in ``default`` when ``path`` is None), check its keys and
+    its ``format:`` tag; return its source name and contents."""
+    from structface.model import validate
+
+    path = Path(path) if path is not None else default
+    source = str(path)
+    data = load_yaml(read_text(path), source=source)
+    validate.known_keys(data, keys | {"format"}, what=what, source=source)
+    if data.get("format") != format_tag:
+        raise StructfaceError(f"expected `format: {format_tag}`", source=source,
+                              line=data.line_of("format"), value=data.get("format"))
+    return source, data

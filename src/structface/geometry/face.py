@@ -12,7 +12,6 @@ from typing import Mapping
 
 import numpy as np
 
-from structface.geometry import headshape
 from structface.geometry.binding import MeshBinding, bind_mesh
 from structface.geometry.mesh import Mesh
 from structface.model.bundle import Model
@@ -53,7 +52,6 @@ def make_face(mesh: Mesh, model: Model, landmark_positions: Mapping[str, np.ndar
     homes = model.regions.homes(landmark_positions)
     pivots = model.regions.pivots(landmark_positions)
     binding = bind_mesh(mesh, model.regions, landmark_positions, homes, smooth=smooth)
-    names = model.regions.names
     eyes = []
     for side in ("left", "right"):
         part = mesh.part_mask(f"{side}-eyeball")
@@ -117,7 +115,7 @@ def deform(face: Face, state: FaceState, model: Model) -> Deformed:
         from structface.render.raster import vertex_normals
         normals = vertex_normals(moved, face.mesh.triangles)
         moved -= normals * (0.6 * groove)[:, None]
-    moved = _head_pose(moved, face, state, model)
+    moved = head_pose(moved, binding.labels, state, model, face.pivots)
     return Deformed(moved, np.clip(wrinkle, 0, 1), wrinkle_angle, shade)
 
 
@@ -130,7 +128,9 @@ def _outside_sphere(points, centre, radius):
     return out
 
 
-def _head_pose(points, face: Face, state: FaceState, model: Model) -> np.ndarray:
+def head_pose(points, labels, state: FaceState, model: Model, pivots) -> np.ndarray:
+    """Turn points by the skull's rotation and translation (AU51-58); points whose region
+    (``labels``, region indices) is in the neck take a share of it."""
     skull = model.regions.regions.get(HEAD_FIGURE)
     if skull is None or not skull.is_rigid:
         return points
@@ -139,10 +139,10 @@ def _head_pose(points, face: Face, state: FaceState, model: Model) -> np.ndarray
     if not rotation.any() and not translation.any():
         return points
     neck_ids = [model.regions.names.index(n) for n in (model.regions.members(NECK_GROUP) or ())]
-    share = np.where(np.isin(face.binding.labels, neck_ids), NECK_SHARE, 1.0)
+    share = np.where(np.isin(labels, neck_ids), NECK_SHARE, 1.0)
     out = np.empty_like(points)
     for value in np.unique(share):
         mask = share == value
-        out[mask] = rigid_transform(skull, face.pivots[HEAD_FIGURE], rotation * value,
+        out[mask] = rigid_transform(skull, pivots[HEAD_FIGURE], rotation * value,
                                     translation * value, points[mask])
     return out

@@ -19,10 +19,6 @@ LID_THICKNESS = 1.1
 NECK_BOTTOM = -175.0
 
 
-def _mirror_union(parts):
-    return parts
-
-
 def skin_sdf(p: np.ndarray) -> np.ndarray:
     """Signed distance (mm, negative inside) of the default head's skin."""
     x = np.abs(p[..., 0])

@@ -13,7 +13,7 @@ from typing import Mapping
 from structface.errors import StructfaceError
 from structface.model import validate
 from structface.model.landmarks import default_path
-from structface.yamlio import load_yaml, read_text
+from structface.yamlio import load_data_file
 
 LETTERS = "ABCDE"
 KINDS = ("AU", "AD", "GB", "position")
@@ -87,14 +87,8 @@ class AUCatalog:
 
 
 def load_aus(path: Path | None = None) -> AUCatalog:
-    path = Path(path) if path is not None else default_path("aus.yaml")
-    source = str(path)
-    data = load_yaml(read_text(path), source=source)
-    validate.known_keys(data, {"format", "intensity", "curves", "aus", "exclusive"},
-                        what="the AU catalogue", source=source)
-    if data.get("format") != "structface-aus/1":
-        raise StructfaceError("expected `format: structface-aus/1`", source=source,
-                              line=data.line_of("format"), value=data.get("format"))
+    source, data = load_data_file(path, default_path("aus.yaml"), format_tag="structface-aus/1",
+                                  keys={"intensity", "curves", "aus", "exclusive"}, what="the AU catalogue")
     intensity = validate.mapping(data.get("intensity"), what="intensity", source=source,
                                  line=data.line_of("intensity"))
     letters_raw = validate.mapping(intensity.get("letters"), what="intensity.letters",

@@ -17,7 +17,7 @@ import numpy as np
 from structface.errors import StructfaceError
 from structface.model import validate
 from structface.model.directions import SIDE_NAMES
-from structface.yamlio import load_yaml, read_text
+from structface.yamlio import load_data_file
 
 
 @dataclass(frozen=True)
@@ -51,14 +51,8 @@ def default_path(filename: str) -> Path:
 
 
 def load_landmarks(path: Path | None = None) -> LandmarkSet:
-    path = Path(path) if path is not None else default_path("landmarks.yaml")
-    source = str(path)
-    data = load_yaml(read_text(path), source=source)
-    validate.known_keys(data, {"format", "units", "bilateral", "midline", "ibug68"},
-                        what="the landmark file", source=source)
-    if data.get("format") != "structface-landmarks/1":
-        raise StructfaceError("expected `format: structface-landmarks/1`", source=source,
-                              line=data.line_of("format"), value=data.get("format"))
+    source, data = load_data_file(path, default_path("landmarks.yaml"), format_tag="structface-landmarks/1",
+                                  keys={"units", "bilateral", "midline", "ibug68"}, what="the landmark file")
     found: dict[str, Landmark] = {}
     for section, sides in (("bilateral", (1, -1)), ("midline", (0,))):
         entries = validate.mapping(data.get(section, {}), what=section, source=source,

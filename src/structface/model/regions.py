@@ -21,7 +21,7 @@ from structface.model import validate
 from structface.model.directions import (MOVE_DIRECTIONS, ROTATE_DIRECTIONS, SIDE_NAMES,
                                          canonical_direction)
 from structface.model.landmarks import LandmarkSet, default_path
-from structface.yamlio import LineDict, load_yaml, read_text
+from structface.yamlio import LineDict, load_data_file
 
 MOVEMENT_CLASSES = ("high", "regular", "low")
 PRIMITIVES = ("bulge", "bag", "pouch", "elongate", "de-elongate", "protrude", "flatten", "tighten",
@@ -142,14 +142,9 @@ def site_position(site, offset, landmark_positions) -> np.ndarray:
 
 def load_regions(path: Path | None = None, *, landmarks: LandmarkSet) -> RegionDB:
     """Load and validate a region database; raise StructfaceError naming file, line and value."""
-    path = Path(path) if path is not None else default_path("regions.yaml")
-    source = str(path)
-    data = load_yaml(read_text(path), source=source)
-    validate.known_keys(data, {"format", "units", "propagation", "presence", "types", "hierarchy",
-                               "connections"}, what="the region file", source=source)
-    if data.get("format") != "structface-regions/1":
-        raise StructfaceError("expected `format: structface-regions/1`", source=source,
-                              line=data.line_of("format"), value=data.get("format"))
+    source, data = load_data_file(path, default_path("regions.yaml"), format_tag="structface-regions/1",
+                                  keys={"units", "propagation", "presence", "types", "hierarchy",
+                               "connections"}, what="the region file")
     for key in ("types", "hierarchy", "connections"):
         if key not in data:
             raise StructfaceError(f"missing `{key}`", source=source, line=1)
