@@ -208,6 +208,150 @@ def _print_summary(result) -> None:
         console.print("neutral face: no region moves")
 
 
+ANIMATE_SUFFIXES = (".mp4", ".glb", ".csv", ".json")
+
+
+@app.command()
+def animate(
+    script: Path = typer.Argument(..., help="AU script (.json), OpenFace CSV (.csv) or BML "
+                                  "(.xml, .bml).", dir_okay=False),
+    output: Path = typer.Option(..., "-o", "--output", help="out.mp4, out.glb, out.csv (AU "
+                                "curves, OpenFace layout), out.json (the script), or a folder "
+                                "for frames (see --frames)."),
+    fps: float = typer.Option(30.0, "--fps", help="Frames per second."),
+    face: Optional[str] = FaceOpt,
+    face_landmarks: Optional[Path] = FaceLandmarksOpt,
+    frames_format: str = typer.Option("obj", "--frames", help="Frame files for a folder output: "
+                                      "obj, ply or png."),
+    view: str = typer.Option("front", "--view", help="front, three-quarter or profile."),
+    size: str = typer.Option("512x512", "--size", help="Image size WIDTHxHEIGHT."),
+    background: str = typer.Option("eef0f2", "--background", help="Background colour, hex."),
+    audio: Optional[Path] = typer.Option(None, "--audio", help="Audio for the MP4 (default: the "
+                                         "script's `audio`).", dir_okay=False),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
+    regions: Optional[Path] = RegionsOpt,
+    actions: Optional[Path] = ActionsOpt,
+    descriptions: Optional[Path] = DescriptionsOpt,
+    aus: Optional[Path] = AusOpt,
+    landmarks: Optional[Path] = LandmarksOpt,
+):
+    """Animate an AU script: keyframes resolved by the region solve, smoothed, in-betweened.
+
+    Examples:
+
+      structface animate smile.json -o smile.mp4 --fps 30 --size 640x640
+
+      structface animate smile.json -o smile.glb --face head-30000
+
+      structface animate openface.csv -o frames/ --frames png
+    """
+    from structface.animate.animation import animate as run_animation
+    from structface.animate.script import load_script
+    from structface.render import RenderSettings
+
+    if not (0 < fps <= 240):
+        raise StructfaceError("--fps must be above 0 and at most 240", value=fps)
+    folder = output.suffix.lower() not in ANIMATE_SUFFIXES
+    if folder:
+        if frames_format not in ("obj", "ply", "png"):
+            raise StructfaceError("--frames is obj, ply or png", value=frames_format)
+        if output.exists() and (not output.is_dir() or any(output.iterdir())):
+            raise StructfaceError("the output folder must be new or empty", source=str(output))
+        if not output.parent.is_dir():
+            raise StructfaceError("the output's parent folder does not exist",
+                                  source=str(output.parent))
+    else:
+        from structface.exchange.atomic import check_writable
+        check_writable(output, ANIMATE_SUFFIXES)
+    settings = None
+    if output.suffix.lower() == ".mp4" or (folder and frames_format == "png"):
+        width, height = _size(size)
+        settings = RenderSettings(width=width, height=height, view=view,
+                                  background=_background(background)).checked()
+    model = _model(regions, actions, descriptions, aus, landmarks)
+    the_script = load_script(script, model.aus)
+    suffix = output.suffix.lower()
+    if suffix == ".json":
+        from structface.exchange.atomic import atomic_output
+        with atomic_output(output, "w") as handle:
+            handle.write(json.dumps(the_script.to_json(), indent=1) + "\n")
+        _done(output, quiet)
+        return
+    if suffix == ".csv":
+        from structface.animate.timeline import frame_times
+        from structface.exchange.openface import write_openface
+        times = frame_times(the_script.duration, fps)
+        write_openface(output, times, the_script.values(times))
+        _done(output, quiet)
+        return
+    if audio is None and the_script.audio and suffix == ".mp4":
+        audio = (script.parent / the_script.audio)
+    from structface.geometry.faces import get_face
+    the_face, frame = get_face(face, model, face_landmarks)
+    animation = run_animation(the_script, model=model, face=the_face, fps=fps)
+    if suffix == ".glb":
+        from structface.exchange.gltf import write_glb
+        vertices = animation.vertices
+        base = the_face.mesh.vertices
+        if frame is not None:
+            vertices = frame.to_mesh(vertices.reshape(-1, 3)).reshape(vertices.shape)
+            base = frame.to_mesh(base)
+        write_glb(output, base, the_face.mesh.triangles, the_face.mesh.colors, vertices,
+                  animation.times)
+    elif suffix == ".mp4":
+        from structface.exchange.video import write_mp4
+        write_mp4(output, _rendered(animation, settings, quiet), (settings.width, settings.height),
+                  fps, audio=audio)
+    else:
+        _write_frames(animation, output, frames_format, settings, frame, quiet)
+    _done(output, quiet)
+
+
+def _done(output: Path, quiet: bool) -> None:
+    if not quiet:
+        typer.echo(f"wrote {output}")
+
+
+def _rendered(animation, settings, quiet: bool):
+    from structface.animate.animation import frame_scene
+    from structface.render import get_renderer
+    from rich.progress import Progress
+
+    renderer = get_renderer()
+    with Progress(transient=True, disable=quiet or not sys.stderr.isatty()) as progress:
+        task = progress.add_task("rendering", total=animation.frames)
+        for i in range(animation.frames):
+            yield renderer.render(frame_scene(animation, i), settings)
+            progress.advance(task)
+
+
+def _write_frames(animation, output: Path, fmt: str, settings, frame, quiet: bool) -> None:
+    """Frame files into a new folder, made whole in a temporary sibling, then renamed."""
+    import tempfile
+
+    from structface.exchange.meshio import write_mesh
+    temp = Path(tempfile.mkdtemp(prefix=f".{output.name}.", dir=output.parent))
+    try:
+        if fmt == "png":
+            from structface.exchange.images import write_png
+            for i, image in enumerate(_rendered(animation, settings, quiet)):
+                write_png(temp / f"frame_{i:05d}.png", image)
+        else:
+            mesh = animation.face.mesh
+            for i in range(animation.frames):
+                vertices = animation.vertices[i]
+                if frame is not None:
+                    vertices = frame.to_mesh(vertices)
+                write_mesh(temp / f"frame_{i:05d}.{fmt}", vertices, mesh.triangles, mesh.colors,
+                           comment=f"structface frame {i} t={animation.times[i]:.3f}s")
+        if output.exists():
+            output.rmdir()
+        temp.rename(output)
+    except BaseException:
+        shutil.rmtree(temp, ignore_errors=True)
+        raise
+
+
 @app.command("export-data")
 def export_data(
     folder: Path = typer.Argument(..., help="Folder to write the built-in data files into."),

@@ -96,10 +96,7 @@ def deform(face: Face, state: FaceState, model: Model) -> Deformed:
         target = rigid_transform(region, face.pivots[names[r]], state.rotation[r],
                                  state.translation[r], v[verts])
         moved[verts] += weights[:, None] * (target - v[verts])
-    for centre, radius, lids in face.eyes:
-        # lids slide over the eyeball: whatever moved must stay outside it (cornea included)
-        lids = lids[np.abs(moved[lids] - v[lids]).max(axis=1) > 0.05]
-        moved[lids] = _outside_sphere(moved[lids], centre, radius + EYE_CLEARANCE)
+    moved = keep_lids_outside(face, moved)
     # surface attributes from the regions' scalars, blended like the motion
     wrinkle = binding.soft @ np.asarray(state.wrinkle) + binding.soft @ (0.6 * np.asarray(state.line))
     angles = np.where(np.asarray(state.line) > np.asarray(state.wrinkle), state.line_angle,
@@ -117,6 +114,17 @@ def deform(face: Face, state: FaceState, model: Model) -> Deformed:
         moved -= normals * (0.6 * groove)[:, None]
     moved = head_pose(moved, binding.labels, state, model, face.pivots)
     return Deformed(moved, np.clip(wrinkle, 0, 1), wrinkle_angle, shade)
+
+
+def keep_lids_outside(face: Face, vertices: np.ndarray) -> np.ndarray:
+    """Lids slide over the eyeballs: skin near an eye that has moved stays outside it (the
+    cornea included). ``vertices`` are in the head frame, before any head turn."""
+    out = np.array(vertices, dtype=float)
+    rest = face.mesh.vertices
+    for centre, radius, lids in face.eyes:
+        moved = lids[np.abs(out[lids] - rest[lids]).max(axis=1) > 0.05]
+        out[moved] = _outside_sphere(out[moved], centre, radius + EYE_CLEARANCE)
+    return out
 
 
 def _outside_sphere(points, centre, radius):

@@ -161,10 +161,22 @@ def _cut(vertices, tris, inside_fn, margins_fn, samples=400, split=False):
         moved[boundary] = shape.surface_point(targets, vertices[boundary, 2])
         upper = dict(zip(boundary.tolist(), is_upper_sample[nearest].tolist()))
     if split and upper:
+        # the slit ends in one vertex at each corner: weld the outermost edge vertices
+        for sign in (1, -1):
+            ups = [v for v, up in upper.items() if up and sign * moved[v, 0] > 0]
+            downs = [v for v, up in upper.items() if not up and sign * moved[v, 0] > 0]
+            if ups and downs:
+                keep = max(ups, key=lambda v: sign * moved[v, 0])
+                drop = max(downs, key=lambda v: sign * moved[v, 0])
+                kept = np.where(kept == drop, keep, kept)
+                kept = kept[(kept[:, 0] != kept[:, 1]) & (kept[:, 1] != kept[:, 2])
+                            & (kept[:, 0] != kept[:, 2])]
+                del upper[drop]
+                upper[keep] = None                      # a corner: both edges
         # no triangle may join the two edges of a slit, or opening it would pull a membrane
         flag = np.zeros(len(vertices), dtype=np.int8)
         for v, up in upper.items():
-            flag[v] = 1 if up else 2
+            flag[v] = 1 if up else (2 if up is False else 3)
         f = flag[kept]
         kept = kept[~((f == 1).any(axis=1) & (f == 2).any(axis=1))]
         edges = _boundary_edges(kept)
@@ -283,8 +295,8 @@ def _mouth_parts(builder: MeshBuilder, res: Resolution):
     verts, tris, _ = uv_sphere((0.0, -73.0, -20.0), 1.0, rows + 2, cols + 4)
     verts = np.array([0.0, -73.0, -20.0]) + (verts - [0.0, -73.0, -20.0]) * [16.0, 5.5, 21.0]
     builder.add("tongue", verts, tris, TONGUE, MATERIAL_SKIN)
-    verts, tris, _ = uv_sphere((0.0, -66.0, -24.0), 1.0, rows + 2, cols + 4)
-    verts = np.array([0.0, -66.0, -24.0]) + (verts - [0.0, -66.0, -24.0]) * [25.0, 15.0, 30.0]
+    verts, tris, _ = uv_sphere((0.0, -66.0, -20.0), 1.0, rows + 2, cols + 4)
+    verts = np.array([0.0, -66.0, -20.0]) + (verts - [0.0, -66.0, -20.0]) * [29.0, 15.0, 26.0]
     builder.add("mouth", verts, tris[:, ::-1], MOUTH, MATERIAL_MOUTH)
 
 
@@ -340,7 +352,8 @@ def _generate(name: str) -> Mesh:
     upper_flags = upper
 
     def into_mouth(v, f):
-        sign = 1.0 if upper_flags.get(v, True) else -1.0
+        flag = upper_flags.get(v, True)
+        sign = 0.0 if flag is None else (1.0 if flag else -1.0)
         return np.array([0.0, sign * 2.0 * f, -5.0 * f])
 
     vertices, new_tris, _ = _turn_inward(vertices, mouth_edges, into_mouth, res.inner + 1)
@@ -349,10 +362,18 @@ def _generate(name: str) -> Mesh:
     inner = np.arange(n_skin, len(vertices))
     near_mouth = vertices[inner, 1] < -50
     colours[inner] = np.where(near_mouth[:, None], LIP * 0.8, LID_RIM)
-    margins["upper-lip"] = [v for v, up in upper.items() if up]
-    margins["lower-lip"] = [v for v, up in upper.items() if not up]
+    margins["upper-lip"] = [v for v, up in upper.items() if up is not False]
+    margins["lower-lip"] = [v for v, up in upper.items() if up is not True]
+    # drop vertices no triangle uses (the welded mouth corners), renumbering the rest
+    skin_tris = np.concatenate(extra_tris)
+    used = np.unique(skin_tris)
+    renumber = np.full(len(vertices), -1, dtype=np.int64)
+    renumber[used] = np.arange(len(used))
+    vertices, colours, skin_tris = vertices[used], colours[used], renumber[skin_tris]
+    margins = {k: [int(renumber[v]) for v in ids if renumber[v] >= 0] for k, ids in margins.items()}
+    n_skin = int((renumber[:n_skin] >= 0).sum())
     builder = MeshBuilder()
-    builder.add("skin", vertices, np.concatenate(extra_tris), colours, MATERIAL_SKIN)
+    builder.add("skin", vertices, skin_tris, colours, MATERIAL_SKIN)
     eyes = {"left": _eyeball(builder, 1, res), "right": _eyeball(builder, -1, res)}
     _teeth(builder, res)
     _mouth_parts(builder, res)

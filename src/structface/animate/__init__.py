@@ -1,0 +1,1 @@
+"""The animation layer: AU scripts, keyframes, region dynamics, smoothing, in-betweening."""

@@ -1,0 +1,157 @@
+"""From an AU script to frames (paper 7.4-7.5).
+
+1. Keyframes: the script's breakpoints plus a regular grid. Each is resolved by the region solve
+   (pre-animate, resolve) from its AU intensities.
+2. Region dynamics: muscles do not contract or relax instantly. Every region follows its solved
+   state as a first-order system with the database's time constants: ``contract_ms`` while moving
+   away from rest, ``relax_ms`` while returning.
+3. Post-animation: each keyframe's points by skin stretching (``geometry.face.deform``).
+4. Smoothing across the sequence: regions fall in three movement classes (high: lips, brows, lids;
+   regular: forehead, cheeks; low: the outer face). For each inner keyframe, each region's weight
+   comes from the rate of change of its centroid's travel between consecutive keyframes; weights
+   are averaged per class, and each point moves toward the mean of its neighbouring keyframes by its
+   class weight: a convex combination, so it stays inside the hull of its keyframe positions.
+5. In-betweening: a cubic spline through each point's keyframe positions at any frame rate. It is
+   shape-preserving (piecewise cubic Hermite, Fritsch-Carlson): it passes through every keyframe
+   and never overshoots, each coordinate staying between the values of the keyframes around it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.interpolate import PchipInterpolator
+
+from structface.animate.script import AUScript
+from structface.model.bundle import Model
+from structface.solve.ual import FaceState, initialise, resolve
+
+KEY_STEP = 0.1              # seconds between regular keyframes
+DYNAMICS_STEP = 0.004       # seconds, the dynamics integration step
+CLASS_STRENGTH = {"high": 0.35, "regular": 0.25, "low": 0.15}
+RATE_REFERENCE = 600.0      # mm/s^2: a change of centroid speed at which a region's weight is 1/2
+LAGGED = ("displacement", "rotation", "translation", "wrinkle", "line", "furrow")
+
+
+@dataclass(frozen=True)
+class Keyframes:
+    times: np.ndarray                    # (K,)
+    states: tuple[FaceState, ...]        # after region dynamics
+
+
+def keyframe_times(script: AUScript, step: float = KEY_STEP) -> np.ndarray:
+    grid = np.arange(0.0, script.duration + 1e-9, step)
+    times = np.unique(np.round(np.concatenate([grid, script.breakpoints()]), 6))
+    return times[(times >= 0) & (times <= script.duration + 1e-9)]
+
+
+def solve_keyframes(script: AUScript, model: Model, homes, pivots, *, step: float = KEY_STEP,
+                    dynamics: bool = True) -> Keyframes:
+    times = keyframe_times(script, step)
+    states = []
+    for t in times:
+        actions, _ = initialise(script.terms_at(float(t)), regions=model.regions,
+                                macros=model.macros, catalog=model.aus)
+        states.append(resolve(actions, regions=model.regions, homes=homes, pivots=pivots))
+    if dynamics:
+        states = apply_dynamics(times, states, model)
+    return Keyframes(times, tuple(states))
+
+
+def apply_dynamics(times: np.ndarray, states, model: Model) -> list[FaceState]:
+    """Each region follows its target state with its contraction and relaxation time constants."""
+    regions = [model.regions.regions[n] for n in states[0].names]
+    contract = np.array([r.contract_ms for r in regions]) / 1000.0
+    relax = np.array([r.relax_ms for r in regions]) / 1000.0
+    lagged = {}
+    fine = np.arange(times[0], times[-1] + DYNAMICS_STEP / 2, DYNAMICS_STEP)
+    for name in LAGGED:
+        target = np.stack([np.asarray(getattr(s, name)) for s in states])        # (K, n, ...)
+        flat = target.reshape(len(times), -1)
+        shape_extra = target.shape[2:] if target.ndim > 2 else ()
+        width = int(np.prod(shape_extra)) if shape_extra else 1
+        tau_c = np.repeat(contract, width)
+        tau_r = np.repeat(relax, width)
+        current = flat[0].copy()
+        sampled = np.empty_like(flat)
+        sampled[0] = current
+        k = 1
+        for t in fine[1:]:
+            goal = _interp_rows(t, times, flat)
+            tau = np.where(np.abs(goal) > np.abs(current), tau_c, tau_r)
+            current = current + (goal - current) * (1.0 - np.exp(-DYNAMICS_STEP / tau))
+            while k < len(times) and t >= times[k] - 1e-9:
+                sampled[k] = current
+                k += 1
+        while k < len(times):
+            sampled[k] = current
+            k += 1
+        lagged[name] = sampled.reshape(target.shape)
+    out = []
+    for i, state in enumerate(states):
+        values = {}
+        for name in LAGGED:
+            array = np.ascontiguousarray(lagged[name][i])
+            array.setflags(write=False)
+            values[name] = array
+        out.append(dataclasses.replace(state, **values))
+    return out
+
+
+def _interp_rows(t: float, times: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    i = int(np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 2))
+    span = times[i + 1] - times[i]
+    s = 0.0 if span <= 0 else min(max((t - times[i]) / span, 0.0), 1.0)
+    return rows[i] * (1.0 - s) + rows[i + 1] * s
+
+
+def smoothing_weights(times: np.ndarray, centroids: np.ndarray, region_class: np.ndarray
+                      ) -> np.ndarray:
+    """(K, 3) weights per keyframe and movement class (0 high, 1 regular, 2 low), paper 7.5."""
+    k = len(times)
+    weights = np.zeros((k, 3))
+    strengths = np.array([CLASS_STRENGTH[c] for c in ("high", "regular", "low")])
+    for i in range(1, k - 1):
+        before = np.linalg.norm(centroids[i] - centroids[i - 1], axis=1) / (times[i] - times[i - 1])
+        after = np.linalg.norm(centroids[i + 1] - centroids[i], axis=1) / (times[i + 1] - times[i])
+        rate = np.abs(after - before) / (0.5 * (times[i + 1] - times[i - 1]))
+        level = rate / (rate + RATE_REFERENCE)
+        for c in range(3):
+            members = region_class == c
+            if members.any():
+                weights[i, c] = strengths[c] * level[members].mean()
+    return weights
+
+
+def smooth_points(points: np.ndarray, weights: np.ndarray, point_class: np.ndarray) -> np.ndarray:
+    """Move each point of each inner keyframe toward the mean of its neighbouring keyframes by
+    its class weight; the result is a convex combination of that point's keyframe positions."""
+    out = points.copy()
+    for i in range(1, len(points) - 1):
+        w = weights[i][point_class][:, None]
+        out[i] = (1.0 - w) * points[i] + w * 0.5 * (points[i - 1] + points[i + 1])
+    return out
+
+
+def inbetween(times: np.ndarray, keyed: np.ndarray, frame_times: np.ndarray) -> np.ndarray:
+    """Shape-preserving cubic in-betweening of (K, ...) keyframe values at frame times."""
+    if len(times) < 2:
+        return np.repeat(keyed[:1], len(frame_times), axis=0)
+    spline = PchipInterpolator(times, keyed.reshape(len(times), -1), axis=0, extrapolate=False)
+    values = spline(np.clip(frame_times, times[0], times[-1]))
+    return values.reshape((len(frame_times),) + keyed.shape[1:])
+
+
+def frame_times(duration: float, fps: float) -> np.ndarray:
+    """Exactly round(duration x fps) frames, at i / fps."""
+    count = max(1, int(round(duration * fps)))
+    return np.arange(count) / float(fps)
+
+
+CLASS_INDEX = {"high": 0, "regular": 1, "low": 2}
+
+
+def region_classes(model: Model, names) -> np.ndarray:
+    return np.array([CLASS_INDEX[model.regions.regions[n].movement_class] for n in names])

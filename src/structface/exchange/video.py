@@ -1,0 +1,58 @@
+"""MP4 (H.264) through the ffmpeg that imageio-ffmpeg ships, with an optional audio track."""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from structface.errors import StructfaceError
+
+
+def write_mp4(path: Path, frames, size: tuple[int, int], fps: float, *, audio: Path | None = None,
+              quality: int = 8) -> int:
+    """Encode RGB frames (an iterable of (h, w, 3) uint8) to ``path``; whole or not at all.
+    Returns the number of frames written."""
+    import imageio_ffmpeg
+
+    path = Path(path)
+    if audio is not None and not Path(audio).is_file():
+        raise StructfaceError("audio file not found", source=str(audio))
+    fd, temp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".part.mp4",
+                                dir=path.parent or ".")
+    os.close(fd)
+    count = 0
+    try:
+        writer = imageio_ffmpeg.write_frames(
+            temp, size, fps=fps, quality=quality, macro_block_size=1, codec="libx264",
+            pix_fmt_out="yuv420p", audio_path=str(audio) if audio else None,
+            audio_codec="aac" if audio else None,
+            output_params=["-movflags", "+faststart"] + (["-shortest"] if audio else []))
+        writer.send(None)
+        for frame in frames:
+            writer.send(np.ascontiguousarray(frame, dtype=np.uint8))
+            count += 1
+        writer.close()
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(temp, 0o666 & ~umask)
+        os.replace(temp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(temp)
+        raise
+    return count
+
+
+def probe(path: Path) -> dict:
+    """Frame count, frame rate, size and whether there is audio, as ffmpeg reads them."""
+    import imageio_ffmpeg
+
+    reader = imageio_ffmpeg.read_frames(str(path))
+    meta = next(reader)
+    frames = sum(1 for _ in reader)
+    return {"frames": frames, "fps": meta.get("fps"), "size": meta.get("size"),
+            "audio": bool(meta.get("audio_codec"))}

@@ -1,0 +1,254 @@
+"""Animation: AU scripts and their formats, dynamics, smoothing, in-betweening, video, glTF."""
+
+import json
+import wave
+
+import numpy as np
+import pytest
+
+from structface.animate.animation import animate
+from structface.animate.script import AUEvent, AUScript, load_script, parse_script
+from structface.animate.timeline import (frame_times, inbetween, smooth_points, smoothing_weights,
+                                         solve_keyframes)
+from structface.cli import EXIT_INPUT, main
+from structface.errors import StructfaceError
+from structface.geometry.faces import get_face
+
+SCRIPT = {
+    "format": "structface-script/1", "duration": 3.0, "seed": 7,
+    "events": [
+        {"au": 12, "side": None, "intensity": 0.8, "start": 0.3, "apex": 0.8, "release": 2.0,
+         "end": 2.6, "source": "user"},
+        {"au": 6, "side": None, "intensity": 0.5, "start": 0.4, "apex": 0.9, "release": 1.9,
+         "end": 2.5, "source": "user"},
+        {"au": 1, "side": "L", "keyframes": [[0.0, 0.0], [1.2, 0.6], [1.6, 0.0]], "source": "rule"},
+        {"au": 45, "side": None, "intensity": 1.0, "start": 1.0, "apex": 1.08, "release": 1.12,
+         "end": 1.3, "source": "user"},
+        {"au": 26, "side": None, "intensity": 0.6, "start": 2.0, "apex": 2.3, "release": 2.6,
+         "end": 2.9, "source": "user"},
+    ],
+}
+
+
+@pytest.fixture
+def script_file(tmp_path):
+    path = tmp_path / "script.json"
+    path.write_text(json.dumps(SCRIPT, indent=1))
+    return path
+
+
+@pytest.fixture(scope="module")
+def small_face(model):
+    return get_face("head-1200", model)[0]
+
+
+def test_envelopes_and_channels(model):
+    script = parse_script(json.dumps(SCRIPT), model.aus, source="s")
+    values = script.values(np.array([0.0, 0.3, 0.8, 1.5, 2.6, 3.0]))
+    assert np.allclose(values[(12, None)], [0, 0, 0.8, 0.8, 0, 0])
+    assert values[(1, "L")][4] == 0 and 0 < values[(1, "L")][3] < 0.6
+    terms = script.terms_at(1.5)
+    assert {(t.au, t.side) for t in terms} >= {(12, None), (6, None), (1, "L")}
+
+
+def test_script_json_round_trip(model):
+    script = parse_script(json.dumps(SCRIPT), model.aus, source="s")
+    again = parse_script(json.dumps(script.to_json()), model.aus, source="again")
+    assert again == script
+    assert again.seed == 7 and again.events[2].source == "rule"
+
+
+@pytest.mark.parametrize("change,fragment", [
+    (lambda e: e.update(au=99), "AU99"),
+    (lambda e: e.update(start=float("nan")), "time in seconds"),
+    (lambda e: e.update(apex=0.1), "start <= apex"),
+    (lambda e: e.update(intensity=1.5), "from 0 to 1"),
+    (lambda e: e.update(side="X"), "side"),
+    (lambda e: e.update(colour="red"), "unknown key"),
+    (lambda e: e.pop("end"), "needs end"),
+])
+def test_bad_events_name_their_line(model, change, fragment):
+    data = json.loads(json.dumps(SCRIPT))
+    change(data["events"][1])
+    text = json.dumps(data, indent=1)
+    with pytest.raises(StructfaceError) as info:
+        parse_script(text, model.aus, source="s.json")
+    assert fragment in str(info.value)
+    line = info.value.line
+    assert line is not None and '"au": ' in "\n".join(text.splitlines()[line - 1:line + 1])
+
+
+def test_unsorted_keyframes_are_refused(model):
+    data = json.loads(json.dumps(SCRIPT))
+    data["events"][2]["keyframes"] = [[1.0, 0.2], [0.5, 0.3]]
+    with pytest.raises(StructfaceError, match="must increase"):
+        parse_script(json.dumps(data), model.aus, source="s")
+
+
+def test_openface_csv_round_trip(tmp_path, model):
+    from structface.exchange.openface import write_openface
+    script = parse_script(json.dumps(SCRIPT), model.aus, source="s")
+    times = frame_times(script.duration, 30)
+    write_openface(tmp_path / "au.csv", times, script.values(times))
+    header = (tmp_path / "au.csv").read_text().splitlines()[0].split(",")
+    assert header[:5] == ["frame", "face_id", "timestamp", "confidence", "success"]
+    assert "AU12_r" in header and "AU45_c" in header
+    back = load_script(tmp_path / "au.csv", model.aus)
+    curves = back.values(times)
+    assert np.allclose(curves[(12, None)], script.values(times)[(12, None)], atol=0.01)
+
+
+def test_bml_face_facs(tmp_path, model):
+    (tmp_path / "b.xml").write_text(
+        '<bml id="b1" xmlns="http://www.bml-initiative.org/bml/bml-1.0">'
+        '<faceFacs id="f1" au="12" side="LEFT" amount="0.6" start="0.2" attackPeak="0.6" '
+        'relax="1.8" end="2.4"/><faceFacs id="f2" au="1" start="0" end="1"/></bml>')
+    script = load_script(tmp_path / "b.xml", model.aus)
+    assert [(e.au, e.side, e.intensity) for e in script.events] == [(12, "L", 0.6), (1, None, 1.0)]
+    assert script.events[0].apex == 0.6 and script.events[0].source == "bml:f1"
+    (tmp_path / "bad.xml").write_text("<bml><faceFacs au='12' end='x'/></bml>")
+    with pytest.raises(StructfaceError, match="must be a number"):
+        load_script(tmp_path / "bad.xml", model.aus)
+
+
+def test_muscles_do_not_jump(model):
+    from structface.api import face_frame
+    homes, pivots = face_frame(model)
+    step = AUScript((AUEvent(12, None, "t", 1.0, 1.0, 1.0, 2.0, 2.0),), 3.0)
+    keys = solve_keyframes(step, model, homes, pivots, step=0.05)
+    corner = keys.states[0].index("left-lip-corner")
+    up = np.array([s.displacement[corner][1] for s in keys.states])
+    target = up.max()
+    at = lambda t: up[np.argmin(np.abs(keys.times - t))]
+    # the commanded step is sampled by keyframes 50 ms apart; the muscle lags behind it
+    assert at(1.0) < 0.5 * target
+    assert at(1.5) > 0.95 * target         # but it has after many time constants
+    region = model.regions.regions["left-lip-corner"]
+    assert region.relax_ms > region.contract_ms
+    rise = at(1.05) / target
+    fall = 1 - at(2.05) / target
+    assert fall < rise                     # relaxing is slower than contracting
+
+
+def test_in_betweening_passes_through_keyframes_and_stays_in_their_hull():
+    rng = np.random.default_rng(3)
+    times = np.sort(rng.uniform(0, 3, 9))
+    times[0], times[-1] = 0.0, 3.0
+    keyed = rng.normal(size=(9, 50, 3)).cumsum(axis=0)
+    frames = inbetween(times, keyed, times)
+    assert np.allclose(frames, keyed)
+    dense = inbetween(times, keyed, np.linspace(0, 3, 301))
+    low, high = keyed.min(axis=0), keyed.max(axis=0)
+    assert np.all(dense >= low - 1e-9) and np.all(dense <= high + 1e-9)
+
+
+def test_smoothing_keeps_points_in_their_keyframe_hull():
+    rng = np.random.default_rng(5)
+    k, n, r = 12, 40, 6
+    times = np.linspace(0, 2, k)
+    centroids = rng.normal(size=(k, r, 3)).cumsum(axis=0)
+    weights = smoothing_weights(times, centroids, np.array([0, 0, 1, 1, 2, 2]))
+    assert np.all(weights >= 0) and np.all(weights <= 0.5)
+    assert np.all(weights[0] == 0) and np.all(weights[-1] == 0)
+    points = rng.normal(size=(k, n, 3))
+    smoothed = smooth_points(points, weights, rng.integers(0, 3, n))
+    assert np.allclose(smoothed[[0, -1]], points[[0, -1]])
+    # each smoothed point is a convex combination of three consecutive keyframe positions
+    for i in range(1, k - 1):
+        lo = np.minimum(np.minimum(points[i - 1], points[i]), points[i + 1])
+        hi = np.maximum(np.maximum(points[i - 1], points[i]), points[i + 1])
+        assert np.all(smoothed[i] >= lo - 1e-12) and np.all(smoothed[i] <= hi + 1e-12)
+
+
+def test_an_animation_has_duration_times_fps_frames(model, small_face):
+    script = parse_script(json.dumps(SCRIPT), model.aus, source="s")
+    for fps in (10, 24):
+        anim = animate(script, model=model, face=small_face, fps=fps)
+        assert anim.frames == 3 * fps
+        assert anim.vertices.shape == (3 * fps, small_face.mesh.points, 3)
+        assert np.all(np.isfinite(anim.vertices))
+    # frames at keyframe times are the (smoothed) keyframes
+    keys = anim.keyframes.times
+    assert np.allclose(animate(script, model=model, face=small_face, fps=20).vertices[0],
+                       anim.keyed_vertices[0])
+    assert len(keys) > 20
+
+
+def _run(capsys, *args):
+    code = main(list(args))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def _wav(path, seconds=3.0, rate=16000):
+    t = np.arange(int(seconds * rate)) / rate
+    samples = (0.3 * np.sin(2 * np.pi * 220 * t) * 32767).astype("<i2")
+    with wave.open(str(path), "wb") as out:
+        out.setnchannels(1)
+        out.setsampwidth(2)
+        out.setframerate(rate)
+        out.writeframes(samples.tobytes())
+
+
+def test_animate_to_mp4_with_sound(tmp_path, capsys, script_file):
+    from structface.exchange.video import probe
+    _wav(tmp_path / "tone.wav")
+    out = tmp_path / "a.mp4"
+    code, _, err = _run(capsys, "animate", str(script_file), "-o", str(out), "--fps", "10",
+                        "--face", "head-400", "--size", "96x96", "--audio",
+                        str(tmp_path / "tone.wav"), "-q")
+    assert code == 0, err
+    info = probe(out)
+    assert info["frames"] == 30 and info["size"] == (96, 96) and info["audio"]
+
+
+def test_animate_to_glb_with_its_animation(tmp_path, capsys, script_file, model):
+    import pygltflib
+    out = tmp_path / "a.glb"
+    code, _, err = _run(capsys, "animate", str(script_file), "-o", str(out), "--fps", "8",
+                        "--face", "head-400", "-q")
+    assert code == 0, err
+    gltf = pygltflib.GLTF2().load(str(out))
+    [mesh] = gltf.meshes
+    assert len(mesh.primitives[0].targets) == 24
+    [animation] = gltf.animations
+    assert animation.channels[0].target.path == "weights"
+    times = gltf.accessors[animation.samplers[0].input]
+    assert times.count == 24 and times.max[0] == pytest.approx(23 / 8)
+    import trimesh
+    scene = trimesh.load(str(out))
+    assert len(next(iter(scene.geometry.values())).vertices) == get_face("head-400", model)[0].mesh.points
+
+
+def test_animate_to_an_obj_sequence(tmp_path, capsys, script_file):
+    from structface.exchange.meshio import read_mesh
+    out = tmp_path / "frames"
+    code, _, err = _run(capsys, "animate", str(script_file), "-o", str(out), "--fps", "5",
+                        "--face", "head-400", "-q")
+    assert code == 0, err
+    files = sorted(out.iterdir())
+    assert len(files) == 15 and files[0].name == "frame_00000.obj"
+    first, _ = read_mesh(files[0])
+    middle, _ = read_mesh(files[7])
+    assert first.shape == middle.shape and not np.allclose(first, middle)
+
+
+def test_animate_csv_and_json(tmp_path, capsys, script_file, model):
+    code, _, _ = _run(capsys, "animate", str(script_file), "-o", str(tmp_path / "c.csv"), "-q")
+    assert code == 0 and len((tmp_path / "c.csv").read_text().splitlines()) == 91
+    code, _, _ = _run(capsys, "animate", str(script_file), "-o", str(tmp_path / "s.json"), "-q")
+    again = load_script(tmp_path / "s.json", model.aus)
+    assert again == load_script(script_file, model.aus)
+
+
+@pytest.mark.parametrize("args,fragment", [
+    (["-o", "x.avi"], "new or empty"),
+    (["-o", "x.mp4", "--fps", "0"], "--fps"),
+    (["-o", "x.mp4", "--audio", "missing.wav"], "audio file not found"),
+])
+def test_animate_refuses_bad_options(tmp_path, capsys, monkeypatch, script_file, args, fragment):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "x.avi").write_text("not a folder")
+    code, _, err = _run(capsys, "animate", str(script_file), *args, "--face", "head-400", "-q")
+    assert code == EXIT_INPUT and fragment in err and "Traceback" not in err
+    assert not (tmp_path / "x.mp4").exists()
