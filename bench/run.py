@@ -5,6 +5,9 @@ Measured here (this grows issue by issue):
            skin stretching alone; `scaling_slope` is how the cost *per point* changes per
            doubling of points above 5,000 (1.0 = exactly linear; 1.2 = 20% dearer per point).
   render   frames per second of the default renderer at 512x512 and 1024x1024, per face.
+  animate  per face: frames per second of a 3-second script turned into frames (keyframe solves,
+           region dynamics, skin stretching, smoothing, in-betweening), without rendering; and
+           of the whole MP4 at 512x512.
 Each figure is the median of several runs, with min and max, on this machine.
 """
 
@@ -77,6 +80,37 @@ def bench_render(model, faces, sizes, repeats):
     return rows
 
 
+def bench_animate(model, faces, repeats):
+    import tempfile
+
+    from structface.animate.animation import animate
+    from structface.animate.animation import frame_scene
+    from structface.animate.script import load_script
+    from structface.exchange.video import write_mp4
+    from structface.render import get_renderer
+
+    script = load_script(Path(__file__).resolve().parents[1] / "examples" / "smile-and-blink.json",
+                         model.aus)
+    rows = []
+    for name in faces:
+        face, _ = get_face(name, model)
+        t = timed(lambda: animate(script, model=model, face=face, fps=30), max(1, repeats // 3))
+        frames = int(round(script.duration * 30))
+        anim = animate(script, model=model, face=face, fps=30)
+        renderer = get_renderer()
+        settings = RenderSettings(width=512, height=512)
+        with tempfile.TemporaryDirectory() as folder:
+            start = time.perf_counter()
+            write_mp4(Path(folder) / "a.mp4",
+                      (renderer.render(frame_scene(anim, i), settings) for i in range(frames)),
+                      (512, 512), 30)
+            video = time.perf_counter() - start
+        rows.append({"face": name, "points": face.mesh.points, "frames": frames,
+                     "frames_fps": frames / (t["median_ms"] / 1000), **t,
+                     "mp4_512_seconds": video, "mp4_512_fps": frames / video})
+    return rows
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true", help="print the report as JSON")
@@ -89,8 +123,11 @@ def main(argv=None):
     skin = bench_skin(model, faces, repeats)
     render = bench_render(model, [f for f in faces if f in ("head-5000", "head-30000")],
                           (512, 1024), repeats)
+    animation = bench_animate(model, [f for f in faces if f in ("head-5000", "head-30000")],
+                              repeats)
     report = {"machine": platform.processor() or platform.machine(), "expression": EXPRESSION,
-              "skin": skin, "scaling_slope": slope(skin), "render": render}
+              "skin": skin, "scaling_slope": slope(skin), "render": render,
+              "animate": animation}
     if args.json:
         print(json.dumps(report, indent=1))
         return
@@ -103,6 +140,9 @@ def main(argv=None):
     for r in render:
         print(f"render {r['face']:<12} {r['size']}x{r['size']}: {r['fps']:6.1f} fps "
               f"({r['min_ms']:.1f}-{r['max_ms']:.1f} ms)")
+    for r in animation:
+        print(f"animate {r['face']:<11} {r['frames']} frames: {r['frames_fps']:6.1f} frames/s "
+              f"without rendering; MP4 512x512 {r['mp4_512_fps']:.1f} frames/s")
 
 
 if __name__ == "__main__":
