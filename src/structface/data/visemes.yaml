@@ -1,0 +1,96 @@
+# structface visemes: lip shapes per phoneme cluster, as AU targets, for the speech layer.
+#
+# Clusters follow the speechreading groups of Jeffers & Barley (1971) as ranked by how much context
+# deforms them (FACS_REFERENCE.md 6.2; Pelachaud 1991): rank 1 (f v) is the least deformable,
+# rank 6 (tongue and throat sounds) takes its lips from the neighbouring vowel. AU recipes are
+# FACS_REFERENCE.md 6.3 (design values), intensities 0-1 at normal speech rate.
+# `espeak` lists espeak-ng mnemonics (stress marks removed); `arpabet` the CMU/MFA symbols
+# (stress digits removed).
+format: structface-visemes/1
+
+rate:                  # how speech rate scales the lip and jaw AUs (FACS_REFERENCE.md 6.3)
+  slow:   {lips: 1.0, jaw: 1.0}
+  normal: {lips: 0.9, jaw: 0.85}
+  fast:   {lips: 0.7, jaw: 0.6}
+
+visual_lead_s: 0.04    # the mouth moves a little ahead of the sound (ITU-R BT.1359 window)
+closure_search_s: 0.16 # how far before a stop's burst to look for its closure silence
+deformable_rank: 6     # clusters at this rank take rounding and spreading from the next vowel
+
+clusters:
+  silence:
+    rank: 0
+    aus: {}
+    espeak: ["_", "_:", "_!", "||", "|", "_^_"]
+    arpabet: ["sil", "sp", "spn", ""]
+  labiodental:
+    rank: 1
+    aus: {28B: 0.45, 10: 0.15, 26: 0.1}
+    espeak: [f, v]
+    arpabet: [F, V]
+  bilabial:
+    rank: 2
+    closure: true
+    aus: {24: 0.45}
+    espeak: [p, b, m]
+    arpabet: [P, B, M, EM]
+  dental:
+    rank: 3
+    aus: {25: 0.6, 26: 0.2, 19: 0.15}
+    espeak: [T, D]
+    arpabet: [TH, DH]
+  rounded-consonant:
+    rank: 4
+    aus: {18: 0.45, 22: 0.3, 25: 0.4, 26: 0.08}
+    espeak: [w, r, "r-", "w#"]
+    arpabet: [W, R]
+  postalveolar:
+    rank: 5
+    aus: {22: 0.45, 25: 0.5, 26: 0.1, 18: 0.1}
+    espeak: [S, Z, tS, dZ]
+    arpabet: [SH, ZH, CH, JH]
+  sibilant:
+    rank: 6
+    aus: {25: 0.5, 26: 0.08, 20: 0.15}
+    espeak: [s, z]
+    arpabet: [S, Z]
+  alveolar:
+    rank: 6
+    aus: {25: 0.5, 26: 0.25}
+    espeak: [t, d, n, l, "t#", "d#", "l/", "n-"]
+    arpabet: [T, D, N, L, EL, EN, DX, NX]
+  velar:
+    rank: 6
+    aus: {25: 0.5, 26: 0.3}
+    espeak: [k, g, N, h, j, "x", "?"]
+    arpabet: [K, G, NG, HH, Y]
+  open-vowel:
+    rank: 7
+    aus: {25: 0.8, 26: 0.7}
+    espeak: [a, "a#", "A:", "A@", aI, aU, "aI@", "aU@", "V"]
+    arpabet: [AA, AY, AW, AH]
+  front-vowel:
+    rank: 7
+    aus: {25: 0.7, 26: 0.45, 20: 0.15}
+    espeak: [e, "e@", eI, E, "E2", "a2"]
+    arpabet: [AE, EH, EY]
+  close-front-vowel:
+    rank: 7
+    aus: {25: 0.6, 26: 0.15, 20: 0.35}
+    espeak: [i, "i:", I, "I#", "I2", "i@", "i@3"]
+    arpabet: [IY, IH]
+  back-rounded-vowel:
+    rank: 7
+    aus: {25: 0.7, 26: 0.5, 22: 0.4}
+    espeak: ["0", O, "O:", "O@", OI, "o@"]
+    arpabet: [AO, OY]
+  rounded-vowel:
+    rank: 7
+    aus: {18: 0.6, 22: 0.45, 25: 0.5, 26: 0.12}
+    espeak: ["u:", U, "U@", "@U", "oU", "u@"]
+    arpabet: [UW, UH, OW]
+  central-vowel:
+    rank: 7
+    aus: {22: 0.15, 25: 0.55, 26: 0.25}
+    espeak: ["@", "3", "3:", "@L", "@2", "@5", "a#"]
+    arpabet: [AX, ER, AXR, IX, UX]

@@ -1,0 +1,153 @@
+"""Text to speech with espeak-ng (the library espeakng-loader ships), with its phoneme and word
+events at exact sample positions.
+
+espeak keeps global state, so one synthesis runs at a time in a process (a lock serialises them).
+"""
+
+from __future__ import annotations
+
+import ctypes
+import re
+import threading
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+
+from structface.errors import StructfaceError
+from structface.speech.utterance import Phone, Word
+
+AUDIO_OUTPUT_SYNCHRONOUS = 2
+INITIALIZE_PHONEME_EVENTS = 0x0001
+INITIALIZE_DONT_EXIT = 0x8000
+EVENT_WORD, EVENT_SENTENCE, EVENT_END, EVENT_PHONEME, EVENT_SAMPLERATE = 1, 2, 5, 7, 8
+RATE, PITCH, RANGE = 1, 3, 4
+POS_CHARACTER, CHARS_UTF8 = 1, 1
+RATES = {"slow": 120, "normal": 165, "fast": 230}
+_LOCK = threading.Lock()
+
+
+class _Id(ctypes.Union):
+    _fields_ = [("number", ctypes.c_int), ("name", ctypes.c_char_p), ("string", ctypes.c_char * 8)]
+
+
+class _Event(ctypes.Structure):
+    _fields_ = [("type", ctypes.c_int), ("unique_identifier", ctypes.c_uint),
+                ("text_position", ctypes.c_int), ("length", ctypes.c_int),
+                ("audio_position", ctypes.c_int), ("sample", ctypes.c_int),
+                ("user_data", ctypes.c_void_p), ("id", _Id)]
+
+
+_CALLBACK = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.POINTER(ctypes.c_short), ctypes.c_int,
+                             ctypes.POINTER(_Event))
+
+
+@lru_cache(maxsize=1)
+def _library():
+    try:
+        import espeakng_loader
+    except ImportError:  # pragma: no cover - a dependency
+        raise StructfaceError("speech synthesis needs the espeakng-loader package") from None
+    lib = ctypes.CDLL(espeakng_loader.get_library_path())
+    data = Path(espeakng_loader.get_data_path())
+    lib.espeak_Initialize.restype = ctypes.c_int
+    lib.espeak_Initialize.argtypes = [ctypes.c_int, ctypes.c_int, ctypes.c_char_p, ctypes.c_int]
+    rate = lib.espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, str(data.parent).encode(),
+                                 INITIALIZE_PHONEME_EVENTS | INITIALIZE_DONT_EXIT)
+    if rate <= 0:
+        raise StructfaceError("espeak-ng could not start (its data was not found)")
+    lib.espeak_SetVoiceByName.argtypes = [ctypes.c_char_p]
+    lib.espeak_SetParameter.argtypes = [ctypes.c_int, ctypes.c_int, ctypes.c_int]
+    lib.espeak_Synth.argtypes = [ctypes.c_void_p, ctypes.c_size_t, ctypes.c_uint, ctypes.c_int,
+                                 ctypes.c_uint, ctypes.c_uint, ctypes.POINTER(ctypes.c_uint),
+                                 ctypes.c_void_p]
+    lib.espeak_SetSynthCallback.argtypes = [_CALLBACK]
+    return lib, rate
+
+
+def synthesise(text: str, *, voice: str = "en-us", rate: int | str = "normal", pitch: int = 50,
+               pitch_range: int = 50) -> tuple[np.ndarray, int, list[tuple[int, str, int, int]]]:
+    """Audio (int16), its sample rate and the events: (sample, kind, text_position, length) for
+    words, (sample, 'phoneme:<mnemonic>', 0, 0) for phonemes."""
+    if not isinstance(text, str) or not text.strip():
+        raise StructfaceError("there is no text to say", value=text)
+    words_per_minute = RATES.get(rate, rate) if isinstance(rate, str) else rate
+    if not isinstance(words_per_minute, int) or not 60 <= words_per_minute <= 450:
+        raise StructfaceError("rate is slow, normal, fast or 60-450 words per minute", value=rate)
+    for name, value in (("pitch", pitch), ("range", pitch_range)):
+        if not isinstance(value, int) or not 0 <= value <= 100:
+            raise StructfaceError(f"{name} must be 0-100", value=value)
+    lib, sample_rate = _library()
+    chunks: list[np.ndarray] = []
+    events: list[tuple[int, str, int, int]] = []
+
+    def callback(wav, count, event_ptr):
+        if count > 0:
+            chunks.append(np.ctypeslib.as_array(wav, shape=(count,)).copy())
+        i = 0
+        while event_ptr[i].type != 0:
+            e = event_ptr[i]
+            if e.type == EVENT_WORD:
+                events.append((e.sample, "word", e.text_position, e.length))
+            elif e.type == EVENT_PHONEME:
+                raw = bytes(e.id.string).split(b"\0", 1)[0].decode("ascii", "replace")
+                events.append((e.sample, "phoneme:" + raw, 0, 0))
+            elif e.type == EVENT_END:
+                events.append((e.sample, "end", 0, 0))
+            i += 1
+        return 0
+
+    keep = _CALLBACK(callback)
+    data = text.encode("utf-8") + b"\0"
+    with _LOCK:
+        lib.espeak_SetSynthCallback(keep)
+        if lib.espeak_SetVoiceByName(voice.encode()) != 0:
+            raise StructfaceError("espeak-ng has no such voice", value=voice)
+        lib.espeak_SetParameter(RATE, words_per_minute, 0)
+        lib.espeak_SetParameter(PITCH, pitch, 0)
+        lib.espeak_SetParameter(RANGE, pitch_range, 0)
+        buffer = ctypes.create_string_buffer(data)
+        lib.espeak_Synth(buffer, len(data), 0, POS_CHARACTER, 0, CHARS_UTF8, None, None)
+        lib.espeak_Synchronize()
+    audio = np.concatenate(chunks) if chunks else np.zeros(0, dtype=np.int16)
+    return audio.astype(np.int16), sample_rate, sorted(events, key=lambda e: e[0])
+
+
+STRESS = {"'": 1, ",": 2}
+_WORD_CHARS = re.compile(r"[\w'-]+", re.UNICODE)
+
+
+def phones_and_words(text: str, audio: np.ndarray, rate: int, events) -> tuple[list, list]:
+    """espeak's events as Phone and Word values (times in seconds)."""
+    duration = len(audio) / rate
+    words: list[Word] = []
+    word_starts = [(s, pos, length) for s, kind, pos, length in events if kind == "word"]
+    phone_events = [(s, kind[len("phoneme:"):]) for s, kind, _, _ in events
+                    if kind.startswith("phoneme:")]
+    spans = []
+    for i, (sample, pos, length) in enumerate(word_starts):
+        start = sample / rate
+        end = word_starts[i + 1][0] / rate if i + 1 < len(word_starts) else duration
+        chunk = text[max(pos - 1, 0):max(pos - 1, 0) + length]
+        tail = text[max(pos - 1, 0) + length:max(pos - 1, 0) + length + 2]
+        mark = next((c for c in tail if c in ",.?!;:"), "")
+        spans.append((start, end, chunk.strip(), mark))
+    phones: list[Phone] = []
+    for i, (sample, raw) in enumerate(phone_events):
+        symbol = raw.lstrip("',")
+        stress = STRESS.get(raw[:1], 0)
+        start = sample / rate
+        end = phone_events[i + 1][0] / rate if i + 1 < len(phone_events) else duration
+        if not symbol or end <= start:
+            continue
+        phones.append(Phone(symbol, start, end, stress))
+    for start, end, chunk, mark in spans:
+        words.append(Word(chunk or "?", start, end, False, mark))
+    # a phone belongs to the word whose span holds its start; pauses belong to none
+    labelled = []
+    for p in phones:
+        index = next((j for j, w in enumerate(words) if w.start - 1e-4 <= p.start < w.end), -1)
+        if p.symbol in ("_", "_:", "_!", "||", "|"):
+            index = -1
+        labelled.append(Phone(p.symbol, p.start, p.end, p.stress, index))
+    return labelled, words

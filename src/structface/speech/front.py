@@ -1,0 +1,72 @@
+"""Front ends: text through espeak-ng, or a recording with its TextGrid; both give an Utterance
+with its intonation read from the audio."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from structface.speech import intonation
+from structface.speech.utterance import Utterance, Word
+
+
+def _finish(phones, words, audio, rate, speech_rate) -> Utterance:
+    f0_times, f0 = intonation.f0_track(audio, rate)
+    accented = intonation.accents(phones, words, f0_times, f0)
+    words = tuple(Word(w.text, w.start, w.end, i in accented, w.punctuation)
+                  for i, w in enumerate(words))
+    duration = len(audio) / rate
+    speech = [(w.start, w.end) for w in words]
+    first = min((s for s, _ in speech), default=0.0)
+    last = max((e for _, e in speech), default=duration)
+    def inside_a_word(a, b):          # a stop's closure silence, not a pause
+        return any(w.start + 0.03 < (a + b) / 2 < w.end - 0.03 for w in words)
+
+    found = [p for p in intonation.silences(audio, rate)
+             if p[1] > first + 0.02 and p[0] < last and not inside_a_word(*p)]
+    for p in phones:                      # espeak's and MFA's explicit pauses
+        if p.word < 0 and p.end - p.start >= intonation.PAUSE_S:
+            found.append((p.start, p.end))
+    pauses = []
+    for a, b in sorted(found):
+        if pauses and a <= pauses[-1][1] + 0.02:
+            pauses[-1] = (pauses[-1][0], max(pauses[-1][1], b))
+        else:
+            pauses.append((a, b))
+    pauses = [(round(a, 3), round(b, 3)) for a, b in pauses]
+    tone = intonation.boundary_tone(f0_times, f0, last)
+    return Utterance(tuple(phones), words, duration, audio, rate, f0_times, f0, tuple(pauses),
+                     tone, speech_rate)
+
+
+def from_text(text: str, *, rate: str | int = "normal", pitch: int = 50, pitch_range: int = 50,
+              voice: str = "en-us") -> Utterance:
+    from structface.speech.espeak import phones_and_words, synthesise
+
+    audio, sample_rate, events = synthesise(text, voice=voice, rate=rate, pitch=pitch,
+                                            pitch_range=pitch_range)
+    phones, words = phones_and_words(text, audio, sample_rate, events)
+    label = rate if isinstance(rate, str) else ("slow" if rate < 140 else
+                                                 "fast" if rate > 200 else "normal")
+    return _finish(phones, words, audio, sample_rate, label)
+
+
+def from_recording(wav: Path, textgrid: Path, *, rate: str = "normal") -> Utterance:
+    from structface.speech.textgrid import read_textgrid, read_wav
+
+    audio, sample_rate = read_wav(wav)
+    phones, words = read_textgrid(textgrid, len(audio) / sample_rate)
+    return _finish(phones, words, audio, sample_rate, rate)
+
+
+def write_wav(path: Path, utterance: Utterance) -> None:
+    import wave
+
+    from structface.exchange.atomic import atomic_output
+    with atomic_output(Path(path)) as handle:
+        with wave.open(handle, "wb") as out:
+            out.setnchannels(1)
+            out.setsampwidth(2)
+            out.setframerate(utterance.rate)
+            out.writeframes(np.asarray(utterance.audio, dtype="<i2").tobytes())

@@ -1,0 +1,71 @@
+"""Recorded speech: a WAV plus a Praat TextGrid with words and phones tiers (as the Montreal
+Forced Aligner writes them; phones in ARPAbet with stress digits)."""
+
+from __future__ import annotations
+
+import re
+import wave
+from pathlib import Path
+
+import numpy as np
+
+from structface.errors import StructfaceError
+from structface.speech.utterance import Phone, Word
+
+TOLERANCE_S = 0.05
+
+
+def read_wav(path: Path) -> tuple[np.ndarray, int]:
+    """16-bit PCM WAV (mono, or the mean of its channels)."""
+    path = Path(path)
+    if not path.is_file():
+        raise StructfaceError("audio file not found", source=str(path))
+    try:
+        with wave.open(str(path), "rb") as handle:
+            channels, width, rate = handle.getnchannels(), handle.getsampwidth(), handle.getframerate()
+            frames = handle.readframes(handle.getnframes())
+    except (wave.Error, EOFError) as exc:
+        raise StructfaceError(f"unsupported audio (a PCM WAV is needed): {exc}",
+                              source=str(path)) from None
+    if width != 2:
+        raise StructfaceError(f"unsupported audio: {8 * width}-bit samples (16-bit PCM needed)",
+                              source=str(path))
+    audio = np.frombuffer(frames, dtype="<i2").reshape(-1, channels).mean(axis=1)
+    if len(audio) < rate * 0.1:
+        raise StructfaceError("the audio is shorter than 0.1 s", source=str(path))
+    return audio.astype(np.int16), rate
+
+
+def read_textgrid(path: Path, duration: float) -> tuple[list[Phone], list[Word]]:
+    from praatio import textgrid
+
+    path = Path(path)
+    if not path.is_file():
+        raise StructfaceError("TextGrid not found", source=str(path))
+    try:
+        grid = textgrid.openTextgrid(str(path), includeEmptyIntervals=False)
+    except Exception as exc:  # praatio raises several kinds for malformed files
+        raise StructfaceError(f"cannot read the TextGrid: {exc}", source=str(path)) from None
+    names = {n.lower(): n for n in grid.tierNames}
+    words_name = next((names[n] for n in ("words", "word") if n in names), None)
+    phones_name = next((names[n] for n in ("phones", "phone", "phonemes") if n in names), None)
+    if words_name is None or phones_name is None:
+        raise StructfaceError("the TextGrid needs a `words` and a `phones` tier",
+                              source=str(path), value=list(grid.tierNames))
+    if grid.maxTimestamp > duration + TOLERANCE_S:
+        raise StructfaceError(f"the TextGrid runs to {grid.maxTimestamp:.2f} s but the audio "
+                              f"lasts {duration:.2f} s", source=str(path))
+    words = [Word(label, float(start), float(end), False, "")
+             for start, end, label in grid.getTier(words_name).entries if label.strip()]
+    phones = []
+    for start, end, label in grid.getTier(phones_name).entries:
+        label = label.strip()
+        if not label or end <= start:
+            continue
+        stress = int(label[-1]) if label[-1].isdigit() else 0
+        symbol = re.sub(r"\d", "", label).upper()
+        word = next((i for i, w in enumerate(words) if w.start - 1e-3 <= start < w.end), -1)
+        phones.append(Phone(symbol, float(start), float(end), {1: 1, 2: 2}.get(stress, 0), word))
+    if not phones:
+        raise StructfaceError("the phones tier is empty", source=str(path))
+    return phones, words
