@@ -352,6 +352,92 @@ def _write_frames(animation, output: Path, fmt: str, settings, frame, quiet: boo
         raise
 
 
+SAY_SUFFIXES = (".mp4", ".glb", ".json", ".wav")
+
+
+@app.command()
+def say(
+    text: Optional[str] = typer.Argument(None, help="What to say (or use --audio)."),
+    output: Path = typer.Option(..., "-o", "--output", help="out.mp4 (video with the speech), "
+                                "out.glb, out.json (the AU script) or out.wav (the speech)."),
+    emotion: str = typer.Option("neutral", "--emotion", help="neutral, happiness, sadness, fear, "
+                                "anger, surprise or disgust."),
+    rate: str = typer.Option("normal", "--rate", help="slow, normal or fast."),
+    audio: Optional[Path] = typer.Option(None, "--audio", help="A recording (16-bit PCM WAV).",
+                                         dir_okay=False),
+    textgrid: Optional[Path] = typer.Option(None, "--textgrid", help="Its Praat TextGrid with "
+                                            "words and phones tiers.", dir_okay=False),
+    transcript: Optional[str] = typer.Option(None, "--transcript", help="Its transcript."),
+    script_out: Optional[Path] = typer.Option(None, "--script-out", help="Also write the AU "
+                                              "script (JSON).", dir_okay=False),
+    seed: int = typer.Option(0, "--seed", help="Seed for blinks and head motion."),
+    fps: float = typer.Option(30.0, "--fps"),
+    face: Optional[str] = FaceOpt,
+    face_landmarks: Optional[Path] = FaceLandmarksOpt,
+    view: str = typer.Option("front", "--view"),
+    size: str = typer.Option("512x512", "--size"),
+    background: str = typer.Option("eef0f2", "--background"),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
+):
+    """Say an utterance with an emotion: speech, a timed AU script from the behaviour rules, and
+    the talking face with the sound in sync.
+
+    Examples:
+
+      structface say "Julia prefers popcorn." --emotion happiness --rate slow -o julia.mp4
+
+      structface say --audio x.wav --textgrid x.TextGrid -o x.mp4 --script-out x.json
+    """
+    import tempfile
+
+    from structface.exchange.atomic import atomic_output, check_writable
+    from structface.render import RenderSettings
+    from structface.speech.front import write_wav
+    from structface.speech.say import say as run_say
+
+    check_writable(output, SAY_SUFFIXES)
+    if script_out is not None:
+        check_writable(script_out, (".json",))
+    if not (0 < fps <= 240):
+        raise StructfaceError("--fps must be above 0 and at most 240", value=fps)
+    settings = None
+    if output.suffix.lower() == ".mp4":
+        width, height = _size(size)
+        settings = RenderSettings(width=width, height=height, view=view,
+                                  background=_background(background)).checked()
+    model = _model(None, None, None, None, None)
+    utterance, script = run_say(text=text, audio=audio, textgrid=textgrid, transcript=transcript,
+                                emotion=emotion, rate=rate, seed=seed,
+                                audio_name=str(audio) if audio else None)
+    suffix = output.suffix.lower()
+    if script_out is not None:
+        with atomic_output(script_out, "w") as handle:
+            handle.write(json.dumps(script.to_json(), indent=1) + "\n")
+    if suffix == ".json":
+        with atomic_output(output, "w") as handle:
+            handle.write(json.dumps(script.to_json(), indent=1) + "\n")
+    elif suffix == ".wav":
+        write_wav(output, utterance)
+    else:
+        from structface.animate.animation import animate as run_animation
+        from structface.geometry.faces import get_face
+        the_face, frame = get_face(face, model, face_landmarks)
+        animation = run_animation(script, model=model, face=the_face, fps=fps)
+        if suffix == ".glb":
+            from structface.exchange.gltf import write_glb
+            write_glb(output, the_face.mesh.vertices, the_face.mesh.triangles,
+                      the_face.mesh.colors, animation.vertices, animation.times)
+        else:
+            from structface.exchange.video import write_mp4
+            with tempfile.TemporaryDirectory() as folder:
+                sound = Path(audio) if audio else Path(folder) / "speech.wav"
+                if not audio:
+                    write_wav(sound, utterance)
+                write_mp4(output, _rendered(animation, settings, quiet),
+                          (settings.width, settings.height), fps, audio=sound)
+    _done(output, quiet)
+
+
 @app.command("export-data")
 def export_data(
     folder: Path = typer.Argument(..., help="Folder to write the built-in data files into."),
