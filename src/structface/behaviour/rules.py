@@ -105,8 +105,9 @@ def lip_poses(utterance: Utterance, t: Tables) -> list[tuple[float, dict]]:
             else:
                 closed_from = _closure_start(utterance, p.start, earliest, t)
                 closed_to = p.start + 0.015
-            poses.append((closed_from, targets[i]))
-            poses.append((closed_to, targets[i]))
+            # the burst is the release: closure poses keep their acoustic times (no visual lead)
+            poses.append((closed_from + t.visual_lead, targets[i]))
+            poses.append((closed_to + t.visual_lead, targets[i]))
         elif cluster.rank == 0:
             poses.append(((p.start + p.end) / 2, {}))
         else:

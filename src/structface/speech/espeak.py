@@ -6,10 +6,14 @@ espeak keeps global state, so one synthesis runs at a time in a process (a lock 
 
 from __future__ import annotations
 
+import _ctypes
+import contextlib
 import ctypes
+import os
 import re
+import shutil
+import tempfile
 import threading
-from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -42,27 +46,44 @@ _CALLBACK = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.POINTER(ctypes.c_short), ctype
                              ctypes.POINTER(_Event))
 
 
-@lru_cache(maxsize=1)
+@contextlib.contextmanager
 def _library():
+    """A freshly loaded copy of libespeak-ng, initialised, then unloaded again.
+
+    espeak-ng keeps state between syntheses that makes the same text come out a few samples
+    different each time; a fresh copy of the library (its own static state) makes every synthesis
+    identical for the same input.
+    """
     try:
         import espeakng_loader
     except ImportError:  # pragma: no cover - a dependency
         raise StructfaceError("speech synthesis needs the espeakng-loader package") from None
-    lib = ctypes.CDLL(espeakng_loader.get_library_path())
-    data = Path(espeakng_loader.get_data_path())
-    lib.espeak_Initialize.restype = ctypes.c_int
-    lib.espeak_Initialize.argtypes = [ctypes.c_int, ctypes.c_int, ctypes.c_char_p, ctypes.c_int]
-    rate = lib.espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, str(data.parent).encode(),
-                                 INITIALIZE_PHONEME_EVENTS | INITIALIZE_DONT_EXIT)
-    if rate <= 0:
-        raise StructfaceError("espeak-ng could not start (its data was not found)")
-    lib.espeak_SetVoiceByName.argtypes = [ctypes.c_char_p]
-    lib.espeak_SetParameter.argtypes = [ctypes.c_int, ctypes.c_int, ctypes.c_int]
-    lib.espeak_Synth.argtypes = [ctypes.c_void_p, ctypes.c_size_t, ctypes.c_uint, ctypes.c_int,
-                                 ctypes.c_uint, ctypes.c_uint, ctypes.POINTER(ctypes.c_uint),
-                                 ctypes.c_void_p]
-    lib.espeak_SetSynthCallback.argtypes = [_CALLBACK]
-    return lib, rate
+    folder = tempfile.mkdtemp(prefix="structface-espeak-")
+    try:
+        copy = os.path.join(folder, "libespeak-ng.so")
+        shutil.copyfile(espeakng_loader.get_library_path(), copy)
+        lib = ctypes.CDLL(copy)
+        data = Path(espeakng_loader.get_data_path())
+        lib.espeak_Initialize.restype = ctypes.c_int
+        lib.espeak_Initialize.argtypes = [ctypes.c_int, ctypes.c_int, ctypes.c_char_p,
+                                          ctypes.c_int]
+        rate = lib.espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, str(data.parent).encode(),
+                                     INITIALIZE_PHONEME_EVENTS | INITIALIZE_DONT_EXIT)
+        if rate <= 0:
+            raise StructfaceError("espeak-ng could not start (its data was not found)")
+        lib.espeak_SetVoiceByName.argtypes = [ctypes.c_char_p]
+        lib.espeak_SetParameter.argtypes = [ctypes.c_int, ctypes.c_int, ctypes.c_int]
+        lib.espeak_Synth.argtypes = [ctypes.c_void_p, ctypes.c_size_t, ctypes.c_uint,
+                                     ctypes.c_int, ctypes.c_uint, ctypes.c_uint,
+                                     ctypes.POINTER(ctypes.c_uint), ctypes.c_void_p]
+        lib.espeak_SetSynthCallback.argtypes = [_CALLBACK]
+        try:
+            yield lib, rate
+        finally:
+            lib.espeak_Terminate()
+            _ctypes.dlclose(lib._handle)
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
 
 
 def synthesise(text: str, *, voice: str = "en-us", rate: int | str = "normal", pitch: int = 50,
@@ -77,7 +98,6 @@ def synthesise(text: str, *, voice: str = "en-us", rate: int | str = "normal", p
     for name, value in (("pitch", pitch), ("range", pitch_range)):
         if not isinstance(value, int) or not 0 <= value <= 100:
             raise StructfaceError(f"{name} must be 0-100", value=value)
-    lib, sample_rate = _library()
     chunks: list[np.ndarray] = []
     events: list[tuple[int, str, int, int]] = []
 
@@ -99,7 +119,7 @@ def synthesise(text: str, *, voice: str = "en-us", rate: int | str = "normal", p
 
     keep = _CALLBACK(callback)
     data = text.encode("utf-8") + b"\0"
-    with _LOCK:
+    with _LOCK, _library() as (lib, sample_rate):
         lib.espeak_SetSynthCallback(keep)
         if lib.espeak_SetVoiceByName(voice.encode()) != 0:
             raise StructfaceError("espeak-ng has no such voice", value=voice)

@@ -1,0 +1,225 @@
+"""Speech and emotion: front ends, behaviour rules, the talking head (paper section 8)."""
+
+import json
+import wave
+
+import numpy as np
+import pytest
+
+from structface.behaviour.rules import script_for
+from structface.cli import EXIT_INPUT, main
+from structface.errors import StructfaceError
+from structface.speech.front import from_recording, from_text, write_wav
+from structface.speech.say import EMOTIONS, say
+
+JULIA = "Julia prefers popcorn."
+
+
+@pytest.fixture(scope="module", params=["normal", "slow"])
+def julia(request):
+    utterance, script = say(text=JULIA, rate=request.param, seed=3)
+    return utterance, script
+
+
+def _values(script, times):
+    values = script.values(times)
+    return lambda au: values.get((au, None), np.zeros(len(times)))
+
+
+def test_espeak_gives_phonemes_words_stress_and_audio(julia):
+    utterance, _ = julia
+    assert [w.text for w in utterance.words] == ["Julia", "prefers", "popcorn"]
+    assert utterance.words[-1].punctuation == "."
+    symbols = [p.symbol for p in utterance.phones]
+    assert symbols.count("p") == 3
+    assert any(p.stress == 1 for p in utterance.phones)
+    assert len(utterance.audio) / utterance.rate == pytest.approx(utterance.duration)
+    assert np.isfinite(utterance.f0).sum() > 20
+    starts = [p.start for p in utterance.phones]
+    assert starts == sorted(starts)
+
+
+def test_slow_speech_takes_longer():
+    normal, _ = say(text=JULIA, rate="normal")
+    slow, _ = say(text=JULIA, rate="slow")
+    assert slow.duration > normal.duration * 1.15
+
+
+def test_lips_close_for_each_p_from_the_closure_silence(julia):
+    utterance, script = julia
+    times = np.arange(0.0, utterance.duration, 0.002)
+    value = _values(script, times)
+    press, part = value(24), value(25)
+    for p in [p for p in utterance.phones if p.symbol == "p"]:
+        before = (times > p.start - 0.03) & (times < p.start - 0.005)
+        assert press[before].min() > 0.3, p          # closed in the closure before the burst
+        assert part[before].max() < 0.1, p           # and not parted
+        # the closure begins before the burst, not at it
+        rising = times[(press > 0.2) & (times <= p.start) & (times > p.start - 0.3)]
+        assert rising.min() < p.start - 0.03
+
+
+def test_brows_rise_on_the_accented_words(julia):
+    utterance, script = julia
+    accented = [w for w in utterance.words if w.accented]
+    assert accented
+    flashes = [e for e in script.events if e.source == "rule:brows:accent" and e.au in (1, 2)]
+    for word in accented:
+        assert any(word.start - 0.05 <= e.apex <= word.end for e in flashes), word
+
+
+def test_blinks_occur_at_the_pause():
+    utterance, script = say(text="Well, Julia prefers popcorn.", seed=1)
+    assert utterance.pauses
+    blinks = [e for e in script.events if e.au == 45]
+    for start, end in utterance.pauses:
+        assert any(start - 0.05 <= b.start <= end + 0.1 for b in blinks)
+    assert any(b.source == "rule:blink:phrase-end" for b in blinks)
+    starts = sorted(b.start for b in blinks)
+    assert all(b - a >= 0.69 for a, b in zip(starts, starts[1:]))
+
+
+def test_every_event_names_its_rule_and_the_seed_is_kept(julia):
+    _, script = julia
+    assert all(e.source.startswith("rule:") for e in script.events)
+    again = say(text=JULIA, rate=script.meta["speech_rate"], seed=3)[1]
+    assert again.to_json() == script.to_json()
+    other = say(text=JULIA, rate=script.meta["speech_rate"], seed=4)[1]
+    assert other.to_json() != script.to_json()
+
+
+def test_the_six_emotions_each_give_a_different_face(model):
+    from structface import api
+    from structface.solve.ual import initialise, resolve
+    homes, pivots = api.face_frame(model)
+    states = {}
+    for emotion in EMOTIONS[1:]:
+        utterance, script = say(text=JULIA, emotion=emotion)
+        mid = utterance.duration / 2
+        actions, _ = initialise(script.terms_at(mid), regions=model.regions,
+                                macros=model.macros, catalog=model.aus)
+        states[emotion] = resolve(actions, regions=model.regions, homes=homes,
+                                  pivots=pivots).displacement
+    names = list(states)
+    for i, a in enumerate(names):
+        for b in names[i + 1:]:
+            assert np.abs(states[a] - states[b]).max() > 1.5, (a, b)
+
+
+def test_sad_faces_move_less_and_slower_frightened_ones_faster():
+    sad = say(text=JULIA, emotion="sadness")[1]
+    fear = say(text=JULIA, emotion="fear")[1]
+    onset = lambda s: np.mean([e.apex - e.start for e in s.events
+                               if e.source.startswith("rule:emotion") and not e.keyframes])
+    assert onset(sad) > onset(fear)
+    sizes = lambda s: max((e.intensity for e in s.events if e.source == "rule:brows:accent"),
+                          default=0.0)
+    assert sizes(sad) < sizes(fear)
+
+
+def _textgrid(tmp_path, utterance, end=None):
+    from praatio import textgrid
+    grid = textgrid.Textgrid()
+    duration = end or utterance.duration
+    words = [(w.start, w.end, w.text) for w in utterance.words]
+    arpabet = {"dZ": "JH", "u:": "UW1", "l": "L", "i": "IY0", "@": "AH0", "p": "P", "r": "R",
+               "I": "IH0", "f": "F", "3:": "ER1", "z": "Z", "0": "AA1", "k": "K", "O@": "AO0",
+               "n": "N"}
+    phones = [(p.start, p.end, arpabet.get(p.symbol, "AH0")) for p in utterance.phones
+              if p.word >= 0]
+    grid.addTier(textgrid.IntervalTier("words", words, 0, duration))
+    grid.addTier(textgrid.IntervalTier("phones", phones, 0, duration))
+    path = tmp_path / "x.TextGrid"
+    grid.save(str(path), format="long_textgrid", includeBlankSpaces=True)
+    return path
+
+
+def test_a_recording_with_its_textgrid(tmp_path):
+    spoken = from_text(JULIA)
+    write_wav(tmp_path / "x.wav", spoken)
+    grid = _textgrid(tmp_path, spoken)
+    utterance = from_recording(tmp_path / "x.wav", grid)
+    assert [w.text for w in utterance.words] == ["Julia", "prefers", "popcorn"]
+    assert [p.symbol for p in utterance.phones].count("P") == 3
+    script = script_for(utterance)
+    times = np.arange(0, utterance.duration, 0.002)
+    press = _values(script, times)(24)
+    for p in [p for p in utterance.phones if p.symbol == "P"]:
+        assert press[(times > p.start - 0.03) & (times < p.start - 0.005)].min() > 0.3
+
+
+def test_say_makes_an_mp4_with_the_speech_in_sync(tmp_path, capsys):
+    from structface.exchange.video import probe
+    out = tmp_path / "julia.mp4"
+    code = main(["say", JULIA, "--emotion", "happiness", "--rate", "slow", "-o", str(out),
+                 "--script-out", str(tmp_path / "s.json"), "--face", "head-400",
+                 "--size", "96x96", "--fps", "20", "-q"])
+    _, err = capsys.readouterr()
+    assert code == 0, err
+    info = probe(out)
+    script = json.loads((tmp_path / "s.json").read_text())
+    assert info["audio"]
+    assert info["frames"] == int(round(script["duration"] * 20))
+    import subprocess, imageio_ffmpeg
+    done = subprocess.run([imageio_ffmpeg.get_ffmpeg_exe(), "-i", str(out), "-map", "0:a",
+                           "-f", "null", "-"], capture_output=True, text=True)
+    stamp = [l for l in done.stderr.splitlines() if "time=" in l][-1]
+    clock = stamp.split("time=")[1].split()[0]
+    h, m, s = clock.split(":")
+    audio_seconds = int(h) * 3600 + int(m) * 60 + float(s)
+    assert abs(audio_seconds - script["duration"]) < 0.1
+
+
+def test_say_from_a_recording(tmp_path, capsys):
+    spoken = from_text(JULIA)
+    write_wav(tmp_path / "x.wav", spoken)
+    grid = _textgrid(tmp_path, spoken)
+    out = tmp_path / "x.mp4"
+    code = main(["say", "--audio", str(tmp_path / "x.wav"), "--textgrid", str(grid), "-o",
+                 str(out), "--face", "head-400", "--size", "64x64", "--fps", "10", "-q"])
+    _, err = capsys.readouterr()
+    assert code == 0, err
+    from structface.exchange.video import probe
+    assert probe(out)["audio"]
+
+
+def _eight_bit(path):
+    with wave.open(str(path), "wb") as out:
+        out.setnchannels(1)
+        out.setsampwidth(1)
+        out.setframerate(8000)
+        out.writeframes(bytes(8000))
+
+
+@pytest.mark.parametrize("case,fragment", [
+    ("empty", "no text"),
+    ("emotion", "unknown emotion"),
+    ("rate", "--rate"),
+    ("long-grid", "the audio lasts"),
+    ("eight-bit", "16-bit"),
+    ("garbage", "unsupported audio"),
+    ("no-grid", "--textgrid"),
+])
+def test_say_refuses_bad_input(tmp_path, capsys, case, fragment):
+    out = tmp_path / "o.mp4"
+    args = {"empty": ["say", "  ", "-o", str(out)],
+            "emotion": ["say", JULIA, "--emotion", "boredom", "-o", str(out)],
+            "rate": ["say", JULIA, "--rate", "ludicrous", "-o", str(out)]}.get(case)
+    if args is None:
+        spoken = from_text(JULIA)
+        wav = tmp_path / "x.wav"
+        write_wav(wav, spoken)
+        grid = _textgrid(tmp_path, spoken)
+        if case == "long-grid":
+            grid = _textgrid(tmp_path, spoken, end=spoken.duration + 3.0)
+        if case == "eight-bit":
+            _eight_bit(wav)
+        if case == "garbage":
+            wav.write_bytes(b"RIFF nonsense")
+        args = ["say", "--audio", str(wav), "-o", str(out)]
+        if case != "no-grid":
+            args += ["--textgrid", str(grid)]
+    code = main(args + ["--face", "head-400", "-q"])
+    _, err = capsys.readouterr()
+    assert code == EXIT_INPUT and fragment in err and "Traceback" not in err
+    assert not out.exists()
