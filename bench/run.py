@@ -5,6 +5,8 @@ Measured here (this grows issue by issue):
            skin stretching alone; `scaling_slope` is how the cost *per point* changes per
            doubling of points above 5,000 (1.0 = exactly linear; 1.2 = 20% dearer per point).
   render   frames per second of the default renderer at 512x512 and 1024x1024, per face.
+  say      wall time of `say` from text to a finished 512x512, 30 fps MP4 against the duration
+           of the speech, for a 10-second utterance (realtime_factor = audio_s / wall_s).
   animate  per face: frames per second of a 3-second script turned into frames (keyframe solves,
            region dynamics, skin stretching, smoothing, in-betweening), without rendering; and
            of the whole MP4 at 512x512.
@@ -111,6 +113,28 @@ def bench_animate(model, faces, repeats):
     return rows
 
 
+SAY_TEXT = ("Julia prefers popcorn, but her brother likes peanuts and pretzels. They watch old "
+            "films on Friday evenings, and nobody ever agrees on the ending.")
+
+
+def bench_say(model, face_name="head-5000"):
+    import tempfile
+
+    from structface.cli import main as cli
+
+    with tempfile.TemporaryDirectory() as folder:
+        out = Path(folder) / "say.mp4"
+        script = Path(folder) / "say.json"
+        start = time.perf_counter()
+        code = cli(["say", SAY_TEXT, "-o", str(out), "--script-out", str(script), "--face",
+                    face_name, "--size", "512x512", "--fps", "30", "-q"])
+        wall = time.perf_counter() - start
+        if code != 0:
+            raise SystemExit("say failed")
+        audio = json.loads(script.read_text())["duration"]
+    return {"face": face_name, "audio_s": audio, "wall_s": wall, "realtime_factor": audio / wall}
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true", help="print the report as JSON")
@@ -125,9 +149,10 @@ def main(argv=None):
                           (512, 1024), repeats)
     animation = bench_animate(model, [f for f in faces if f in ("head-5000", "head-30000")],
                               repeats)
+    spoken = bench_say(model)
     report = {"machine": platform.processor() or platform.machine(), "expression": EXPRESSION,
               "skin": skin, "scaling_slope": slope(skin), "render": render,
-              "animate": animation}
+              "animate": animation, "say": spoken}
     if args.json:
         print(json.dumps(report, indent=1))
         return
@@ -140,6 +165,8 @@ def main(argv=None):
     for r in render:
         print(f"render {r['face']:<12} {r['size']}x{r['size']}: {r['fps']:6.1f} fps "
               f"({r['min_ms']:.1f}-{r['max_ms']:.1f} ms)")
+    print(f"say {spoken['audio_s']:.1f} s of speech -> MP4 512x512 30 fps on {spoken['face']}: "
+          f"{spoken['wall_s']:.1f} s wall, {spoken['realtime_factor']:.2f}x real time")
     for r in animation:
         print(f"animate {r['face']:<11} {r['frames']} frames: {r['frames_fps']:6.1f} frames/s "
               f"without rendering; MP4 512x512 {r['mp4_512_fps']:.1f} frames/s")
