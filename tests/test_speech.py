@@ -223,3 +223,40 @@ def test_say_refuses_bad_input(tmp_path, capsys, case, fragment):
     _, err = capsys.readouterr()
     assert code == EXIT_INPUT and fragment in err and "Traceback" not in err
     assert not out.exists()
+
+
+def test_a_recording_aligned_to_its_transcript():
+    from structface.speech.align import align
+    text = "Julia prefers popcorn, but her brother likes peanuts."
+    recorded = from_text(text, rate=120, pitch=35, pitch_range=70)   # another voice, slower
+    phones, words = align(text, recorded.audio, recorded.rate)
+    assert [w.text for w in words] == [w.text for w in recorded.words]
+    for true, found in zip(recorded.words, words):
+        assert abs(true.start - found.start) < 0.06
+    errors = [abs(a.start - b.start) for a, b in zip(recorded.phones, phones)]
+    assert np.median(errors) < 0.03
+
+
+def test_say_with_a_transcript(tmp_path, capsys):
+    write_wav(tmp_path / "x.wav", from_text(JULIA, rate=130))
+    code = main(["say", "--audio", str(tmp_path / "x.wav"), "--transcript", JULIA, "-o",
+                 str(tmp_path / "x.json"), "-q"])
+    _, err = capsys.readouterr()
+    assert code == 0, err
+    script = json.loads((tmp_path / "x.json").read_text())
+    assert [w["text"] for w in script["words"]] == ["Julia", "prefers", "popcorn"]
+
+
+def test_emotion_blends_mix_the_tables():
+    from structface.behaviour.tables import tables
+    blend = tables().emotion("happiness:0.5+surprise:0.5")
+    happy, surprised = tables().emotion("happiness"), tables().emotion("surprise")
+    assert blend["aus"][12] == pytest.approx(0.5 * happy["aus"][12])
+    assert blend["aus"][1] == pytest.approx(0.5 * surprised["aus"][1])
+    assert blend["speed"] == pytest.approx(0.5 * (happy["speed"] + surprised["speed"]))
+    weak = tables().emotion("sadness:0.4")
+    assert weak["aus"][15] == pytest.approx(0.4 * tables().emotion("sadness")["aus"][15])
+    with pytest.raises(StructfaceError, match="unknown emotion"):
+        tables().emotion("happiness:0.5+boredom:0.5")
+    with pytest.raises(StructfaceError, match="weight"):
+        tables().emotion("happiness:2")

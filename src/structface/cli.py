@@ -361,7 +361,8 @@ def say(
     output: Path = typer.Option(..., "-o", "--output", help="out.mp4 (video with the speech), "
                                 "out.glb, out.json (the AU script) or out.wav (the speech)."),
     emotion: str = typer.Option("neutral", "--emotion", help="neutral, happiness, sadness, fear, "
-                                "anger, surprise or disgust."),
+                                "anger, surprise or disgust; or a blend such as "
+                                "happiness:0.6+surprise:0.4 (weights 0-1)."),
     rate: str = typer.Option("normal", "--rate", help="slow, normal or fast."),
     audio: Optional[Path] = typer.Option(None, "--audio", help="A recording (16-bit PCM WAV).",
                                          dir_okay=False),
@@ -387,6 +388,8 @@ def say(
       structface say "Julia prefers popcorn." --emotion happiness --rate slow -o julia.mp4
 
       structface say --audio x.wav --textgrid x.TextGrid -o x.mp4 --script-out x.json
+
+      structface say --audio x.wav --transcript "Julia prefers popcorn." -o x.mp4
     """
     import tempfile
 

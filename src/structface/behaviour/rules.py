@@ -200,6 +200,8 @@ def brows(utterance: Utterance, t: Tables, emotion, rng) -> list[AUEvent]:
         if emotion["signals"] < 1.0 and rng.random() > emotion["signals"]:
             continue
         for au, value in emotion["baton"].items():
+            if value <= 0:
+                continue
             events.append(_envelope(int(au), value * emotion["amplitude"],
                                     vowel.start - a["lead"] * speed, vowel.start,
                                     vowel.end + 0.05, vowel.end + 0.05 + a["release"] * speed,
@@ -254,8 +256,9 @@ def affect(utterance: Utterance, t: Tables, emotion, name: str) -> list[AUEvent]
     events, speed = [], emotion["speed"]
     end = utterance.duration
     for au, value in emotion["aus"].items():
-        events.append(_envelope(int(au), value, 0.0, min(0.35 * speed, end / 3),
-                                max(end - 0.25, 0.4), end, f"rule:emotion:{name}"))
+        if value > 0:
+            events.append(_envelope(int(au), value, 0.0, min(0.35 * speed, end / 3),
+                                    max(end - 0.25, 0.4), end, f"rule:emotion:{name}"))
     for index, vowel in _accent_vowels(utterance, t):
         for au, value in emotion["accent"].items():
             events.append(_envelope(int(au), value, vowel.start - 0.1 * speed, vowel.start,

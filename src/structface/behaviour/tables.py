@@ -36,11 +36,42 @@ class Tables:
         return self.clusters[name or "velar"]
 
     def emotion(self, name: str) -> Mapping:
+        """An emotion's table, or a blend such as ``happiness:0.5+surprise:0.5`` (weights 0-1;
+        ``sadness:0.4`` is a weak sadness): displays and actions scale by weight, rates and
+        factors mix by weight with neutral filling the rest."""
         emotions = self.behaviour["emotions"]
-        if name not in emotions:
-            raise StructfaceError(f"unknown emotion; expected one of {', '.join(emotions)}",
-                                  value=name)
-        return emotions[name]
+        parts = []
+        for piece in str(name).split("+"):
+            label, _, weight = piece.strip().partition(":")
+            if label not in emotions:
+                raise StructfaceError(f"unknown emotion; expected one of {', '.join(emotions)}, "
+                                      f"or a blend such as happiness:0.5+surprise:0.5",
+                                      value=label)
+            try:
+                w = float(weight) if weight else 1.0
+            except ValueError:
+                w = float("nan")
+            if not 0.0 <= w <= 1.0:
+                raise StructfaceError("an emotion's weight is a number from 0 to 1", value=piece)
+            parts.append((emotions[label], w))
+        if len(parts) == 1 and parts[0][1] == 1.0:
+            return parts[0][0]
+        total = sum(w for _, w in parts)
+        if total > 1.0 + 1e-9:
+            raise StructfaceError("the weights of a blend add up to at most 1", value=name)
+        parts.append((emotions["neutral"], 1.0 - total))
+        blend = {}
+        for key in ("aus", "baton", "accent"):
+            mixed: dict = {}
+            for table, w in parts:
+                for au, value in table[key].items():
+                    mixed[au] = mixed.get(au, 0.0) + w * value
+            blend[key] = mixed
+        for key in ("signals", "amplitude", "speed", "blink"):
+            blend[key] = sum(w * table[key] for table, w in parts)
+        blend["voice"] = {k: sum(w * table["voice"][k] for table, w in parts)
+                          for k in ("pitch", "range", "rate")}
+        return blend
 
 
 @lru_cache(maxsize=1)

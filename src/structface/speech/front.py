@@ -70,3 +70,13 @@ def write_wav(path: Path, utterance: Utterance) -> None:
             out.setsampwidth(2)
             out.setframerate(utterance.rate)
             out.writeframes(np.asarray(utterance.audio, dtype="<i2").tobytes())
+
+
+def from_transcript(wav: Path, transcript: str, *, rate: str = "normal") -> Utterance:
+    """A recording and its transcript, aligned offline (``speech.align``)."""
+    from structface.speech.align import align
+    from structface.speech.textgrid import read_wav
+
+    audio, sample_rate = read_wav(wav)
+    phones, words = align(transcript, audio, sample_rate)
+    return _finish(phones, words, audio, sample_rate, rate)

@@ -32,11 +32,12 @@ def utterance_for(*, text: str | None = None, audio: Path | None = None,
         return _with_rate(spoken, rate)
     if text:
         raise StructfaceError("give text or --audio, not both")
+    if textgrid is not None and transcript is not None:
+        raise StructfaceError("give --textgrid or --transcript, not both")
+    if transcript is not None:
+        return front.from_transcript(Path(audio), transcript, rate=rate)
     if textgrid is None:
-        if transcript is not None:
-            raise StructfaceError("aligning a transcript to a recording is not available yet: "
-                                  "give a TextGrid (e.g. from the Montreal Forced Aligner)")
-        raise StructfaceError("a recording needs --textgrid with its words and phones")
+        raise StructfaceError("a recording needs --textgrid (words and phones) or --transcript")
     return front.from_recording(Path(audio), Path(textgrid), rate=rate)
 
 
@@ -47,8 +48,6 @@ def _with_rate(utterance, rate: str):
 
 def say(*, emotion: str = "neutral", seed: int = 0, audio_name: str | None = None, **kwargs):
     """(utterance, script) for text or a recording spoken with an emotion."""
-    if emotion not in EMOTIONS:
-        raise StructfaceError(f"unknown emotion; expected one of {', '.join(EMOTIONS)}",
-                              value=emotion)
+    tables().emotion(emotion)            # refuses unknown emotions and bad blends first
     utterance = utterance_for(emotion=emotion, **kwargs)
     return utterance, script_for(utterance, emotion=emotion, seed=seed, audio=audio_name)
