@@ -441,6 +441,26 @@ def say(
     _done(output, quiet)
 
 
+@app.command()
+def serve(
+    host: str = typer.Option("127.0.0.1", "--host", help="Address to bind (local only by "
+                             "default; 0.0.0.0 exposes the studio to your network)."),
+    port: int = typer.Option(8765, "--port", help="Port."),
+    output: Optional[Path] = typer.Option(None, "--output", help="Folder for downloads (default: "
+                                          "a new temporary folder).", file_okay=False),
+):
+    """Start the local web studio and print its address.
+
+    Example:
+
+      structface serve --port 8765
+    """
+    if not 1 <= port <= 65535:
+        raise StructfaceError("--port must be 1-65535", value=port)
+    from structface.studio.server import serve as run_server
+    run_server(host, port, output=output, ready=lambda url: typer.echo(f"structface studio: {url}"))
+
+
 @app.command("export-data")
 def export_data(
     folder: Path = typer.Argument(..., help="Folder to write the built-in data files into."),

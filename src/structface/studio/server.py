@@ -1,0 +1,274 @@
+"""The studio's server: a thin FastAPI layer over the library; the page (static/) draws with WebGL.
+
+Every deformation comes from the library's region solve; the page only draws the vertices it is
+sent. The server binds 127.0.0.1 unless told otherwise, serves only its own static files and its
+output folder, and checks every parameter.
+"""
+
+from __future__ import annotations
+
+import base64
+import json
+import tempfile
+import threading
+import uuid
+from pathlib import Path
+
+import numpy as np
+
+from structface import __version__, api
+from structface.errors import StructfaceError
+
+STATIC = Path(__file__).parent / "static"
+MAX_TEXT = 600
+MAX_SCRIPT_BYTES = 512 * 1024
+MAX_DURATION = 30.0
+MAX_IMAGE = 2048
+
+
+from pydantic import BaseModel, Field
+
+
+class PoseRequest(BaseModel):
+    facs: str = Field("0", max_length=400)
+    face: str = Field("head-5000", max_length=40)
+
+
+class SayRequest(BaseModel):
+    text: str = Field(..., min_length=1, max_length=MAX_TEXT)
+    emotion: str = Field("neutral", max_length=80)
+    rate: str = Field("normal", max_length=10)
+    face: str = Field("head-5000", max_length=40)
+    seed: int = Field(0, ge=0, le=2 ** 31)
+    fps: float = Field(30.0, gt=0, le=60)
+
+
+class RenderRequest(PoseRequest):
+    view: str = Field("front", max_length=20)
+    size: int = Field(512, ge=16, le=MAX_IMAGE)
+
+
+def _b64(array: np.ndarray, dtype) -> str:
+    return base64.b64encode(np.ascontiguousarray(array, dtype=dtype).tobytes()).decode("ascii")
+
+
+def create_app(*, output: Path | None = None):
+    from fastapi import Body, FastAPI, HTTPException, Request
+    from fastapi.responses import FileResponse, JSONResponse, Response
+    from fastapi.staticfiles import StaticFiles
+
+    from structface.animate.animation import animate
+    from structface.animate.script import parse_script
+    from structface.geometry.faces import describe_faces, face_names, get_face
+    from structface.model.bundle import load_model
+    from structface.render import RenderSettings
+    from structface.speech.say import say
+
+    model = load_model()
+    out_dir = Path(output) if output else Path(tempfile.mkdtemp(prefix="structface-studio-"))
+    out_dir.mkdir(parents=True, exist_ok=True)
+    lock = threading.Lock()          # one solve/animate at a time: espeak and numba share state
+    app = FastAPI(title="structface studio", version=__version__, docs_url=None, redoc_url=None)
+
+    @app.exception_handler(StructfaceError)
+    async def user_error(request: Request, exc: StructfaceError):
+        return JSONResponse({"error": str(exc)}, status_code=400)
+
+    def face_of(name: str):
+        if name not in face_names():
+            raise HTTPException(422, f"unknown face {name!r}; faces: {', '.join(face_names())}")
+        return get_face(name, model)[0]
+
+    @app.get("/")
+    def index():
+        return FileResponse(STATIC / "index.html")
+
+    app.mount("/static", StaticFiles(directory=STATIC), name="static")
+
+    @app.get("/api/model")
+    def describe():
+        regions = model.regions
+        tree = _tree(regions)
+        return {
+            "version": __version__,
+            "aus": [{"au": code, "name": info.name, "kind": info.kind,
+                     "unilateral": info.unilateral, "bilateral": info.bilateral,
+                     "lips": info.lips} for code, info in sorted(model.aus.aus.items())],
+            "letters": dict(model.aus.letters),
+            "emotions": ["neutral", "happiness", "sadness", "fear", "anger", "surprise",
+                         "disgust"],
+            "prototypes": {"happiness": "6+12", "sadness": "1+4+15B", "fear": "1+2+4+5+20+25",
+                           "anger": "4+5+7+23", "surprise": "1+2+5B+26", "disgust": "9+10+17",
+                           "neutral": "0"},
+            "faces": describe_faces(),
+            "regions": [{"name": n, "type": r.type, "side": r.side,
+                         "max_motion": dict(r.max_motion), "furrow": r.is_furrow,
+                         "rigid": r.is_rigid,
+                         "connections": sorted({c.target for c in regions.outgoing(n)})}
+                        for n, r in regions.regions.items()],
+            "tree": tree,
+        }
+
+    @app.get("/api/face/{name}")
+    def face_mesh(name: str):
+        face = face_of(name)
+        mesh = face.mesh
+        return {"name": name, "points": mesh.points, "triangles": int(len(mesh.triangles)),
+                "vertices": _b64(mesh.vertices, "<f4"), "indices": _b64(mesh.triangles, "<u4"),
+                "colors": _b64(mesh.colors, "<f4"), "labels": _b64(face.binding.labels, "<u2"),
+                "material": _b64(mesh.material, "<u1")}
+
+    @app.post("/api/pose")
+    def pose(request: PoseRequest):
+        face = face_of(request.face)
+        with lock:
+            posed = api.pose(request.facs, model=model, face=face)
+        body = posed.to_json()
+        return {"facs": posed.facs, "aus": body["aus"], "regions": body["regions"],
+                "furrows": body["furrows"], "checks": body["checks"],
+                "vertices": _b64(posed.deformed.vertices, "<f4"),
+                "wrinkle": _b64(posed.deformed.wrinkle, "<f4")}
+
+    def _frames(animation, audio_url=None):
+        return {"fps": animation.fps, "frames": animation.frames,
+                "duration": float(animation.script.duration),
+                "vertices": _b64(animation.vertices, "<f4"), "audio": audio_url,
+                "script": animation.script.to_json()}
+
+    @app.post("/api/say")
+    def speak(request: SayRequest):
+        face = face_of(request.face)
+        from structface.speech.front import write_wav
+        with lock:
+            utterance, script = say(text=request.text, emotion=request.emotion,
+                                    rate=request.rate, seed=request.seed)
+            if script.duration > MAX_DURATION:
+                raise HTTPException(413, f"utterances are limited to {MAX_DURATION:g} s")
+            animation = animate(script, model=model, face=face, fps=request.fps)
+        name = f"say-{uuid.uuid4().hex[:12]}"
+        write_wav(out_dir / f"{name}.wav", utterance)
+        (out_dir / f"{name}.json").write_text(json.dumps(script.to_json(), indent=1))
+        body = _frames(animation, f"/files/{name}.wav")
+        body["files"] = {"json": f"/files/{name}.json", "wav": f"/files/{name}.wav"}
+        return body
+
+    @app.post("/api/animate")
+    async def play(request: Request):
+        raw = await request.body()
+        if len(raw) > MAX_SCRIPT_BYTES:
+            raise HTTPException(413, "scripts are limited to 512 KB")
+        face = face_of(request.query_params.get("face", "head-5000"))
+        script = parse_script(raw.decode("utf-8", "replace"), model.aus, source="uploaded script")
+        if script.duration > MAX_DURATION:
+            raise HTTPException(413, f"animations are limited to {MAX_DURATION:g} s")
+        with lock:
+            animation = animate(script, model=model, face=face, fps=30.0)
+        return _frames(animation)
+
+    @app.post("/api/render")
+    def render(request: RenderRequest):
+        face = face_of(request.face)
+        settings = RenderSettings(width=request.size, height=request.size,
+                                  view=request.view).checked()
+        from structface.exchange.images import write_png
+        with lock:
+            image = api.render(api.pose(request.facs, model=model, face=face), settings)
+        name = f"pose-{uuid.uuid4().hex[:12]}.png"
+        write_png(out_dir / name, image)
+        return {"url": f"/files/{name}"}
+
+    @app.post("/api/export")
+    def export(request: PoseRequest, kind: str = "obj"):
+        if kind not in ("obj", "ply"):
+            raise HTTPException(422, "kind is obj or ply")
+        face = face_of(request.face)
+        from structface.exchange.meshio import write_mesh
+        with lock:
+            posed = api.pose(request.facs, model=model, face=face)
+        name = f"pose-{uuid.uuid4().hex[:12]}.{kind}"
+        write_mesh(out_dir / name, posed.deformed.vertices, face.mesh.triangles, face.mesh.colors,
+                   comment=f"structface {posed.facs} on {face.name}")
+        return {"url": f"/files/{name}"}
+
+    @app.post("/api/export-animation")
+    def export_animation(kind: str = "mp4", body: dict = Body(...)):
+        if kind not in ("mp4", "glb", "json"):
+            raise HTTPException(422, "kind is mp4, glb or json")
+        raw = json.dumps(body.get("script", {}))
+        face = face_of(body.get("face", "head-5000"))
+        script = parse_script(raw, model.aus, source="studio script")
+        if script.duration > MAX_DURATION:
+            raise HTTPException(413, f"animations are limited to {MAX_DURATION:g} s")
+        name = f"anim-{uuid.uuid4().hex[:12]}.{kind}"
+        target = out_dir / name
+        if kind == "json":
+            target.write_text(json.dumps(script.to_json(), indent=1))
+            return {"url": f"/files/{name}"}
+        with lock:
+            animation = animate(script, model=model, face=face, fps=30.0)
+            if kind == "glb":
+                from structface.exchange.gltf import write_glb
+                write_glb(target, face.mesh.vertices, face.mesh.triangles, face.mesh.colors,
+                          animation.vertices, animation.times)
+            else:
+                from structface.animate.animation import frame_scene
+                from structface.exchange.video import write_mp4
+                from structface.render import get_renderer
+                renderer = get_renderer()
+                settings = RenderSettings(width=512, height=512)
+                audio = body.get("audio")
+                audio_path = None
+                if isinstance(audio, str) and audio.startswith("/files/"):
+                    audio_path = _inside(out_dir, audio[len("/files/"):])
+                write_mp4(target, (renderer.render(frame_scene(animation, i), settings)
+                                   for i in range(animation.frames)), (512, 512), 30.0,
+                          audio=audio_path)
+        return {"url": f"/files/{name}"}
+
+    @app.get("/files/{name}")
+    def files(name: str):
+        path = _inside(out_dir, name)
+        if path is None or not path.is_file():
+            raise HTTPException(404, "no such file")
+        return FileResponse(path)
+
+    app.state.output = out_dir
+    return app
+
+
+def _inside(folder: Path, name: str) -> Path | None:
+    """A file directly inside ``folder`` (no separators, no traversal), or None."""
+    if not name or "/" in name or "\\" in name or name.startswith(".") or ".." in name:
+        return None
+    path = (folder / name).resolve()
+    return path if path.parent == folder.resolve() else None
+
+
+def _tree(regions) -> dict:
+    """The instanced hierarchy as nested {name, children | region}."""
+    children: dict[str, list[str]] = {}
+    roots: list[str] = []
+    for region in regions.regions.values():
+        chain = list(region.groups) + [region.name]
+        for parent, child in zip([None] + chain[:-1], chain):
+            bucket = roots if parent is None else children.setdefault(parent, [])
+            if child not in bucket:
+                bucket.append(child)
+
+    def node(name):
+        return {"name": name, "children": [node(c) for c in children.get(name, [])]}
+
+    return {"name": "face", "children": [node(r) for r in roots]}
+
+
+def serve(host: str = "127.0.0.1", port: int = 8765, *, output: Path | None = None,
+          ready=None) -> None:
+    import uvicorn
+
+    app = create_app(output=output)
+    config = uvicorn.Config(app, host=host, port=port, log_level="warning",
+                            limit_concurrency=64, timeout_keep_alive=5)
+    server = uvicorn.Server(config)
+    if ready is not None:
+        ready(f"http://{host}:{port}/")
+    server.run()

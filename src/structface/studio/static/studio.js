@@ -1,0 +1,296 @@
+// structface studio: draws what the library computes. No third-party code.
+"use strict";
+const $ = (id) => document.getElementById(id);
+const state = { model: null, face: "head-5000", mesh: null, base: null, vertices: null,
+  labels: null, colors: null, highlight: -1, yaw: 0, pitch: 0, distance: 860, frames: null,
+  frame: 0, playing: false, script: null, audioUrl: null, regions: {} };
+const LETTERS = [["A", 0.1], ["B", 0.25], ["C", 0.5], ["D", 0.75], ["E", 1.0]];
+
+function decode(b64, Type) {
+  const bin = atob(b64); const bytes = new Uint8Array(bin.length);
+  for (let i = 0; i < bin.length; i++) bytes[i] = bin.charCodeAt(i);
+  return new Type(bytes.buffer);
+}
+async function call(path, body, query = "") {
+  const response = await fetch(path + query, body === undefined ? {} : {
+    method: "POST", headers: { "Content-Type": "application/json" },
+    body: typeof body === "string" ? body : JSON.stringify(body) });
+  const data = await response.json();
+  if (!response.ok) {
+    const detail = Array.isArray(data.detail) ? data.detail.map((d) => d.msg).join("; ") : data.detail;
+    throw new Error(data.error || detail || response.statusText);
+  }
+  return data;
+}
+function status(text) { $("status").textContent = text; }
+
+// ---------------------------------------------------------------- WebGL
+const gl = $("view").getContext("webgl", { antialias: true, preserveDrawingBuffer: true });
+gl.getExtension("OES_element_index_uint");
+const VS = `attribute vec3 p; attribute vec3 n; attribute vec3 c; uniform mat4 mvp; uniform mat3 rot;
+varying vec3 vn; varying vec3 vc; void main(){ gl_Position = mvp*vec4(p,1.0); vn = rot*n; vc = c; }`;
+const FS = `precision mediump float; varying vec3 vn; varying vec3 vc;
+void main(){ vec3 n = normalize(vn); if (!gl_FrontFacing) n = -n;
+ float key = max(dot(n, normalize(vec3(-0.55,0.55,0.63))),0.0); float fill = max(dot(n, normalize(vec3(0.75,0.05,0.66))),0.0);
+ vec3 col = vc*(0.25+0.9*key+0.3*fill); gl_FragColor = vec4(pow(col, vec3(1.0/2.2)), 1.0); }`;
+function shader(type, src) { const s = gl.createShader(type); gl.shaderSource(s, src); gl.compileShader(s); return s; }
+const prog = gl.createProgram();
+gl.attachShader(prog, shader(gl.VERTEX_SHADER, VS)); gl.attachShader(prog, shader(gl.FRAGMENT_SHADER, FS));
+gl.linkProgram(prog); gl.useProgram(prog);
+const buffers = { p: gl.createBuffer(), n: gl.createBuffer(), c: gl.createBuffer(), i: gl.createBuffer() };
+function attribute(name, buffer) {
+  const loc = gl.getAttribLocation(prog, name); gl.bindBuffer(gl.ARRAY_BUFFER, buffer);
+  gl.enableVertexAttribArray(loc); gl.vertexAttribPointer(loc, 3, gl.FLOAT, false, 0, 0);
+}
+function normals(v, idx) {
+  const n = new Float32Array(v.length);
+  for (let t = 0; t < idx.length; t += 3) {
+    const a = idx[t] * 3, b = idx[t + 1] * 3, c = idx[t + 2] * 3;
+    const ux = v[b] - v[a], uy = v[b + 1] - v[a + 1], uz = v[b + 2] - v[a + 2];
+    const wx = v[c] - v[a], wy = v[c + 1] - v[a + 1], wz = v[c + 2] - v[a + 2];
+    const nx = uy * wz - uz * wy, ny = uz * wx - ux * wz, nz = ux * wy - uy * wx;
+    for (const k of [a, b, c]) { n[k] += nx; n[k + 1] += ny; n[k + 2] += nz; }
+  }
+  return n;
+}
+function upload(vertices) {
+  state.vertices = vertices;
+  gl.bindBuffer(gl.ARRAY_BUFFER, buffers.p); gl.bufferData(gl.ARRAY_BUFFER, vertices, gl.DYNAMIC_DRAW);
+  gl.bindBuffer(gl.ARRAY_BUFFER, buffers.n);
+  gl.bufferData(gl.ARRAY_BUFFER, normals(vertices, state.mesh.indices), gl.DYNAMIC_DRAW);
+  draw();
+}
+function uploadColors() {
+  const c = new Float32Array(state.colors);
+  if (state.highlight >= 0) {
+    for (let i = 0; i < state.labels.length; i++)
+      if (state.highlight === state.labels[i] || (state.highlightSet && state.highlightSet.has(state.labels[i]))) {
+        c[3 * i] = 1.0; c[3 * i + 1] = 0.62; c[3 * i + 2] = 0.1; }
+  }
+  gl.bindBuffer(gl.ARRAY_BUFFER, buffers.c); gl.bufferData(gl.ARRAY_BUFFER, c, gl.STATIC_DRAW);
+  draw();
+}
+function matrices() {
+  const cy = Math.cos(state.yaw), sy = Math.sin(state.yaw), cp = Math.cos(state.pitch), sp = Math.sin(state.pitch);
+  // rotate the head (world) by -yaw about y then -pitch about x, camera on +z
+  const r = [cy, 0, -sy,  sy * sp, cp, cy * sp,  sy * cp, -sp, cy * cp];
+  const f = 1 / Math.tan((21 * Math.PI / 180) / 2), near = 50, far = 3000;
+  const t = [0, 22, 30 - state.distance];  // look at the face centre (0,-22,-30)
+  const m = new Float32Array(16);
+  const rows = [[r[0], r[3], r[6]], [r[1], r[4], r[7]], [r[2], r[5], r[8]]];
+  for (let i = 0; i < 3; i++) { for (let j = 0; j < 3; j++) m[j * 4 + i] = rows[i][j]; m[12 + i] = t[i]; }
+  m[15] = 1;
+  const p = new Float32Array(16);
+  p[0] = f; p[5] = f; p[10] = (far + near) / (near - far); p[11] = -1; p[14] = 2 * far * near / (near - far);
+  const out = new Float32Array(16);
+  for (let i = 0; i < 4; i++) for (let j = 0; j < 4; j++) {
+    let s = 0; for (let k = 0; k < 4; k++) s += p[k * 4 + i] * m[j * 4 + k]; out[j * 4 + i] = s; }
+  // m applies rotation then translation: include the look-at offset of the face centre
+  return { mvp: out, rot: new Float32Array([rows[0][0], rows[1][0], rows[2][0], rows[0][1], rows[1][1], rows[2][1], rows[0][2], rows[1][2], rows[2][2]]) };
+}
+function draw() {
+  if (!state.mesh) return;
+  gl.viewport(0, 0, gl.canvas.width, gl.canvas.height);
+  gl.clearColor(0.93, 0.94, 0.95, 1); gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
+  gl.enable(gl.DEPTH_TEST);
+  const { mvp, rot } = matrices();
+  gl.uniformMatrix4fv(gl.getUniformLocation(prog, "mvp"), false, mvp);
+  gl.uniformMatrix3fv(gl.getUniformLocation(prog, "rot"), false, rot);
+  attribute("p", buffers.p); attribute("n", buffers.n); attribute("c", buffers.c);
+  gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, buffers.i);
+  gl.drawElements(gl.TRIANGLES, state.mesh.indices.length, gl.UNSIGNED_INT, 0);
+}
+let drag = null;
+$("view").addEventListener("mousedown", (e) => { drag = [e.clientX, e.clientY]; });
+window.addEventListener("mouseup", () => { drag = null; });
+window.addEventListener("mousemove", (e) => {
+  if (!drag) return;
+  state.yaw += (e.clientX - drag[0]) * 0.01; state.pitch = Math.max(-1.2, Math.min(1.2, state.pitch + (e.clientY - drag[1]) * 0.01));
+  drag = [e.clientX, e.clientY]; draw();
+});
+$("view").addEventListener("wheel", (e) => { e.preventDefault();
+  state.distance = Math.max(250, Math.min(2000, state.distance * (1 + Math.sign(e.deltaY) * 0.08))); draw(); });
+document.querySelectorAll("[data-view]").forEach((b) => b.addEventListener("click", () => {
+  state.yaw = { front: 0, "three-quarter": 40 * Math.PI / 180, profile: Math.PI / 2 }[b.dataset.view];
+  state.pitch = 0; draw(); }));
+
+// ---------------------------------------------------------------- FACS <-> sliders
+function letterFor(v) { let best = "A"; for (const [l, x] of LETTERS) if (v >= x - 1e-9) best = l;
+  const cuts = [0.175, 0.375, 0.625, 0.875]; let i = 0; while (i < 4 && v >= cuts[i]) i++; return "ABCDE"[i]; }
+function formatValue(v) { for (const [l, x] of LETTERS) if (Math.abs(v - x) < 1e-6) return l; return "@" + (+v.toFixed(3)); }
+function slidersToFacs() {
+  const terms = [];
+  document.querySelectorAll(".au").forEach((row) => {
+    const v = +row.querySelector("input").value; if (v <= 0) return;
+    const side = row.querySelector("select") ? row.querySelector("select").value : "";
+    terms.push(side + row.dataset.au + formatValue(v));
+  });
+  return terms.length ? terms.join("+") : "0";
+}
+function facsToSliders(text) {
+  document.querySelectorAll(".au").forEach((row) => { row.querySelector("input").value = 0; showLetter(row); });
+  if (text.trim() === "0") return true;
+  for (const raw of text.split("+")) {
+    const m = raw.trim().toUpperCase().match(/^([LRTBUAS])?(\d{1,2})([A-E])?(?:@([0-9.]+))?$/);
+    if (!m) return false;
+    const row = document.querySelector(`.au[data-au="${+m[2]}"]`); if (!row) return false;
+    const value = m[4] ? +m[4] : m[3] ? LETTERS.find((l) => l[0] === m[3])[1] : 0.5;
+    row.querySelector("input").value = value;
+    const sel = row.querySelector("select"); if (sel) sel.value = m[1] && "LRTB".includes(m[1]) ? m[1] : "";
+    showLetter(row);
+  }
+  return true;
+}
+function showLetter(row) { const v = +row.querySelector("input").value; row.querySelector(".letter").textContent = v > 0 ? letterFor(v) : ""; }
+function buildSliders() {
+  const box = $("sliders"); box.innerHTML = "";
+  for (const au of state.model.aus) {
+    const row = document.createElement("div"); row.className = "au"; row.dataset.au = au.au;
+    const sides = (au.bilateral ? ['<option value="">both</option>'] : []).concat(
+      au.unilateral ? ['<option value="L">L</option>', '<option value="R">R</option>'] : [],
+      au.lips ? ['<option value="T">T</option>', '<option value="B">B</option>'] : []);
+    row.innerHTML = `<span class="name" title="${au.name}">${au.au} ${au.name}</span>` +
+      `<input type="range" min="0" max="1" step="0.05" value="0" aria-label="AU${au.au}">` +
+      `<span class="letter"></span>` + (sides.length > 1 ? `<select aria-label="side of AU${au.au}">${sides.join("")}</select>` : `<span></span>`);
+    row.querySelector("input").addEventListener("input", () => { showLetter(row); $("facs").value = slidersToFacs(); schedulePose(); });
+    const sel = row.querySelector("select"); if (sel) sel.addEventListener("change", () => { $("facs").value = slidersToFacs(); schedulePose(); });
+    box.appendChild(row);
+  }
+}
+$("facs").addEventListener("input", () => { if (facsToSliders($("facs").value)) schedulePose(); });
+
+// ---------------------------------------------------------------- emotions
+function buildEmotions() {
+  const presets = $("presets");
+  for (const name of state.model.emotions) {
+    const b = document.createElement("button"); b.textContent = name;
+    b.addEventListener("click", () => { $("facs").value = state.model.prototypes[name]; facsToSliders($("facs").value); schedulePose(); });
+    presets.appendChild(b);
+    for (const id of ["blend-a", "blend-b", "say-emotion"]) { const o = document.createElement("option"); o.textContent = name; $(id).appendChild(o); }
+  }
+  $("blend-b").value = "surprise";
+  const blend = () => {
+    const parse = (s) => { const out = {}; if (s.trim() === "0") return out;
+      for (const t of s.split("+")) { const m = t.match(/^(\d+)([A-E])?$/); out[+m[1]] = m[2] ? LETTERS.find((l) => l[0] === m[2])[1] : 0.5; } return out; };
+    const a = parse(state.model.prototypes[$("blend-a").value]), b = parse(state.model.prototypes[$("blend-b").value]);
+    const w = +$("blend").value, terms = [];
+    for (const au of new Set([...Object.keys(a), ...Object.keys(b)].map(Number))) {
+      const v = (1 - w) * (a[au] || 0) + w * (b[au] || 0); if (v > 0.001) terms.push(au + formatValue(+v.toFixed(3)));
+    }
+    $("facs").value = terms.length ? terms.join("+") : "0"; facsToSliders($("facs").value); schedulePose();
+  };
+  for (const id of ["blend", "blend-a", "blend-b"]) $(id).addEventListener("input", blend);
+}
+
+// ---------------------------------------------------------------- pose
+let poseTimer = null, posing = false, again = false;
+function schedulePose() { clearTimeout(poseTimer); poseTimer = setTimeout(pose, 60); }
+async function pose() {
+  if (posing) { again = true; return; }
+  posing = true;
+  try {
+    const data = await call("/api/pose", { facs: $("facs").value, face: state.face });
+    $("facs-error").textContent = ""; state.lastPose = data;
+    upload(decode(data.vertices, Float32Array)); status(`posed ${data.facs}`); showRegion(state.current);
+  } catch (err) { $("facs-error").textContent = err.message; }
+  posing = false; if (again) { again = false; pose(); }
+}
+
+// ---------------------------------------------------------------- regions
+function buildTree() {
+  const names = state.model.regions.map((r) => r.name);
+  state.regionIndex = Object.fromEntries(names.map((n, i) => [n, i]));
+  for (const r of state.model.regions) state.regions[r.name] = r;
+  const render = (node) => {
+    const li = document.createElement("li"); const span = document.createElement("span");
+    span.textContent = node.name; span.dataset.region = node.name; li.appendChild(span);
+    span.addEventListener("mouseenter", () => { state.current = node.name; highlight(node); showRegion(node.name); span.classList.add("active"); });
+    span.addEventListener("mouseleave", () => { span.classList.remove("active"); state.highlight = -1; state.highlightSet = null; uploadColors(); });
+    if (node.children.length) { const ul = document.createElement("ul"); node.children.forEach((c) => ul.appendChild(render(c))); li.appendChild(ul); }
+    return li;
+  };
+  const ul = document.createElement("ul"); ul.appendChild(render(state.model.tree)); $("tree").innerHTML = ""; $("tree").appendChild(ul);
+}
+function leaves(node) { return node.children.length ? node.children.flatMap(leaves) : [node.name]; }
+function highlight(node) {
+  state.highlightSet = new Set(leaves(node).map((n) => state.regionIndex[n]).filter((i) => i !== undefined));
+  state.highlight = state.highlightSet.size ? [...state.highlightSet][0] : -1; uploadColors();
+}
+function showRegion(name) {
+  const r = state.regions[name]; if (!r) { $("region-info").textContent = name ? `${name}: a group` : ""; return; }
+  const d = state.lastPose && state.lastPose.regions[name];
+  const motion = Object.entries(r.max_motion).map(([k, v]) => `${k} ${v}`).join(", ");
+  $("region-info").textContent = `${name} (${r.type}${r.furrow ? ", furrow" : ""}${r.rigid ? ", rigid" : ""})\n` +
+    `displacement: ${d ? d.map((x) => x.toFixed(2)).join(", ") : "0, 0, 0"} mm\n` +
+    (state.lastPose && state.lastPose.furrows[name] !== undefined ? `furrow depth: ${state.lastPose.furrows[name]} mm\n` : "") +
+    `maximal motion: ${motion}\nconnections: ${r.connections.join(", ") || "none"}`;
+}
+
+// ---------------------------------------------------------------- faces
+async function loadFace(name) {
+  status(`loading ${name}`);
+  const data = await call(`/api/face/${name}`);
+  state.face = name;
+  state.mesh = { indices: decode(data.indices, Uint32Array) };
+  state.base = decode(data.vertices, Float32Array);
+  state.colors = decode(data.colors, Float32Array);
+  state.labels = decode(data.labels, Uint16Array);
+  gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, buffers.i); gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, state.mesh.indices, gl.STATIC_DRAW);
+  uploadColors(); upload(state.base); status(`${name}: ${data.points} points`); pose();
+}
+$("face").addEventListener("change", () => loadFace($("face").value));
+
+// ---------------------------------------------------------------- playback
+function startPlayback(data) {
+  state.frames = decode(data.vertices, Float32Array); state.fps = data.fps; state.frameCount = data.frames;
+  state.script = data.script; state.audioUrl = data.audio || null;
+  $("timeline").max = data.frames - 1; $("timeline").value = 0;
+  const audio = $("audio"); const n = state.base.length;
+  const show = (i) => { i = Math.max(0, Math.min(state.frameCount - 1, i)); state.frame = i; $("timeline").value = i;
+    $("time").textContent = (i / state.fps).toFixed(2) + " s"; upload(state.frames.subarray(i * n, (i + 1) * n)); };
+  state.show = show; state.playing = true;
+  const started = performance.now();
+  if (state.audioUrl) { audio.src = state.audioUrl; audio.currentTime = 0; audio.play().catch(() => {}); }
+  const tick = () => {
+    if (!state.playing) return;
+    const t = state.audioUrl && !audio.paused ? audio.currentTime : (performance.now() - started) / 1000;
+    const i = Math.floor(t * state.fps);
+    if (i >= state.frameCount) { state.playing = false; show(state.frameCount - 1); status("played"); return; }
+    show(i); requestAnimationFrame(tick);
+  };
+  requestAnimationFrame(tick);
+}
+$("timeline").addEventListener("input", () => { state.playing = false; $("audio").pause(); if (state.show) state.show(+$("timeline").value); });
+$("say").addEventListener("click", async () => {
+  status("speaking");
+  try {
+    const data = await call("/api/say", { text: $("say-text").value, emotion: $("say-emotion").value, rate: $("say-rate").value, face: state.face });
+    status(`saying ${data.duration.toFixed(2)} s`); startPlayback(data);
+  } catch (err) { status(err.message); }
+});
+$("script-file").addEventListener("change", async () => {
+  const file = $("script-file").files[0]; if (!file) return;
+  try { const data = await call("/api/animate", await file.text(), `?face=${state.face}`); startPlayback(data); }
+  catch (err) { status(err.message); }
+});
+$("play").addEventListener("click", () => { if (state.script) call("/api/animate", JSON.stringify(state.script), `?face=${state.face}`).then(startPlayback).catch((e) => status(e.message)); });
+
+// ---------------------------------------------------------------- downloads
+function offer(url, label) { const a = document.createElement("a"); a.href = url; a.textContent = label; a.download = ""; $("downloads").appendChild(a); return a; }
+$("dl-png").addEventListener("click", async () => { const d = await call("/api/render", { facs: $("facs").value, face: state.face, view: "front", size: 1024 }); offer(d.url, "pose.png").click(); });
+$("dl-obj").addEventListener("click", async () => { const d = await call("/api/export", { facs: $("facs").value, face: state.face }, "?kind=obj"); offer(d.url, "pose.obj").click(); });
+for (const kind of ["mp4", "glb", "json"]) $(`dl-${kind}`).addEventListener("click", async () => {
+  if (!state.script) { status("say something or load a script first"); return; }
+  status(`making ${kind}`);
+  try { const d = await call("/api/export-animation", { script: state.script, face: state.face, audio: state.audioUrl }, `?kind=${kind}`); offer(d.url, `animation.${kind}`); status(`made ${kind}`); }
+  catch (err) { status(err.message); }
+});
+
+// ---------------------------------------------------------------- start
+(async () => {
+  state.model = await call("/api/model");
+  for (const f of state.model.faces) { const o = document.createElement("option"); o.value = f.name; o.textContent = `${f.name} (${f.points})`; if (f.name === "head-5000") o.selected = true; $("face").appendChild(o); }
+  buildSliders(); buildEmotions(); buildTree();
+  await loadFace("head-5000");
+  document.body.dataset.ready = "1";
+})();
