@@ -115,6 +115,7 @@ def pose(
     view: str = typer.Option("front", "--view", help="front, three-quarter or profile (.png)."),
     size: str = typer.Option("512x512", "--size", help="Image size WIDTHxHEIGHT (.png)."),
     background: str = typer.Option("eef0f2", "--background", help="Background colour, hex."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="Print nothing but errors (with -o)."),
     strict: bool = typer.Option(False, "--strict", help="Fail (exit 3) when an AU's description "
                                 "predicates or mandatory clause do not hold."),
     regions: Optional[Path] = RegionsOpt,
@@ -154,11 +155,12 @@ def pose(
     if as_json:
         typer.echo(json.dumps(result.to_json(), indent=1))
     elif output is not None:
-        typer.echo(f"wrote {output}")
+        _done(output, quiet)
     else:
         _print_summary(result)
     for check in failed:
-        typer.echo(f"warning: {api._describe_failure(check)}", err=True)
+        if not quiet:
+            typer.echo(f"warning: {api._describe_failure(check)}", err=True)
     if strict and failed:
         raise typer.Exit(EXIT_STRICT)
 
