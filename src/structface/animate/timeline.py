@@ -26,7 +26,7 @@ from scipy.interpolate import PchipInterpolator
 
 from structface.animate.script import AUScript
 from structface.model.bundle import Model
-from structface.solve.ual import FaceState, initialise, resolve
+from structface.solve.ual import FaceState
 
 KEY_STEP = 0.1              # seconds between regular keyframes
 DYNAMICS_STEP = 0.004       # seconds, the dynamics integration step
@@ -49,12 +49,14 @@ def keyframe_times(script: AUScript, step: float = KEY_STEP) -> np.ndarray:
 
 def solve_keyframes(script: AUScript, model: Model, homes, pivots, *, step: float = KEY_STEP,
                     dynamics: bool = True) -> Keyframes:
+    from structface.solve.batch import solver_for
+
     times = keyframe_times(script, step)
-    states = []
-    for t in times:
-        actions, _ = initialise(script.terms_at(float(t)), regions=model.regions,
-                                macros=model.macros, catalog=model.aus)
-        states.append(resolve(actions, regions=model.regions, homes=homes, pivots=pivots))
+    solver = solver_for(model, homes, pivots)
+    intensity = np.zeros((len(times), len(solver.channels)))
+    for channel, curve in script.values(times).items():
+        intensity[:, solver.channel_index[channel]] += curve
+    states = solver.states(solver.solve(np.minimum(intensity, 1.0), model.aus))
     if dynamics:
         states = apply_dynamics(times, states, model)
     return Keyframes(times, tuple(states))

@@ -27,53 +27,77 @@ MATERIALS = np.array([
 ], dtype=np.float64)
 
 
+@njit(cache=True)
+def _accumulate_normals(v, t, out):
+    for k in range(t.shape[0]):
+        a, b, c = t[k, 0], t[k, 1], t[k, 2]
+        ux, uy, uz = v[b, 0] - v[a, 0], v[b, 1] - v[a, 1], v[b, 2] - v[a, 2]
+        wx, wy, wz = v[c, 0] - v[a, 0], v[c, 1] - v[a, 1], v[c, 2] - v[a, 2]
+        nx, ny, nz = uy * wz - uz * wy, uz * wx - ux * wz, ux * wy - uy * wx
+        for i in (a, b, c):
+            out[i, 0] += nx
+            out[i, 1] += ny
+            out[i, 2] += nz
+    for i in range(out.shape[0]):
+        length = np.sqrt(out[i, 0] ** 2 + out[i, 1] ** 2 + out[i, 2] ** 2)
+        if length > 0:
+            out[i, 0] /= length
+            out[i, 1] /= length
+            out[i, 2] /= length
+
+
 def vertex_normals(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
     """Area-weighted vertex normals (n, 3), unit length."""
-    v = vertices[triangles]
-    face = np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0])
-    normals = np.zeros_like(vertices)
-    for k in range(3):
-        for axis in range(3):
-            normals[:, axis] += np.bincount(triangles[:, k], weights=face[:, axis],
-                                            minlength=len(vertices))
-    length = np.linalg.norm(normals, axis=1, keepdims=True)
-    return normals / np.where(length > 0, length, 1.0)
+    out = np.zeros((len(vertices), 3))
+    _accumulate_normals(np.ascontiguousarray(vertices, dtype=np.float64),
+                        np.ascontiguousarray(triangles, dtype=np.int64), out)
+    return out
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def _rasterise(sx, sy, depth, tris, width, height, zbuf, tid, b0, b1):
-    for t in range(tris.shape[0]):
-        i0, i1, i2 = tris[t, 0], tris[t, 1], tris[t, 2]
-        if depth[i0] <= 1.0 or depth[i1] <= 1.0 or depth[i2] <= 1.0:
-            continue
-        x0, y0, x1, y1, x2, y2 = sx[i0], sy[i0], sx[i1], sy[i1], sx[i2], sy[i2]
-        area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
-        if abs(area) < 1e-12:
-            continue
-        xmin = max(int(np.floor(min(x0, min(x1, x2)))), 0)
-        xmax = min(int(np.ceil(max(x0, max(x1, x2)))), width - 1)
-        ymin = max(int(np.floor(min(y0, min(y1, y2)))), 0)
-        ymax = min(int(np.ceil(max(y0, max(y1, y2)))), height - 1)
-        if xmin > xmax or ymin > ymax:
-            continue
-        inv = 1.0 / area
-        w0i, w1i, w2i = 1.0 / depth[i0], 1.0 / depth[i1], 1.0 / depth[i2]
-        for py in range(ymin, ymax + 1):
-            cy = py + 0.5
-            for px in range(xmin, xmax + 1):
-                cx = px + 0.5
-                e0 = ((x1 - cx) * (y2 - cy) - (x2 - cx) * (y1 - cy)) * inv
-                e1 = ((x2 - cx) * (y0 - cy) - (x0 - cx) * (y2 - cy)) * inv
-                e2 = 1.0 - e0 - e1
-                if e0 < 0.0 or e1 < 0.0 or e2 < 0.0:
-                    continue
-                wsum = e0 * w0i + e1 * w1i + e2 * w2i
-                z = 1.0 / wsum
-                if z < zbuf[py, px]:
-                    zbuf[py, px] = z
-                    tid[py, px] = t
-                    b0[py, px] = e0 * w0i * z
-                    b1[py, px] = e1 * w1i * z
+    """Depth-tested barycentrics per sample. Rows are split into bands, one per task: a band
+    owns its rows, so the parallel tasks never write the same sample."""
+    bands = 16
+    rows_per_band = (height + bands - 1) // bands
+    for band in prange(bands):
+        band_lo = band * rows_per_band
+        band_hi = min(height - 1, band_lo + rows_per_band - 1)
+        for t in range(tris.shape[0]):
+            i0, i1, i2 = tris[t, 0], tris[t, 1], tris[t, 2]
+            if depth[i0] <= 1.0 or depth[i1] <= 1.0 or depth[i2] <= 1.0:
+                continue
+            y0, y1, y2 = sy[i0], sy[i1], sy[i2]
+            ymin = max(int(np.floor(min(y0, min(y1, y2)))), band_lo)
+            ymax = min(int(np.ceil(max(y0, max(y1, y2)))), band_hi)
+            if ymin > ymax:
+                continue
+            x0, x1, x2 = sx[i0], sx[i1], sx[i2]
+            area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
+            if abs(area) < 1e-12:
+                continue
+            xmin = max(int(np.floor(min(x0, min(x1, x2)))), 0)
+            xmax = min(int(np.ceil(max(x0, max(x1, x2)))), width - 1)
+            if xmin > xmax:
+                continue
+            inv = 1.0 / area
+            w0i, w1i, w2i = 1.0 / depth[i0], 1.0 / depth[i1], 1.0 / depth[i2]
+            for py in range(ymin, ymax + 1):
+                cy = py + 0.5
+                for px in range(xmin, xmax + 1):
+                    cx = px + 0.5
+                    e0 = ((x1 - cx) * (y2 - cy) - (x2 - cx) * (y1 - cy)) * inv
+                    e1 = ((x2 - cx) * (y0 - cy) - (x0 - cx) * (y2 - cy)) * inv
+                    e2 = 1.0 - e0 - e1
+                    if e0 < 0.0 or e1 < 0.0 or e2 < 0.0:
+                        continue
+                    wsum = e0 * w0i + e1 * w1i + e2 * w2i
+                    z = 1.0 / wsum
+                    if z < zbuf[py, px]:
+                        zbuf[py, px] = z
+                        tid[py, px] = t
+                        b0[py, px] = e0 * w0i * z
+                        b1[py, px] = e1 * w1i * z
 
 
 @njit(cache=True, fastmath=True)

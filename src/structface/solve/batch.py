@@ -1,0 +1,427 @@
+"""The region solve for many frames at once, as array code (same semantics as ``ual.resolve``).
+
+Everything that does not change per frame is precomputed once: every primitive action of every
+AU channel as a unit vector per macro line; each origin's breadth-first layers over the region
+graph; and, per wave, sparse operators that sum moves into regions and pass the clipped motion on
+(split by sign, since factors are per direction). A frame batch then costs a few sparse products
+per wave. ``tests/test_batch.py`` checks it against the reference resolver on random events.
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from structface.model.directions import axis_limits, rotation_axis, rotation_limits, \
+    signed_factors, unit
+from structface.model.facs import AUTerm
+from structface.model.macros import expand, reach, refusal
+from structface.solve.ual import FaceState, macro_names
+
+
+@dataclass(frozen=True)
+class Line:
+    channel: int
+    origin: str
+    region: int
+    kind: str                      # move, rotate, deepen, wrinkle, line
+    vector: np.ndarray             # (3,) per unit amount
+    amount: float
+    above: float
+    angle: float
+
+
+def _rotation_matrices(angles_deg: np.ndarray) -> np.ndarray:
+    """(F, 3, 3) rotations R = Ry @ Rx @ Rz for (F, 3) angles about x, y, z (degrees)."""
+    a = np.radians(angles_deg)
+    cx, sx = np.cos(a[:, 0]), np.sin(a[:, 0])
+    cy, sy = np.cos(a[:, 1]), np.sin(a[:, 1])
+    cz, sz = np.cos(a[:, 2]), np.sin(a[:, 2])
+    one, zero = np.ones_like(cx), np.zeros_like(cx)
+    rx = np.stack([one, zero, zero, zero, cx, -sx, zero, sx, cx], -1).reshape(-1, 3, 3)
+    ry = np.stack([cy, zero, sy, zero, one, zero, -sy, zero, cy], -1).reshape(-1, 3, 3)
+    rz = np.stack([cz, -sz, zero, sz, cz, zero, zero, zero, one], -1).reshape(-1, 3, 3)
+    return ry @ rx @ rz
+
+
+class BatchSolver:
+    """Resolve frames of AU channel intensities into region states."""
+
+    def __init__(self, regions, macros, catalog, homes, pivots):
+        self.db = regions
+        self.names = regions.names
+        n = len(self.names)
+        self.index = {name: i for i, name in enumerate(self.names)}
+        self.homes = np.array([homes[name] for name in self.names], dtype=float)
+        self.channels: list[tuple[int, str | None]] = []
+        self.lines: list[Line] = []
+        self._build_channels(macros, catalog)
+        self.low, self.high = np.zeros((n, 3)), np.zeros((n, 3))
+        self.rot_low, self.rot_high = np.zeros((n, 3)), np.zeros((n, 3))
+        self.flex = np.array([regions.regions[m].flexibility for m in self.names])
+        for i, name in enumerate(self.names):
+            region = regions.regions[name]
+            self.low[i], self.high[i] = axis_limits(region.max_motion, region.side)
+            if region.rigid is not None:
+                self.rot_low[i], self.rot_high[i] = rotation_limits(region.rigid.max_rotation,
+                                                                    region.side)
+        self.rigid = [i for i, m in enumerate(self.names) if regions.regions[m].is_rigid]
+        self.pivot = {i: np.asarray(pivots[self.names[i]], dtype=float) for i in self.rigid}
+        self._build_graph()
+        self._build_waves()
+
+    # ------------------------------------------------------------------------------ set-up
+    def _build_channels(self, macros, catalog):
+        for code, info in sorted(catalog.aus.items()):
+            sides = ([None] if info.bilateral else []) + (["L", "R"] if info.unilateral else []) \
+                + (["T", "B"] if info.lips else [])
+            for side in sides:
+                term = AUTerm(code, side)
+                try:
+                    names = macro_names(term, macros)
+                except Exception:
+                    continue
+                c = len(self.channels)
+                self.channels.append((code, side))
+                for name in names:
+                    for prim in expand(macros, name, self.db):
+                        region = self.db.regions[prim.region]
+                        if refusal(region, prim.primitive, prim.direction) is not None:
+                            continue
+                        origin = name if prim.above <= 0 else f"{name}>{prim.above:g}"
+                        self.lines.extend(self._lines_for(c, origin, prim, region))
+        self.channel_index = {ch: i for i, ch in enumerate(self.channels)}
+        self.channel_au = np.array([au for au, _ in self.channels])
+
+    def _lines_for(self, c, origin, prim, region):
+        i = self.index[region.name]
+        zero = np.zeros(3)
+        angle = prim.angle if prim.angle is not None else 0.0
+        if prim.primitive in ("wrinkle", "line"):
+            capacity = region.wrinkle_capacity if prim.primitive == "wrinkle" else region.line_capacity
+            return [Line(c, origin, i, prim.primitive, zero, prim.amount * capacity, prim.above,
+                         angle)]
+        if prim.primitive == "furrow" and region.furrow is not None:
+            return [Line(c, origin, i, "deepen", zero, prim.amount * region.furrow.max_depth,
+                         prim.above, angle)]
+        if prim.primitive == "rotate":
+            axis, sign = rotation_axis(prim.direction, region.side)
+            low, high = rotation_limits(region.rigid.max_rotation, region.side)
+            limit = high[axis] if sign > 0 else -low[axis]
+            vector = np.zeros(3)
+            vector[axis] = sign * limit
+            return [Line(c, origin, i, "rotate", vector, prim.amount, prim.above, angle)]
+        directions = (prim.direction,) if prim.primitive == "move" else region.primitives[prim.primitive]
+        low, high = axis_limits(region.max_motion, region.side)
+        out = []
+        for direction in directions:
+            u = unit(direction, region.side)
+            out.append(Line(c, origin, i, "move", u * reach(u, low, high), prim.amount,
+                            prim.above, angle))
+        return out
+
+    def _build_graph(self):
+        self.out = defaultdict(list)
+        for conn in self.db.connections:
+            if conn.kind == "blend":
+                continue
+            s, t = self.index[conn.source], self.index[conn.target]
+            spec = conn.deepen if conn.kind == "furrow" else conn.factors
+            pos, neg = signed_factors(spec, conn.side, 0.0)
+            self.out[s].append((t, conn.kind, pos, neg))
+
+    def _build_waves(self):
+        """Per wave: the (origin, region) pairs reached and the operators between waves."""
+        rigid = set(self.rigid)
+        moves = defaultdict(set)                    # origin -> wave-0 regions
+        for line in self.lines:
+            if line.kind == "move" and line.region not in rigid:
+                moves[line.origin].add(line.region)
+        origins = sorted(moves)
+        carry_sources = sorted({line.region for line in self.lines
+                                if line.region in rigid and line.kind in ("move", "rotate")})
+        pairs0 = [(o, r) for o in origins for r in sorted(moves[o])]
+        self.pairs = [pairs0]
+        self.pair_index = [{p: k for k, p in enumerate(pairs0)}]
+        reached = {o: set(moves[o]) for o in origins}
+        # wave-0 request operator: lines -> pairs, per axis
+        rows, cols, vals = [], [], []
+        for l, line in enumerate(self.lines):
+            if line.kind == "move" and line.region not in rigid:
+                k = self.pair_index[0][(line.origin, line.region)]
+                for axis in range(3):
+                    if line.vector[axis]:
+                        rows.append(l)
+                        cols.append(3 * k + axis)
+                        vals.append(line.vector[axis])
+        self.request0 = sp.csr_matrix((vals, (cols, rows)), shape=(3 * len(pairs0), len(self.lines)))
+        # carries from rigid figures (hop 1)
+        self.carry_targets = []                      # (rigid index, target, pos, neg)
+        carry_pairs = []
+        for i in carry_sources:
+            origin = "carry:" + self.names[i]
+            reached[origin] = {i}
+            for t, kind, pos, neg in self.out[i]:
+                if kind == "carry":
+                    self.carry_targets.append((i, t, pos, neg))
+                    carry_pairs.append((origin, t))
+                    reached[origin].add(t)
+        self.waves = []
+        frontier = pairs0
+        for hop in range(1, self.db.max_hops + 1):
+            arrivals = defaultdict(list)             # (origin, target) -> [(from pair, pos, neg)]
+            deepen = defaultdict(list)
+            extra = carry_pairs if hop == 2 else []     # carried at hop 1, passing on from hop 2
+            frontier_all = list(frontier) + extra
+            for k, (o, r) in enumerate(frontier_all):
+                for t, kind, pos, neg in self.out[r]:
+                    if kind == "carry" or t in reached[o]:
+                        continue
+                    (deepen if kind == "furrow" else arrivals)[(o, t)].append((k, pos, neg))
+            new_pairs = sorted(arrivals)
+            furrow_pairs = sorted(deepen)
+            for o, t in new_pairs + furrow_pairs:
+                reached[o].add(t)
+            self.waves.append({
+                "frontier": len(frontier_all),
+                "pairs": new_pairs,
+                "move": self._pass_operator(arrivals, new_pairs, len(frontier_all), flex=True),
+                "deepen": self._pass_operator(deepen, furrow_pairs, len(frontier_all), flex=False),
+                "furrow_regions": np.array([t for _, t in furrow_pairs], dtype=np.int64),
+                "regions": np.array([t for _, t in new_pairs], dtype=np.int64),
+            })
+            frontier = new_pairs
+            if not new_pairs and not (hop == 1 and carry_pairs):
+                break
+        self.pair0_regions = np.array([r for _, r in pairs0], dtype=np.int64)
+        n = len(self.names)
+        self.wave0_sum = self._sum_operator(self.pair0_regions, n)
+        for wave in self.waves:
+            wave["sum"] = self._sum_operator(wave["regions"], n)
+            wave["furrow_sum"] = self._sum_operator(wave["furrow_regions"], n)
+        self.carry_pair_count = len(carry_pairs)
+        furrow_src = defaultdict(list)
+        for s, links in self.out.items():
+            for t, kind, _, _ in links:
+                if kind == "furrow":
+                    furrow_src[t].append(s)
+        self.furrow_follow = furrow_src
+
+    @staticmethod
+    def _sum_operator(pair_regions, n):
+        """(3n x 3P): the sum of the pairs' vectors in each region, per axis."""
+        p = len(pair_regions)
+        rows = (3 * np.repeat(pair_regions, 3) + np.tile(np.arange(3), p))
+        cols = np.arange(3 * p)
+        return sp.csr_matrix((np.ones(3 * p), (rows, cols)), shape=(3 * n, 3 * p))
+
+    def _pass_operator(self, groups, targets, n_from, *, flex):
+        """Sparse (3*n_from) x (3*len(targets)) operators for positive and negative parts."""
+        pos_r, pos_c, pos_v, neg_r, neg_c, neg_v = [], [], [], [], [], []
+        for j, key in enumerate(targets):
+            items = groups[key]
+            weight = 1.0 / len(items) * (self.flex[key[1]] if flex else 1.0)
+            for k, pos, neg in items:
+                for axis in range(3):
+                    if pos[axis]:
+                        pos_r.append(3 * k + axis)
+                        pos_c.append(3 * j + axis)
+                        pos_v.append(pos[axis] * weight)
+                    if neg[axis]:
+                        neg_r.append(3 * k + axis)
+                        neg_c.append(3 * j + axis)
+                        neg_v.append(neg[axis] * weight)
+        shape = (3 * len(targets), 3 * n_from)          # applied as operator @ (3*n_from, F)
+        return (sp.csr_matrix((pos_v, (pos_c, pos_r)), shape=shape),
+                sp.csr_matrix((neg_v, (neg_c, neg_r)), shape=shape))
+
+    # ------------------------------------------------------------------------------ solve
+    def intensities(self, frames, catalog) -> np.ndarray:
+        """(F, C) channel intensities from frames given as lists of AUTerm."""
+        out = np.zeros((len(frames), len(self.channels)))
+        for f, terms in enumerate(frames):
+            for term in terms:
+                side = term.side if term.side in ("L", "R", "T", "B") else None
+                out[f, self.channel_index[(term.au, side)]] += term.intensity(catalog)
+        return np.minimum(out, 1.0)
+
+    def line_amounts(self, intensity: np.ndarray, catalog) -> np.ndarray:
+        """(F, L) amount of every line: amount x the AU's curve x the line's gate."""
+        f = intensity.shape[0]
+        gains = np.empty_like(intensity)
+        for c, (au, _) in enumerate(self.channels):
+            curve = catalog.aus[au].curve
+            s = intensity[:, c]
+            if curve:
+                xs = [0.0] + [x for x, _ in curve]
+                ys = [0.0] + [y for _, y in curve]
+                gains[:, c] = np.interp(s, xs, ys)
+            else:
+                gains[:, c] = s
+        ch = np.array([l.channel for l in self.lines])
+        amount = np.array([l.amount for l in self.lines])
+        above = np.array([l.above for l in self.lines])
+        s = intensity[:, ch]
+        ramp = np.where(above[None] <= 0, 1.0,
+                        np.clip((s - above[None]) / np.maximum(1 - above[None], 1e-12), 0, 1))
+        values = amount[None] * gains[:, ch] * ramp
+        return np.where(s > 0, values, 0.0).reshape(f, -1)
+
+    def solve(self, intensity: np.ndarray, catalog) -> dict:
+        """Region state arrays for frames of channel intensities (F, C)."""
+        L = self.line_amounts(np.asarray(intensity, dtype=float), catalog)
+        F, n = L.shape[0], len(self.names)
+        own = np.zeros((F, n, 3))
+        carried = np.zeros((F, n, 3))
+        clipped = np.zeros((F, n), dtype=bool)
+        furrow = np.zeros((F, n))
+        kinds = np.array([l.kind for l in self.lines])
+        regions = np.array([l.region for l in self.lines])
+        vectors = np.array([l.vector for l in self.lines])
+        # scalars
+        wrinkle, line_s = np.zeros((F, n)), np.zeros((F, n))
+        w_angle, l_angle = np.zeros((F, n)), np.zeros((F, n))
+        for kind, values, angles in (("wrinkle", wrinkle, w_angle), ("line", line_s, l_angle)):
+            ids = np.flatnonzero(kinds == kind)
+            for r in np.unique(regions[ids]):
+                mine = ids[regions[ids] == r]
+                amounts = L[:, mine]
+                total = amounts.sum(axis=1)
+                clipped[:, r] |= total > 1.0
+                values[:, r] = np.minimum(1.0, total)
+                strongest = np.argmax(amounts, axis=1)
+                line_angles = np.array([self.lines[m].angle for m in mine])
+                angles[:, r] = np.where(total > 0, line_angles[strongest], 0.0)
+        for l in np.flatnonzero(kinds == "deepen"):
+            furrow[:, regions[l]] += L[:, l]
+        # rigid figures
+        rotation = np.zeros((F, n, 3))
+        translation = np.zeros((F, n, 3))
+        for l in np.flatnonzero((kinds == "rotate") | ((kinds == "move") &
+                                                       np.isin(regions, self.rigid))):
+            target = rotation if kinds[l] == "rotate" else translation
+            target[:, regions[l]] += L[:, l, None] * vectors[l][None]
+        for i in self.rigid:
+            turn, shift = rotation[:, i].copy(), translation[:, i].copy()
+            rotation[:, i] = np.clip(turn, self.rot_low[i], self.rot_high[i])
+            translation[:, i] = np.clip(shift, self.low[i], self.high[i])
+            clipped[:, i] |= np.any(rotation[:, i] != turn, axis=1) | \
+                np.any(translation[:, i] != shift, axis=1)
+        # waves, in (3 x pairs, frames) layout: sparse operators on the left
+        own_t = np.zeros((3 * n, F))
+        low, high = self.low.reshape(-1, 1), self.high.reshape(-1, 1)
+        clipped_t = np.zeros((n, F), dtype=bool)
+        values = self.request0 @ L.T if self.request0.shape[0] else np.zeros((0, F))
+        actual = self._clip_wave(values, self.wave0_sum, self.pair0_regions, own_t, low, high,
+                                 clipped_t)
+        carries = self._carries(rotation, translation, carried).reshape(F, -1).T
+        furrow_t = np.zeros((n, F))
+        for w, wave in enumerate(self.waves):
+            frontier = np.concatenate([actual, carries], axis=0) if w == 1 else actual
+            pos_op, neg_op = wave["move"]
+            plus, minus = np.maximum(frontier, 0.0), np.minimum(frontier, 0.0)
+            arriving = pos_op @ plus + neg_op @ minus
+            dpos, dneg = wave["deepen"]
+            if dpos.shape[0]:
+                deep = wave["furrow_sum"] @ (dpos @ plus - dneg @ minus)
+                furrow_t += deep.reshape(n, 3, F).sum(axis=1)
+            actual = self._clip_wave(arriving, wave["sum"], wave["regions"], own_t, low, high,
+                                     clipped_t)
+        own = own_t.reshape(n, 3, F).transpose(2, 0, 1).copy()
+        clipped |= clipped_t.T
+        furrow += furrow_t.T
+        for i, name in enumerate(self.names):
+            spec = self.db.regions[name].furrow
+            if spec is not None:
+                clipped[:, i] |= (furrow[:, i] < -spec.max_flatten) | (furrow[:, i] > spec.max_depth)
+                furrow[:, i] = np.clip(furrow[:, i], -spec.max_flatten, spec.max_depth)
+        displacement = own + carried
+        for i in self.rigid:
+            home = self.homes[i]
+            displacement[:, i] = self._transform(i, rotation[:, i], translation[:, i], home) - home
+        for t, sources in self.furrow_follow.items():
+            displacement[:, t] = displacement[:, sources].mean(axis=1)
+        return {"displacement": displacement, "own": own, "carried": carried,
+                "rotation": rotation, "translation": translation, "wrinkle": wrinkle,
+                "wrinkle_angle": w_angle, "line": line_s, "line_angle": l_angle,
+                "furrow": furrow, "clipped": clipped}
+
+    @staticmethod
+    def _clip_wave(values, summing, pair_regions, own, low, high, clipped):
+        """Sum the pairs' moves per region, clip, and share the actual motion back.
+
+        ``values`` is (3P, F); ``own`` (3n, F) is updated in place."""
+        if not len(pair_regions):
+            return values
+        total = summing @ values
+        regions = np.unique(pair_regions)
+        rows = (3 * np.repeat(regions, 3) + np.tile(np.arange(3), len(regions)))
+        wanted = own[rows] + total[rows]
+        new = np.clip(wanted, low[rows], high[rows])
+        hit = np.any((new != wanted).reshape(-1, 3, values.shape[1]), axis=1)
+        clipped[regions] |= hit
+        actual_total = np.zeros_like(total)
+        actual_total[rows] = new - own[rows]
+        own[rows] = new
+        ratio = np.ones_like(total)
+        np.divide(actual_total, total, out=ratio, where=np.abs(total) > 1e-12)
+        pair_rows = 3 * np.repeat(pair_regions, 3) + np.tile(np.arange(3), len(pair_regions))
+        return values * ratio[pair_rows]
+
+    def _transform(self, i, rotation, translation, points):
+        region = self.db.regions[self.names[i]]
+        glide = np.zeros((rotation.shape[0], 3))
+        for direction, per_degree in region.rigid.glide_per_degree.items():
+            axis, sign = rotation_axis(direction, region.side)
+            angle = np.maximum(rotation[:, axis] * sign, 0.0)
+            vec = np.array(per_degree, dtype=float)
+            if region.side < 0:
+                vec[0] = -vec[0]
+            glide += angle[:, None] * vec[None]
+        matrices = _rotation_matrices(rotation)
+        pivot = self.pivot[i]
+        p = np.asarray(points, dtype=float)
+        local = np.einsum("fij,j->fi", matrices, p - pivot) if p.ndim == 1 else \
+            np.einsum("fij,nj->fni", matrices, p - pivot)
+        extra = (pivot + translation + glide)
+        return local + (extra if p.ndim == 1 else extra[:, None, :])
+
+    def _carries(self, rotation, translation, carried):
+        F = rotation.shape[0]
+        out = np.zeros((F, len(self.carry_targets), 3))
+        for k, (i, t, pos, neg) in enumerate(self.carry_targets):
+            home = self.homes[t]
+            delta = self._transform(i, rotation[:, i], translation[:, i], home) - home
+            passed = np.where(delta > 0, delta * pos, delta * neg)
+            carried[:, t] += passed
+            out[:, k] = passed
+        return out
+
+    def states(self, arrays: dict) -> list[FaceState]:
+        out = []
+        for f in range(arrays["displacement"].shape[0]):
+            values = {}
+            for key, array in arrays.items():
+                a = np.ascontiguousarray(array[f])
+                a.setflags(write=False)
+                values[key] = a
+            out.append(FaceState(self.names, **values))
+        return out
+
+
+_SOLVERS: dict = {}
+
+
+def solver_for(model, homes, pivots) -> BatchSolver:
+    """A BatchSolver for a model and a face's homes (kept for reuse)."""
+    key = (id(model), tuple(np.round(np.array([homes[n] for n in model.regions.names]), 6).ravel()))
+    solver = _SOLVERS.get(key)
+    if solver is None or solver.db is not model.regions:
+        solver = BatchSolver(model.regions, model.macros, model.aus, homes, pivots)
+        if len(_SOLVERS) > 8:
+            _SOLVERS.clear()
+        _SOLVERS[key] = solver
+    return solver

@@ -1,0 +1,45 @@
+"""The batch solver gives exactly what the reference UAL resolver gives."""
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+
+from strategies import MODEL, events
+from structface import api
+from structface.solve.batch import BatchSolver
+from structface.solve.ual import initialise, resolve
+
+FIELDS = ("displacement", "own", "carried", "rotation", "translation", "wrinkle", "line",
+          "furrow", "clipped")
+
+
+@pytest.fixture(scope="module")
+def solver():
+    homes, pivots = api.face_frame(MODEL)
+    return BatchSolver(MODEL.regions, MODEL.macros, MODEL.aus, homes, pivots)
+
+
+def reference(terms):
+    homes, pivots = api.face_frame(MODEL)
+    actions, _ = initialise(terms, regions=MODEL.regions, macros=MODEL.macros, catalog=MODEL.aus)
+    return resolve(actions, regions=MODEL.regions, homes=homes, pivots=pivots)
+
+
+@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+                                                                  HealthCheck.filter_too_much])
+@given(events(max_size=6))
+def test_batch_equals_the_reference_resolver(solver, terms):
+    arrays = solver.solve(solver.intensities([terms], MODEL.aus), MODEL.aus)
+    expected = reference(terms)
+    for field in FIELDS:
+        assert np.allclose(arrays[field][0], getattr(expected, field), atol=1e-9), field
+    busy = np.abs(expected.wrinkle) > 0
+    assert np.allclose(arrays["wrinkle_angle"][0][busy], expected.wrinkle_angle[busy])
+
+
+def test_many_frames_at_once(solver):
+    frames = [api._terms(text, MODEL) for text in ("0", "1+2+5B+26", "6+12+25", "R12A+L14",
+                                                     "43E", "51C+61B", "9+10+17", "4+7+23")]
+    arrays = solver.solve(solver.intensities(frames, MODEL.aus), MODEL.aus)
+    for f, terms in enumerate(frames):
+        assert np.allclose(arrays["displacement"][f], reference(terms).displacement, atol=1e-9)
