@@ -1,6 +1,15 @@
 """structface benchmarks: `python bench/run.py` prints a table; `--json` prints a report.
 
-Measured here (this grows issue by issue):
+Report keys (issue 7): `solve` (per face: points, fps_single, fps_batch, blendshape_fps_batch,
+ratio_to_blendshape = our cost per frame / the blendshape's), `scaling_slope`, `render` (points,
+size, fps), `say` (audio_s, wall_s, realtime_factor), `peak_memory_mb`; and `animate`.
+
+"AU vector -> deformed points" is the batch region solve (solve.batch) plus skin stretching and
+rigid figures (geometry.face.deform_batch), for random frames with five active AU channels. The
+blendshape rig beside it is dense float32, one basis per AU channel, built from our own AU
+displacements at full intensity: one matrix product per frame batch.
+
+Measured here:
   skin     per face: points, milliseconds per frame of region solve + skin stretching, and of
            skin stretching alone; `scaling_slope` is how the cost *per point* changes per
            doubling of points above 5,000 (1.0 = exactly linear; 1.2 = 20% dearer per point).
@@ -48,6 +57,56 @@ def timed(fn, repeats: int) -> dict:
             "max_ms": float(times.max())}
 
 
+def _random_intensities(solver, frames, rng):
+    intensity = np.zeros((frames, len(solver.channels)))
+    for f in range(frames):
+        active = rng.choice(len(solver.channels), 5, replace=False)
+        intensity[f, active] = rng.random(5)
+    return intensity
+
+
+def bench_solve(model, faces, repeats, batch=1000):
+    from structface.geometry.face import deform_batch
+    from structface.solve.batch import solver_for
+
+    rng = np.random.default_rng(0)
+    rows = []
+    for name in faces:
+        face, _ = get_face(name, model)
+        solver = solver_for(model, face.homes, face.pivots)
+        many = _random_intensities(solver, batch, rng)
+        one = many[:1]
+
+        def ours(intensity):
+            return deform_batch(face, solver.solve(intensity, model.aus), model)
+
+        def streamed():                      # like the blendshape: 64 frames at a time
+            for start in range(0, batch, 64):
+                _ = ours(many[start:start + 64])
+
+        single = timed(lambda: ours(one), repeats)
+        batched = timed(streamed, max(1, repeats // 3))
+        # the blendshape floor: one basis per AU channel from our own displacements
+        eye = np.eye(len(solver.channels))
+        bases = ours(eye) - face.mesh.vertices[None]
+        matrix = bases.reshape(len(solver.channels), -1).T.astype(np.float32)   # (3n, C)
+        weights = many.T.astype(np.float32)
+
+        def blend():
+            for start in range(0, batch, 64):
+                _ = matrix @ weights[:, start:start + 64]
+
+        blendshape = timed(blend, max(1, repeats // 3))
+        per_frame = batched["median_ms"] / batch
+        floor = blendshape["median_ms"] / batch
+        rows.append({"face": name, "points": face.mesh.points,
+                     "fps_single": 1000.0 / single["median_ms"], "single": single,
+                     "fps_batch": 1000.0 / per_frame, "batch": batched,
+                     "blendshape_fps_batch": 1000.0 / floor, "blendshape": blendshape,
+                     "ratio_to_blendshape": per_frame / floor})
+    return rows
+
+
 def bench_skin(model, faces, repeats):
     rows = []
     for name in faces:
@@ -67,6 +126,11 @@ def slope(rows, key="skin"):
     doublings = np.log2(b["points"] / a["points"])
     per_point = (b[key]["median_ms"] / b["points"]) / (a[key]["median_ms"] / a["points"])
     return float(per_point ** (1 / doublings))
+
+
+def peak_memory_mb() -> float:
+    import resource
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
 def bench_render(model, faces, sizes, repeats):
@@ -144,24 +208,35 @@ def main(argv=None):
     model = load_model()
     faces = [f for f in RESOLUTIONS if not (args.quick and f == "head-100000")]
     repeats = 3 if args.quick else args.repeats
+    solve = bench_solve(model, faces, repeats)
     skin = bench_skin(model, faces, repeats)
     render = bench_render(model, [f for f in faces if f in ("head-5000", "head-30000")],
                           (512, 1024), repeats)
     animation = bench_animate(model, [f for f in faces if f in ("head-5000", "head-30000")],
                               repeats)
     spoken = bench_say(model)
-    report = {"machine": platform.processor() or platform.machine(), "expression": EXPRESSION,
-              "skin": skin, "scaling_slope": slope(skin), "render": render,
-              "animate": animation, "say": spoken}
+    report = {"machine": platform.processor() or platform.machine(),
+              "solve": solve, "scaling_slope": slope(solve, "batch"),
+              "render": [{"points": r["points"], "size": r["size"], "fps": r["fps"],
+                          "face": r["face"], "min_ms": r["min_ms"], "max_ms": r["max_ms"]}
+                         for r in render],
+              "say": spoken, "peak_memory_mb": peak_memory_mb(),
+              "skin": skin, "animate": animation, "expression": EXPRESSION}
     if args.json:
         print(json.dumps(report, indent=1))
         return
-    print(f"{'face':<13}{'points':>8}{'solve ms':>10}{'skin ms':>10}   (median of {repeats})")
+    print(f"{'face':<13}{'points':>8}{'fps single':>12}{'fps batch':>11}{'blendshape':>12}"
+          f"{'ratio':>7}")
+    for r in solve:
+        print(f"{r['face']:<13}{r['points']:>8}{r['fps_single']:>12.0f}{r['fps_batch']:>11.0f}"
+              f"{r['blendshape_fps_batch']:>12.0f}{r['ratio_to_blendshape']:>7.2f}")
+    print(f"batch cost per point, ratio per doubling of points above 5,000: "
+          f"{report['scaling_slope']:.2f} (1.00 = linear)")
+    print(f"{'face':<13}{'points':>8}{'solve ms':>10}{'skin ms':>10}   (one event, median of {repeats})")
     for r in skin:
         print(f"{r['face']:<13}{r['points']:>8}{r['solve']['median_ms']:>10.2f}"
               f"{r['skin']['median_ms']:>10.2f}")
-    print(f"skin cost per point, ratio per doubling of points above 5,000: "
-          f"{report['scaling_slope']:.2f} (1.00 = linear)")
+
     for r in render:
         print(f"render {r['face']:<12} {r['size']}x{r['size']}: {r['fps']:6.1f} fps "
               f"({r['min_ms']:.1f}-{r['max_ms']:.1f} ms)")
@@ -170,6 +245,7 @@ def main(argv=None):
     for r in animation:
         print(f"animate {r['face']:<11} {r['frames']} frames: {r['frames_fps']:6.1f} frames/s "
               f"without rendering; MP4 512x512 {r['mp4_512_fps']:.1f} frames/s")
+    print(f"peak memory: {report['peak_memory_mb']:.0f} MB")
 
 
 if __name__ == "__main__":

@@ -43,3 +43,16 @@ def test_many_frames_at_once(solver):
     arrays = solver.solve(solver.intensities(frames, MODEL.aus), MODEL.aus)
     for f, terms in enumerate(frames):
         assert np.allclose(arrays["displacement"][f], reference(terms).displacement, atol=1e-9)
+
+
+def test_batch_skinning_equals_deform_without_grooves(solver):
+    from structface.geometry.face import deform, deform_batch
+    from structface.geometry.faces import get_face
+    face, _ = get_face("head-1200", MODEL)
+    frames = [api._terms(text, MODEL) for text in ("0", "6+12E", "26E+61C", "1+2+4", "54C")]
+    arrays = solver.solve(solver.intensities(frames, MODEL.aus), MODEL.aus)
+    batch = deform_batch(face, arrays, MODEL)
+    for f, state in enumerate(solver.states(arrays)):
+        if state.furrow.any():
+            state = __import__("dataclasses").replace(state, furrow=np.zeros_like(state.furrow))
+        assert np.allclose(batch[f], deform(face, state, MODEL).vertices, atol=1e-6), f

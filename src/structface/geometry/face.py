@@ -154,3 +154,77 @@ def head_pose(points, labels, state: FaceState, model: Model, pivots) -> np.ndar
         out[mask] = rigid_transform(skull, pivots[HEAD_FIGURE], rotation * value,
                                     translation * value, points[mask])
     return out
+
+
+def _head_pose_batch(points, face: Face, rotation, translation, model: Model) -> np.ndarray:
+    """``head_pose`` for frames at once: (F, n, 3) points, (F, 3) skull rotation/translation."""
+    from structface.solve.batch import _rotation_matrices
+
+    skull = model.regions.regions[HEAD_FIGURE]
+    pivot = np.asarray(face.pivots[HEAD_FIGURE], dtype=float)
+    neck_ids = [model.regions.names.index(n) for n in (model.regions.members(NECK_GROUP) or ())]
+    neck = np.isin(face.binding.labels, neck_ids)
+    out = np.empty_like(points)
+    for mask, share in ((~neck, 1.0), (neck, NECK_SHARE)):
+        if not mask.any():
+            continue
+        r = rotation * share
+        glide = np.zeros_like(r)
+        for direction, per_degree in skull.rigid.glide_per_degree.items():
+            from structface.model.directions import rotation_axis
+            axis, sign = rotation_axis(direction, skull.side)
+            glide += np.maximum(r[:, axis] * sign, 0.0)[:, None] * np.asarray(per_degree)[None]
+        local = np.einsum("fij,fnj->fni", _rotation_matrices(r), points[:, mask] - pivot)
+        out[:, mask] = local + (pivot + translation * share + glide)[:, None, :]
+    return out
+
+
+def deform_batch(face: Face, arrays: dict, model: Model):
+    """Vertex positions (F, n, 3) for batch-solved region states (``solve.batch``): skin
+    stretching, rigid figures, lids outside the eyes, the head's pose. Furrow grooves and
+    surface shading are left to ``deform``."""
+    v = face.mesh.vertices
+    names = model.regions.names
+    soft = face.binding.soft.tocsr()
+    disp = arrays["displacement"]
+    frames = disp.shape[0]
+    # (n, 3F) = soft (n, R) @ (R, 3F); laid out so that one reshape gives (F, n, 3) directly
+    moved = soft @ np.ascontiguousarray(disp.transpose(1, 0, 2)).reshape(len(names), frames * 3)
+    out = moved.reshape(len(v), frames, 3).transpose(1, 0, 2) + v[None]
+    from structface.solve.batch import _rotation_matrices
+    for r, verts, weights in face.binding.rigid:
+        if names[r] == HEAD_FIGURE:
+            continue
+        region = model.regions.regions[names[r]]
+        rotation, translation = arrays["rotation"][:, r], arrays["translation"][:, r]
+        if not rotation.any() and not translation.any():
+            continue
+        pivot = np.asarray(face.pivots[names[r]])
+        glide = np.zeros((frames, 3))
+        for direction, per_degree in region.rigid.glide_per_degree.items():
+            from structface.model.directions import rotation_axis
+            axis, sign = rotation_axis(direction, region.side)
+            vec = np.array(per_degree, dtype=float)
+            if region.side < 0:
+                vec[0] = -vec[0]
+            glide += np.maximum(rotation[:, axis] * sign, 0.0)[:, None] * vec[None]
+        target = np.einsum("fij,nj->fni", _rotation_matrices(rotation), v[verts] - pivot) \
+            + (pivot + translation + glide)[:, None, :]
+        out[:, verts] += weights[None, :, None] * (target - v[verts][None])
+    rest = face.mesh.vertices
+    for centre, radius, lids in face.eyes:                   # all frames at once
+        block = out[:, lids]
+        moved = np.abs(block - rest[lids][None]).max(axis=2) > 0.05
+        offset = block - centre
+        dist = np.linalg.norm(offset, axis=2)
+        inside = moved & (dist < radius + EYE_CLEARANCE)
+        scale = np.where(inside, (radius + EYE_CLEARANCE) / np.maximum(dist, 1e-9), 1.0)
+        out[:, lids] = centre + offset * scale[..., None]
+    if HEAD_FIGURE in names:
+        k = names.index(HEAD_FIGURE)
+        turning = np.flatnonzero(arrays["rotation"][:, k].any(axis=1)
+                                 | arrays["translation"][:, k].any(axis=1))
+        if len(turning):
+            out[turning] = _head_pose_batch(out[turning], face, arrays["rotation"][turning, k],
+                                            arrays["translation"][turning, k], model)
+    return out
