@@ -198,10 +198,23 @@ class BatchSolver:
                 break
         self.pair0_regions = np.array([r for _, r in pairs0], dtype=np.int64)
         n = len(self.names)
-        self.wave0_sum = self._sum_operator(self.pair0_regions, n)
+        self.wave0 = self._clip_plan(self.pair0_regions, n)
         for wave in self.waves:
-            wave["sum"] = self._sum_operator(wave["regions"], n)
+            wave["clip"] = self._clip_plan(wave["regions"], n)
             wave["furrow_sum"] = self._sum_operator(wave["furrow_regions"], n)
+        # scalar (wrinkle, line) lines grouped per region, once
+        self.scalar_groups = {}
+        for kind in ("wrinkle", "line"):
+            groups = defaultdict(list)
+            for l, line in enumerate(self.lines):
+                if line.kind == kind:
+                    groups[line.region].append(l)
+            self.scalar_groups[kind] = [(r, np.array(ids), np.array([self.lines[i].angle
+                                                                     for i in ids]))
+                                        for r, ids in sorted(groups.items())]
+        self.line_channel = np.array([l.channel for l in self.lines], dtype=np.int64)
+        self.line_amount = np.array([l.amount for l in self.lines])
+        self.line_above = np.array([l.above for l in self.lines])
         self.carry_pair_count = len(carry_pairs)
         furrow_src = defaultdict(list)
         for s, links in self.out.items():
@@ -209,6 +222,15 @@ class BatchSolver:
                 if kind == "furrow":
                     furrow_src[t].append(s)
         self.furrow_follow = furrow_src
+
+    def _clip_plan(self, pair_regions, n):
+        """Static index work for one wave's clipping: which rows, which pairs."""
+        regions = np.unique(pair_regions)
+        rows = 3 * np.repeat(regions, 3) + np.tile(np.arange(3), len(regions))
+        pair_rows = 3 * np.repeat(pair_regions, 3) + np.tile(np.arange(3), len(pair_regions))
+        return {"sum": self._sum_operator(pair_regions, n), "regions": regions, "rows": rows,
+                "pair_rows": pair_rows, "low": self.low.reshape(-1, 1)[rows],
+                "high": self.high.reshape(-1, 1)[rows], "empty": not len(pair_regions)}
 
     @staticmethod
     def _sum_operator(pair_regions, n):
@@ -261,9 +283,7 @@ class BatchSolver:
                 gains[:, c] = np.interp(s, xs, ys)
             else:
                 gains[:, c] = s
-        ch = np.array([l.channel for l in self.lines])
-        amount = np.array([l.amount for l in self.lines])
-        above = np.array([l.above for l in self.lines])
+        ch, amount, above = self.line_channel, self.line_amount, self.line_above
         s = intensity[:, ch]
         ramp = np.where(above[None] <= 0, 1.0,
                         np.clip((s - above[None]) / np.maximum(1 - above[None], 1e-12), 0, 1))
@@ -285,16 +305,12 @@ class BatchSolver:
         wrinkle, line_s = np.zeros((F, n)), np.zeros((F, n))
         w_angle, l_angle = np.zeros((F, n)), np.zeros((F, n))
         for kind, values, angles in (("wrinkle", wrinkle, w_angle), ("line", line_s, l_angle)):
-            ids = np.flatnonzero(kinds == kind)
-            for r in np.unique(regions[ids]):
-                mine = ids[regions[ids] == r]
+            for r, mine, line_angles in self.scalar_groups[kind]:
                 amounts = L[:, mine]
                 total = amounts.sum(axis=1)
                 clipped[:, r] |= total > 1.0
                 values[:, r] = np.minimum(1.0, total)
-                strongest = np.argmax(amounts, axis=1)
-                line_angles = np.array([self.lines[m].angle for m in mine])
-                angles[:, r] = np.where(total > 0, line_angles[strongest], 0.0)
+                angles[:, r] = np.where(total > 0, line_angles[np.argmax(amounts, axis=1)], 0.0)
         for l in np.flatnonzero(kinds == "deepen"):
             furrow[:, regions[l]] += L[:, l]
         # rigid figures
@@ -312,11 +328,9 @@ class BatchSolver:
                 np.any(translation[:, i] != shift, axis=1)
         # waves, in (3 x pairs, frames) layout: sparse operators on the left
         own_t = np.zeros((3 * n, F))
-        low, high = self.low.reshape(-1, 1), self.high.reshape(-1, 1)
         clipped_t = np.zeros((n, F), dtype=bool)
         values = self.request0 @ L.T if self.request0.shape[0] else np.zeros((0, F))
-        actual = self._clip_wave(values, self.wave0_sum, self.pair0_regions, own_t, low, high,
-                                 clipped_t)
+        actual = self._clip_wave(values, self.wave0, own_t, clipped_t)
         carries = self._carries(rotation, translation, carried).reshape(F, -1).T
         furrow_t = np.zeros((n, F))
         for w, wave in enumerate(self.waves):
@@ -328,8 +342,7 @@ class BatchSolver:
             if dpos.shape[0]:
                 deep = wave["furrow_sum"] @ (dpos @ plus - dneg @ minus)
                 furrow_t += deep.reshape(n, 3, F).sum(axis=1)
-            actual = self._clip_wave(arriving, wave["sum"], wave["regions"], own_t, low, high,
-                                     clipped_t)
+            actual = self._clip_wave(arriving, wave["clip"], own_t, clipped_t)
         own = own_t.reshape(n, 3, F).transpose(2, 0, 1).copy()
         clipped |= clipped_t.T
         furrow += furrow_t.T
@@ -350,26 +363,25 @@ class BatchSolver:
                 "furrow": furrow, "clipped": clipped}
 
     @staticmethod
-    def _clip_wave(values, summing, pair_regions, own, low, high, clipped):
+    def _clip_wave(values, plan, own, clipped):
         """Sum the pairs' moves per region, clip, and share the actual motion back.
 
         ``values`` is (3P, F); ``own`` (3n, F) is updated in place."""
-        if not len(pair_regions):
+        if plan["empty"]:
             return values
-        total = summing @ values
-        regions = np.unique(pair_regions)
-        rows = (3 * np.repeat(regions, 3) + np.tile(np.arange(3), len(regions)))
-        wanted = own[rows] + total[rows]
-        new = np.clip(wanted, low[rows], high[rows])
-        hit = np.any((new != wanted).reshape(-1, 3, values.shape[1]), axis=1)
-        clipped[regions] |= hit
-        actual_total = np.zeros_like(total)
-        actual_total[rows] = new - own[rows]
+        rows = plan["rows"]
+        total = (plan["sum"] @ values)[rows]
+        wanted = own[rows] + total
+        new = np.clip(wanted, plan["low"], plan["high"])
+        clipped[plan["regions"]] |= np.any((new != wanted).reshape(-1, 3, values.shape[1]),
+                                           axis=1)
+        actual_total = new - own[rows]
         own[rows] = new
         ratio = np.ones_like(total)
         np.divide(actual_total, total, out=ratio, where=np.abs(total) > 1e-12)
-        pair_rows = 3 * np.repeat(pair_regions, 3) + np.tile(np.arange(3), len(pair_regions))
-        return values * ratio[pair_rows]
+        full = np.ones((own.shape[0], values.shape[1]))
+        full[rows] = ratio
+        return values * full[plan["pair_rows"]]
 
     def _transform(self, i, rotation, translation, points):
         region = self.db.regions[self.names[i]]
