@@ -89,11 +89,17 @@ class Renderer(abc.ABC):
         """An sRGB image, (height, width, 3) uint8."""
 
 
+_RENDERERS: dict = {}
+
+
 def get_renderer(name: str = "raster") -> Renderer:
-    if name == "raster":
+    """The named backend (one instance per process, so it can keep its buffers)."""
+    if name not in _RENDERERS:
+        if name != "raster":
+            raise StructfaceError("unknown renderer backend", value=name)
         from structface.render.raster import RasterRenderer
-        return RasterRenderer()
-    raise StructfaceError("unknown renderer backend", value=name)
+        _RENDERERS[name] = RasterRenderer()
+    return _RENDERERS[name]
 
 
 def project(points, settings: RenderSettings) -> np.ndarray:

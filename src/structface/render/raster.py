@@ -105,88 +105,116 @@ def _dot(ax, ay, az, bx, by, bz):
     return ax * bx + ay * by + az * bz
 
 
-@njit(cache=True, parallel=True, fastmath=True)
-def _shade(tid, b0, b1, tris, pos, nrm, col, mat, wrk, wang, shade, cam_pos, key, fill, rim,
-           materials, background, wavelength, out):
-    height, width = tid.shape
-    for py in prange(height):
-        for px in range(width):
-            t = tid[py, px]
-            if t < 0:
-                out[py, px, 0] = background[0]
-                out[py, px, 1] = background[1]
-                out[py, px, 2] = background[2]
-                continue
-            i0, i1, i2 = tris[t, 0], tris[t, 1], tris[t, 2]
-            a, b = b0[py, px], b1[py, px]
-            c = 1.0 - a - b
-            px_ = a * pos[i0, 0] + b * pos[i1, 0] + c * pos[i2, 0]
-            py_ = a * pos[i0, 1] + b * pos[i1, 1] + c * pos[i2, 1]
-            pz_ = a * pos[i0, 2] + b * pos[i1, 2] + c * pos[i2, 2]
-            nx = a * nrm[i0, 0] + b * nrm[i1, 0] + c * nrm[i2, 0]
-            ny = a * nrm[i0, 1] + b * nrm[i1, 1] + c * nrm[i2, 1]
-            nz = a * nrm[i0, 2] + b * nrm[i1, 2] + c * nrm[i2, 2]
-            m = mat[i0]
-            wr = a * wrk[i0] + b * wrk[i1] + c * wrk[i2]
-            sh = a * shade[i0] + b * shade[i1] + c * shade[i2]
-            vx, vy, vz = cam_pos[0] - px_, cam_pos[1] - py_, cam_pos[2] - pz_
-            vl = np.sqrt(vx * vx + vy * vy + vz * vz)
-            vx, vy, vz = vx / vl, vy / vl, vz / vl
+@njit(cache=True, fastmath=True)
+def _shade_sample(t, a, b, tris, pos, nrm, col, mat, wrk, wang, shade, cam_pos, key, fill, rim,
+                  materials, wavelength, rgb):
+    """Shade one sample of triangle t at barycentrics (a, b, 1 - a - b) into rgb (linear)."""
+    i0, i1, i2 = tris[t, 0], tris[t, 1], tris[t, 2]
+    c = 1.0 - a - b
+    px_ = a * pos[i0, 0] + b * pos[i1, 0] + c * pos[i2, 0]
+    py_ = a * pos[i0, 1] + b * pos[i1, 1] + c * pos[i2, 1]
+    pz_ = a * pos[i0, 2] + b * pos[i1, 2] + c * pos[i2, 2]
+    nx = a * nrm[i0, 0] + b * nrm[i1, 0] + c * nrm[i2, 0]
+    ny = a * nrm[i0, 1] + b * nrm[i1, 1] + c * nrm[i2, 1]
+    nz = a * nrm[i0, 2] + b * nrm[i1, 2] + c * nrm[i2, 2]
+    m = mat[i0]
+    wr = a * wrk[i0] + b * wrk[i1] + c * wrk[i2]
+    sh = a * shade[i0] + b * shade[i1] + c * shade[i2]
+    vx, vy, vz = cam_pos[0] - px_, cam_pos[1] - py_, cam_pos[2] - pz_
+    vl = np.sqrt(vx * vx + vy * vy + vz * vz)
+    vx, vy, vz = vx / vl, vy / vl, vz / vl
+    nl = np.sqrt(nx * nx + ny * ny + nz * nz)
+    if nl > 0:
+        nx, ny, nz = nx / nl, ny / nl, nz / nl
+    if _dot(nx, ny, nz, vx, vy, vz) < 0.0:
+        nx, ny, nz = -nx, -ny, -nz
+    if wr > 1e-3:
+        ang = np.radians(a * wang[i0] + b * wang[i1] + c * wang[i2])
+        qx, qy = -np.sin(ang), np.cos(ang)
+        d = qx * nx + qy * ny
+        tx, ty, tz = qx - d * nx, qy - d * ny, -d * nz
+        tl = np.sqrt(tx * tx + ty * ty + tz * tz)
+        if tl > 1e-6:
+            phase = 2.0 * np.pi * (px_ * qx + py_ * qy) / wavelength
+            k = 0.32 * wr * np.sin(phase) / tl
+            nx, ny, nz = nx + k * tx, ny + k * ty, nz + k * tz
             nl = np.sqrt(nx * nx + ny * ny + nz * nz)
-            if nl > 0:
-                nx, ny, nz = nx / nl, ny / nl, nz / nl
-            if _dot(nx, ny, nz, vx, vy, vz) < 0.0:
-                nx, ny, nz = -nx, -ny, -nz
-            if wr > 1e-3:
-                ang = np.radians(a * wang[i0] + b * wang[i1] + c * wang[i2])
-                qx, qy = -np.sin(ang), np.cos(ang)
-                d = qx * nx + qy * ny
-                tx, ty, tz = qx - d * nx, qy - d * ny, -d * nz
-                tl = np.sqrt(tx * tx + ty * ty + tz * tz)
-                if tl > 1e-6:
-                    phase = 2.0 * np.pi * (px_ * qx + py_ * qy) / wavelength
-                    k = 0.32 * wr * np.sin(phase) / tl
-                    nx, ny, nz = nx + k * tx, ny + k * ty, nz + k * tz
-                    nl = np.sqrt(nx * nx + ny * ny + nz * nz)
-                    nx, ny, nz = nx / nl, ny / nl, nz / nl
-                    sh = sh + 0.10 * wr * max(0.0, np.cos(phase))
-            wrap, spec, expo, rim_k = materials[m, 0], materials[m, 1], materials[m, 2], \
-                materials[m, 3]
-            dk = max(0.0, (_dot(nx, ny, nz, key[0], key[1], key[2]) + wrap) / (1.0 + wrap))
-            df = max(0.0, (_dot(nx, ny, nz, fill[0], fill[1], fill[2]) + wrap) / (1.0 + wrap))
-            hx, hy, hz = key[0] + vx, key[1] + vy, key[2] + vz
-            hl = np.sqrt(hx * hx + hy * hy + hz * hz)
-            sp = spec * max(0.0, _dot(nx, ny, nz, hx, hy, hz) / hl) ** expo
-            hx, hy, hz = fill[0] + vx, fill[1] + vy, fill[2] + vz
-            hl = np.sqrt(hx * hx + hy * hy + hz * hz)
-            sp += 0.35 * spec * max(0.0, _dot(nx, ny, nz, hx, hy, hz) / hl) ** expo
-            nv = max(0.0, _dot(nx, ny, nz, vx, vy, vz))
-            rimv = rim_k * (1.0 - nv) ** 3 * max(0.0, _dot(nx, ny, nz, rim[0], rim[1], rim[2]) + 0.3)
-            light = 0.22 + 0.95 * dk + 0.32 * df
-            occl = max(0.0, 1.0 - 0.6 * min(sh, 1.0))
-            for k in range(3):
-                base = a * col[i0, k] + b * col[i1, k] + c * col[i2, k]
-                out[py, px, k] = (base * light + sp + rimv) * occl
+            nx, ny, nz = nx / nl, ny / nl, nz / nl
+            sh = sh + 0.10 * wr * max(0.0, np.cos(phase))
+    wrap, spec, expo, rim_k = materials[m, 0], materials[m, 1], materials[m, 2], materials[m, 3]
+    dk = max(0.0, (_dot(nx, ny, nz, key[0], key[1], key[2]) + wrap) / (1.0 + wrap))
+    df = max(0.0, (_dot(nx, ny, nz, fill[0], fill[1], fill[2]) + wrap) / (1.0 + wrap))
+    hx, hy, hz = key[0] + vx, key[1] + vy, key[2] + vz
+    hl = np.sqrt(hx * hx + hy * hy + hz * hz)
+    x = max(0.0, _dot(nx, ny, nz, hx, hy, hz) / hl)
+    sp = spec * x / (expo - expo * x + x)          # Schlick's cheap stand-in for x ** expo
+    hx, hy, hz = fill[0] + vx, fill[1] + vy, fill[2] + vz
+    hl = np.sqrt(hx * hx + hy * hy + hz * hz)
+    x = max(0.0, _dot(nx, ny, nz, hx, hy, hz) / hl)
+    sp += 0.35 * spec * x / (expo - expo * x + x)
+    nv = max(0.0, _dot(nx, ny, nz, vx, vy, vz))
+    rimv = rim_k * (1.0 - nv) ** 3 * max(0.0, _dot(nx, ny, nz, rim[0], rim[1], rim[2]) + 0.3)
+    light = 0.22 + 0.95 * dk + 0.32 * df
+    occl = max(0.0, 1.0 - 0.6 * min(sh, 1.0))
+    for k in range(3):
+        base = a * col[i0, k] + b * col[i1, k] + c * col[i2, k]
+        rgb[k] = (base * light + sp + rimv) * occl
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def _resolve(samples, s, image):
-    """Box-filter s x s samples per pixel, then encode sRGB as 8 bits."""
+def _shade_pixels(tid, b0, b1, s, tris, pos, nrm, col, mat, wrk, wang, shade, cam_pos, key,
+                  fill, rim, materials, background, wavelength, lut, image):
+    """Shade and anti-alias each pixel from its s x s samples: once where they all see the same
+    triangle, per sample on edges and silhouettes; then encode sRGB through a lookup table."""
     height, width = image.shape[0], image.shape[1]
     inv = 1.0 / (s * s)
+    steps = lut.shape[0] - 1
     for y in prange(height):
+        rgb = np.empty(3)
+        acc = np.empty(3)
         for x in range(width):
-            for k in range(3):
-                total = 0.0
+            first = tid[y * s, x * s]
+            same = True
+            for dy in range(s):
+                for dx in range(s):
+                    if tid[y * s + dy, x * s + dx] != first:
+                        same = False
+            if same:
+                if first < 0:
+                    for k in range(3):
+                        acc[k] = background[k]
+                else:
+                    cy, cx = y * s + s // 2, x * s + s // 2
+                    _shade_sample(first, b0[cy, cx], b1[cy, cx], tris, pos, nrm, col, mat, wrk,
+                                  wang, shade, cam_pos, key, fill, rim, materials, wavelength,
+                                  acc)
+            else:
+                for k in range(3):
+                    acc[k] = 0.0
                 for dy in range(s):
                     for dx in range(s):
-                        total += samples[y * s + dy, x * s + dx, k]
-                c = min(max(total * inv, 0.0), 1.0)
-                if c <= 0.0031308:
-                    e = 12.92 * c
-                else:
-                    e = 1.055 * c ** (1.0 / 2.4) - 0.055
-                image[y, x, k] = np.uint8(min(255.0, e * 255.0 + 0.5))
+                        t = tid[y * s + dy, x * s + dx]
+                        if t < 0:
+                            for k in range(3):
+                                acc[k] += background[k] * inv
+                        else:
+                            _shade_sample(t, b0[y * s + dy, x * s + dx], b1[y * s + dy, x * s + dx],
+                                          tris, pos, nrm, col, mat, wrk, wang, shade, cam_pos, key,
+                                          fill, rim, materials, wavelength, rgb)
+                            for k in range(3):
+                                acc[k] += rgb[k] * inv
+            for k in range(3):
+                c = min(max(acc[k], 0.0), 1.0)
+                image[y, x, k] = lut[int(c * steps + 0.5)]
+
+
+def _srgb_table(size: int = 4096) -> np.ndarray:
+    c = np.linspace(0.0, 1.0, size)
+    e = np.where(c <= 0.0031308, 12.92 * c, 1.055 * c ** (1 / 2.4) - 0.055)
+    return np.round(e * 255.0).astype(np.uint8)
+
+
+SRGB = _srgb_table()
 
 
 class RasterRenderer(Renderer):
@@ -205,27 +233,34 @@ class RasterRenderer(Renderer):
         safe = np.where(depth > 1e-6, depth, 1e-6)
         sx = width / 2 + focal * local[:, 0] / safe
         sy = height / 2 - focal * local[:, 1] / safe
-        zbuf = np.full((height, width), np.inf)
-        tid = np.full((height, width), -1, dtype=np.int64)
-        b0 = np.zeros((height, width))
-        b1 = np.zeros((height, width))
+        zbuf, tid, b0, b1 = self._buffers(height, width)
         _rasterise(sx, sy, depth, tris, width, height, zbuf, tid, b0, b1)
         normals = vertex_normals(verts, tris)
         to_world = camera.rotation.T
         lights = [to_world @ (l / np.linalg.norm(l)) for l in (KEY, FILL, RIM)]
-        out = np.empty((height, width, 3))
-        _shade(tid, b0, b1, tris, verts, normals,
-               np.ascontiguousarray(scene.colors, dtype=np.float64),
-               np.ascontiguousarray(scene.material, dtype=np.int64),
-               np.ascontiguousarray(scene.wrinkle, dtype=np.float64),
-               np.ascontiguousarray(scene.wrinkle_angle, dtype=np.float64),
-               np.ascontiguousarray(scene.shade, dtype=np.float64),
-               camera.position.astype(np.float64), *lights, MATERIALS,
-               _linear(np.array(settings.background, dtype=np.float64)),
-               float(settings.wrinkle_wavelength_mm), out)
         image = np.empty((settings.height, settings.width, 3), dtype=np.uint8)
-        _resolve(out, s, image)
+        _shade_pixels(tid, b0, b1, s, tris, verts, normals,
+                      np.ascontiguousarray(scene.colors, dtype=np.float64),
+                      np.ascontiguousarray(scene.material, dtype=np.int64),
+                      np.ascontiguousarray(scene.wrinkle, dtype=np.float64),
+                      np.ascontiguousarray(scene.wrinkle_angle, dtype=np.float64),
+                      np.ascontiguousarray(scene.shade, dtype=np.float64),
+                      camera.position.astype(np.float64), *lights, MATERIALS,
+                      _linear(np.array(settings.background, dtype=np.float64)),
+                      float(settings.wrinkle_wavelength_mm), SRGB, image)
         return image
+
+    def _buffers(self, height: int, width: int):
+        """Depth, triangle and barycentric buffers, reused between frames of one size."""
+        cached = getattr(self, "_cache", None)
+        if cached is None or cached[0].shape != (height, width):
+            cached = (np.empty((height, width)), np.empty((height, width), dtype=np.int64),
+                      np.empty((height, width)), np.empty((height, width)))
+            self._cache = cached
+        zbuf, tid, b0, b1 = cached
+        zbuf.fill(np.inf)
+        tid.fill(-1)
+        return cached
 
 
 def _linear(srgb: np.ndarray) -> np.ndarray:
