@@ -291,17 +291,97 @@ class BatchSolver:
         return np.where(s > 0, values, 0.0).reshape(f, -1)
 
     def solve(self, intensity: np.ndarray, catalog) -> dict:
-        """Region state arrays for frames of channel intensities (F, C)."""
+        """Region state arrays for frames of channel intensities (F, C).
+
+        Frames that no limit can touch and that move no rigid figure take the linear fast path
+        (exact there: the resolution is linear until something clips); the others take the full
+        wave-by-wave path."""
         L = self.line_amounts(np.asarray(intensity, dtype=float), catalog)
-        F, n = L.shape[0], len(self.names)
-        own = np.zeros((F, n, 3))
-        carried = np.zeros((F, n, 3))
-        clipped = np.zeros((F, n), dtype=bool)
-        furrow = np.zeros((F, n))
+        fast = self._linear_frames(L)
+        if not fast.any():
+            return self.solve_lines(L)
+        out = self._solve_linear(L[fast])
+        if not fast.all():
+            slow = self.solve_lines(L[~fast])
+            merged = {}
+            for key, value in out.items():
+                full = np.empty((L.shape[0],) + value.shape[1:], dtype=value.dtype)
+                full[fast] = value
+                full[~fast] = slow[key]
+                merged[key] = full
+            out = merged
+        return out
+
+    # the linear fast path ----------------------------------------------------------------
+    def _linear_setup(self):
+        """Responses to each line alone, at an amount too small to clip anything."""
+        epsilon = 1e-3
+        count = len(self.lines)
+        probe = np.eye(count) * epsilon
+        result = self.solve_lines(probe, record=True)
+        self.lin_disp = sp.csr_matrix(result["displacement"].reshape(count, -1).T / epsilon)
+        waves = result["_waves"]                                 # own after each wave (3n, F)
+        steps = [waves[0]] + [b - a for a, b in zip(waves, waves[1:])]
+        pos = sum(np.maximum(step, 0.0) for step in steps) / epsilon
+        neg = sum(np.minimum(step, 0.0) for step in steps) / epsilon
+        self.lin_pos, self.lin_neg = sp.csr_matrix(pos), sp.csr_matrix(neg)
+        self.lin_frontiers = [sp.csr_matrix(f / epsilon) for f in result["_frontiers"]]
         kinds = np.array([l.kind for l in self.lines])
-        regions = np.array([l.region for l in self.lines])
-        vectors = np.array([l.vector for l in self.lines])
-        # scalars
+        rigid = np.isin([l.region for l in self.lines], self.rigid)
+        self.nonlinear_lines = np.flatnonzero((kinds == "rotate") | ((kinds == "move") & rigid))
+        self.deepen_lines = np.flatnonzero(kinds == "deepen")
+        self.deepen_regions = np.array([self.lines[l].region for l in self.deepen_lines],
+                                       dtype=np.int64)
+        self.lin_high = self.high.reshape(-1, 1)
+        self.lin_low = self.low.reshape(-1, 1)
+
+    def _linear_frames(self, L: np.ndarray) -> np.ndarray:
+        if not hasattr(self, "lin_disp"):
+            self._linear_setup()
+        ok = ~np.any(L[:, self.nonlinear_lines] > 0, axis=1)
+        if not ok.any():
+            return ok
+        sparse = sp.csr_matrix(L[ok].T)
+        up = self.lin_pos @ sparse
+        down = self.lin_neg @ sparse
+        inside = np.asarray(((up <= self.lin_high) & (down >= self.lin_low)).all(axis=0)).ravel() \
+            if sp.issparse(up) else np.all((up <= self.lin_high) & (down >= self.lin_low), axis=0)
+        ok[np.flatnonzero(ok)] = inside
+        return ok
+
+    def _solve_linear(self, L: np.ndarray) -> dict:
+        F, n = L.shape[0], len(self.names)
+        sparse = sp.csr_matrix(L.T)
+        disp = np.asarray((self.lin_disp @ sparse).todense()).T.reshape(F, n, 3)
+        scalars = self._scalars(L)
+        zeros = np.zeros((F, n, 3))
+        # furrows deepen by the absolute motion at each edge: exact, from the linear frontiers
+        furrow = np.zeros((F, n))
+        if len(self.deepen_lines):
+            np.add.at(furrow, (slice(None), self.deepen_regions), L[:, self.deepen_lines])
+        for wave, response in zip(self.waves, self.lin_frontiers):
+            dpos, dneg = wave["deepen"]
+            if not dpos.shape[0]:
+                continue
+            frontier = np.asarray((response @ sparse).todense())
+            deep = wave["furrow_sum"] @ (dpos @ np.maximum(frontier, 0.0)
+                                         - dneg @ np.minimum(frontier, 0.0))
+            furrow += deep.reshape(n, 3, F).sum(axis=1).T
+        clipped = scalars.pop("clipped")
+        for i, name in enumerate(self.names):
+            spec = self.db.regions[name].furrow
+            if spec is not None:
+                clipped[:, i] |= (furrow[:, i] < -spec.max_flatten) | (furrow[:, i] > spec.max_depth)
+                furrow[:, i] = np.clip(furrow[:, i], -spec.max_flatten, spec.max_depth)
+        own = disp.copy()
+        for t in self.furrow_follow:
+            own[:, t] = 0.0
+        return {"displacement": disp, "own": own, "carried": zeros, "rotation": zeros.copy(),
+                "translation": zeros.copy(), "furrow": furrow, "clipped": clipped, **scalars}
+
+    def _scalars(self, L: np.ndarray) -> dict:
+        F, n = L.shape[0], len(self.names)
+        clipped = np.zeros((F, n), dtype=bool)
         wrinkle, line_s = np.zeros((F, n)), np.zeros((F, n))
         w_angle, l_angle = np.zeros((F, n)), np.zeros((F, n))
         for kind, values, angles in (("wrinkle", wrinkle, w_angle), ("line", line_s, l_angle)):
@@ -311,6 +391,20 @@ class BatchSolver:
                 clipped[:, r] |= total > 1.0
                 values[:, r] = np.minimum(1.0, total)
                 angles[:, r] = np.where(total > 0, line_angles[np.argmax(amounts, axis=1)], 0.0)
+        return {"wrinkle": wrinkle, "wrinkle_angle": w_angle, "line": line_s,
+                "line_angle": l_angle, "clipped": clipped}
+
+    def solve_lines(self, L: np.ndarray, *, record: bool = False) -> dict:
+        """The full wave-by-wave resolution for (F, lines) line amounts."""
+        F, n = L.shape[0], len(self.names)
+        carried = np.zeros((F, n, 3))
+        furrow = np.zeros((F, n))
+        kinds = np.array([l.kind for l in self.lines])
+        regions = np.array([l.region for l in self.lines])
+        vectors = np.array([l.vector for l in self.lines])
+        scalars = self._scalars(L)
+        clipped = scalars.pop("clipped")
+        recorded, frontiers = [], []
         for l in np.flatnonzero(kinds == "deepen"):
             furrow[:, regions[l]] += L[:, l]
         # rigid figures
@@ -331,10 +425,14 @@ class BatchSolver:
         clipped_t = np.zeros((n, F), dtype=bool)
         values = self.request0 @ L.T if self.request0.shape[0] else np.zeros((0, F))
         actual = self._clip_wave(values, self.wave0, own_t, clipped_t)
+        if record:
+            recorded.append(own_t.copy())
         carries = self._carries(rotation, translation, carried).reshape(F, -1).T
         furrow_t = np.zeros((n, F))
         for w, wave in enumerate(self.waves):
             frontier = np.concatenate([actual, carries], axis=0) if w == 1 else actual
+            if record:
+                frontiers.append(frontier.copy())
             pos_op, neg_op = wave["move"]
             plus, minus = np.maximum(frontier, 0.0), np.minimum(frontier, 0.0)
             arriving = pos_op @ plus + neg_op @ minus
@@ -343,6 +441,8 @@ class BatchSolver:
                 deep = wave["furrow_sum"] @ (dpos @ plus - dneg @ minus)
                 furrow_t += deep.reshape(n, 3, F).sum(axis=1)
             actual = self._clip_wave(arriving, wave["clip"], own_t, clipped_t)
+            if record:
+                recorded.append(own_t.copy())
         own = own_t.reshape(n, 3, F).transpose(2, 0, 1).copy()
         clipped |= clipped_t.T
         furrow += furrow_t.T
@@ -357,10 +457,13 @@ class BatchSolver:
             displacement[:, i] = self._transform(i, rotation[:, i], translation[:, i], home) - home
         for t, sources in self.furrow_follow.items():
             displacement[:, t] = displacement[:, sources].mean(axis=1)
-        return {"displacement": displacement, "own": own, "carried": carried,
-                "rotation": rotation, "translation": translation, "wrinkle": wrinkle,
-                "wrinkle_angle": w_angle, "line": line_s, "line_angle": l_angle,
-                "furrow": furrow, "clipped": clipped}
+        out = {"displacement": displacement, "own": own, "carried": carried,
+               "rotation": rotation, "translation": translation, "furrow": furrow,
+               "clipped": clipped, **scalars}
+        if record:
+            out["_waves"] = recorded
+            out["_frontiers"] = frontiers
+        return out
 
     @staticmethod
     def _clip_wave(values, plan, own, clipped):
