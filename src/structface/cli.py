@@ -66,6 +66,11 @@ FaceLandmarksOpt = typer.Option(None, "--face-landmarks", help="Landmark file (J
                                 "mesh; default: MESH.landmarks.json beside it.", dir_okay=False)
 
 
+ViewOpt = typer.Option("front", "--view", help="front, three-quarter or profile (images).")
+SizeOpt = typer.Option("512x512", "--size", help="Image size WIDTHxHEIGHT.")
+BackgroundOpt = typer.Option("eef0f2", "--background", help="Background colour, hex.")
+
+
 def _size(text: str) -> tuple[int, int]:
     try:
         w, _, h = text.lower().partition("x")
@@ -112,9 +117,9 @@ def pose(
                                           ".obj or .ply (mesh) or .png (image).", dir_okay=False),
     face: Optional[str] = FaceOpt,
     face_landmarks: Optional[Path] = FaceLandmarksOpt,
-    view: str = typer.Option("front", "--view", help="front, three-quarter or profile (.png)."),
-    size: str = typer.Option("512x512", "--size", help="Image size WIDTHxHEIGHT (.png)."),
-    background: str = typer.Option("eef0f2", "--background", help="Background colour, hex."),
+    view: str = ViewOpt,
+    size: str = SizeOpt,
+    background: str = BackgroundOpt,
     quiet: bool = typer.Option(False, "--quiet", "-q", help="Print nothing but errors (with -o)."),
     strict: bool = typer.Option(False, "--strict", help="Fail (exit 3) when an AU's description "
                                 "predicates or mandatory clause do not hold."),
@@ -225,9 +230,9 @@ def animate(
     face_landmarks: Optional[Path] = FaceLandmarksOpt,
     frames_format: str = typer.Option("obj", "--frames", help="Frame files for a folder output: "
                                       "obj, ply or png."),
-    view: str = typer.Option("front", "--view", help="front, three-quarter or profile."),
-    size: str = typer.Option("512x512", "--size", help="Image size WIDTHxHEIGHT."),
-    background: str = typer.Option("eef0f2", "--background", help="Background colour, hex."),
+    view: str = ViewOpt,
+    size: str = SizeOpt,
+    background: str = BackgroundOpt,
     audio: Optional[Path] = typer.Option(None, "--audio", help="Audio for the MP4 (default: the "
                                          "script's `audio`).", dir_okay=False),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
@@ -377,9 +382,9 @@ def say(
     fps: float = typer.Option(30.0, "--fps"),
     face: Optional[str] = FaceOpt,
     face_landmarks: Optional[Path] = FaceLandmarksOpt,
-    view: str = typer.Option("front", "--view"),
-    size: str = typer.Option("512x512", "--size"),
-    background: str = typer.Option("eef0f2", "--background"),
+    view: str = ViewOpt,
+    size: str = SizeOpt,
+    background: str = BackgroundOpt,
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
 ):
     """Say an utterance with an emotion: speech, a timed AU script from the behaviour rules, and

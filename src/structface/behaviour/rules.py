@@ -49,7 +49,6 @@ def _closure_start(utterance: Utterance, burst: float, earliest: float, t: Table
     rate = utterance.rate
     if not len(audio):
         return max(earliest, burst - 0.07)
-    window = max(1, int(0.005 * rate))
     loud = np.percentile(audio, 95) or 1.0
     start = burst
     limit = max(earliest, burst - t.closure_search)

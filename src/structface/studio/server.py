@@ -54,7 +54,7 @@ def _b64(array: np.ndarray, dtype) -> str:
 
 def create_app(*, output: Path | None = None):
     from fastapi import Body, FastAPI, HTTPException, Request
-    from fastapi.responses import FileResponse, JSONResponse, Response
+    from fastapi.responses import FileResponse, JSONResponse
     from fastapi.staticfiles import StaticFiles
 
     from structface.animate.animation import animate
