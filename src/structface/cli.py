@@ -151,7 +151,9 @@ def pose(
     model = _model(regions, actions, descriptions, aus, landmarks)
     the_face, frame = None, None
     if face is not None or output is not None:
-        from structface.geometry.faces import get_face
+        from structface.geometry.faces import STILL_FACE, get_face
+        if face is None and output is not None and output.suffix.lower() == ".png":
+            face = STILL_FACE                    # stills get the fine head; meshes the default
         the_face, frame = get_face(face, model, face_landmarks)
     result = api.pose(expression, model=model, face=the_face)
     if output is not None:

@@ -7,6 +7,8 @@ from pathlib import Path
 from structface.errors import StructfaceError
 from structface.geometry.head import DEFAULT_FACE, RESOLUTIONS, build_head
 
+STILL_FACE = "head-30000"      # `pose -o x.png` without --face: the fine head
+
 
 def face_names() -> tuple[str, ...]:
     return tuple(RESOLUTIONS)
