@@ -242,13 +242,14 @@ def test_animate_csv_and_json(tmp_path, capsys, script_file, model):
 
 
 @pytest.mark.parametrize("args,fragment", [
-    (["-o", "x.avi"], "new or empty"),
+    (["-o", "x.avi"], "must end in"),
+    (["-o", "frames"], "new or empty"),
     (["-o", "x.mp4", "--fps", "0"], "--fps"),
     (["-o", "x.mp4", "--audio", "missing.wav"], "audio file not found"),
 ])
 def test_animate_refuses_bad_options(tmp_path, capsys, monkeypatch, script_file, args, fragment):
     monkeypatch.chdir(tmp_path)
-    (tmp_path / "x.avi").write_text("not a folder")
+    (tmp_path / "frames").write_text("not a folder")
     code, _, err = _run(capsys, "animate", str(script_file), *args, "--face", "head-400", "-q")
     assert code == EXIT_INPUT and fragment in err and "Traceback" not in err
     assert not (tmp_path / "x.mp4").exists()

@@ -163,3 +163,10 @@ def test_pose_json_on_a_face_reads_landmarks_from_its_mesh(capsys):
     assert code == 0
     lm = data["landmarks"]
     assert lm["inner-upper-lip-mid"][1] - lm["inner-lower-lip-mid"][1] > 10
+
+
+def test_usage_errors_print_no_traceback(capsys):
+    code, out, err = run(capsys, "pose")
+    assert code == 2 and "Missing" in err and "Traceback" not in err
+    code, out, err = run(capsys, "pose", "12", "--no-such-option")
+    assert code == 2 and "Traceback" not in err

@@ -226,7 +226,7 @@ def animate(
                                   "(.xml, .bml).", dir_okay=False),
     output: Path = typer.Option(..., "-o", "--output", help="out.mp4, out.glb, out.csv (AU "
                                 "curves, OpenFace layout), out.json (the script), or a folder "
-                                "for frames (see --frames)."),
+                                "(a name without a suffix) for frames (see --frames)."),
     fps: float = typer.Option(30.0, "--fps", help="Frames per second."),
     face: Optional[str] = FaceOpt,
     face_landmarks: Optional[Path] = FaceLandmarksOpt,
@@ -260,7 +260,11 @@ def animate(
 
     if not (0 < fps <= 240):
         raise StructfaceError("--fps must be above 0 and at most 240", value=fps)
-    folder = output.suffix.lower() not in ANIMATE_SUFFIXES
+    folder = not output.suffix
+    if output.suffix and output.suffix.lower() not in ANIMATE_SUFFIXES:
+        raise StructfaceError(f"output must end in {', '.join(ANIMATE_SUFFIXES)}, or be a folder "
+                              f"(a name without a suffix) for frames", source=str(output),
+                              value=output.suffix)
     if folder:
         if frames_format not in ("obj", "ply", "png"):
             raise StructfaceError("--frames is obj, ply or png", value=frames_format)
@@ -506,9 +510,8 @@ def main(argv: list[str] | None = None) -> int:
     except typer.Abort:
         typer.echo("aborted", err=True)
         return 130
-    except Exception as exc:  # click usage errors
-        import click
-        if isinstance(exc, click.ClickException):
+    except Exception as exc:  # usage errors of (typer's own copy of) click
+        if hasattr(exc, "show") and isinstance(getattr(exc, "exit_code", None), int):
             exc.show()
             return exc.exit_code
         raise
