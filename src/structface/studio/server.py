@@ -263,8 +263,16 @@ def _tree(regions) -> dict:
 
 def serve(host: str = "127.0.0.1", port: int = 8765, *, output: Path | None = None,
           ready=None) -> None:
+    import socket
+
     import uvicorn
 
+    with socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET) as probe:
+        try:
+            probe.bind((host, port))
+        except OSError as exc:
+            raise StructfaceError(f"cannot listen on {host}:{port}: {exc.strerror}",
+                                  value=port) from None
     app = create_app(output=output)
     config = uvicorn.Config(app, host=host, port=port, log_level="warning",
                             limit_concurrency=64, timeout_keep_alive=5)
