@@ -127,7 +127,7 @@ def render(p: Pose, settings=None):
         raise StructfaceError("rendering needs a face: pose(..., face=get_face(...))")
     mesh, d = p.face.mesh, p.deformed
     scene = Scene(d.vertices, mesh.triangles, mesh.colors, mesh.material, d.wrinkle,
-                  d.wrinkle_angle, d.shade)
+                  d.wrinkle_angle, d.shade, mesh.cull_mask())
     return get_renderer().render(scene, settings or RenderSettings())
 
 

@@ -71,4 +71,5 @@ def frame_scene(animation: Animation, index: int):
 
     mesh = animation.face.mesh
     return Scene(animation.vertices[index], mesh.triangles, mesh.colors, mesh.material,
-                 animation.wrinkle[index], animation.wrinkle_angle[index], animation.shade[index])
+                 animation.wrinkle[index], animation.wrinkle_angle[index], animation.shade[index],
+                 mesh.cull_mask())

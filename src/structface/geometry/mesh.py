@@ -45,6 +45,22 @@ class Mesh:
     def points(self) -> int:
         return len(self.vertices)
 
+    def cull_mask(self) -> np.ndarray:
+        """Triangles whose back faces can be skipped: the default head's skin (closed and
+        outward-facing). User meshes, of unknown orientation, are drawn two-sided."""
+        cached = getattr(self, "_cull", None)
+        if cached is None:
+            cached = np.zeros(len(self.triangles), dtype=bool)
+            if "skin" in self.part_names and "left-eyeball" in self.part_names:
+                skin = self.part[self.triangles[:, 0]] == self.part_names.index("skin")
+                v = self.vertices[self.triangles]
+                normal = np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0])
+                centre = self.vertices[self.part == self.part_names.index("skin")].mean(axis=0)
+                away = ((v.mean(axis=1) - centre) * normal).sum(axis=1) > 0
+                cached = skin & away     # the rims turned inward stay two-sided
+            object.__setattr__(self, "_cull", cached)
+        return cached
+
     def part_mask(self, name: str) -> np.ndarray:
         return self.part == self.part_names.index(name) if name in self.part_names else \
             np.zeros(self.points, dtype=bool)

@@ -55,7 +55,7 @@ def vertex_normals(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True, parallel=True)
-def _rasterise(sx, sy, depth, tris, width, height, zbuf, tid, b0, b1):
+def _rasterise(sx, sy, depth, tris, cull, width, height, zbuf, tid, b0, b1):
     """Depth-tested barycentrics per sample. Rows are split into bands, one per task: a band
     owns its rows, so the parallel tasks never write the same sample."""
     bands = 16
@@ -74,8 +74,8 @@ def _rasterise(sx, sy, depth, tris, width, height, zbuf, tid, b0, b1):
                 continue
             x0, x1, x2 = sx[i0], sx[i1], sx[i2]
             area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
-            if abs(area) < 1e-12:
-                continue
+            if abs(area) < 1e-12 or (cull[t] and area > 0.0):
+                continue                  # closed skin: its back faces are never seen
             xmin = max(int(np.floor(min(x0, min(x1, x2)))), 0)
             xmax = min(int(np.ceil(max(x0, max(x1, x2)))), width - 1)
             if xmin > xmax:
@@ -234,7 +234,9 @@ class RasterRenderer(Renderer):
         sx = width / 2 + focal * local[:, 0] / safe
         sy = height / 2 - focal * local[:, 1] / safe
         zbuf, tid, b0, b1 = self._buffers(height, width)
-        _rasterise(sx, sy, depth, tris, width, height, zbuf, tid, b0, b1)
+        cull = scene.cull if scene.cull is not None else np.zeros(len(tris), dtype=np.bool_)
+        _rasterise(sx, sy, depth, tris, np.ascontiguousarray(cull, dtype=np.bool_), width, height,
+                   zbuf, tid, b0, b1)
         normals = vertex_normals(verts, tris)
         to_world = camera.rotation.T
         lights = [to_world @ (l / np.linalg.norm(l)) for l in (KEY, FILL, RIM)]
