@@ -297,10 +297,11 @@ class BatchSolver:
         (exact there: the resolution is linear until something clips); the others take the full
         wave-by-wave path."""
         L = self.line_amounts(np.asarray(intensity, dtype=float), catalog)
-        fast = self._linear_frames(L)
+        fast, rigid = self._linear_frames(L)
         if not fast.any():
             return self.solve_lines(L)
-        out = self._solve_linear(L[fast])
+        out = self._solve_linear(L[fast], *(a[fast] if a.shape[0] == L.shape[0] else a[:, fast]
+                                            for a in rigid))
         if not fast.all():
             slow = self.solve_lines(L[~fast])
             merged = {}
@@ -314,56 +315,88 @@ class BatchSolver:
 
     # the linear fast path ----------------------------------------------------------------
     def _linear_setup(self):
-        """Responses to each line alone, at an amount too small to clip anything."""
+        """Responses to each line alone and to each carried vector alone, at amounts too small
+        to clip anything: below every limit the resolution is linear in both."""
         epsilon = 1e-3
-        count = len(self.lines)
-        probe = np.eye(count) * epsilon
-        result = self.solve_lines(probe, record=True)
-        self.lin_disp = sp.csr_matrix(result["displacement"].reshape(count, -1).T / epsilon)
-        waves = result["_waves"]                                 # own after each wave (3n, F)
-        steps = [waves[0]] + [b - a for a, b in zip(waves, waves[1:])]
-        pos = sum(np.maximum(step, 0.0) for step in steps) / epsilon
-        neg = sum(np.minimum(step, 0.0) for step in steps) / epsilon
-        self.lin_pos, self.lin_neg = sp.csr_matrix(pos), sp.csr_matrix(neg)
-        self.lin_frontiers = [sp.csr_matrix(f / epsilon) for f in result["_frontiers"]]
         kinds = np.array([l.kind for l in self.lines])
         rigid = np.isin([l.region for l in self.lines], self.rigid)
-        self.nonlinear_lines = np.flatnonzero((kinds == "rotate") | ((kinds == "move") & rigid))
+        self.rigid_lines = np.flatnonzero((kinds == "rotate") | ((kinds == "move") & rigid))
+        count, carries = len(self.lines), 3 * len(self.carry_targets)
+        probe = np.eye(count) * epsilon
+        probe[self.rigid_lines] = 0.0                  # rigid motion enters as exact carries
+        lines = self.solve_lines(probe, record=True, inject=np.zeros((carries, count)))
+        carry = self.solve_lines(np.zeros((carries, count)), record=True,
+                                 inject=np.eye(carries) * epsilon)
+
+        def responses(result, columns):
+            steps = result["_waves"]
+            deltas = [steps[0]] + [b - a for a, b in zip(steps, steps[1:])]
+            own = result["own"].reshape(columns, -1).T / epsilon
+            pos = sum(np.maximum(d, 0.0) for d in deltas) / epsilon
+            neg = sum(np.minimum(d, 0.0) for d in deltas) / epsilon
+            fronts = [f / epsilon for f in result["_frontiers"]]
+            return own, pos, neg, fronts
+
+        own_l, pos_l, neg_l, fronts_l = responses(lines, count)
+        own_c, pos_c, neg_c, fronts_c = responses(carry, carries)
+        self.lin_own, self.lin_pos, self.lin_neg = (sp.csr_matrix(own_l), sp.csr_matrix(pos_l),
+                                                    sp.csr_matrix(neg_l))
+        self.carry_own, self.carry_pos, self.carry_neg = own_c, pos_c, neg_c
+        self.lin_frontiers = [sp.csr_matrix(f) for f in fronts_l]
+        self.carry_frontiers = fronts_c
         self.deepen_lines = np.flatnonzero(kinds == "deepen")
         self.deepen_regions = np.array([self.lines[l].region for l in self.deepen_lines],
                                        dtype=np.int64)
         self.lin_high = self.high.reshape(-1, 1)
         self.lin_low = self.low.reshape(-1, 1)
 
-    def _linear_frames(self, L: np.ndarray) -> np.ndarray:
-        if not hasattr(self, "lin_disp"):
-            self._linear_setup()
-        ok = ~np.any(L[:, self.nonlinear_lines] > 0, axis=1)
-        if not ok.any():
-            return ok
-        sparse = sp.csr_matrix(L[ok].T)
-        up = self.lin_pos @ sparse
-        down = self.lin_neg @ sparse
-        inside = np.asarray(((up <= self.lin_high) & (down >= self.lin_low)).all(axis=0)).ravel() \
-            if sp.issparse(up) else np.all((up <= self.lin_high) & (down >= self.lin_low), axis=0)
-        ok[np.flatnonzero(ok)] = inside
-        return ok
+    def _rigid(self, L: np.ndarray):
+        """Rotations and translations of the rigid figures (clipped), and where they clipped."""
+        F, n = L.shape[0], len(self.names)
+        rotation = np.zeros((F, n, 3))
+        translation = np.zeros((F, n, 3))
+        for l in self.rigid_lines:
+            target = rotation if self.lines[l].kind == "rotate" else translation
+            target[:, self.lines[l].region] += L[:, l, None] * self.lines[l].vector[None]
+        hit = np.zeros(F, dtype=bool)
+        for i in self.rigid:
+            turn, shift = rotation[:, i].copy(), translation[:, i].copy()
+            rotation[:, i] = np.clip(turn, self.rot_low[i], self.rot_high[i])
+            translation[:, i] = np.clip(shift, self.low[i], self.high[i])
+            hit |= np.any(rotation[:, i] != turn, axis=1) | np.any(translation[:, i] != shift,
+                                                                   axis=1)
+        return rotation, translation, hit
 
-    def _solve_linear(self, L: np.ndarray) -> dict:
+    def _linear_frames(self, L: np.ndarray):
+        """Which frames the linear path computes exactly, with their rigid motion and carries."""
+        if not hasattr(self, "lin_own"):
+            self._linear_setup()
+        rotation, translation, hit = self._rigid(L)
+        carried = np.zeros((L.shape[0], len(self.names), 3))
+        c = self._carries(rotation, translation, carried).reshape(L.shape[0], -1).T
+        sparse = sp.csr_matrix(L.T)
+        plus, minus = np.maximum(c, 0.0), np.minimum(c, 0.0)
+        up = np.asarray((self.lin_pos @ sparse).todense()) + self.carry_pos @ plus \
+            + self.carry_neg @ minus
+        down = np.asarray((self.lin_neg @ sparse).todense()) + self.carry_pos @ minus \
+            + self.carry_neg @ plus
+        ok = ~hit & np.all((up <= self.lin_high + 1e-12) & (down >= self.lin_low - 1e-12), axis=0)
+        return ok, (rotation, translation, carried, c)
+
+    def _solve_linear(self, L, rotation, translation, carried, c) -> dict:
         F, n = L.shape[0], len(self.names)
         sparse = sp.csr_matrix(L.T)
-        disp = np.asarray((self.lin_disp @ sparse).todense()).T.reshape(F, n, 3)
+        own = (np.asarray((self.lin_own @ sparse).todense()) + self.carry_own @ c).T.reshape(F, n, 3)
         scalars = self._scalars(L)
-        zeros = np.zeros((F, n, 3))
         # furrows deepen by the absolute motion at each edge: exact, from the linear frontiers
         furrow = np.zeros((F, n))
         if len(self.deepen_lines):
             np.add.at(furrow, (slice(None), self.deepen_regions), L[:, self.deepen_lines])
-        for wave, response in zip(self.waves, self.lin_frontiers):
+        for wave, lin, car in zip(self.waves, self.lin_frontiers, self.carry_frontiers):
             dpos, dneg = wave["deepen"]
             if not dpos.shape[0]:
                 continue
-            frontier = np.asarray((response @ sparse).todense())
+            frontier = np.asarray((lin @ sparse).todense()) + car @ c
             deep = wave["furrow_sum"] @ (dpos @ np.maximum(frontier, 0.0)
                                          - dneg @ np.minimum(frontier, 0.0))
             furrow += deep.reshape(n, 3, F).sum(axis=1).T
@@ -373,11 +406,15 @@ class BatchSolver:
             if spec is not None:
                 clipped[:, i] |= (furrow[:, i] < -spec.max_flatten) | (furrow[:, i] > spec.max_depth)
                 furrow[:, i] = np.clip(furrow[:, i], -spec.max_flatten, spec.max_depth)
-        own = disp.copy()
-        for t in self.furrow_follow:
-            own[:, t] = 0.0
-        return {"displacement": disp, "own": own, "carried": zeros, "rotation": zeros.copy(),
-                "translation": zeros.copy(), "furrow": furrow, "clipped": clipped, **scalars}
+        displacement = own + carried
+        for i in self.rigid:
+            home = self.homes[i]
+            displacement[:, i] = self._transform(i, rotation[:, i], translation[:, i], home) - home
+        for t, sources in self.furrow_follow.items():
+            displacement[:, t] = displacement[:, sources].mean(axis=1)
+        return {"displacement": displacement, "own": own, "carried": carried,
+                "rotation": rotation, "translation": translation, "furrow": furrow,
+                "clipped": clipped, **scalars}
 
     def _scalars(self, L: np.ndarray) -> dict:
         F, n = L.shape[0], len(self.names)
@@ -394,8 +431,10 @@ class BatchSolver:
         return {"wrinkle": wrinkle, "wrinkle_angle": w_angle, "line": line_s,
                 "line_angle": l_angle, "clipped": clipped}
 
-    def solve_lines(self, L: np.ndarray, *, record: bool = False) -> dict:
-        """The full wave-by-wave resolution for (F, lines) line amounts."""
+    def solve_lines(self, L: np.ndarray, *, record: bool = False,
+                    inject: np.ndarray | None = None) -> dict:
+        """The full wave-by-wave resolution for (F, lines) line amounts. ``inject`` (3C, F)
+        replaces the carried motion (for probing the linear responses)."""
         F, n = L.shape[0], len(self.names)
         carried = np.zeros((F, n, 3))
         furrow = np.zeros((F, n))
@@ -427,7 +466,8 @@ class BatchSolver:
         actual = self._clip_wave(values, self.wave0, own_t, clipped_t)
         if record:
             recorded.append(own_t.copy())
-        carries = self._carries(rotation, translation, carried).reshape(F, -1).T
+        carries = self._carries(rotation, translation, carried).reshape(F, -1).T \
+            if inject is None else inject
         furrow_t = np.zeros((n, F))
         for w, wave in enumerate(self.waves):
             frontier = np.concatenate([actual, carries], axis=0) if w == 1 else actual
