@@ -401,6 +401,10 @@ class BatchSolver:
                                          - dneg @ np.minimum(frontier, 0.0))
             furrow += deep.reshape(n, 3, F).sum(axis=1).T
         clipped = scalars.pop("clipped")
+        return self._finish(own, carried, rotation, translation, furrow, clipped, scalars)
+
+    def _finish(self, own, carried, rotation, translation, furrow, clipped, scalars) -> dict:
+        """Clip furrow depths, place the rigid figures' homes, let furrow strips follow."""
         for i, name in enumerate(self.names):
             spec = self.db.regions[name].furrow
             if spec is not None:
@@ -486,20 +490,7 @@ class BatchSolver:
         own = own_t.reshape(n, 3, F).transpose(2, 0, 1).copy()
         clipped |= clipped_t.T
         furrow += furrow_t.T
-        for i, name in enumerate(self.names):
-            spec = self.db.regions[name].furrow
-            if spec is not None:
-                clipped[:, i] |= (furrow[:, i] < -spec.max_flatten) | (furrow[:, i] > spec.max_depth)
-                furrow[:, i] = np.clip(furrow[:, i], -spec.max_flatten, spec.max_depth)
-        displacement = own + carried
-        for i in self.rigid:
-            home = self.homes[i]
-            displacement[:, i] = self._transform(i, rotation[:, i], translation[:, i], home) - home
-        for t, sources in self.furrow_follow.items():
-            displacement[:, t] = displacement[:, sources].mean(axis=1)
-        out = {"displacement": displacement, "own": own, "carried": carried,
-               "rotation": rotation, "translation": translation, "furrow": furrow,
-               "clipped": clipped, **scalars}
+        out = self._finish(own, carried, rotation, translation, furrow, clipped, scalars)
         if record:
             out["_waves"] = recorded
             out["_frontiers"] = frontiers
