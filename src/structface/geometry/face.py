@@ -15,7 +15,7 @@ import numpy as np
 from structface.geometry.binding import MeshBinding, bind_mesh
 from structface.geometry.mesh import Mesh
 from structface.model.bundle import Model
-from structface.solve.ual import FaceState, rigid_transform
+from structface.solve.ual import FaceState, rigid_transform, rigid_transform_batch
 
 EYE_CLEARANCE = 0.35
 HEAD_FIGURE = "skull"
@@ -158,24 +158,14 @@ def head_pose(points, labels, state: FaceState, model: Model, pivots) -> np.ndar
 
 def _head_pose_batch(points, face: Face, rotation, translation, model: Model) -> np.ndarray:
     """``head_pose`` for frames at once: (F, n, 3) points, (F, 3) skull rotation/translation."""
-    from structface.solve.batch import _rotation_matrices
-
     skull = model.regions.regions[HEAD_FIGURE]
-    pivot = np.asarray(face.pivots[HEAD_FIGURE], dtype=float)
     neck_ids = [model.regions.names.index(n) for n in (model.regions.members(NECK_GROUP) or ())]
     neck = np.isin(face.binding.labels, neck_ids)
     out = np.empty_like(points)
     for mask, share in ((~neck, 1.0), (neck, NECK_SHARE)):
-        if not mask.any():
-            continue
-        r = rotation * share
-        glide = np.zeros_like(r)
-        for direction, per_degree in skull.rigid.glide_per_degree.items():
-            from structface.model.directions import rotation_axis
-            axis, sign = rotation_axis(direction, skull.side)
-            glide += np.maximum(r[:, axis] * sign, 0.0)[:, None] * np.asarray(per_degree)[None]
-        local = np.einsum("fij,fnj->fni", _rotation_matrices(r), points[:, mask] - pivot)
-        out[:, mask] = local + (pivot + translation * share + glide)[:, None, :]
+        if mask.any():
+            out[:, mask] = rigid_transform_batch(skull, face.pivots[HEAD_FIGURE], rotation * share,
+                                                 translation * share, points[:, mask])
     return out
 
 
@@ -191,25 +181,14 @@ def deform_batch(face: Face, arrays: dict, model: Model):
     # (n, 3F) = soft (n, R) @ (R, 3F); laid out so that one reshape gives (F, n, 3) directly
     moved = soft @ np.ascontiguousarray(disp.transpose(1, 0, 2)).reshape(len(names), frames * 3)
     out = moved.reshape(len(v), frames, 3).transpose(1, 0, 2) + v[None]
-    from structface.solve.batch import _rotation_matrices
     for r, verts, weights in face.binding.rigid:
         if names[r] == HEAD_FIGURE:
             continue
-        region = model.regions.regions[names[r]]
         rotation, translation = arrays["rotation"][:, r], arrays["translation"][:, r]
         if not rotation.any() and not translation.any():
             continue
-        pivot = np.asarray(face.pivots[names[r]])
-        glide = np.zeros((frames, 3))
-        for direction, per_degree in region.rigid.glide_per_degree.items():
-            from structface.model.directions import rotation_axis
-            axis, sign = rotation_axis(direction, region.side)
-            vec = np.array(per_degree, dtype=float)
-            if region.side < 0:
-                vec[0] = -vec[0]
-            glide += np.maximum(rotation[:, axis] * sign, 0.0)[:, None] * vec[None]
-        target = np.einsum("fij,nj->fni", _rotation_matrices(rotation), v[verts] - pivot) \
-            + (pivot + translation + glide)[:, None, :]
+        target = rigid_transform_batch(model.regions.regions[names[r]], face.pivots[names[r]],
+                                       rotation, translation, v[verts])
         out[:, verts] += weights[None, :, None] * (target - v[verts][None])
     rest = face.mesh.vertices
     for centre, radius, lids in face.eyes:                   # all frames at once

@@ -123,6 +123,20 @@ def rotation_matrix(angles_deg: np.ndarray) -> np.ndarray:
     return ry @ rx @ rz
 
 
+def rotation_matrices(angles_deg: np.ndarray) -> np.ndarray:
+    """``rotation_matrix`` for (F, 3) angles at once: (F, 3, 3). Kept beside the single-frame
+    builder, which stays separate because it is three times faster for one frame."""
+    a = np.radians(np.asarray(angles_deg, dtype=float))
+    cx, sx = np.cos(a[:, 0]), np.sin(a[:, 0])
+    cy, sy = np.cos(a[:, 1]), np.sin(a[:, 1])
+    cz, sz = np.cos(a[:, 2]), np.sin(a[:, 2])
+    one, zero = np.ones_like(cx), np.zeros_like(cx)
+    rx = np.stack([one, zero, zero, zero, cx, -sx, zero, sx, cx], -1).reshape(-1, 3, 3)
+    ry = np.stack([cy, zero, sy, zero, one, zero, -sy, zero, cy], -1).reshape(-1, 3, 3)
+    rz = np.stack([cz, -sz, zero, sz, cz, zero, zero, zero, one], -1).reshape(-1, 3, 3)
+    return ry @ rx @ rz
+
+
 def mirror(vector) -> np.ndarray:
     """Mirror a head-frame vector across the midline plane (x -> -x)."""
     out = np.array(vector, dtype=float)

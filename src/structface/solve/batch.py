@@ -19,7 +19,7 @@ from structface.model.directions import axis_limits, rotation_axis, rotation_lim
     signed_factors, unit
 from structface.model.facs import AUTerm
 from structface.model.macros import expand, reach, refusal
-from structface.solve.ual import FaceState, macro_names
+from structface.solve.ual import FaceState, macro_names, rigid_transform_batch
 
 
 @dataclass(frozen=True)
@@ -32,19 +32,6 @@ class Line:
     amount: float
     above: float
     angle: float
-
-
-def _rotation_matrices(angles_deg: np.ndarray) -> np.ndarray:
-    """(F, 3, 3) rotations R = Ry @ Rx @ Rz for (F, 3) angles about x, y, z (degrees)."""
-    a = np.radians(angles_deg)
-    cx, sx = np.cos(a[:, 0]), np.sin(a[:, 0])
-    cy, sy = np.cos(a[:, 1]), np.sin(a[:, 1])
-    cz, sz = np.cos(a[:, 2]), np.sin(a[:, 2])
-    one, zero = np.ones_like(cx), np.zeros_like(cx)
-    rx = np.stack([one, zero, zero, zero, cx, -sx, zero, sx, cx], -1).reshape(-1, 3, 3)
-    ry = np.stack([cy, zero, sy, zero, one, zero, -sy, zero, cy], -1).reshape(-1, 3, 3)
-    rz = np.stack([cz, -sz, zero, sz, cz, zero, zero, zero, one], -1).reshape(-1, 3, 3)
-    return ry @ rx @ rz
 
 
 class BatchSolver:
@@ -518,22 +505,8 @@ class BatchSolver:
         return values * full[plan["pair_rows"]]
 
     def _transform(self, i, rotation, translation, points):
-        region = self.db.regions[self.names[i]]
-        glide = np.zeros((rotation.shape[0], 3))
-        for direction, per_degree in region.rigid.glide_per_degree.items():
-            axis, sign = rotation_axis(direction, region.side)
-            angle = np.maximum(rotation[:, axis] * sign, 0.0)
-            vec = np.array(per_degree, dtype=float)
-            if region.side < 0:
-                vec[0] = -vec[0]
-            glide += angle[:, None] * vec[None]
-        matrices = _rotation_matrices(rotation)
-        pivot = self.pivot[i]
-        p = np.asarray(points, dtype=float)
-        local = np.einsum("fij,j->fi", matrices, p - pivot) if p.ndim == 1 else \
-            np.einsum("fij,nj->fni", matrices, p - pivot)
-        extra = (pivot + translation + glide)
-        return local + (extra if p.ndim == 1 else extra[:, None, :])
+        return rigid_transform_batch(self.db.regions[self.names[i]], self.pivot[i], rotation,
+                                     translation, points)
 
     def _carries(self, rotation, translation, carried):
         F = rotation.shape[0]

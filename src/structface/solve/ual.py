@@ -29,8 +29,9 @@ import numpy as np
 
 from structface.errors import StructfaceError
 from structface.model.aus import AUCatalog
-from structface.model.directions import (axis_limits, rotation_axis, rotation_limits,
-                                         rotation_matrix, signed_factors, unit)
+from structface.model.directions import (axis_limits, mirror, rotation_axis, rotation_limits,
+                                         rotation_matrices, rotation_matrix, signed_factors,
+                                         unit)
 from structface.model.facs import AUTerm
 from structface.model.macros import MacroSet, Primitive, expand, reach, refusal
 from structface.model.regions import RegionDB
@@ -216,21 +217,38 @@ class _Graph:
                                translation, points)
 
 
+def rigid_glide(region, rotation: np.ndarray) -> np.ndarray:
+    """The translation a rigid figure's type couples to its rotation ((3,) or (F, 3) angles):
+    each coupled direction glides in proportion to the rotation toward it, never away."""
+    glide = np.zeros(np.shape(rotation))
+    for direction, per_degree in region.rigid.glide_per_degree.items():
+        axis, sign = rotation_axis(direction, region.side)
+        vec = mirror(per_degree) if region.side < 0 else np.asarray(per_degree, dtype=float)
+        glide += np.maximum(rotation[..., axis] * sign, 0.0)[..., None] * vec
+    return glide
+
+
 def rigid_transform(region, pivot, rotation, translation, points) -> np.ndarray:
     """Positions of ``points`` moved by a rigid figure's rotation (about its pivot, with the glide
     its type couples to rotation) and translation."""
-    glide = np.zeros(3)
-    for direction, per_degree in region.rigid.glide_per_degree.items():
-        axis, sign = rotation_axis(direction, region.side)
-        angle = rotation[axis] * sign
-        if angle > 0:
-            vec = np.array(per_degree, dtype=float)
-            if region.side < 0:
-                vec[0] = -vec[0]
-            glide += vec * angle
     matrix = rotation_matrix(rotation)
     pivot = np.asarray(pivot, dtype=float)
-    return (np.asarray(points, dtype=float) - pivot) @ matrix.T + pivot + translation + glide
+    return (np.asarray(points, dtype=float) - pivot) @ matrix.T + pivot + translation \
+        + rigid_glide(region, rotation)
+
+
+def rigid_transform_batch(region, pivot, rotation, translation, points) -> np.ndarray:
+    """``rigid_transform`` for frames at once: (F, 3) rotation and translation; ``points`` are
+    one point (3,) or a set shared by all frames (m, 3), giving (F, 3) or (F, m, 3), or a set per
+    frame (F, m, 3)."""
+    matrices = rotation_matrices(rotation)
+    pivot = np.asarray(pivot, dtype=float)
+    local = np.asarray(points, dtype=float) - pivot
+    offset = pivot + translation + rigid_glide(region, rotation)
+    if local.ndim == 1:
+        return np.einsum("fij,j->fi", matrices, local) + offset
+    spec = "fij,nj->fni" if local.ndim == 2 else "fij,fnj->fni"
+    return np.einsum(spec, matrices, local) + offset[:, None, :]
 
 
 _GRAPHS: dict = {}
