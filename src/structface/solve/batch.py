@@ -57,6 +57,12 @@ class BatchSolver:
                                                                     region.side)
         self.rigid = [i for i, m in enumerate(self.names) if regions.regions[m].is_rigid]
         self.pivot = {i: np.asarray(pivots[self.names[i]], dtype=float) for i in self.rigid}
+        kinds = np.array([l.kind for l in self.lines])
+        on_rigid = np.isin([l.region for l in self.lines], self.rigid)
+        self.rigid_lines = np.flatnonzero((kinds == "rotate") | ((kinds == "move") & on_rigid))
+        self.deepen_lines = np.flatnonzero(kinds == "deepen")
+        self.deepen_regions = np.array([self.lines[l].region for l in self.deepen_lines],
+                                       dtype=np.int64)
         self._build_graph()
         self._build_waves()
 
@@ -305,9 +311,6 @@ class BatchSolver:
         """Responses to each line alone and to each carried vector alone, at amounts too small
         to clip anything: below every limit the resolution is linear in both."""
         epsilon = 1e-3
-        kinds = np.array([l.kind for l in self.lines])
-        rigid = np.isin([l.region for l in self.lines], self.rigid)
-        self.rigid_lines = np.flatnonzero((kinds == "rotate") | ((kinds == "move") & rigid))
         count, carries = len(self.lines), 3 * len(self.carry_targets)
         probe = np.eye(count) * epsilon
         probe[self.rigid_lines] = 0.0                  # rigid motion enters as exact carries
@@ -331,27 +334,25 @@ class BatchSolver:
         self.carry_own, self.carry_pos, self.carry_neg = own_c, pos_c, neg_c
         self.lin_frontiers = [sp.csr_matrix(f) for f in fronts_l]
         self.carry_frontiers = fronts_c
-        self.deepen_lines = np.flatnonzero(kinds == "deepen")
-        self.deepen_regions = np.array([self.lines[l].region for l in self.deepen_lines],
-                                       dtype=np.int64)
         self.lin_high = self.high.reshape(-1, 1)
         self.lin_low = self.low.reshape(-1, 1)
 
     def _rigid(self, L: np.ndarray):
-        """Rotations and translations of the rigid figures (clipped), and where they clipped."""
+        """Rotations and translations of the rigid figures (clipped), and (F, regions) flags of
+        which figures clipped."""
         F, n = L.shape[0], len(self.names)
         rotation = np.zeros((F, n, 3))
         translation = np.zeros((F, n, 3))
         for l in self.rigid_lines:
             target = rotation if self.lines[l].kind == "rotate" else translation
             target[:, self.lines[l].region] += L[:, l, None] * self.lines[l].vector[None]
-        hit = np.zeros(F, dtype=bool)
+        hit = np.zeros((F, n), dtype=bool)
         for i in self.rigid:
             turn, shift = rotation[:, i].copy(), translation[:, i].copy()
             rotation[:, i] = np.clip(turn, self.rot_low[i], self.rot_high[i])
             translation[:, i] = np.clip(shift, self.low[i], self.high[i])
-            hit |= np.any(rotation[:, i] != turn, axis=1) | np.any(translation[:, i] != shift,
-                                                                   axis=1)
+            hit[:, i] = np.any(rotation[:, i] != turn, axis=1) | \
+                np.any(translation[:, i] != shift, axis=1)
         return rotation, translation, hit
 
     def _linear_frames(self, L: np.ndarray):
@@ -367,7 +368,7 @@ class BatchSolver:
             + self.carry_neg @ minus
         down = np.asarray((self.lin_neg @ sparse).todense()) + self.carry_pos @ minus \
             + self.carry_neg @ plus
-        ok = ~hit & np.all((up <= self.lin_high + 1e-12) & (down >= self.lin_low - 1e-12), axis=0)
+        ok = ~hit.any(axis=1) & np.all((up <= self.lin_high + 1e-12) & (down >= self.lin_low - 1e-12), axis=0)
         return ok, (rotation, translation, carried, c)
 
     def _solve_linear(self, L, rotation, translation, carried, c) -> dict:
@@ -377,8 +378,7 @@ class BatchSolver:
         scalars = self._scalars(L)
         # furrows deepen by the absolute motion at each edge: exact, from the linear frontiers
         furrow = np.zeros((F, n))
-        if len(self.deepen_lines):
-            np.add.at(furrow, (slice(None), self.deepen_regions), L[:, self.deepen_lines])
+        np.add.at(furrow, (slice(None), self.deepen_regions), L[:, self.deepen_lines])
         for wave, lin, car in zip(self.waves, self.lin_frontiers, self.carry_frontiers):
             dpos, dneg = wave["deepen"]
             if not dpos.shape[0]:
@@ -429,27 +429,12 @@ class BatchSolver:
         F, n = L.shape[0], len(self.names)
         carried = np.zeros((F, n, 3))
         furrow = np.zeros((F, n))
-        kinds = np.array([l.kind for l in self.lines])
-        regions = np.array([l.region for l in self.lines])
-        vectors = np.array([l.vector for l in self.lines])
         scalars = self._scalars(L)
         clipped = scalars.pop("clipped")
         recorded, frontiers = [], []
-        for l in np.flatnonzero(kinds == "deepen"):
-            furrow[:, regions[l]] += L[:, l]
-        # rigid figures
-        rotation = np.zeros((F, n, 3))
-        translation = np.zeros((F, n, 3))
-        for l in np.flatnonzero((kinds == "rotate") | ((kinds == "move") &
-                                                       np.isin(regions, self.rigid))):
-            target = rotation if kinds[l] == "rotate" else translation
-            target[:, regions[l]] += L[:, l, None] * vectors[l][None]
-        for i in self.rigid:
-            turn, shift = rotation[:, i].copy(), translation[:, i].copy()
-            rotation[:, i] = np.clip(turn, self.rot_low[i], self.rot_high[i])
-            translation[:, i] = np.clip(shift, self.low[i], self.high[i])
-            clipped[:, i] |= np.any(rotation[:, i] != turn, axis=1) | \
-                np.any(translation[:, i] != shift, axis=1)
+        np.add.at(furrow, (slice(None), self.deepen_regions), L[:, self.deepen_lines])
+        rotation, translation, rigid_hit = self._rigid(L)
+        clipped |= rigid_hit
         # waves, in (3 x pairs, frames) layout: sparse operators on the left
         own_t = np.zeros((3 * n, F))
         clipped_t = np.zeros((n, F), dtype=bool)
