@@ -7,7 +7,10 @@ size, fps), `say` (audio_s, wall_s, realtime_factor), `peak_memory_mb`; and `ani
 "AU vector -> deformed points" is the batch region solve (solve.batch) plus skin stretching and
 rigid figures (geometry.face.deform_batch), for random frames with five active AU channels. The
 blendshape rig beside it is dense float32, one basis per AU channel, built from our own AU
-displacements at full intensity: one matrix product per frame batch.
+displacements at full intensity: one matrix product per frame batch. Both stream the 1,000 frames
+64 at a time into a reused output buffer, on one core (our kernels are single-threaded; BLAS is
+held to one thread for `ratio_to_blendshape`; `ratio_to_blendshape_all_cores` lets BLAS use
+every core).
 
 Measured here:
   skin     per face: points, milliseconds per frame of region solve + skin stretching, and of
@@ -25,6 +28,7 @@ Each figure is the median of several runs, with min and max, on this machine.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import platform
 import sys
@@ -43,6 +47,20 @@ from structface.model.bundle import load_model  # noqa: E402
 from structface.render import RenderSettings  # noqa: E402
 
 EXPRESSION = "1+2+5B+6+12+25+26"
+CHUNK = 64                                   # frames per batch call when streaming 1,000
+
+
+@contextlib.contextmanager
+def one_blas_thread():
+    """Our solve and skinning run on one core; the blendshape's BLAS is held to one as well, so
+    that the ratio compares like with like (threadpoolctl; without it, BLAS's default)."""
+    try:
+        from threadpoolctl import threadpool_limits
+    except ImportError:
+        yield
+        return
+    with threadpool_limits(limits=1, user_api="blas"):
+        yield
 
 
 def timed(fn, repeats: int) -> dict:
@@ -77,12 +95,16 @@ def bench_solve(model, faces, repeats, batch=1000):
         many = _random_intensities(solver, batch, rng)
         one = many[:1]
 
-        def ours(intensity):
-            return deform_batch(face, solver.solve(intensity, model.aus), model)
+        def ours(intensity, out=None):
+            return deform_batch(face, solver.solve(intensity), model, out=out)
 
-        def streamed():                      # like the blendshape: 64 frames at a time
-            for start in range(0, batch, 64):
-                _ = ours(many[start:start + 64])
+        buffer = np.empty(face.mesh.points * CHUNK * 3)
+
+        def streamed():                      # like the blendshape: CHUNK frames at a time
+            for start in range(0, batch, CHUNK):
+                frames = many[start:start + CHUNK]
+                out = buffer[:face.mesh.points * len(frames) * 3].reshape(-1, len(frames), 3)
+                _ = ours(frames, out)
 
         single = timed(lambda: ours(one), repeats)
         batched = timed(streamed, max(1, repeats // 3))
@@ -91,19 +113,25 @@ def bench_solve(model, faces, repeats, batch=1000):
         bases = ours(eye) - face.mesh.vertices[None]
         matrix = bases.reshape(len(solver.channels), -1).T.astype(np.float32)   # (3n, C)
         weights = many.T.astype(np.float32)
+        product = np.empty((matrix.shape[0], CHUNK), dtype=np.float32)
 
         def blend():
-            for start in range(0, batch, 64):
-                _ = matrix @ weights[:, start:start + 64]
+            for start in range(0, batch, CHUNK):
+                chunk = weights[:, start:start + CHUNK]
+                np.matmul(matrix, chunk, out=product[:, :chunk.shape[1]])
 
-        blendshape = timed(blend, max(1, repeats // 3))
+        with one_blas_thread():
+            blendshape = timed(blend, max(1, repeats // 3))
+        blendshape_all = timed(blend, max(1, repeats // 3))
         per_frame = batched["median_ms"] / batch
         floor = blendshape["median_ms"] / batch
         rows.append({"face": name, "points": face.mesh.points,
                      "fps_single": 1000.0 / single["median_ms"], "single": single,
                      "fps_batch": 1000.0 / per_frame, "batch": batched,
                      "blendshape_fps_batch": 1000.0 / floor, "blendshape": blendshape,
-                     "ratio_to_blendshape": per_frame / floor})
+                     "ratio_to_blendshape": per_frame / floor,
+                     "blendshape_fps_batch_all_cores": batch * 1000.0 / blendshape_all["median_ms"],
+                     "ratio_to_blendshape_all_cores": batched["median_ms"] / blendshape_all["median_ms"]})
     return rows
 
 
@@ -226,10 +254,11 @@ def main(argv=None):
         print(json.dumps(report, indent=1))
         return
     print(f"{'face':<13}{'points':>8}{'fps single':>12}{'fps batch':>11}{'blendshape':>12}"
-          f"{'ratio':>7}")
+          f"{'ratio':>7}{'all cores':>11}")
     for r in solve:
         print(f"{r['face']:<13}{r['points']:>8}{r['fps_single']:>12.0f}{r['fps_batch']:>11.0f}"
-              f"{r['blendshape_fps_batch']:>12.0f}{r['ratio_to_blendshape']:>7.2f}")
+              f"{r['blendshape_fps_batch']:>12.0f}{r['ratio_to_blendshape']:>7.2f}"
+              f"{r['ratio_to_blendshape_all_cores']:>11.2f}")
     print(f"batch cost per point, ratio per doubling of points above 5,000: "
           f"{report['scaling_slope']:.2f} (1.00 = linear)")
     print(f"{'face':<13}{'points':>8}{'solve ms':>10}{'skin ms':>10}   (one event, median of {repeats})")

@@ -29,7 +29,7 @@ def reference(terms):
                                                                   HealthCheck.filter_too_much])
 @given(events(max_size=6))
 def test_batch_equals_the_reference_resolver(solver, terms):
-    arrays = solver.solve(solver.intensities([terms], MODEL.aus), MODEL.aus)
+    arrays = solver.solve(solver.intensities([terms], MODEL.aus))
     expected = reference(terms)
     for field in FIELDS:
         assert np.allclose(arrays[field][0], getattr(expected, field), atol=1e-9), field
@@ -40,7 +40,7 @@ def test_batch_equals_the_reference_resolver(solver, terms):
 def test_many_frames_at_once(solver):
     frames = [api._terms(text, MODEL) for text in ("0", "1+2+5B+26", "6+12+25", "R12A+L14",
                                                      "43E", "51C+61B", "9+10+17", "4+7+23")]
-    arrays = solver.solve(solver.intensities(frames, MODEL.aus), MODEL.aus)
+    arrays = solver.solve(solver.intensities(frames, MODEL.aus))
     for f, terms in enumerate(frames):
         assert np.allclose(arrays["displacement"][f], reference(terms).displacement, atol=1e-9)
 
@@ -50,9 +50,22 @@ def test_batch_skinning_equals_deform_without_grooves(solver):
     from structface.geometry.faces import get_face
     face, _ = get_face("head-1200", MODEL)
     frames = [api._terms(text, MODEL) for text in ("0", "6+12E", "26E+61C", "1+2+4", "54C")]
-    arrays = solver.solve(solver.intensities(frames, MODEL.aus), MODEL.aus)
+    arrays = solver.solve(solver.intensities(frames, MODEL.aus))
     batch = deform_batch(face, arrays, MODEL)
     for f, state in enumerate(solver.states(arrays)):
         if state.furrow.any():
             state = __import__("dataclasses").replace(state, furrow=np.zeros_like(state.furrow))
         assert np.allclose(batch[f], deform(face, state, MODEL).vertices, atol=1e-6), f
+
+
+def test_batch_skinning_into_a_reused_buffer(solver):
+    from structface.geometry.face import deform_batch
+    from structface.geometry.faces import get_face
+    face, _ = get_face("head-1200", MODEL)
+    frames = [api._terms(text, MODEL) for text in ("51C+12", "26E+61C", "0")]
+    arrays = solver.solve(solver.intensities(frames, MODEL.aus))
+    buffer = np.full((face.mesh.points, 3, 3), np.nan)
+    assert np.array_equal(deform_batch(face, arrays, MODEL, out=buffer),
+                          deform_batch(face, arrays, MODEL))
+    with pytest.raises(ValueError, match="shape"):
+        deform_batch(face, arrays, MODEL, out=np.empty((face.mesh.points, 2, 3)))

@@ -56,7 +56,7 @@ def solve_keyframes(script: AUScript, model: Model, homes, pivots, *, step: floa
     intensity = np.zeros((len(times), len(solver.channels)))
     for channel, curve in script.values(times).items():
         intensity[:, solver.channel_index[channel]] += curve
-    states = solver.states(solver.solve(np.minimum(intensity, 1.0), model.aus))
+    states = solver.states(solver.solve(np.minimum(intensity, 1.0)))
     if dynamics:
         states = apply_dynamics(times, states, model)
     return Keyframes(times, tuple(states))

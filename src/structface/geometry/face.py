@@ -15,7 +15,8 @@ import numpy as np
 from structface.geometry.binding import MeshBinding, bind_mesh
 from structface.geometry.mesh import Mesh
 from structface.model.bundle import Model
-from structface.solve.ual import FaceState, rigid_transform, rigid_transform_batch
+from structface.geometry.kernels import deform_frames
+from structface.solve.ual import FaceState, rigid_affine_batch, rigid_transform
 
 EYE_CLEARANCE = 0.35
 HEAD_FIGURE = "skull"
@@ -156,54 +157,92 @@ def head_pose(points, labels, state: FaceState, model: Model, pivots) -> np.ndar
     return out
 
 
-def _head_pose_batch(points, face: Face, rotation, translation, model: Model) -> np.ndarray:
-    """``head_pose`` for frames at once: (F, n, 3) points, (F, 3) skull rotation/translation."""
-    skull = model.regions.regions[HEAD_FIGURE]
-    neck_ids = [model.regions.names.index(n) for n in (model.regions.members(NECK_GROUP) or ())]
-    neck = np.isin(face.binding.labels, neck_ids)
-    out = np.empty_like(points)
-    for mask, share in ((~neck, 1.0), (neck, NECK_SHARE)):
-        if mask.any():
-            out[:, mask] = rigid_transform_batch(skull, face.pivots[HEAD_FIGURE], rotation * share,
-                                                 translation * share, points[:, mask])
-    return out
+@dataclass(frozen=True)
+class _BatchPlan:
+    """What ``deform_batch`` needs of a face, as flat arrays for ``kernels.deform_frames``."""
+
+    soft: tuple
+    figures: tuple
+    figure_ids: tuple
+    eyes: tuple
+    head_class: np.ndarray
 
 
-def deform_batch(face: Face, arrays: dict, model: Model):
-    """Vertex positions (F, n, 3) for batch-solved region states (``solve.batch``): skin
-    stretching, rigid figures, lids outside the eyes, the head's pose. Furrow grooves and
-    surface shading are left to ``deform``."""
-    v = face.mesh.vertices
+_PLANS: dict = {}
+
+
+def _batch_plan(face: Face, model: Model) -> _BatchPlan:
+    key = (id(face), id(model))
+    cached = _PLANS.get(key)
+    if cached is not None and cached[0] is face and cached[1] is model:
+        return cached[2]
     names = model.regions.names
     soft = face.binding.soft.tocsr()
-    disp = arrays["displacement"]
+    rigid = [(r, verts, w) for r, verts, w in face.binding.rigid if names[r] != HEAD_FIGURE]
+    lids = [np.asarray(l, dtype=np.int64) for _, _, l in face.eyes]
+    neck_ids = [names.index(n) for n in (model.regions.members(NECK_GROUP) or ())]
+    plan = _BatchPlan(
+        soft=(soft.indptr.astype(np.int64), soft.indices.astype(np.int64),
+              soft.data.astype(float)),
+        figures=(np.cumsum([0] + [len(v) for _, v, _ in rigid]).astype(np.int64),
+                 np.concatenate([np.asarray(v, dtype=np.int64) for _, v, _ in rigid] +
+                                [np.zeros(0, dtype=np.int64)]),
+                 np.concatenate([np.asarray(w, dtype=float) for _, _, w in rigid] +
+                                [np.zeros(0)])),
+        figure_ids=tuple(int(r) for r, _, _ in rigid),
+        eyes=(np.cumsum([0] + [len(l) for l in lids]).astype(np.int64),
+              np.concatenate(lids + [np.zeros(0, dtype=np.int64)]),
+              np.array([c for c, _, _ in face.eyes], dtype=float).reshape(-1, 3),
+              np.array([r + EYE_CLEARANCE for _, r, _ in face.eyes], dtype=float)),
+        head_class=np.isin(face.binding.labels, neck_ids).astype(np.int64))
+    if len(_PLANS) > 8:
+        _PLANS.clear()
+    _PLANS[key] = (face, model, plan)
+    return plan
+
+
+def _moves(model, pivot, region_name, rotation, translation, shares=(1.0,)):
+    """(F, K, 3, 3) matrices, (F, K, 3) offsets and (F,) moving flags of a rigid figure, for
+    each share of its motion."""
+    region = model.regions.regions[region_name]
+    moving = rotation.any(axis=1) | translation.any(axis=1)
+    parts = [rigid_affine_batch(region, pivot, rotation * share, translation * share)
+             for share in shares]
+    return (np.ascontiguousarray(np.stack([m for m, _ in parts], axis=1)),
+            np.ascontiguousarray(np.stack([o for _, o in parts], axis=1)), moving)
+
+
+def deform_batch(face: Face, arrays: dict, model: Model, out: np.ndarray | None = None):
+    """Vertex positions (F, n, 3) for batch-solved region states (``solve.batch``): skin
+    stretching, rigid figures, lids outside the eyes, the head's pose. Furrow grooves and
+    surface shading are left to ``deform``. The result is a view of a point-major buffer
+    (n, F, 3): ``out``, when given (reused across batches, it saves the allocation)."""
+    plan = _batch_plan(face, model)
+    names = model.regions.names
+    disp = np.asarray(arrays["displacement"], dtype=float)
     frames = disp.shape[0]
-    # (n, 3F) = soft (n, R) @ (R, 3F); laid out so that one reshape gives (F, n, 3) directly
-    moved = soft @ np.ascontiguousarray(disp.transpose(1, 0, 2)).reshape(len(names), frames * 3)
-    out = moved.reshape(len(v), frames, 3).transpose(1, 0, 2) + v[None]
-    for r, verts, weights in face.binding.rigid:
-        if names[r] == HEAD_FIGURE:
-            continue
-        rotation, translation = arrays["rotation"][:, r], arrays["translation"][:, r]
-        if not rotation.any() and not translation.any():
-            continue
-        target = rigid_transform_batch(model.regions.regions[names[r]], face.pivots[names[r]],
-                                       rotation, translation, v[verts])
-        out[:, verts] += weights[None, :, None] * (target - v[verts][None])
-    rest = face.mesh.vertices
-    for centre, radius, lids in face.eyes:                   # all frames at once
-        block = out[:, lids]
-        moved = np.abs(block - rest[lids][None]).max(axis=2) > 0.05
-        offset = block - centre
-        dist = np.linalg.norm(offset, axis=2)
-        inside = moved & (dist < radius + EYE_CLEARANCE)
-        scale = np.where(inside, (radius + EYE_CLEARANCE) / np.maximum(dist, 1e-9), 1.0)
-        out[:, lids] = centre + offset * scale[..., None]
+    rotation, translation = arrays["rotation"], arrays["translation"]
+    matrices = np.zeros((frames, len(plan.figure_ids), 3, 3))
+    offsets = np.zeros((frames, len(plan.figure_ids), 3))
+    moving = np.zeros((frames, len(plan.figure_ids)), dtype=bool)
+    for g, r in enumerate(plan.figure_ids):
+        m, o, moving[:, g] = _moves(model, face.pivots[names[r]], names[r], rotation[:, r],
+                                    translation[:, r])
+        matrices[:, g], offsets[:, g] = m[:, 0], o[:, 0]
     if HEAD_FIGURE in names:
         k = names.index(HEAD_FIGURE)
-        turning = np.flatnonzero(arrays["rotation"][:, k].any(axis=1)
-                                 | arrays["translation"][:, k].any(axis=1))
-        if len(turning):
-            out[turning] = _head_pose_batch(out[turning], face, arrays["rotation"][turning, k],
-                                            arrays["translation"][turning, k], model)
-    return out
+        head = (plan.head_class,) + _moves(model, face.pivots[HEAD_FIGURE], HEAD_FIGURE,
+                                           rotation[:, k], translation[:, k], (1.0, NECK_SHARE))
+    else:
+        head = (plan.head_class, np.zeros((frames, 2, 3, 3)), np.zeros((frames, 2, 3)),
+                np.zeros(frames, dtype=bool))
+    if out is None:
+        out = np.empty((face.mesh.points, frames, 3))
+    elif out.shape != (face.mesh.points, frames, 3) or out.dtype != float \
+            or not out.flags.c_contiguous:
+        raise ValueError(f"out must be a C-contiguous float64 array of shape "
+                         f"{(face.mesh.points, frames, 3)}")
+    per_region = np.ascontiguousarray(disp.transpose(1, 0, 2)).reshape(len(names), 3 * frames)
+    deform_frames(face.mesh.vertices, plan.soft, per_region, plan.figures,
+                  (matrices, offsets, moving), plan.eyes, head, out.reshape(-1, 3 * frames))
+    return out.transpose(1, 0, 2)

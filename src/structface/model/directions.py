@@ -114,27 +114,23 @@ def rotation_limits(max_rotation: Mapping[str, float], side: int) -> tuple[np.nd
 
 def rotation_matrix(angles_deg: np.ndarray) -> np.ndarray:
     """Rotation for angles about x, y, z (degrees, right-handed), applied roll, then pitch, then yaw:
-    ``R = Ry @ Rx @ Rz``."""
-    ax, ay, az = np.radians(np.asarray(angles_deg, dtype=float))
-    cx, sx, cy, sy, cz, sz = np.cos(ax), np.sin(ax), np.cos(ay), np.sin(ay), np.cos(az), np.sin(az)
-    rx = np.array([[1, 0, 0], [0, cx, -sx], [0, sx, cx]])   # +x turns the front (+z) down
-    ry = np.array([[cy, 0, sy], [0, 1, 0], [-sy, 0, cy]])
-    rz = np.array([[cz, -sz, 0], [sz, cz, 0], [0, 0, 1]])
-    return ry @ rx @ rz
-
-
-def rotation_matrices(angles_deg: np.ndarray) -> np.ndarray:
-    """``rotation_matrix`` for (F, 3) angles at once: (F, 3, 3). Kept beside the single-frame
-    builder, which stays separate because it is three times faster for one frame."""
+    ``R = Ry @ Rx @ Rz`` (+x turns the front, +z, down). Angles (..., 3) give matrices
+    (..., 3, 3), written out in closed form."""
     a = np.radians(np.asarray(angles_deg, dtype=float))
-    cx, sx = np.cos(a[:, 0]), np.sin(a[:, 0])
-    cy, sy = np.cos(a[:, 1]), np.sin(a[:, 1])
-    cz, sz = np.cos(a[:, 2]), np.sin(a[:, 2])
-    one, zero = np.ones_like(cx), np.zeros_like(cx)
-    rx = np.stack([one, zero, zero, zero, cx, -sx, zero, sx, cx], -1).reshape(-1, 3, 3)
-    ry = np.stack([cy, zero, sy, zero, one, zero, -sy, zero, cy], -1).reshape(-1, 3, 3)
-    rz = np.stack([cz, -sz, zero, sz, cz, zero, zero, zero, one], -1).reshape(-1, 3, 3)
-    return ry @ rx @ rz
+    cx, sx = np.cos(a[..., 0]), np.sin(a[..., 0])
+    cy, sy = np.cos(a[..., 1]), np.sin(a[..., 1])
+    cz, sz = np.cos(a[..., 2]), np.sin(a[..., 2])
+    out = np.empty(a.shape[:-1] + (3, 3))
+    out[..., 0, 0] = cy * cz + sy * sx * sz
+    out[..., 0, 1] = sy * sx * cz - cy * sz
+    out[..., 0, 2] = sy * cx
+    out[..., 1, 0] = cx * sz
+    out[..., 1, 1] = cx * cz
+    out[..., 1, 2] = -sx
+    out[..., 2, 0] = cy * sx * sz - sy * cz
+    out[..., 2, 1] = sy * sz + cy * sx * cz
+    out[..., 2, 2] = cy * cx
+    return out
 
 
 def mirror(vector) -> np.ndarray:

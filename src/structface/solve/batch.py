@@ -13,12 +13,12 @@ from collections import defaultdict
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
 
 from structface.model.directions import axis_limits, rotation_axis, rotation_limits, \
     signed_factors, unit
 from structface.model.facs import AUTerm
 from structface.model.macros import expand, reach, refusal
+from structface.solve.kernels import line_amounts, resolve_waves
 from structface.solve.ual import FaceState, macro_names, rigid_transform_batch
 
 
@@ -63,6 +63,8 @@ class BatchSolver:
         self.deepen_lines = np.flatnonzero(kinds == "deepen")
         self.deepen_regions = np.array([self.lines[l].region for l in self.deepen_lines],
                                        dtype=np.int64)
+        self.rigid_turns, self.rigid_shifts = self._rigid_operators(n)
+        self.curves = self._curve_tables(catalog)
         self._build_graph()
         self._build_waves()
 
@@ -88,6 +90,26 @@ class BatchSolver:
                         self.lines.extend(self._lines_for(c, origin, prim, region))
         self.channel_index = {ch: i for i, ch in enumerate(self.channels)}
         self.channel_au = np.array([au for au, _ in self.channels])
+
+    def _rigid_operators(self, n):
+        """(rigid lines, 3n) matrices from the rigid lines' amounts to rotations (degrees) and
+        translations (mm) of their figures."""
+        turns, shifts = np.zeros((len(self.rigid_lines), 3 * n)), np.zeros((len(self.rigid_lines), 3 * n))
+        for row, l in enumerate(self.rigid_lines):
+            line = self.lines[l]
+            target = turns if line.kind == "rotate" else shifts
+            target[row, 3 * line.region:3 * line.region + 3] += line.vector
+        return turns, shifts
+
+    def _curve_tables(self, catalog):
+        """Each channel's intensity curve as padded knot arrays for ``kernels.curve_gains``."""
+        curves = [catalog.aus[au].curve or [] for au, _ in self.channels]
+        width = max([len(c) for c in curves] + [1])
+        xs, ys = np.zeros((len(curves), width)), np.zeros((len(curves), width))
+        for c, curve in enumerate(curves):
+            for j, (x, y) in enumerate(curve):
+                xs[c, j], ys[c, j] = x, y
+        return xs, ys, np.array([len(c) for c in curves], dtype=np.int64)
 
     def _lines_for(self, c, origin, prim, region):
         i = self.index[region.name]
@@ -129,28 +151,25 @@ class BatchSolver:
     def _build_waves(self):
         """Per wave: the (origin, region) pairs reached and the operators between waves."""
         rigid = set(self.rigid)
-        moves = defaultdict(set)                    # origin -> wave-0 regions
+        first = defaultdict(set)                    # origin -> wave-0 regions
         for line in self.lines:
             if line.kind == "move" and line.region not in rigid:
-                moves[line.origin].add(line.region)
-        origins = sorted(moves)
+                first[line.origin].add(line.region)
+        origins = sorted(first)
         carry_sources = sorted({line.region for line in self.lines
                                 if line.region in rigid and line.kind in ("move", "rotate")})
-        pairs0 = [(o, r) for o in origins for r in sorted(moves[o])]
-        self.pairs = [pairs0]
-        self.pair_index = [{p: k for k, p in enumerate(pairs0)}]
-        reached = {o: set(moves[o]) for o in origins}
-        # wave-0 request operator: lines -> pairs, per axis
-        rows, cols, vals = [], [], []
+        pairs0 = [(o, r) for o in origins for r in sorted(first[o])]
+        pair_index0 = {p: k for k, p in enumerate(pairs0)}
+        reached = {o: set(first[o]) for o in origins}
+        requests = []                                # wave 0: each line's vector into its pair
         for l, line in enumerate(self.lines):
             if line.kind == "move" and line.region not in rigid:
-                k = self.pair_index[0][(line.origin, line.region)]
-                for axis in range(3):
-                    if line.vector[axis]:
-                        rows.append(l)
-                        cols.append(3 * k + axis)
-                        vals.append(line.vector[axis])
-        self.request0 = sp.csr_matrix((vals, (cols, rows)), shape=(3 * len(pairs0), len(self.lines)))
+                k = pair_index0[(line.origin, line.region)]
+                requests += [(l, 3 * k + axis, line.vector[axis], line.vector[axis])
+                             for axis in range(3) if line.vector[axis]]
+        self.request0 = _scatter(requests, len(self.lines))
+        stages = [np.array([r for _, r in pairs0], dtype=np.int64)]
+        moves, deepens = [], []                      # per wave: (entries, source count)
         # carries from rigid figures (hop 1)
         self.carry_targets = []                      # (rigid index, target, pos, neg)
         carry_pairs = []
@@ -162,7 +181,7 @@ class BatchSolver:
                     self.carry_targets.append((i, t, pos, neg))
                     carry_pairs.append((origin, t))
                     reached[origin].add(t)
-        self.waves = []
+        self._group_carries()
         frontier = pairs0
         for hop in range(1, self.db.max_hops + 1):
             arrivals = defaultdict(list)             # (origin, target) -> [(from pair, pos, neg)]
@@ -178,23 +197,17 @@ class BatchSolver:
             furrow_pairs = sorted(deepen)
             for o, t in new_pairs + furrow_pairs:
                 reached[o].add(t)
-            self.waves.append({
-                "frontier": len(frontier_all),
-                "pairs": new_pairs,
-                "move": self._pass_operator(arrivals, new_pairs, len(frontier_all), flex=True),
-                "deepen": self._pass_operator(deepen, furrow_pairs, len(frontier_all), flex=False),
-                "furrow_regions": np.array([t for _, t in furrow_pairs], dtype=np.int64),
-                "regions": np.array([t for _, t in new_pairs], dtype=np.int64),
-            })
+            moves.append((self._pass_entries(arrivals, new_pairs), 3 * len(frontier_all)))
+            deepens.append((self._deepen_entries(deepen, furrow_pairs), 3 * len(frontier_all)))
+            stages.append(np.array([t for _, t in new_pairs], dtype=np.int64))
             frontier = new_pairs
             if not new_pairs and not (hop == 1 and carry_pairs):
                 break
-        self.pair0_regions = np.array([r for _, r in pairs0], dtype=np.int64)
-        n = len(self.names)
-        self.wave0 = self._clip_plan(self.pair0_regions, n)
-        for wave in self.waves:
-            wave["clip"] = self._clip_plan(wave["regions"], n)
-            wave["furrow_sum"] = self._sum_operator(wave["furrow_regions"], n)
+        self.moves, self.move_base = _concatenated(moves)
+        self.deepens, self.deepen_base = _concatenated(deepens)
+        self.stage_rows = np.concatenate([3 * np.repeat(r, 3) + np.tile(np.arange(3), len(r))
+                                          for r in stages]).astype(np.int64)
+        self.stage_offsets = np.cumsum([0] + [3 * len(r) for r in stages]).astype(np.int64)
         # scalar (wrinkle, line) lines grouped per region, once
         self.scalar_groups = {}
         for kind in ("wrinkle", "line"):
@@ -208,50 +221,56 @@ class BatchSolver:
         self.line_channel = np.array([l.channel for l in self.lines], dtype=np.int64)
         self.line_amount = np.array([l.amount for l in self.lines])
         self.line_above = np.array([l.above for l in self.lines])
-        self.carry_pair_count = len(carry_pairs)
         furrow_src = defaultdict(list)
         for s, links in self.out.items():
             for t, kind, _, _ in links:
                 if kind == "furrow":
                     furrow_src[t].append(s)
         self.furrow_follow = furrow_src
+        furrows = [(i, self.db.regions[m].furrow) for i, m in enumerate(self.names)
+                   if self.db.regions[m].furrow is not None]
+        self.furrow_ids = np.array([i for i, _ in furrows], dtype=np.int64)
+        self.furrow_low = np.array([-spec.max_flatten for _, spec in furrows])
+        self.furrow_high = np.array([spec.max_depth for _, spec in furrows])
 
-    def _clip_plan(self, pair_regions, n):
-        """Static index work for one wave's clipping: which rows, which pairs."""
-        regions = np.unique(pair_regions)
-        rows = 3 * np.repeat(regions, 3) + np.tile(np.arange(3), len(regions))
-        pair_rows = 3 * np.repeat(pair_regions, 3) + np.tile(np.arange(3), len(pair_regions))
-        return {"sum": self._sum_operator(pair_regions, n), "regions": regions, "rows": rows,
-                "pair_rows": pair_rows, "low": self.low.reshape(-1, 1)[rows],
-                "high": self.high.reshape(-1, 1)[rows], "empty": not len(pair_regions)}
+    def _group_carries(self):
+        """Carry targets grouped by the rigid figure they ride on, with their frontier slots."""
+        groups = defaultdict(list)
+        for k, (i, t, pos, neg) in enumerate(self.carry_targets):
+            groups[i].append((k, t, pos, neg))
+        self.carry_groups = []
+        for i, items in sorted(groups.items()):
+            targets = np.array([t for _, t, _, _ in items], dtype=np.int64)
+            if len(set(targets.tolist())) != len(targets):
+                raise ValueError(f"region {self.names[i]!r} carries a region twice")
+            self.carry_groups.append((i, np.array([k for k, _, _, _ in items], dtype=np.int64),
+                                      targets, np.array([p for _, _, p, _ in items]),
+                                      np.array([q for _, _, _, q in items])))
 
-    @staticmethod
-    def _sum_operator(pair_regions, n):
-        """(3n x 3P): the sum of the pairs' vectors in each region, per axis."""
-        p = len(pair_regions)
-        rows = (3 * np.repeat(pair_regions, 3) + np.tile(np.arange(3), p))
-        cols = np.arange(3 * p)
-        return sp.csr_matrix((np.ones(3 * p), (rows, cols)), shape=(3 * n, 3 * p))
-
-    def _pass_operator(self, groups, targets, n_from, *, flex):
-        """Sparse (3*n_from) x (3*len(targets)) operators for positive and negative parts."""
-        pos_r, pos_c, pos_v, neg_r, neg_c, neg_v = [], [], [], [], [], []
+    def _pass_entries(self, groups, targets):
+        """Scatter entries from a wave's frontier entries (3 per pair) to its new pairs' entries:
+        positive and negative factors, each arrival's share of its parallel paths, and the
+        target's flexibility."""
+        entries = []
         for j, key in enumerate(targets):
             items = groups[key]
-            weight = 1.0 / len(items) * (self.flex[key[1]] if flex else 1.0)
+            weight = self.flex[key[1]] / len(items)
             for k, pos, neg in items:
-                for axis in range(3):
-                    if pos[axis]:
-                        pos_r.append(3 * k + axis)
-                        pos_c.append(3 * j + axis)
-                        pos_v.append(pos[axis] * weight)
-                    if neg[axis]:
-                        neg_r.append(3 * k + axis)
-                        neg_c.append(3 * j + axis)
-                        neg_v.append(neg[axis] * weight)
-        shape = (3 * len(targets), 3 * n_from)          # applied as operator @ (3*n_from, F)
-        return (sp.csr_matrix((pos_v, (pos_c, pos_r)), shape=shape),
-                sp.csr_matrix((neg_v, (neg_c, neg_r)), shape=shape))
+                entries += [(3 * k + axis, 3 * j + axis, pos[axis] * weight, neg[axis] * weight)
+                            for axis in range(3) if pos[axis] or neg[axis]]
+        return entries
+
+    @staticmethod
+    def _deepen_entries(groups, targets):
+        """Scatter entries from a wave's frontier entries to furrow depths: each furrow deepens
+        by the absolute motion arriving at it (the factors' signs say which way is deeper)."""
+        entries = []
+        for key in targets:
+            items = groups[key]
+            for k, pos, neg in items:
+                entries += [(3 * k + axis, key[1], pos[axis] / len(items), -neg[axis] / len(items))
+                            for axis in range(3) if pos[axis] or neg[axis]]
+        return entries
 
     # ------------------------------------------------------------------------------ solve
     def intensities(self, frames, catalog) -> np.ndarray:
@@ -263,140 +282,57 @@ class BatchSolver:
                 out[f, self.channel_index[(term.au, side)]] += term.intensity(catalog)
         return np.minimum(out, 1.0)
 
-    def line_amounts(self, intensity: np.ndarray, catalog) -> np.ndarray:
+    def line_amounts(self, intensity: np.ndarray) -> np.ndarray:
         """(F, L) amount of every line: amount x the AU's curve x the line's gate."""
-        f = intensity.shape[0]
-        gains = np.empty_like(intensity)
-        for c, (au, _) in enumerate(self.channels):
-            curve = catalog.aus[au].curve
-            s = intensity[:, c]
-            if curve:
-                xs = [0.0] + [x for x, _ in curve]
-                ys = [0.0] + [y for _, y in curve]
-                gains[:, c] = np.interp(s, xs, ys)
-            else:
-                gains[:, c] = s
-        ch, amount, above = self.line_channel, self.line_amount, self.line_above
-        s = intensity[:, ch]
-        ramp = np.where(above[None] <= 0, 1.0,
-                        np.clip((s - above[None]) / np.maximum(1 - above[None], 1e-12), 0, 1))
-        values = amount[None] * gains[:, ch] * ramp
-        return np.where(s > 0, values, 0.0).reshape(f, -1)
+        return line_amounts(np.ascontiguousarray(intensity, dtype=float), *self.curves,
+                            self.line_channel, self.line_amount, self.line_above)
 
-    def solve(self, intensity: np.ndarray, catalog) -> dict:
-        """Region state arrays for frames of channel intensities (F, C).
+    def solve(self, intensity: np.ndarray) -> dict:
+        """Region state arrays for frames of channel intensities (F, C)."""
+        return self.solve_lines(self.line_amounts(intensity))
 
-        Frames that no limit can touch and that move no rigid figure take the linear fast path
-        (exact there: the resolution is linear until something clips); the others take the full
-        wave-by-wave path."""
-        L = self.line_amounts(np.asarray(intensity, dtype=float), catalog)
-        fast, rigid = self._linear_frames(L)
-        if not fast.any():
-            return self.solve_lines(L)
-        out = self._solve_linear(L[fast], *(a[fast] if a.shape[0] == L.shape[0] else a[:, fast]
-                                            for a in rigid))
-        if not fast.all():
-            slow = self.solve_lines(L[~fast])
-            merged = {}
-            for key, value in out.items():
-                full = np.empty((L.shape[0],) + value.shape[1:], dtype=value.dtype)
-                full[fast] = value
-                full[~fast] = slow[key]
-                merged[key] = full
-            out = merged
-        return out
-
-    # the linear fast path ----------------------------------------------------------------
-    def _linear_setup(self):
-        """Responses to each line alone and to each carried vector alone, at amounts too small
-        to clip anything: below every limit the resolution is linear in both."""
-        epsilon = 1e-3
-        count, carries = len(self.lines), 3 * len(self.carry_targets)
-        probe = np.eye(count) * epsilon
-        probe[self.rigid_lines] = 0.0                  # rigid motion enters as exact carries
-        lines = self.solve_lines(probe, record=True, inject=np.zeros((carries, count)))
-        carry = self.solve_lines(np.zeros((carries, count)), record=True,
-                                 inject=np.eye(carries) * epsilon)
-
-        def responses(result, columns):
-            steps = result["_waves"]
-            deltas = [steps[0]] + [b - a for a, b in zip(steps, steps[1:])]
-            own = result["own"].reshape(columns, -1).T / epsilon
-            pos = sum(np.maximum(d, 0.0) for d in deltas) / epsilon
-            neg = sum(np.minimum(d, 0.0) for d in deltas) / epsilon
-            fronts = [f / epsilon for f in result["_frontiers"]]
-            return own, pos, neg, fronts
-
-        own_l, pos_l, neg_l, fronts_l = responses(lines, count)
-        own_c, pos_c, neg_c, fronts_c = responses(carry, carries)
-        self.lin_own, self.lin_pos, self.lin_neg = (sp.csr_matrix(own_l), sp.csr_matrix(pos_l),
-                                                    sp.csr_matrix(neg_l))
-        self.carry_own, self.carry_pos, self.carry_neg = own_c, pos_c, neg_c
-        self.lin_frontiers = [sp.csr_matrix(f) for f in fronts_l]
-        self.carry_frontiers = fronts_c
-        self.lin_high = self.high.reshape(-1, 1)
-        self.lin_low = self.low.reshape(-1, 1)
+    def solve_lines(self, L: np.ndarray) -> dict:
+        """The wave-by-wave resolution for (F, lines) line amounts."""
+        L = np.ascontiguousarray(L, dtype=float)
+        F, n = L.shape[0], len(self.names)
+        scalars = self._scalars(L)
+        clipped = scalars.pop("clipped")
+        furrow = np.zeros((F, n))
+        np.add.at(furrow, (slice(None), self.deepen_regions), L[:, self.deepen_lines])
+        rotation, translation, rigid_hit = self._rigid(L)
+        clipped |= rigid_hit
+        carried, carries = self._carries(rotation, translation)
+        own = np.zeros((F, 3 * n))
+        clipped_waves = np.zeros((F, n), dtype=bool)
+        resolve_waves(L, carries, 1, self.request0, self.moves, self.move_base, self.deepens,
+                      self.deepen_base, self.stage_rows, self.stage_offsets, self.low.ravel(),
+                      self.high.ravel(), own, clipped_waves, furrow)
+        clipped |= clipped_waves
+        return self._finish(own.reshape(F, n, 3), carried, rotation, translation, furrow,
+                            clipped, scalars)
 
     def _rigid(self, L: np.ndarray):
         """Rotations and translations of the rigid figures (clipped), and (F, regions) flags of
         which figures clipped."""
         F, n = L.shape[0], len(self.names)
-        rotation = np.zeros((F, n, 3))
-        translation = np.zeros((F, n, 3))
-        for l in self.rigid_lines:
-            target = rotation if self.lines[l].kind == "rotate" else translation
-            target[:, self.lines[l].region] += L[:, l, None] * self.lines[l].vector[None]
+        amounts = L[:, self.rigid_lines]
+        rotation = (amounts @ self.rigid_turns).reshape(F, n, 3)
+        translation = (amounts @ self.rigid_shifts).reshape(F, n, 3)
         hit = np.zeros((F, n), dtype=bool)
-        for i in self.rigid:
-            turn, shift = rotation[:, i].copy(), translation[:, i].copy()
-            rotation[:, i] = np.clip(turn, self.rot_low[i], self.rot_high[i])
-            translation[:, i] = np.clip(shift, self.low[i], self.high[i])
-            hit[:, i] = np.any(rotation[:, i] != turn, axis=1) | \
-                np.any(translation[:, i] != shift, axis=1)
+        r = self.rigid
+        turn, shift = rotation[:, r], translation[:, r]
+        rotation[:, r] = np.clip(turn, self.rot_low[r], self.rot_high[r])
+        translation[:, r] = np.clip(shift, self.low[r], self.high[r])
+        hit[:, r] = np.any(rotation[:, r] != turn, axis=2) | np.any(translation[:, r] != shift,
+                                                                    axis=2)
         return rotation, translation, hit
-
-    def _linear_frames(self, L: np.ndarray):
-        """Which frames the linear path computes exactly, with their rigid motion and carries."""
-        if not hasattr(self, "lin_own"):
-            self._linear_setup()
-        rotation, translation, hit = self._rigid(L)
-        carried = np.zeros((L.shape[0], len(self.names), 3))
-        c = self._carries(rotation, translation, carried).reshape(L.shape[0], -1).T
-        sparse = sp.csr_matrix(L.T)
-        plus, minus = np.maximum(c, 0.0), np.minimum(c, 0.0)
-        up = np.asarray((self.lin_pos @ sparse).todense()) + self.carry_pos @ plus \
-            + self.carry_neg @ minus
-        down = np.asarray((self.lin_neg @ sparse).todense()) + self.carry_pos @ minus \
-            + self.carry_neg @ plus
-        ok = ~hit.any(axis=1) & np.all((up <= self.lin_high + 1e-12) & (down >= self.lin_low - 1e-12), axis=0)
-        return ok, (rotation, translation, carried, c)
-
-    def _solve_linear(self, L, rotation, translation, carried, c) -> dict:
-        F, n = L.shape[0], len(self.names)
-        sparse = sp.csr_matrix(L.T)
-        own = (np.asarray((self.lin_own @ sparse).todense()) + self.carry_own @ c).T.reshape(F, n, 3)
-        scalars = self._scalars(L)
-        # furrows deepen by the absolute motion at each edge: exact, from the linear frontiers
-        furrow = np.zeros((F, n))
-        np.add.at(furrow, (slice(None), self.deepen_regions), L[:, self.deepen_lines])
-        for wave, lin, car in zip(self.waves, self.lin_frontiers, self.carry_frontiers):
-            dpos, dneg = wave["deepen"]
-            if not dpos.shape[0]:
-                continue
-            frontier = np.asarray((lin @ sparse).todense()) + car @ c
-            deep = wave["furrow_sum"] @ (dpos @ np.maximum(frontier, 0.0)
-                                         - dneg @ np.minimum(frontier, 0.0))
-            furrow += deep.reshape(n, 3, F).sum(axis=1).T
-        clipped = scalars.pop("clipped")
-        return self._finish(own, carried, rotation, translation, furrow, clipped, scalars)
 
     def _finish(self, own, carried, rotation, translation, furrow, clipped, scalars) -> dict:
         """Clip furrow depths, place the rigid figures' homes, let furrow strips follow."""
-        for i, name in enumerate(self.names):
-            spec = self.db.regions[name].furrow
-            if spec is not None:
-                clipped[:, i] |= (furrow[:, i] < -spec.max_flatten) | (furrow[:, i] > spec.max_depth)
-                furrow[:, i] = np.clip(furrow[:, i], -spec.max_flatten, spec.max_depth)
+        depth = furrow[:, self.furrow_ids]
+        limited = np.clip(depth, self.furrow_low, self.furrow_high)
+        clipped[:, self.furrow_ids] |= limited != depth
+        furrow[:, self.furrow_ids] = limited
         displacement = own + carried
         for i in self.rigid:
             home = self.homes[i]
@@ -422,87 +358,26 @@ class BatchSolver:
         return {"wrinkle": wrinkle, "wrinkle_angle": w_angle, "line": line_s,
                 "line_angle": l_angle, "clipped": clipped}
 
-    def solve_lines(self, L: np.ndarray, *, record: bool = False,
-                    inject: np.ndarray | None = None) -> dict:
-        """The full wave-by-wave resolution for (F, lines) line amounts. ``inject`` (3C, F)
-        replaces the carried motion (for probing the linear responses)."""
-        F, n = L.shape[0], len(self.names)
-        carried = np.zeros((F, n, 3))
-        furrow = np.zeros((F, n))
-        scalars = self._scalars(L)
-        clipped = scalars.pop("clipped")
-        recorded, frontiers = [], []
-        np.add.at(furrow, (slice(None), self.deepen_regions), L[:, self.deepen_lines])
-        rotation, translation, rigid_hit = self._rigid(L)
-        clipped |= rigid_hit
-        # waves, in (3 x pairs, frames) layout: sparse operators on the left
-        own_t = np.zeros((3 * n, F))
-        clipped_t = np.zeros((n, F), dtype=bool)
-        values = self.request0 @ L.T if self.request0.shape[0] else np.zeros((0, F))
-        actual = self._clip_wave(values, self.wave0, own_t, clipped_t)
-        if record:
-            recorded.append(own_t.copy())
-        carries = self._carries(rotation, translation, carried).reshape(F, -1).T \
-            if inject is None else inject
-        furrow_t = np.zeros((n, F))
-        for w, wave in enumerate(self.waves):
-            frontier = np.concatenate([actual, carries], axis=0) if w == 1 else actual
-            if record:
-                frontiers.append(frontier.copy())
-            pos_op, neg_op = wave["move"]
-            plus, minus = np.maximum(frontier, 0.0), np.minimum(frontier, 0.0)
-            arriving = pos_op @ plus + neg_op @ minus
-            dpos, dneg = wave["deepen"]
-            if dpos.shape[0]:
-                deep = wave["furrow_sum"] @ (dpos @ plus - dneg @ minus)
-                furrow_t += deep.reshape(n, 3, F).sum(axis=1)
-            actual = self._clip_wave(arriving, wave["clip"], own_t, clipped_t)
-            if record:
-                recorded.append(own_t.copy())
-        own = own_t.reshape(n, 3, F).transpose(2, 0, 1).copy()
-        clipped |= clipped_t.T
-        furrow += furrow_t.T
-        out = self._finish(own, carried, rotation, translation, furrow, clipped, scalars)
-        if record:
-            out["_waves"] = recorded
-            out["_frontiers"] = frontiers
-        return out
-
-    @staticmethod
-    def _clip_wave(values, plan, own, clipped):
-        """Sum the pairs' moves per region, clip, and share the actual motion back.
-
-        ``values`` is (3P, F); ``own`` (3n, F) is updated in place."""
-        if plan["empty"]:
-            return values
-        rows = plan["rows"]
-        total = (plan["sum"] @ values)[rows]
-        wanted = own[rows] + total
-        new = np.clip(wanted, plan["low"], plan["high"])
-        clipped[plan["regions"]] |= np.any((new != wanted).reshape(-1, 3, values.shape[1]),
-                                           axis=1)
-        actual_total = new - own[rows]
-        own[rows] = new
-        ratio = np.ones_like(total)
-        np.divide(actual_total, total, out=ratio, where=np.abs(total) > 1e-12)
-        full = np.ones((own.shape[0], values.shape[1]))
-        full[rows] = ratio
-        return values * full[plan["pair_rows"]]
-
     def _transform(self, i, rotation, translation, points):
         return rigid_transform_batch(self.db.regions[self.names[i]], self.pivot[i], rotation,
                                      translation, points)
 
-    def _carries(self, rotation, translation, carried):
+    def _carries(self, rotation, translation):
+        """What the rigid figures carry: (F, n, 3) per region and (F, 3 x carry pairs) as the
+        second wave's extra frontier. Only frames where a figure moves are transformed."""
         F = rotation.shape[0]
+        carried = np.zeros((F, len(self.names), 3))
         out = np.zeros((F, len(self.carry_targets), 3))
-        for k, (i, t, pos, neg) in enumerate(self.carry_targets):
-            home = self.homes[t]
-            delta = self._transform(i, rotation[:, i], translation[:, i], home) - home
+        for i, slots, targets, pos, neg in self.carry_groups:
+            moving = np.flatnonzero(rotation[:, i].any(axis=1) | translation[:, i].any(axis=1))
+            if not len(moving):
+                continue
+            homes = self.homes[targets]
+            delta = self._transform(i, rotation[moving, i], translation[moving, i], homes) - homes
             passed = np.where(delta > 0, delta * pos, delta * neg)
-            carried[:, t] += passed
-            out[:, k] = passed
-        return out
+            out[np.ix_(moving, slots)] = passed
+            carried[np.ix_(moving, targets)] += passed
+        return carried, out.reshape(F, -1)
 
     def states(self, arrays: dict) -> list[FaceState]:
         out = []
@@ -529,3 +404,24 @@ def solver_for(model, homes, pivots) -> BatchSolver:
             _SOLVERS.clear()
         _SOLVERS[key] = solver
     return solver
+
+
+def _scatter(entries, sources):
+    """(start, target, positive, negative) arrays for ``kernels.scatter`` from
+    (source, target, positive factor, negative factor) entries, grouped by source."""
+    entries = sorted(entries, key=lambda e: e[0])
+    source = np.array([e[0] for e in entries], dtype=np.int64)
+    start = np.searchsorted(source, np.arange(sources + 1)).astype(np.int64)
+    return (start, np.array([e[1] for e in entries], dtype=np.int64),
+            np.array([e[2] for e in entries], dtype=float),
+            np.array([e[3] for e in entries], dtype=float))
+
+
+def _concatenated(operators):
+    """One scatter operator over the source entries of several, with each one's first source."""
+    entries, bases, base = [], [], 0
+    for items, sources in operators:
+        bases.append(base)
+        entries += [(base + source, t, p, q) for source, t, p, q in items]
+        base += sources
+    return _scatter(entries, base), np.array(bases, dtype=np.int64)

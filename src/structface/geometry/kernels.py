@@ -1,0 +1,81 @@
+"""The compiled per-frame deformation of ``face.deform_batch``: skin stretching, rigid figures,
+lids kept outside the eyes and the head's pose, one pass over the points per frame."""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True, nogil=True)
+def deform_frames(rest, soft, displacement, figures, figure_moves, eyes, head, out):
+    """Write deformed points into ``out`` (n, 3F: each point's frames as x, y, z runs), point-major
+    so that the inner loops run over a point's frames and vectorise.
+
+    ``soft`` (indptr, indices, weights): each point's blend of region displacements (R, 3F).
+    ``figures`` (start, vertices, weights): points following rigid figures, which move by
+    ``figure_moves`` (matrices (F, G, 3, 3), offsets (F, G, 3), moving (F, G)); the points
+    take ``weight`` of their figure's motion from rest. ``eyes`` (start, vertices, centres,
+    radii): lid points that moved and fell inside an eyeball's clearance sphere go to its
+    surface. ``head`` (class per point, matrices (F, K, 3, 3), offsets (F, K, 3), moving (F,)):
+    the head's pose, a share of it per point class."""
+    indptr, indices, weights = soft
+    fig_start, fig_vertices, fig_weights = figures
+    fig_matrix, fig_offset, fig_moving = figure_moves
+    eye_start, eye_vertices, centres, radii = eyes
+    head_class, head_matrix, head_offset, head_moving = head
+    points, frames = rest.shape[0], displacement.shape[1] // 3
+    late = np.zeros(points, dtype=np.bool_)        # points the figures or the lids move again
+    late[fig_vertices] = True
+    late[eye_vertices] = True
+    turning = np.flatnonzero(head_moving)
+    for v in range(points):
+        x, y, z = rest[v, 0], rest[v, 1], rest[v, 2]
+        for j in range(0, 3 * frames, 3):
+            out[v, j], out[v, j + 1], out[v, j + 2] = x, y, z
+        for e in range(indptr[v], indptr[v + 1]):
+            r, w = indices[e], weights[e]
+            for j in range(3 * frames):
+                out[v, j] += w * displacement[r, j]
+        if not late[v]:
+            _pose(out, v, turning, head_matrix, head_offset, head_class[v])
+    for g in range(len(fig_start) - 1):
+        for f in range(frames):
+            if not fig_moving[f, g]:
+                continue
+            m, o = fig_matrix[f, g], fig_offset[f, g]
+            for e in range(fig_start[g], fig_start[g + 1]):
+                v, w = fig_vertices[e], fig_weights[e]
+                for a in range(3):
+                    moved = m[a, 0] * rest[v, 0] + m[a, 1] * rest[v, 1] + m[a, 2] * rest[v, 2] \
+                        + o[a]
+                    out[v, 3 * f + a] += w * (moved - rest[v, a])
+    for k in range(len(eye_start) - 1):
+        for e in range(eye_start[k], eye_start[k + 1]):
+            v = eye_vertices[e]
+            for j in range(0, 3 * frames, 3):
+                far = max(abs(out[v, j] - rest[v, 0]), abs(out[v, j + 1] - rest[v, 1]),
+                          abs(out[v, j + 2] - rest[v, 2]))
+                if far <= 0.05:
+                    continue
+                dx, dy, dz = (out[v, j] - centres[k, 0], out[v, j + 1] - centres[k, 1],
+                              out[v, j + 2] - centres[k, 2])
+                dist = np.sqrt(dx * dx + dy * dy + dz * dz)
+                if dist < radii[k]:
+                    scale = radii[k] / max(dist, 1e-9)
+                    out[v, j] = centres[k, 0] + dx * scale
+                    out[v, j + 1] = centres[k, 1] + dy * scale
+                    out[v, j + 2] = centres[k, 2] + dz * scale
+    for v in np.flatnonzero(late):
+        _pose(out, v, turning, head_matrix, head_offset, head_class[v])
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _pose(out, v, turning, matrices, offsets, share):
+    """Point v's frames turned by the head in the frames where it turns."""
+    for f in turning:
+        m, o, j = matrices[f, share], offsets[f, share], 3 * f
+        x, y, z = out[v, j], out[v, j + 1], out[v, j + 2]
+        out[v, j] = m[0, 0] * x + m[0, 1] * y + m[0, 2] * z + o[0]
+        out[v, j + 1] = m[1, 0] * x + m[1, 1] * y + m[1, 2] * z + o[1]
+        out[v, j + 2] = m[2, 0] * x + m[2, 1] * y + m[2, 2] * z + o[2]
