@@ -5,6 +5,8 @@ import wave
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from structface.animate.animation import animate
 from structface.animate.script import AUEvent, AUScript, load_script, parse_script
@@ -253,3 +255,22 @@ def test_animate_refuses_bad_options(tmp_path, capsys, monkeypatch, script_file,
     code, _, err = _run(capsys, "animate", str(script_file), *args, "--face", "head-400", "-q")
     assert code == EXIT_INPUT and fragment in err and "Traceback" not in err
     assert not (tmp_path / "x.mp4").exists()
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.floats(-5, 5, allow_nan=False), min_size=2, max_size=12),
+       st.lists(st.floats(0.01, 2.0), min_size=11, max_size=11))
+def test_pchip_equals_scipy_and_never_overshoots(ys, gaps):
+    from scipy.interpolate import PchipInterpolator
+
+    from structface.animate.spline import pchip
+    times = np.concatenate([[0.0], np.cumsum(gaps[:len(ys) - 1])])
+    values = np.array(ys)[:, None] * np.array([[1.0, -2.0, 0.0]])
+    at = np.linspace(0.0, times[-1], 57)
+    ours = pchip(times, values, at)
+    assert np.allclose(ours, PchipInterpolator(times, values, axis=0)(at), atol=1e-9)
+    for i in range(len(times) - 1):
+        inside = (at >= times[i]) & (at <= times[i + 1])
+        low = np.minimum(values[i], values[i + 1]) - 1e-9
+        high = np.maximum(values[i], values[i + 1]) + 1e-9
+        assert np.all((ours[inside] >= low) & (ours[inside] <= high))

@@ -22,9 +22,9 @@ import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator
 
 from structface.animate.script import AUScript
+from structface.animate.spline import pchip
 from structface.model.bundle import Model
 from structface.solve.ual import FaceState
 
@@ -141,8 +141,9 @@ def inbetween(times: np.ndarray, keyed: np.ndarray, frame_times: np.ndarray) -> 
     """Shape-preserving cubic in-betweening of (K, ...) keyframe values at frame times."""
     if len(times) < 2:
         return np.repeat(keyed[:1], len(frame_times), axis=0)
-    spline = PchipInterpolator(times, keyed.reshape(len(times), -1), axis=0, extrapolate=False)
-    values = spline(np.clip(frame_times, times[0], times[-1]))
+    values = pchip(np.ascontiguousarray(times, dtype=float),
+                   np.ascontiguousarray(keyed.reshape(len(times), -1), dtype=float),
+                   np.clip(np.asarray(frame_times, dtype=float), times[0], times[-1]))
     return values.reshape((len(frame_times),) + keyed.shape[1:])
 
 

@@ -56,13 +56,18 @@ def vertex_normals(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
 
 @njit(cache=True, parallel=True)
 def _rasterise(sx, sy, depth, tris, cull, width, height, zbuf, tid, b0, b1):
-    """Depth-tested barycentrics per sample. Rows are split into bands, one per task: a band
-    owns its rows, so the parallel tasks never write the same sample."""
+    """Depth-tested barycentrics per sample (the buffers are cleared here). Rows are split into
+    bands, one per task: a band owns its rows, so the parallel tasks never write the same
+    sample."""
     bands = 16
     rows_per_band = (height + bands - 1) // bands
     for band in prange(bands):
         band_lo = band * rows_per_band
         band_hi = min(height - 1, band_lo + rows_per_band - 1)
+        for py in range(band_lo, band_hi + 1):            # the band clears its own rows
+            for px in range(width):
+                zbuf[py, px] = np.inf
+                tid[py, px] = -1
         for t in range(tris.shape[0]):
             i0, i1, i2 = tris[t, 0], tris[t, 1], tris[t, 2]
             if depth[i0] <= 1.0 or depth[i1] <= 1.0 or depth[i2] <= 1.0:
@@ -100,12 +105,12 @@ def _rasterise(sx, sy, depth, tris, cull, width, height, zbuf, tid, b0, b1):
                         b1[py, px] = e1 * w1i * z
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=True, inline="always")
 def _dot(ax, ay, az, bx, by, bz):
     return ax * bx + ay * by + az * bz
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=True, inline="always")
 def _shade_sample(t, a, b, tris, pos, nrm, col, mat, wrk, wang, shade, cam_pos, key, fill, rim,
                   materials, wavelength, rgb):
     """Shade one sample of triangle t at barycentrics (a, b, 1 - a - b) into rgb (linear)."""
@@ -253,15 +258,13 @@ class RasterRenderer(Renderer):
         return image
 
     def _buffers(self, height: int, width: int):
-        """Depth, triangle and barycentric buffers, reused between frames of one size."""
+        """Depth, triangle and barycentric buffers, reused between frames of one size (the
+        rasteriser clears them)."""
         cached = getattr(self, "_cache", None)
         if cached is None or cached[0].shape != (height, width):
             cached = (np.empty((height, width)), np.empty((height, width), dtype=np.int64),
                       np.empty((height, width)), np.empty((height, width)))
             self._cache = cached
-        zbuf, tid, b0, b1 = cached
-        zbuf.fill(np.inf)
-        tid.fill(-1)
         return cached
 
 
