@@ -54,6 +54,25 @@ def vertex_normals(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
     return out
 
 
+@njit(cache=True, inline="always")
+def _row_span(x0, y0, x1, y1, x2, y2, cy, inv, xmin, xmax):
+    """The columns of row cy inside the triangle, widened by a sample on each side (the exact
+    inside test still decides each sample): each barycentric is linear along the row."""
+    lo, hi = float(xmin), float(xmax)
+    for a, b in ((-(y2 - y1) * inv, (x1 * (y2 - cy) - x2 * (y1 - cy)) * inv),
+                 (-(y0 - y2) * inv, (x2 * (y0 - cy) - x0 * (y2 - cy)) * inv),
+                 (-(y1 - y0) * inv, (x0 * (y1 - cy) - x1 * (y0 - cy)) * inv)):
+        if a > 1e-12:
+            lo = max(lo, -b / a - 1.5)
+        elif a < -1e-12:
+            hi = min(hi, -b / a + 0.5)
+        elif b < -1e-9:
+            return 0, -1
+    if hi < lo:
+        return 0, -1
+    return int(np.floor(lo)), int(np.ceil(hi))
+
+
 @njit(cache=True, parallel=True)
 def _rasterise(sx, sy, depth, tris, cull, width, height, zbuf, tid, b0, b1):
     """Depth-tested barycentrics per sample (the buffers are cleared here). Rows are split into
@@ -89,7 +108,8 @@ def _rasterise(sx, sy, depth, tris, cull, width, height, zbuf, tid, b0, b1):
             w0i, w1i, w2i = 1.0 / depth[i0], 1.0 / depth[i1], 1.0 / depth[i2]
             for py in range(ymin, ymax + 1):
                 cy = py + 0.5
-                for px in range(xmin, xmax + 1):
+                lo, hi = _row_span(x0, y0, x1, y1, x2, y2, cy, inv, xmin, xmax)
+                for px in range(lo, hi + 1):
                     cx = px + 0.5
                     e0 = ((x1 - cx) * (y2 - cy) - (x2 - cx) * (y1 - cy)) * inv
                     e1 = ((x2 - cx) * (y0 - cy) - (x0 - cx) * (y2 - cy)) * inv
