@@ -64,15 +64,22 @@ _Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _constr
 def read_text(path: Path) -> str:
     """Read a UTF-8 text file, turning OS and encoding failures into :class:`StructfaceError`."""
     try:
-        return Path(path).read_text(encoding="utf-8")
+        raw = Path(path).read_bytes()
     except FileNotFoundError:
         raise StructfaceError("file not found", source=str(path)) from None
     except IsADirectoryError:
         raise StructfaceError("expected a file, found a folder", source=str(path)) from None
-    except UnicodeDecodeError as exc:
-        raise StructfaceError(f"not UTF-8 text (byte {exc.start})", source=str(path)) from None
     except OSError as exc:
         raise StructfaceError(f"cannot read: {exc.strerror}", source=str(path)) from None
+    if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
+        raise StructfaceError("the file is UTF-16 text; save it as UTF-8", source=str(path))
+    try:
+        text = raw.decode("utf-8-sig")           # a byte-order mark, as some editors write, is fine
+    except UnicodeDecodeError as exc:
+        line = raw[:exc.start].count(b"\n") + 1
+        raise StructfaceError(f"not UTF-8 text (byte {exc.start})", source=str(path),
+                              line=line) from None
+    return text.replace("\r\n", "\n")
 
 
 def load_yaml(text: str, *, source: str) -> LineDict:

@@ -158,11 +158,14 @@ def _item_lines(text: str, key: str) -> list[int]:
             return lines
 
 
+MAX_SECONDS = 3600.0                 # a script is at most an hour long
+
+
 def _time(value, what, source, line) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
-            or value < 0 or value > 24 * 3600:
-        raise StructfaceError(f"{what} must be a time in seconds, 0 or more", source=source,
-                              line=line, value=value)
+            or value < 0 or value > MAX_SECONDS:
+        raise StructfaceError(f"{what} must be a time in seconds from 0 to {MAX_SECONDS:g}",
+                              source=source, line=line, value=value)
     return float(value)
 
 

@@ -27,7 +27,9 @@ def parse_bml(text: str, catalog, *, source: str):
         raise StructfaceError(f"malformed XML: {exc}", source=source,
                               line=getattr(exc, "position", (None,))[0]) from None
     except DefusedXmlException as exc:
-        raise StructfaceError(f"refused XML: {exc}", source=source) from None
+        raise StructfaceError("refused XML: entity and DTD declarations are not allowed (they can "
+                              "expand without bound or read other files)", source=source,
+                              value=type(exc).__name__) from None
     events = []
     for index, element in enumerate(e for e in root.iter() if e.tag.split("}")[-1] == "faceFacs"):
         a = element.attrib

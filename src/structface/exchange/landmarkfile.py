@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from structface.errors import StructfaceError
+from structface.yamlio import read_text
 
 
 def _point(value, vertices, source, what):
@@ -49,9 +50,7 @@ def read_landmark_file(path: Path, vertices: np.ndarray, catalogue) -> dict[str,
         raise StructfaceError("landmark file not found (give --face-landmarks, or put "
                               f"{path.name} beside the mesh)", source=source)
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except UnicodeDecodeError:
-        raise StructfaceError("the landmark file is not UTF-8 text", source=source) from None
+        data = json.loads(read_text(path))
     except json.JSONDecodeError as exc:
         raise StructfaceError(f"malformed JSON: {exc.msg}", source=source, line=exc.lineno) \
             from None

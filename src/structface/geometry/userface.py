@@ -55,6 +55,23 @@ def umeyama(source: np.ndarray, target: np.ndarray) -> Similarity:
     return Similarity(scale, rotation, mu_t - scale * rotation @ mu_s)
 
 
+OFF_SURFACE_MM = 8.0
+
+
+def _check_on_surface(vertices, triangles, points, landmark_path) -> None:
+    """Refuse landmarks that fit a face's shape but float off this mesh (another scan's file, or
+    the wrong units for some of them): the median landmark must lie within a few millimetres, or
+    within one and a half edges on a coarse mesh, of a vertex."""
+    from scipy.spatial import cKDTree
+
+    edges = vertices[triangles[:, [1, 2, 0]]] - vertices[triangles]
+    spacing = float(np.median(np.linalg.norm(edges, axis=2)))
+    distance = float(np.median(cKDTree(vertices).query(np.asarray(points))[0]))
+    if distance > max(OFF_SURFACE_MM, 1.5 * spacing):
+        raise StructfaceError(f"the landmarks do not fit the mesh: after alignment they lie "
+                              f"{distance:.0f} mm (median) from its surface", source=str(landmark_path))
+
+
 def default_landmark_path(mesh_path: Path) -> Path:
     return Path(mesh_path).with_suffix(".landmarks.json")
 
@@ -76,6 +93,7 @@ def load_user_face(mesh_path: Path, model: Model, landmark_path: Path | None = N
         raise StructfaceError(f"the landmarks do not fit a face: after alignment they lie "
                               f"{residual:.0f} mm (RMS) from the canonical head; check their order",
                               source=str(landmark_path))
+    _check_on_surface(head_vertices, triangles, [given_head[n] for n in names], landmark_path)
     warp = RBFInterpolator(np.array([canonical[n] for n in names]),
                            np.array([given_head[n] - canonical[n] for n in names]),
                            kernel="thin_plate_spline", smoothing=1.0)

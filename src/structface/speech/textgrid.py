@@ -4,6 +4,7 @@ Forced Aligner writes them; phones in ARPAbet with stress digits)."""
 from __future__ import annotations
 
 import re
+import struct
 import wave
 from pathlib import Path
 
@@ -24,13 +25,18 @@ def read_wav(path: Path) -> tuple[np.ndarray, int]:
         with wave.open(str(path), "rb") as handle:
             channels, width, rate = handle.getnchannels(), handle.getsampwidth(), handle.getframerate()
             frames = handle.readframes(handle.getnframes())
-    except (wave.Error, EOFError) as exc:
-        raise StructfaceError(f"unsupported audio (a PCM WAV is needed): {exc}",
-                              source=str(path)) from None
+    except (wave.Error, EOFError, RuntimeError, ValueError, struct.error) as exc:
+        # the wave module raises RuntimeError and struct.error on broken chunk headers
+        raise StructfaceError(f"unsupported or broken audio (a PCM WAV is needed): "
+                              f"{exc or type(exc).__name__}", source=str(path)) from None
     if width != 2:
         raise StructfaceError(f"unsupported audio: {8 * width}-bit samples (16-bit PCM needed)",
                               source=str(path))
-    audio = np.frombuffer(frames, dtype="<i2").reshape(-1, channels).mean(axis=1)
+    if channels < 1 or rate < 1:
+        raise StructfaceError("the WAV header is broken (no channels or no sample rate)",
+                              source=str(path), value=(channels, rate))
+    whole = len(frames) // (2 * channels) * 2 * channels          # a cut-off last frame is dropped
+    audio = np.frombuffer(frames[:whole], dtype="<i2").reshape(-1, channels).mean(axis=1)
     if len(audio) < rate * 0.1:
         raise StructfaceError("the audio is shorter than 0.1 s", source=str(path))
     return audio.astype(np.int16), rate

@@ -54,6 +54,7 @@ def _b64(array: np.ndarray, dtype) -> str:
 
 def create_app(*, output: Path | None = None):
     from fastapi import Body, FastAPI, HTTPException, Request
+    from fastapi.exceptions import RequestValidationError
     from fastapi.responses import FileResponse, JSONResponse
     from fastapi.staticfiles import StaticFiles
 
@@ -73,6 +74,14 @@ def create_app(*, output: Path | None = None):
     @app.exception_handler(StructfaceError)
     async def user_error(request: Request, exc: StructfaceError):
         return JSONResponse({"error": str(exc)}, status_code=400)
+
+    @app.exception_handler(RequestValidationError)
+    async def invalid_request(request: Request, exc: RequestValidationError):
+        # the offending input is not echoed: it may not even be JSON (NaN, Infinity, bad bytes)
+        problems = [f"{'.'.join(str(p) for p in e.get('loc', ()))}: {e.get('msg', 'invalid')}"
+                    for e in exc.errors()]
+        return JSONResponse({"error": "; ".join(problems) or "invalid request",
+                             "detail": problems}, status_code=422)
 
     def face_of(name: str):
         if name not in face_names():
