@@ -27,7 +27,7 @@ def read_wav(path: Path) -> tuple[np.ndarray, int]:
             frames = handle.readframes(handle.getnframes())
     except (wave.Error, EOFError, RuntimeError, ValueError, struct.error) as exc:
         # the wave module raises RuntimeError and struct.error on broken chunk headers
-        raise StructfaceError(f"unsupported or broken audio (a PCM WAV is needed): "
+        raise StructfaceError(f"unsupported audio (a PCM WAV is needed, or the file is broken): "
                               f"{exc or type(exc).__name__}", source=str(path)) from None
     if width != 2:
         raise StructfaceError(f"unsupported audio: {8 * width}-bit samples (16-bit PCM needed)",
