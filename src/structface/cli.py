@@ -340,10 +340,10 @@ def _rendered(animation, settings, quiet: bool):
 
 def _write_frames(animation, output: Path, fmt: str, settings, frame, quiet: bool) -> None:
     """Frame files into a new folder, made whole in a temporary sibling, then renamed."""
-    import tempfile
-
+    from structface.exchange.atomic import temporary_path
     from structface.exchange.meshio import write_mesh
-    temp = Path(tempfile.mkdtemp(prefix=f".{output.name}.", dir=output.parent))
+
+    temp = temporary_path(output, folder=True)
     try:
         if fmt == "png":
             from structface.exchange.images import write_png
@@ -471,7 +471,8 @@ def serve(
     if not 1 <= port <= 65535:
         raise StructfaceError("--port must be 1-65535", value=port)
     from structface.studio.server import serve as run_server
-    run_server(host, port, output=output, ready=lambda url: typer.echo(f"structface studio: {url}"))
+    run_server(host, port, output=output,
+               ready=lambda url: typer.echo(f"structface studio: {url}", nl=True) or sys.stdout.flush())
 
 
 @app.command("export-data")
@@ -507,8 +508,8 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_INPUT
     except typer.Exit as exc:
         return exc.exit_code
-    except typer.Abort:
-        typer.echo("aborted", err=True)
+    except (typer.Abort, KeyboardInterrupt):
+        typer.echo("interrupted; no output was written", err=True)
         return 130
     except Exception as exc:  # usage errors of (typer's own copy of) click
         if hasattr(exc, "show") and isinstance(getattr(exc, "exit_code", None), int):
@@ -519,4 +520,12 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def entry() -> None:
+    import signal
+
+    def stop(signum, _frame):          # unwind, so that temporary outputs are removed
+        raise SystemExit(128 + signum)
+
+    signal.signal(signal.SIGTERM, stop)
+    if hasattr(signal, "SIGHUP"):
+        signal.signal(signal.SIGHUP, stop)
     sys.exit(main())

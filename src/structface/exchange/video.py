@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
-import contextlib
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from structface.errors import StructfaceError
+from structface.exchange.atomic import atomic_path
 
 
 def write_mp4(path: Path, frames, size: tuple[int, int], fps: float, *, audio: Path | None = None,
@@ -21,29 +19,20 @@ def write_mp4(path: Path, frames, size: tuple[int, int], fps: float, *, audio: P
     path = Path(path)
     if audio is not None and not Path(audio).is_file():
         raise StructfaceError("audio file not found", source=str(audio))
-    fd, temp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".part.mp4",
-                                dir=path.parent or ".")
-    os.close(fd)
     count = 0
-    try:
+    with atomic_path(path) as temp:
         writer = imageio_ffmpeg.write_frames(
-            temp, size, fps=fps, quality=quality, macro_block_size=1, codec="libx264",
+            str(temp), size, fps=fps, quality=quality, macro_block_size=1, codec="libx264",
             pix_fmt_out="yuv420p", audio_path=str(audio) if audio else None,
             audio_codec="aac" if audio else None,
             output_params=["-movflags", "+faststart"] + (["-shortest"] if audio else []))
         writer.send(None)
-        for frame in frames:
-            writer.send(np.ascontiguousarray(frame, dtype=np.uint8))
-            count += 1
-        writer.close()
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(temp, 0o666 & ~umask)
-        os.replace(temp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(temp)
-        raise
+        try:
+            for frame in frames:
+                writer.send(np.ascontiguousarray(frame, dtype=np.uint8))
+                count += 1
+        finally:
+            writer.close()
     return count
 
 

@@ -24,6 +24,7 @@ MAX_TEXT = 600
 MAX_SCRIPT_BYTES = 512 * 1024
 MAX_DURATION = 30.0
 MAX_IMAGE = 2048
+MAX_CONNECTIONS = 512            # beyond this the server answers 503 at once
 
 
 from pydantic import BaseModel, Field
@@ -284,8 +285,13 @@ def serve(host: str = "127.0.0.1", port: int = 8765, *, output: Path | None = No
                                   value=port) from None
     app = create_app(output=output)
     config = uvicorn.Config(app, host=host, port=port, log_level="warning",
-                            limit_concurrency=64, timeout_keep_alive=5)
-    server = uvicorn.Server(config)
-    if ready is not None:
-        ready(f"http://{host}:{port}/")
-    server.run()
+                            limit_concurrency=MAX_CONNECTIONS, timeout_keep_alive=5)
+    url = f"http://{host}:{port}/"
+
+    class Server(uvicorn.Server):
+        async def startup(self, sockets=None):          # say where only once it listens
+            await super().startup(sockets=sockets)
+            if ready is not None and self.started:
+                ready(url)
+
+    Server(config).run()

@@ -1,0 +1,210 @@
+"""Outputs are whole or absent (a run stopped midway leaves nothing and keeps a good file), and the
+same inputs give byte-identical outputs in separate processes."""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import signal
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from structface.exchange.atomic import atomic_output, sweep_leftovers
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLE = ROOT / "examples" / "smile-and-blink.json"
+
+# runs the real command line, but stops after a few frames: says "midway" and waits, so that the
+# test can signal it at a known point (no sleeps, no races)
+HOLD = r"""
+import sys
+import structface.cli as cli
+import structface.exchange.images as images
+
+def holding(frames, every):
+    for i, item in enumerate(frames):
+        if i == 3:
+            print("midway", flush=True)
+            sys.stdin.readline()
+        yield item
+
+rendered = cli._rendered
+cli._rendered = lambda *a, **k: holding(rendered(*a, **k), 1)
+sys.argv = ["structface"] + sys.argv[1:]
+cli.entry()
+"""
+
+
+def _start(args, folder):
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "src"))
+    return subprocess.Popen([sys.executable, "-c", HOLD, *args], cwd=folder, env=env,
+                            stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+
+
+def _stop_midway(args, folder, how):
+    process = _start(args, folder)
+    assert process.stdout.readline().strip() == "midway", process.stderr.read()
+    partial = [p.name for p in Path(folder).iterdir() if ".part" in p.name]
+    assert partial, "the run had not started writing"
+    process.send_signal(how)
+    process.communicate(timeout=60)
+    return process.returncode, partial
+
+
+@pytest.mark.parametrize("how", [signal.SIGTERM, signal.SIGINT, signal.SIGKILL],
+                         ids=["term", "int", "kill"])
+def test_a_video_stopped_midway_leaves_no_partial_file_and_keeps_the_good_one(tmp_path, how):
+    good = tmp_path / "smile.mp4"
+    good.write_bytes(b"a good video from yesterday")
+    code, partial = _stop_midway(["animate", str(EXAMPLE), "-o", "smile.mp4", "--face",
+                                  "head-400", "--size", "64x64", "--fps", "10", "-q"],
+                                 tmp_path, how)
+    assert code != 0
+    assert good.read_bytes() == b"a good video from yesterday"
+    left = [p.name for p in tmp_path.iterdir() if p.name != "smile.mp4"]
+    if how == signal.SIGKILL:                 # nothing can clean up after SIGKILL ...
+        assert left == partial
+        assert sweep_leftovers(good)          # ... so the next write sweeps it away
+        left = [p.name for p in tmp_path.iterdir() if p.name != "smile.mp4"]
+    assert left == []
+
+
+def test_a_frames_folder_stopped_midway_is_not_left_behind(tmp_path):
+    code, _ = _stop_midway(["animate", str(EXAMPLE), "-o", "frames", "--frames", "png",
+                            "--face", "head-400", "--size", "64x64", "--fps", "10", "-q"],
+                           tmp_path, signal.SIGTERM)
+    assert code == 128 + signal.SIGTERM
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_failing_write_keeps_the_old_file(tmp_path):
+    target = tmp_path / "face.obj"
+    target.write_text("v 0 0 0\n")
+    with pytest.raises(RuntimeError):
+        with atomic_output(target, "w") as handle:
+            handle.write("v 1 1 1\n" * 1000)
+            raise RuntimeError("the disk filled up")
+    assert target.read_text() == "v 0 0 0\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["face.obj"]
+
+
+def test_a_live_writers_temporary_file_is_not_swept(tmp_path):
+    live = tmp_path / f".face.obj.{os.getpid()}.abc.part.obj"
+    live.write_text("being written")
+    dead = tmp_path / ".face.obj.999999999.abc.part.obj"
+    dead.write_text("left by a killed run")
+    assert sweep_leftovers(tmp_path / "face.obj") == [dead]
+    assert live.exists() and not dead.exists()
+
+
+def _digest(path: Path) -> str:
+    if path.is_dir():
+        return hashlib.sha256(b"".join(_digest(p).encode() for p in sorted(path.iterdir()))).hexdigest()
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+RUNS = {
+    "pose.png": ["pose", "1+2+5B+26", "--face", "head-1200", "--size", "128x128"],
+    "pose.obj": ["pose", "6+12+25+51B", "--face", "head-1200"],
+    "pose.json": None,
+    "anim.glb": ["animate", str(EXAMPLE), "--face", "head-400", "--fps", "10"],
+    "say.json": ["say", "Julia prefers popcorn.", "--emotion", "happiness", "--seed", "7"],
+}
+
+
+def _run_all(folder: Path, hash_seed: str) -> dict:
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "src"), PYTHONHASHSEED=hash_seed)
+    out = {}
+    for name, args in RUNS.items():
+        if args is None:                       # JSON on standard output
+            result = subprocess.run([sys.executable, "-m", "structface", "pose", "1+4+15B+54+64",
+                                     "--json"], env=env, capture_output=True, check=True)
+            (folder / name).write_bytes(result.stdout)
+        else:
+            subprocess.run([sys.executable, "-m", "structface", *args, "-o", str(folder / name),
+                            "-q"], env=env, capture_output=True, check=True)
+        out[name] = _digest(folder / name)
+    return out
+
+
+def test_outputs_are_byte_identical_across_processes(tmp_path):
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    first = _run_all(tmp_path / "a", "1")
+    second = _run_all(tmp_path / "b", "2")
+    assert first == second
+    import json
+    script = json.loads((tmp_path / "a" / "say.json").read_text())
+    assert script["seed"] == 7
+
+
+def _rss_mb(pid: int) -> float:
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1]) / 1024.0
+    raise AssertionError("no VmRSS")
+
+
+LOAD_REQUESTS = 400
+LOAD_CLIENTS = 200
+
+
+def _pose_many(url: str, count: int, clients: int) -> list:
+    import httpx
+    from concurrent.futures import ThreadPoolExecutor
+
+    bodies = [{"facs": expr, "face": "head-400"} for expr in
+              ("1+2+5B+26", "6+12+25", "R12A+L14", "4+5+7+23", "1+4+15B+54+64", "9+10+17")]
+    limits = httpx.Limits(max_connections=clients, max_keepalive_connections=clients)
+    with httpx.Client(base_url=url, timeout=120, limits=limits) as client:
+        def one(i):
+            answer = client.post("/api/pose", json=bodies[i % len(bodies)])
+            return answer.status_code, answer.json().get("facs") if answer.is_success else answer.text
+        with ThreadPoolExecutor(max_workers=clients) as pool:
+            return list(pool.map(one, range(count)))
+
+
+@pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="reads memory from /proc")
+def test_the_studio_under_a_few_hundred_concurrent_poses(tmp_path):
+    """The real server (`structface serve`) answers every request of a bounded load, and its
+    memory does not grow with the number of requests."""
+    pytest.importorskip("httpx")
+    import socket
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        port = probe.getsockname()[1]
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "src"))
+    server = subprocess.Popen([sys.executable, "-m", "structface", "serve", "--port", str(port),
+                               "--output", str(tmp_path)], env=env, stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE, text=True)
+    try:
+        line = server.stdout.readline()
+        assert line.startswith("structface studio: http://127.0.0.1:"), server.stderr.read()
+        url = line.split(": ", 1)[1].strip()
+        warm = _pose_many(url, 60, 20)
+        assert all(code == 200 for code, _ in warm), warm[:3]
+        before = _rss_mb(server.pid)
+        answers = _pose_many(url, LOAD_REQUESTS, LOAD_CLIENTS)
+        middle = _rss_mb(server.pid)
+        again = _pose_many(url, LOAD_REQUESTS, LOAD_CLIENTS)
+        after = _rss_mb(server.pid)
+        errors = [a for a in answers + again if a[0] != 200]
+        report = os.environ.get("STRUCTFACE_LOAD_REPORT")
+        if report:
+            import json
+            Path(report).write_text(json.dumps({
+                "requests": 2 * LOAD_REQUESTS, "concurrent_clients": LOAD_CLIENTS,
+                "errors": len(errors), "rss_mb_before": before, "rss_mb_after_first": middle,
+                "rss_mb_after_second": after}, indent=1))
+        assert errors == []
+        assert {facs for _, facs in answers} >= {"1+2+5B+26", "6+12+25"}
+        # no growth with requests: the second round of 400 adds (almost) nothing
+        assert after - middle < 20.0, (before, middle, after)
+        assert after - before < 60.0, (before, middle, after)
+    finally:
+        server.terminate()
+        server.communicate(timeout=30)
