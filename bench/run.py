@@ -22,6 +22,8 @@ Measured here:
   animate  per face: frames per second of a 3-second script turned into frames (keyframe solves,
            region dynamics, skin stretching, smoothing, in-betweening), without rendering; and
            of the whole MP4 at 512x512.
+  batch    items per second of `structface batch` (issue 9) on a 160-item spec of stills, with
+           1 and 2 local worker processes.
 Each figure is the median of several runs, with min and max, on this machine.
 """
 
@@ -227,6 +229,47 @@ def bench_say(model, face_name="head-5000"):
     return {"face": face_name, "audio_s": audio, "wall_s": wall, "realtime_factor": audio / wall}
 
 
+BATCH_SPEC = """format: structface-batch/1
+seed: 0
+faces: [head-1200]
+expressions:
+  - {name: surprise, facs: 1+2+5B+26}
+  - {name: smile, facs: 6+12+25}
+  - {name: anger, facs: 4+5+7+23}
+  - {name: sadness, emotion: sadness}
+  - {name: fear, emotion: fear}
+  - {name: disgust, emotion: disgust}
+  - {name: brows, facs: 1+2}
+  - {name: open, facs: 26E}
+intensities: {from: 0.2, to: 1.0, steps: 5}
+views: [front, three-quarter, profile]
+sizes: [256x256]
+formats: [png, obj]
+"""
+
+
+def bench_batch(workers=(1, 2)):
+    """Items per second of `structface batch` on a 160-item spec (PNG and OBJ stills), with 1 and
+    2 local worker processes (start-up included: a fresh process imports and compiles)."""
+    import tempfile
+
+    from structface.batch.runner import run_batch
+    from structface.batch.spec import load_spec
+
+    rows = []
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "spec.yaml"
+        path.write_text(BATCH_SPEC)
+        spec = load_spec(path)
+        for count in workers:
+            start = time.perf_counter()
+            outcome = run_batch(spec, Path(folder) / f"out{count}", workers=count)
+            wall = time.perf_counter() - start
+            rows.append({"workers": count, "items": len(spec.items), "failed": outcome.failed,
+                         "wall_s": wall, "items_per_s": len(spec.items) / wall})
+    return rows
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true", help="print the report as JSON")
@@ -243,13 +286,14 @@ def main(argv=None):
     animation = bench_animate(model, [f for f in faces if f in ("head-5000", "head-30000")],
                               repeats)
     spoken = bench_say(model)
+    batch = bench_batch()
     report = {"machine": platform.processor() or platform.machine(),
               "solve": solve, "scaling_slope": slope(solve, "batch"),
               "render": [{"points": r["points"], "size": r["size"], "fps": r["fps"],
                           "face": r["face"], "min_ms": r["min_ms"], "max_ms": r["max_ms"]}
                          for r in render],
               "say": spoken, "peak_memory_mb": peak_memory_mb(),
-              "skin": skin, "animate": animation, "expression": EXPRESSION}
+              "skin": skin, "animate": animation, "batch": batch, "expression": EXPRESSION}
     if args.json:
         print(json.dumps(report, indent=1))
         return
@@ -274,6 +318,10 @@ def main(argv=None):
     for r in animation:
         print(f"animate {r['face']:<11} {r['frames']} frames: {r['frames_fps']:6.1f} frames/s "
               f"without rendering; MP4 512x512 {r['mp4_512_fps']:.1f} frames/s")
+    for r in batch:
+        print(f"batch {r['items']} items (PNG 256x256 and OBJ, head-1200), {r['workers']} "
+              f"worker{'s' if r['workers'] > 1 else ''}: {r['items_per_s']:.1f} items/s "
+              f"({r['wall_s']:.1f} s)")
     print(f"peak memory: {report['peak_memory_mb']:.0f} MB")
 
 

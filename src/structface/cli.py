@@ -19,6 +19,7 @@ from structface.errors import StructfaceError
 
 EXIT_INPUT = 1
 EXIT_STRICT = 3
+EXIT_ITEMS_FAILED = 4
 
 app = typer.Typer(
     name="structface",
@@ -473,6 +474,61 @@ def serve(
     from structface.studio.server import serve as run_server
     run_server(host, port, output=output,
                ready=lambda url: typer.echo(f"structface studio: {url}", nl=True) or sys.stdout.flush())
+
+
+@app.command()
+def batch(
+    spec: Path = typer.Argument(..., help="The batch spec (YAML: faces, expressions, "
+                                "intensities, views, sizes, formats).", dir_okay=False),
+    output: Path = typer.Option(..., "-o", "--output", help="Folder for the files, the "
+                                "manifest (CSV and JSON) and the contact sheet.", file_okay=False),
+    workers: Optional[int] = typer.Option(None, "--workers", help="Local worker processes "
+                                          "(default: one per core)."),
+    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="A Dask scheduler, "
+                                            "tcp://HOST:PORT, to run the items on."),
+    retries: int = typer.Option(1, "--retries", help="Tries again for an item that fails."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar or summary."),
+):
+    """Make a stimulus set: every combination (or listed item) of a spec, as files with a
+    manifest saying exactly what each shows. A second run skips what is already complete.
+
+    Examples:
+
+      structface batch examples/stimuli.yaml -o stimuli/
+
+      structface batch stimuli.yaml -o /shared/stimuli --scheduler tcp://10.0.0.5:8786
+    """
+    from rich.progress import Progress
+
+    from structface.batch.runner import run_batch
+    from structface.batch.spec import load_spec
+
+    if workers is not None and not 1 <= workers <= 256:
+        raise StructfaceError("--workers must be 1-256", value=workers)
+    if not 0 <= retries <= 10:
+        raise StructfaceError("--retries must be 0-10", value=retries)
+    if scheduler is not None and not scheduler.startswith(("tcp://", "tls://", "inproc://")):
+        raise StructfaceError("--scheduler is an address such as tcp://HOST:8786",
+                              value=scheduler)
+    if output.exists() and not output.is_dir():
+        raise StructfaceError("the output must be a folder", source=str(output))
+    if not output.parent.is_dir():
+        raise StructfaceError("the output's parent folder does not exist",
+                              source=str(output.parent))
+    the_spec = load_spec(spec)
+    with Progress(transient=True, disable=quiet or not sys.stderr.isatty()) as bar:
+        task = bar.add_task("batch", total=len(the_spec.items))
+        outcome = run_batch(the_spec, output, workers=workers, scheduler=scheduler,
+                            retries=retries, progress=lambda done, _: bar.update(task,
+                                                                                 completed=done))
+    if not quiet:
+        typer.echo(f"{output}: {outcome.made} made, {outcome.skipped} already complete, "
+                   f"{outcome.failed} failed; manifest.csv, manifest.json, contact-sheet.png")
+    for row in outcome.rows:
+        if row["status"] != "ok":
+            typer.echo(f"failed: {row['file']}: {row['error']}", err=True)
+    if outcome.failed:
+        raise typer.Exit(EXIT_ITEMS_FAILED)
 
 
 @app.command("export-data")

@@ -1,0 +1,151 @@
+"""`structface batch`: a spec becomes files with a manifest, the same on a Dask cluster as
+locally; resumable; failed items retried, then reported without stopping the rest."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+
+import pytest
+
+from structface.batch.runner import run_batch
+from structface.batch.spec import load_spec
+from structface.cli import main
+from structface.errors import StructfaceError
+
+ROOT = Path(__file__).resolve().parents[1]
+
+SPEC = """format: structface-batch/1
+seed: 11
+faces: [head-400]
+expressions:
+  - {name: surprise, facs: 1+2+5B+26}
+  - {name: smile, emotion: happiness}
+  - {name: blink, script: blink.json}
+intensities: {from: 0.5, to: 1.0, steps: 2}
+views: [front, profile]
+sizes: [48x48]
+formats: [png, obj, json]
+"""
+
+BLINK = {"format": "structface-script/1", "duration": 0.6, "events": [
+    {"au": 45, "side": None, "intensity": 1.0, "start": 0.1, "apex": 0.2, "release": 0.3,
+     "end": 0.45, "source": "user"}]}
+
+
+@pytest.fixture
+def spec(tmp_path):
+    (tmp_path / "blink.json").write_text(json.dumps(BLINK))
+    (tmp_path / "spec.yaml").write_text(SPEC)
+    return load_spec(tmp_path / "spec.yaml")
+
+
+def _files(folder: Path) -> dict:
+    """Every file's checksum, the manifests and the contact sheet included."""
+    return {p.name: hashlib.sha256(p.read_bytes()).hexdigest()
+            for p in folder.iterdir() if p.is_file()}
+
+
+def _rows(folder: Path) -> list:
+    return json.loads((folder / "manifest.json").read_text())["files"]
+
+
+def test_the_spec_expands_to_the_files_it_describes(spec):
+    formats = sorted({(i.expression.name, i.format) for i in spec.items})
+    assert ("blink", "json") in formats and ("blink", "png") not in formats
+    # 2 stills x 2 intensities x (2 views of png + obj + json) + blink x 2 intensities x json
+    assert len(spec.items) == 2 * 2 * 4 + 2
+    assert len({i.file for i in spec.items}) == len(spec.items)
+    assert len({i.seed for i in spec.items}) == len(spec.items)
+
+
+def test_a_dask_cluster_makes_what_a_local_run_makes(spec, tmp_path):
+    distributed = pytest.importorskip("distributed")
+    local, cluster_out = tmp_path / "local", tmp_path / "dask"
+    done = run_batch(spec, local, workers=2)
+    assert done.made == len(spec.items) and done.failed == 0
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        remote = run_batch(spec, cluster_out, scheduler=cluster.scheduler_address)
+    assert remote.made == len(spec.items)
+    assert _files(local) == _files(cluster_out)          # manifests, files, contact sheet
+    assert _rows(local) == _rows(cluster_out)
+    rows = _rows(local)
+    surprise = next(r for r in rows if r["expression"] == "surprise" and r["intensity"] == 0.5)
+    assert surprise["facs"] == "1B+2B+5A+26B" and surprise["aus"]["5"] == pytest.approx(0.125)
+    assert all(len(r["sha256"]) == 64 and r["version"] and r["seed"] for r in rows)
+    csv_lines = (local / "manifest.csv").read_text().splitlines()
+    assert len(csv_lines) == len(rows) + 1 and csv_lines[0].startswith("file,status,face")
+    from PIL import Image
+    with Image.open(local / "contact-sheet.png") as sheet:
+        assert sheet.width > 300 and sheet.height > 100
+
+
+def test_a_second_run_skips_what_is_complete_and_redoes_what_is_not(spec, tmp_path):
+    out = tmp_path / "out"
+    first = run_batch(spec, out, workers=1)
+    assert first.made == len(spec.items)
+    again = run_batch(spec, out, workers=1)
+    assert (again.made, again.skipped) == (0, len(spec.items))
+    victim = first.rows[0]["file"]
+    (out / victim).write_bytes(b"damaged")
+    (out / first.rows[1]["file"]).unlink()
+    third = run_batch(spec, out, workers=1)
+    assert (third.made, third.skipped) == (2, len(spec.items) - 2)
+    assert hashlib.sha256((out / victim).read_bytes()).hexdigest() == first.rows[0]["sha256"]
+
+
+def test_a_failing_item_is_retried_then_reported_without_stopping_the_rest(spec, tmp_path,
+                                                                           monkeypatch):
+    import structface.batch.work as work
+
+    real = work._still
+    tries: dict = {}
+
+    def flaky(item):
+        if item.expression.name == "smile" and item.format == "obj":
+            raise StructfaceError("the renderer ran out of patience")
+        if item.expression.name == "surprise" and item.format == "obj":
+            tries[item.key] = tries.get(item.key, 0) + 1
+            if tries[item.key] == 1:
+                raise RuntimeError("a passing hiccup")
+        return real(item)
+
+    monkeypatch.setattr(work, "_still", flaky)
+    outcome = run_batch(spec, tmp_path / "out", workers=1, retries=1)
+    failed = [r for r in outcome.rows if r["status"] != "ok"]
+    assert {r["expression"] for r in failed} == {"smile"} and len(failed) == 2
+    assert all(r["attempts"] == 2 and "patience" in r["error"] for r in failed)
+    hiccup = [r for r in outcome.rows if r["expression"] == "surprise" and r["format"] == "obj"]
+    assert all(r["status"] == "ok" and r["attempts"] == 2 for r in hiccup)
+    assert outcome.made == len(spec.items) - 2
+    assert not any((tmp_path / "out" / r["file"]).exists() for r in failed)
+
+
+def test_batch_on_the_command_line(spec, tmp_path, capsys):
+    code = main(["batch", str(tmp_path / "spec.yaml"), "-o", str(tmp_path / "cli"),
+                 "--workers", "1"])
+    assert code == 0
+    assert f"{len(spec.items)} made" in capsys.readouterr().out
+    assert main(["batch", str(tmp_path / "spec.yaml"), "-o", str(tmp_path / "cli")]) == 0
+    assert "0 made" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("change, message", [
+    (("1+2+5B+26", "26+27"), "exclusive"),
+    (("emotion: happiness", "emotion: glee"), "unknown emotion"),
+    (("formats: [png, obj, json]", "formats: [mp4]"), "none of the formats suits"),
+    (("views: [front, profile]", "views: [front, above]"), "views are"),
+    (("steps: 2", "steps: 0"), "1 to 1000 steps"),
+    (("faces: [head-400]", "faces: [head-4]"), "unknown face"),
+    (("seed: 11", "seed: -1"), "seed must be"),
+])
+def test_bad_specs_are_refused_before_any_work(tmp_path, capsys, change, message):
+    (tmp_path / "blink.json").write_text(json.dumps(BLINK))
+    (tmp_path / "spec.yaml").write_text(SPEC.replace(*change))
+    code = main(["batch", str(tmp_path / "spec.yaml"), "-o", str(tmp_path / "out")])
+    err = capsys.readouterr().err
+    assert code == 1 and message in err and "spec.yaml" in err, err
+    assert not (tmp_path / "out").exists()
+
