@@ -221,7 +221,8 @@ def contact_sheet(out: Path, spec: BatchSpec, rows: dict, *, columns: int | None
             draw.text((x + 6, y + THUMB // 2 - 6), "failed", fill=(255, 255, 255))
         text = f"{item.expression.name} {item.intensity:g}"
         draw.text((x, y + THUMB + 2), text[:20], fill=(30, 30, 30))
-        draw.text((x, y + THUMB + 13), f"{item.face[:12]} {item.format}", fill=(110, 110, 110))
+        shown = f"{item.format} {item.view}" if item.size != "-" else item.format
+        draw.text((x, y + THUMB + 13), f"{item.face[:10]} {shown}"[:22], fill=(110, 110, 110))
     path = out / SHEET
     with atomic_output(path) as handle:
         sheet.save(handle, format="PNG")

@@ -254,6 +254,8 @@ def _items(combos, seed: int, where: _Where) -> list[Item]:
     for face, expression, intensity, view, size, fmt in combos:
         if fmt not in IMAGE_FORMATS:
             view, size = "front", "-"
+        if expression.kind == "facs" and expression.value.strip() == "0":
+            intensity = 1.0                    # neutral has nothing to scale
         item = Item(face, expression, intensity, view, size, fmt, 0)
         if item in seen:
             continue
