@@ -37,8 +37,6 @@ def run_batch(spec: BatchSpec, out: Path, *, workers: int | None = None,
               scheduler: str | None = None, retries: int = 1, progress=None) -> Outcome:
     """Make every item of ``spec`` not already complete in ``out``."""
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    (out / THUMBS).mkdir(exist_ok=True)
     previous = _previous_rows(out)
     rows = {}
     todo = []
@@ -54,6 +52,7 @@ def run_batch(spec: BatchSpec, out: Path, *, workers: int | None = None,
     attempts = {item.file: 0 for item in todo}
     last_write = time.monotonic()
     with _executor(workers, scheduler) as submit:
+        (out / THUMBS).mkdir(parents=True, exist_ok=True)     # once the workers are there
         pending = list(todo)
         while pending:
             retry = []
@@ -147,7 +146,7 @@ class _executor:
                 raise StructfaceError("--scheduler needs dask.distributed: pip install "
                                       "'structface[cluster]'") from None
             try:
-                self.client = Client(self.scheduler, timeout=30)
+                self.client = Client(self.scheduler, timeout=10)
             except (OSError, TimeoutError, ValueError) as exc:
                 raise StructfaceError(f"cannot reach the Dask scheduler: {exc}",
                                       value=self.scheduler) from None
