@@ -2,9 +2,11 @@
 
 Everything that does not change per frame is precomputed once: every primitive action of every
 AU channel as a unit vector per macro line; each origin's breadth-first layers over the region
-graph; and, per wave, sparse operators that sum moves into regions and pass the clipped motion on
-(split by sign, since factors are per direction). A frame batch then costs a few sparse products
-per wave. ``tests/test_batch.py`` checks it against the reference resolver on random events.
+graph; and, per wave, scatter operators (flat CSR arrays) that pass each pair's clipped motion on
+to the next pairs, with a factor per sign since factors are per direction. The compiled loop
+(``solve.kernels.resolve_waves``) then touches only the pairs that move in each frame; the rigid
+figures, their carries and the scalars are vectorised over frames. ``tests/test_batch.py`` checks
+it against the reference resolver on random events.
 """
 
 from __future__ import annotations
@@ -89,7 +91,6 @@ class BatchSolver:
                         origin = name if prim.above <= 0 else f"{name}>{prim.above:g}"
                         self.lines.extend(self._lines_for(c, origin, prim, region))
         self.channel_index = {ch: i for i, ch in enumerate(self.channels)}
-        self.channel_au = np.array([au for au, _ in self.channels])
 
     def _rigid_operators(self, n):
         """(rigid lines, 3n) matrices from the rigid lines' amounts to rotations (degrees) and
