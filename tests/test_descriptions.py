@@ -36,7 +36,7 @@ def test_predicate_grammar(model):
     ("Primary Changes:\n", "expected `AU n -- Name`"),
 ])
 def test_bad_descriptions_are_refused(model, text, fragment):
-    with pytest.raises(StructfaceError, match="") as info:
+    with pytest.raises(StructfaceError) as info:
         parse(text, model)
     assert fragment in str(info.value)
     assert info.value.line is not None
