@@ -201,15 +201,15 @@ def _batch_plan(face: Face, model: Model) -> _BatchPlan:
     return plan
 
 
-def _moves(model, pivot, region_name, rotation, translation, shares=(1.0,)):
-    """(F, K, 3, 3) matrices, (F, K, 3) offsets and (F,) moving flags of a rigid figure, for
-    each share of its motion."""
-    region = model.regions.regions[region_name]
-    moving = rotation.any(axis=1) | translation.any(axis=1)
-    parts = [rigid_affine_batch(region, pivot, rotation * share, translation * share)
-             for share in shares]
+def _head_moves(model, pivot, rotation, translation):
+    """(F, 2, 3, 3) matrices, (F, 2, 3) offsets and (F,) moving flags of the head's pose: its
+    full motion and the neck's share of it."""
+    skull = model.regions.regions[HEAD_FIGURE]
+    parts = [rigid_affine_batch(skull, pivot, rotation * share, translation * share)
+             for share in (1.0, NECK_SHARE)]
     return (np.ascontiguousarray(np.stack([m for m, _ in parts], axis=1)),
-            np.ascontiguousarray(np.stack([o for _, o in parts], axis=1)), moving)
+            np.ascontiguousarray(np.stack([o for _, o in parts], axis=1)),
+            rotation.any(axis=1) | translation.any(axis=1))
 
 
 def deform_batch(face: Face, arrays: dict, model: Model, out: np.ndarray | None = None):
@@ -222,17 +222,18 @@ def deform_batch(face: Face, arrays: dict, model: Model, out: np.ndarray | None 
     disp = np.asarray(arrays["displacement"], dtype=float)
     frames = disp.shape[0]
     rotation, translation = arrays["rotation"], arrays["translation"]
-    matrices = np.zeros((frames, len(plan.figure_ids), 3, 3))
-    offsets = np.zeros((frames, len(plan.figure_ids), 3))
-    moving = np.zeros((frames, len(plan.figure_ids)), dtype=bool)
-    for g, r in enumerate(plan.figure_ids):
-        m, o, moving[:, g] = _moves(model, face.pivots[names[r]], names[r], rotation[:, r],
-                                    translation[:, r])
-        matrices[:, g], offsets[:, g] = m[:, 0], o[:, 0]
+    ids = list(plan.figure_ids)
+    matrices = np.zeros((frames, len(ids), 3, 3))
+    offsets = np.zeros((frames, len(ids), 3))
+    for g, r in enumerate(ids):
+        matrices[:, g], offsets[:, g] = rigid_affine_batch(
+            model.regions.regions[names[r]], face.pivots[names[r]], rotation[:, r],
+            translation[:, r])
+    moving = rotation[:, ids].any(axis=2) | translation[:, ids].any(axis=2)
     if HEAD_FIGURE in names:
         k = names.index(HEAD_FIGURE)
-        head = (plan.head_class,) + _moves(model, face.pivots[HEAD_FIGURE], HEAD_FIGURE,
-                                           rotation[:, k], translation[:, k], (1.0, NECK_SHARE))
+        head = (plan.head_class,) + _head_moves(model, face.pivots[HEAD_FIGURE],
+                                                rotation[:, k], translation[:, k])
     else:
         head = (plan.head_class, np.zeros((frames, 2, 3, 3)), np.zeros((frames, 2, 3)),
                 np.zeros(frames, dtype=bool))
