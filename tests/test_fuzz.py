@@ -8,15 +8,14 @@ from __future__ import annotations
 import json
 import os
 import tempfile
-import wave
 from collections import Counter
 from pathlib import Path
 
-import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from conftest import FIXTURES
 from fuzz import inputs
 from structface.errors import StructfaceError
 from structface.model.bundle import load_model
@@ -24,6 +23,7 @@ from structface.model.landmarks import default_path
 
 EXAMPLES = int(os.environ.get("STRUCTFACE_FUZZ_EXAMPLES", "40"))
 MODEL = load_model()
+NASTY = FIXTURES / "nasty"          # its valid speech.wav and speech.TextGrid seed the fuzz
 COUNTS: Counter = Counter()
 ERRORS: Counter = Counter()
 
@@ -32,51 +32,6 @@ def _small_face():
     from structface.geometry.faces import get_face
     return get_face("head-400", MODEL)[0]
 
-
-def _wav_bytes() -> bytes:
-    import io
-    buffer = io.BytesIO()
-    with wave.open(buffer, "wb") as handle:
-        handle.setnchannels(1)
-        handle.setsampwidth(2)
-        handle.setframerate(8000)
-        handle.writeframes((np.sin(np.arange(2400) / 9.0) * 8000).astype("<i2").tobytes())
-    return buffer.getvalue()
-
-
-TEXTGRID = b'''File type = "ooTextFile"
-Object class = "TextGrid"
-
-xmin = 0
-xmax = 0.3
-tiers? <exists>
-size = 2
-item []:
-    item [1]:
-        class = "IntervalTier"
-        name = "words"
-        xmin = 0
-        xmax = 0.3
-        intervals: size = 1
-        intervals [1]:
-            xmin = 0
-            xmax = 0.3
-            text = "hi"
-    item [2]:
-        class = "IntervalTier"
-        name = "phones"
-        xmin = 0
-        xmax = 0.3
-        intervals: size = 2
-        intervals [1]:
-            xmin = 0
-            xmax = 0.1
-            text = "HH"
-        intervals [2]:
-            xmin = 0.1
-            xmax = 0.3
-            text = "AY1"
-'''
 
 BML = (b'<bml id="b1" xmlns="http://www.bml-initiative.org/bml/bml-1.0">\n'
        b'<faceFacs id="f1" au="12" side="BOTH" amount="0.8" start="0.2" attackPeak="0.6"\n'
@@ -136,8 +91,9 @@ def _targets():
          lambda p: load_script(p, catalog), True),
         ("openface-csv", ".csv", _openface_bytes(tmp), lambda p: load_script(p, catalog), True),
         ("bml", ".bml", BML, lambda p: load_script(p, catalog), True),
-        ("textgrid", ".TextGrid", TEXTGRID, lambda p: read_textgrid(p, 0.3), False),
-        ("wav", ".wav", _wav_bytes(), read_wav, False),
+        ("textgrid", ".TextGrid", (NASTY / "speech.TextGrid").read_bytes(),
+         lambda p: read_textgrid(p, 1.0), False),
+        ("wav", ".wav", (NASTY / "speech.wav").read_bytes(), read_wav, False),
         ("obj", ".obj", _mesh_bytes(tmp, ".obj"), read_mesh, False),
         ("ply", ".ply", _mesh_bytes(tmp, ".ply"), read_mesh, False),
         ("landmark-file", ".json", _landmark_bytes(),
