@@ -53,55 +53,19 @@ def wav(name: str, seconds: float = 1.0, rate: int = 16000, width: int = 2, cut:
     (OUT / name).write_bytes(data[:len(data) - cut] if cut else data)
 
 
-TEXTGRID = '''File type = "ooTextFile"
-Object class = "TextGrid"
-
-xmin = 0
-xmax = {end}
-tiers? <exists>
-size = {size}
-item []:
-    item [1]:
-        class = "IntervalTier"
-        name = "words"
-        xmin = 0
-        xmax = {end}
-        intervals: size = 2
-        intervals [1]:
-            xmin = 0
-            xmax = 0.2
-            text = ""
-        intervals [2]:
-            xmin = 0.2
-            xmax = {end}
-            text = "hi"
-{phones}'''
-
-PHONES = '''    item [2]:
-        class = "IntervalTier"
-        name = "phones"
-        xmin = 0
-        xmax = {end}
-        intervals: size = 3
-        intervals [1]:
-            xmin = 0
-            xmax = 0.2
-            text = ""
-        intervals [2]:
-            xmin = 0.2
-            xmax = 0.5
-            text = "HH"
-        intervals [3]:
-            xmin = 0.5
-            xmax = {end}
-            text = "AY1"
-'''
-
-
 def textgrid(name: str, end: float = 1.0, phones: bool = True, cut: int = 0) -> None:
-    text = TEXTGRID.format(end=end, size=2 if phones else 1,
-                           phones=PHONES.format(end=end) if phones else "")
-    (OUT / name).write_text(text[:len(text) - cut] if cut else text)
+    """A words (and phones) TextGrid for "hi" after 0.2 s of silence, as praatio writes it."""
+    from praatio import textgrid as tg
+
+    grid = tg.Textgrid()
+    grid.addTier(tg.IntervalTier("words", [(0.2, end, "hi")], 0, end))
+    if phones:
+        grid.addTier(tg.IntervalTier("phones", [(0.2, 0.5, "HH"), (0.5, end, "AY1")], 0, end))
+    path = OUT / name
+    grid.save(str(path), format="long_textgrid", includeBlankSpaces=True)
+    if cut:
+        text = path.read_text()
+        path.write_text(text[:len(text) - cut])
 
 
 def meshes() -> None:
