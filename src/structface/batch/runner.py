@@ -151,15 +151,8 @@ class _executor:
                 raise StructfaceError(f"cannot reach the Dask scheduler: {exc}",
                                       value=self.scheduler) from None
 
-            def submit(items):
-                futures = {self.client.submit(make, item, pure=False): item for item in items}
-                for future in as_completed(futures):
-                    try:
-                        result = future.result()
-                    except Exception as exc:           # a worker died or the task was lost
-                        result = {"error": f"{type(exc).__name__}: {exc}"}
-                    yield futures[future], result
-            return submit
+            return lambda items: _finished({self.client.submit(make, item, pure=False): item
+                                            for item in items}, as_completed)
         if self.workers == 1:
             return lambda items: ((item, make(item)) for item in items)
         import multiprocessing
@@ -169,15 +162,8 @@ class _executor:
         self.pool = ProcessPoolExecutor(self.workers, mp_context=multiprocessing.get_context("spawn"),
                                         initializer=_share_cores, initargs=(threads,))
 
-        def submit(items):
-            futures = {self.pool.submit(make, item): item for item in items}
-            for future in done(futures):
-                try:
-                    result = future.result()
-                except Exception as exc:               # a worker process died
-                    result = {"error": f"{type(exc).__name__}: {exc}"}
-                yield futures[future], result
-        return submit
+        return lambda items: _finished({self.pool.submit(make, item): item for item in items},
+                                       done)
 
     def __exit__(self, *exc):
         if getattr(self, "pool", None) is not None:
@@ -185,6 +171,17 @@ class _executor:
         if getattr(self, "client", None) is not None:
             self.client.close()
         return False
+
+
+def _finished(futures: dict, as_completed):
+    """(item, result) pairs as the futures finish; a lost task or a dead worker becomes the
+    item's error."""
+    for future in as_completed(futures):
+        try:
+            result = future.result()
+        except Exception as exc:
+            result = {"error": f"{type(exc).__name__}: {exc}"}
+        yield futures[future], result
 
 
 def _share_cores(threads: int) -> None:
