@@ -103,7 +103,7 @@ class BatchSolver:
         return turns, shifts
 
     def _curve_tables(self, catalog):
-        """Each channel's intensity curve as padded knot arrays for ``kernels.curve_gains``."""
+        """Each channel's intensity curve as padded knot arrays for ``kernels.line_amounts``."""
         curves = [catalog.aus[au].curve or [] for au, _ in self.channels]
         width = max([len(c) for c in curves] + [1])
         xs, ys = np.zeros((len(curves), width)), np.zeros((len(curves), width))
@@ -408,7 +408,7 @@ def solver_for(model, homes, pivots) -> BatchSolver:
 
 
 def _scatter(entries, sources):
-    """(start, target, positive, negative) arrays for ``kernels.scatter`` from
+    """(start, target, positive, negative) arrays for ``kernels.resolve_waves`` from
     (source, target, positive factor, negative factor) entries, grouped by source."""
     entries = sorted(entries, key=lambda e: e[0])
     source = np.array([e[0] for e in entries], dtype=np.int64)
