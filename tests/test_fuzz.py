@@ -64,7 +64,11 @@ def _landmark_bytes() -> bytes:
 
 def _targets():
     """(name, file suffix, valid bytes, reader of a path, has lines)."""
-    tmp = Path(tempfile.mkdtemp(prefix="structface-fuzz-"))
+    with tempfile.TemporaryDirectory(prefix="structface-fuzz-") as folder:
+        return _targets_made_in(Path(folder))
+
+
+def _targets_made_in(tmp: Path):
     face = _small_face()
     regions, catalog = MODEL.regions, MODEL.aus
     from structface.animate.script import load_script
