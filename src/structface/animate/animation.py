@@ -36,34 +36,31 @@ def animate(script: AUScript, *, model: Model, face=None, fps: float = 30.0,
             smoothing: bool = True) -> Animation:
     """Resolve every keyframe, deform the face, smooth the sequence and in-between it at fps."""
     from structface.api import face_frame
-    from structface.geometry.face import deform, keep_lids_outside
+    from structface.geometry.face import HEAD_FIGURE, deform_sequence, keep_lids_outside
 
     homes, pivots = (dict(face.homes), dict(face.pivots)) if face is not None else face_frame(model)
     keys = solve_keyframes(script, model, homes, pivots, step=ANIMATION_KEY_STEP)
     times = frame_times(script.duration, fps)
     if face is None:
         return Animation(script, fps, times, keys, None, None, None, None, None, None)
-    deformed = [deform(face, state, model) for state in keys.states]
-    points = np.stack([d.vertices for d in deformed])
+    deformed = deform_sequence(face, keys.arrays, model)
+    points = deformed.vertices
     if smoothing:
-        names = keys.states[0].names
-        home = np.array([homes[n] for n in names])
-        centroids = np.stack([home + np.asarray(s.displacement) for s in keys.states])
-        classes = region_classes(model, names)
+        home = np.array([homes[n] for n in keys.names])
+        centroids = home + np.asarray(keys.arrays["displacement"])
+        classes = region_classes(model, keys.names)
         weights = smoothing_weights(keys.times, centroids, classes)
         points = smooth_points(points, weights, classes[face.binding.labels])
     vertices = inbetween(keys.times, points, times)
-    still_head = all(not np.any(s.rotation[s.index("skull")]) for s in keys.states
-                     if "skull" in s.names)
-    if still_head:
-        for f in range(len(vertices)):
-            vertices[f] = keep_lids_outside(face, vertices[f])
-    attrs = {name: inbetween(keys.times, np.stack([getattr(d, name) for d in deformed]), times)
+    if HEAD_FIGURE not in keys.names or \
+            not np.any(keys.arrays["rotation"][:, keys.names.index(HEAD_FIGURE)]):
+        vertices = keep_lids_outside(face, vertices)
+    attrs = {name: inbetween(keys.times, getattr(deformed, name), times)
              for name in ("wrinkle", "shade")}
     nearest = np.clip(np.searchsorted(keys.times, times), 0, len(keys.times) - 1)
-    angles = np.stack([deformed[i].wrinkle_angle for i in nearest])
     return Animation(script, fps, times, keys, face, points, vertices,
-                     np.clip(attrs["wrinkle"], 0, 1), angles, np.clip(attrs["shade"], 0, 1))
+                     np.clip(attrs["wrinkle"], 0, 1), deformed.wrinkle_angle[nearest],
+                     np.clip(attrs["shade"], 0, 1))
 
 
 def frame_scene(animation: Animation, index: int):

@@ -18,10 +18,13 @@
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
+from functools import cached_property
+from types import MappingProxyType
+from typing import Mapping
 
 import numpy as np
+from numba import njit
 
 from structface.animate.script import AUScript
 from structface.animate.spline import pchip
@@ -38,7 +41,20 @@ LAGGED = ("displacement", "rotation", "translation", "wrinkle", "line", "furrow"
 @dataclass(frozen=True)
 class Keyframes:
     times: np.ndarray                    # (K,)
-    states: tuple[FaceState, ...]        # after region dynamics
+    names: tuple[str, ...]               # the regions
+    arrays: Mapping[str, np.ndarray]     # (K, regions, ...) region state arrays, after dynamics
+
+    @cached_property
+    def states(self) -> tuple[FaceState, ...]:
+        return tuple(FaceState(self.names, **{key: _frozen(array[f])
+                                              for key, array in self.arrays.items()})
+                     for f in range(len(self.times)))
+
+
+def _frozen(array: np.ndarray) -> np.ndarray:
+    array = np.ascontiguousarray(array)
+    array.setflags(write=False)
+    return array
 
 
 def keyframe_times(script: AUScript, step: float = KEY_STEP) -> np.ndarray:
@@ -56,57 +72,62 @@ def solve_keyframes(script: AUScript, model: Model, homes, pivots, *, step: floa
     intensity = np.zeros((len(times), len(solver.channels)))
     for channel, curve in script.values(times).items():
         intensity[:, solver.channel_index[channel]] += curve
-    states = solver.states(solver.solve(np.minimum(intensity, 1.0)))
+    arrays = solver.solve(np.minimum(intensity, 1.0))
     if dynamics:
-        states = apply_dynamics(times, states, model)
-    return Keyframes(times, tuple(states))
+        arrays = apply_dynamics(times, arrays, model, solver.names)
+    return Keyframes(times, tuple(solver.names), MappingProxyType(arrays))
 
 
-def apply_dynamics(times: np.ndarray, states, model: Model) -> list[FaceState]:
-    """Each region follows its target state with its contraction and relaxation time constants."""
-    regions = [model.regions.regions[n] for n in states[0].names]
+def apply_dynamics(times: np.ndarray, arrays: dict, model: Model, names) -> dict:
+    """Each region follows its target state with its contraction and relaxation time constants:
+    a first-order lag integrated in DYNAMICS_STEP steps toward the keyframes' states
+    (interpolated linearly between them), sampled back at the keyframe times."""
+    regions = [model.regions.regions[n] for n in names]
     contract = np.array([r.contract_ms for r in regions]) / 1000.0
     relax = np.array([r.relax_ms for r in regions]) / 1000.0
-    lagged = {}
     fine = np.arange(times[0], times[-1] + DYNAMICS_STEP / 2, DYNAMICS_STEP)
+    targets, rise, fall = [], [], []
     for name in LAGGED:
-        target = np.stack([np.asarray(getattr(s, name)) for s in states])        # (K, n, ...)
-        flat = target.reshape(len(times), -1)
-        shape_extra = target.shape[2:] if target.ndim > 2 else ()
-        width = int(np.prod(shape_extra)) if shape_extra else 1
-        tau_c = np.repeat(contract, width)
-        tau_r = np.repeat(relax, width)
-        current = flat[0].copy()
-        sampled = np.empty_like(flat)
-        sampled[0] = current
-        k = 1
-        for t in fine[1:]:
-            goal = _interp_rows(t, times, flat)
-            tau = np.where(np.abs(goal) > np.abs(current), tau_c, tau_r)
-            current = current + (goal - current) * (1.0 - np.exp(-DYNAMICS_STEP / tau))
-            while k < len(times) and t >= times[k] - 1e-9:
-                sampled[k] = current
-                k += 1
-        while k < len(times):
-            sampled[k] = current
-            k += 1
-        lagged[name] = sampled.reshape(target.shape)
-    out = []
-    for i, state in enumerate(states):
-        values = {}
-        for name in LAGGED:
-            array = np.ascontiguousarray(lagged[name][i])
-            array.setflags(write=False)
-            values[name] = array
-        out.append(dataclasses.replace(state, **values))
+        target = np.asarray(arrays[name], dtype=float)
+        width = int(np.prod(target.shape[2:]))
+        targets.append(target.reshape(len(times), -1))
+        rise.append(1.0 - np.exp(-DYNAMICS_STEP / np.repeat(contract, width)))
+        fall.append(1.0 - np.exp(-DYNAMICS_STEP / np.repeat(relax, width)))
+    lagged = _follow(np.asarray(times, dtype=float), np.ascontiguousarray(np.hstack(targets)),
+                     np.concatenate(rise), np.concatenate(fall), fine)
+    out = dict(arrays)
+    column = 0
+    for name, target in zip(LAGGED, targets):
+        out[name] = lagged[:, column:column + target.shape[1]].reshape(np.shape(arrays[name]))
+        column += target.shape[1]
     return out
 
 
-def _interp_rows(t: float, times: np.ndarray, rows: np.ndarray) -> np.ndarray:
-    i = int(np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 2))
-    span = times[i + 1] - times[i]
-    s = 0.0 if span <= 0 else min(max((t - times[i]) / span, 0.0), 1.0)
-    return rows[i] * (1.0 - s) + rows[i + 1] * s
+@njit(cache=True, nogil=True)
+def _follow(times, targets, rise, fall, fine):
+    """(K, C) targets at the keyframe times followed by first-order lags stepped at the ``fine``
+    times: each column moves the fraction ``rise`` (away from rest) or ``fall`` (back toward
+    it) of its distance to the linearly interpolated goal per step."""
+    k_count, columns = targets.shape
+    out = np.empty_like(targets)
+    current = targets[0].copy()
+    out[0] = current
+    k = 1
+    for t in fine[1:]:
+        i = min(max(np.searchsorted(times, t, side="right") - 1, 0), k_count - 2)
+        span = times[i + 1] - times[i]
+        s = 0.0 if span <= 0 else min(max((t - times[i]) / span, 0.0), 1.0)
+        for c in range(columns):
+            goal = targets[i, c] * (1.0 - s) + targets[i + 1, c] * s
+            factor = rise[c] if abs(goal) > abs(current[c]) else fall[c]
+            current[c] = current[c] + (goal - current[c]) * factor
+        while k < k_count and t >= times[k] - 1e-9:
+            out[k] = current
+            k += 1
+    while k < k_count:
+        out[k] = current
+        k += 1
+    return out
 
 
 def smoothing_weights(times: np.ndarray, centroids: np.ndarray, region_class: np.ndarray

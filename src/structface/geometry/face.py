@@ -15,7 +15,7 @@ import numpy as np
 from structface.geometry.binding import MeshBinding, bind_mesh
 from structface.geometry.mesh import Mesh
 from structface.model.bundle import Model
-from structface.geometry.kernels import deform_frames
+from structface.geometry.kernels import cut_grooves, deform_frames, pose_points
 from structface.solve.ual import FaceState, rigid_affine_batch, rigid_transform
 
 EYE_CLEARANCE = 0.35
@@ -119,22 +119,21 @@ def deform(face: Face, state: FaceState, model: Model) -> Deformed:
 
 def keep_lids_outside(face: Face, vertices: np.ndarray) -> np.ndarray:
     """Lids slide over the eyeballs: skin near an eye that has moved stays outside it (the
-    cornea included). ``vertices`` are in the head frame, before any head turn."""
+    cornea included). ``vertices`` (..., n, 3) are in the head frame, before any head turn."""
     out = np.array(vertices, dtype=float)
     rest = face.mesh.vertices
     for centre, radius, lids in face.eyes:
-        moved = lids[np.abs(out[lids] - rest[lids]).max(axis=1) > 0.05]
-        out[moved] = _outside_sphere(out[moved], centre, radius + EYE_CLEARANCE)
+        lid = out[..., lids, :]
+        moved = np.abs(lid - rest[lids]).max(axis=-1) > 0.05
+        out[..., lids, :] = np.where(moved[..., None],
+                                     _outside_sphere(lid, centre, radius + EYE_CLEARANCE), lid)
     return out
 
 
 def _outside_sphere(points, centre, radius):
     offset = points - centre
-    dist = np.linalg.norm(offset, axis=1)
-    inside = dist < radius
-    out = points.copy()
-    out[inside] = centre + offset[inside] / np.maximum(dist[inside, None], 1e-9) * radius
-    return out
+    dist = np.linalg.norm(offset, axis=-1, keepdims=True)
+    return np.where(dist < radius, centre + offset / np.maximum(dist, 1e-9) * radius, points)
 
 
 def head_pose(points, labels, state: FaceState, model: Model, pivots) -> np.ndarray:
@@ -212,11 +211,12 @@ def _head_moves(model, pivot, rotation, translation):
             rotation.any(axis=1) | translation.any(axis=1))
 
 
-def deform_batch(face: Face, arrays: dict, model: Model, out: np.ndarray | None = None):
+def deform_batch(face: Face, arrays: dict, model: Model, out: np.ndarray | None = None, *,
+                 pose: bool = True):
     """Vertex positions (F, n, 3) for batch-solved region states (``solve.batch``): skin
-    stretching, rigid figures, lids outside the eyes, the head's pose. Furrow grooves and
-    surface shading are left to ``deform``. The result is a view of a point-major buffer
-    (n, F, 3): ``out``, when given (reused across batches, it saves the allocation)."""
+    stretching, rigid figures, lids outside the eyes and (with ``pose``) the head's pose. Furrow
+    grooves and surface shading are ``deform_sequence``'s. The result is a view of a point-major
+    buffer (n, F, 3): ``out``, when given (reused across batches, it saves the allocation)."""
     plan = _batch_plan(face, model)
     names = model.regions.names
     disp = np.asarray(arrays["displacement"], dtype=float)
@@ -230,13 +230,9 @@ def deform_batch(face: Face, arrays: dict, model: Model, out: np.ndarray | None 
             model.regions.regions[names[r]], face.pivots[names[r]], rotation[:, r],
             translation[:, r])
     moving = rotation[:, ids].any(axis=2) | translation[:, ids].any(axis=2)
-    if HEAD_FIGURE in names:
-        k = names.index(HEAD_FIGURE)
-        head = (plan.head_class,) + _head_moves(model, face.pivots[HEAD_FIGURE],
-                                                rotation[:, k], translation[:, k])
-    else:
-        head = (plan.head_class, np.zeros((frames, 2, 3, 3)), np.zeros((frames, 2, 3)),
-                np.zeros(frames, dtype=bool))
+    head = _head(face, arrays, model, plan)
+    if not pose:
+        head = head[:3] + (np.zeros(frames, dtype=bool),)
     if out is None:
         out = np.empty((face.mesh.points, frames, 3))
     elif out.shape != (face.mesh.points, frames, 3) or out.dtype != float \
@@ -247,3 +243,42 @@ def deform_batch(face: Face, arrays: dict, model: Model, out: np.ndarray | None 
     deform_frames(face.mesh.vertices, plan.soft, per_region, plan.figures,
                   (matrices, offsets, moving), plan.eyes, head, out.reshape(-1, 3 * frames))
     return out.transpose(1, 0, 2)
+
+
+def _head(face: Face, arrays: dict, model: Model, plan: _BatchPlan) -> tuple:
+    """(class per point, matrices (F, 2, 3, 3), offsets (F, 2, 3), moving (F,)): the head's pose
+    per frame, in full and the neck's share, as the kernels take it."""
+    names = model.regions.names
+    frames = np.shape(arrays["rotation"])[0]
+    if HEAD_FIGURE not in names:
+        return (plan.head_class, np.zeros((frames, 2, 3, 3)), np.zeros((frames, 2, 3)),
+                np.zeros(frames, dtype=bool))
+    k = names.index(HEAD_FIGURE)
+    return (plan.head_class,) + _head_moves(model, face.pivots[HEAD_FIGURE],
+                                            arrays["rotation"][:, k], arrays["translation"][:, k])
+
+
+def deform_sequence(face: Face, arrays: dict, model: Model) -> Deformed:
+    """``deform`` for many region states at once (``solve.batch`` arrays, (K, regions, ...)):
+    vertices (K, n, 3) and the surface attributes (K, n), in the same order of steps: skin
+    stretching, rigid figures and lids; furrow grooves; the head's pose."""
+    binding = face.binding
+    buffer = np.empty((face.mesh.points, np.shape(arrays["displacement"])[0], 3))
+    deform_batch(face, arrays, model, out=buffer, pose=False)
+    soft = binding.soft
+    line, wrinkle = np.asarray(arrays["line"]), np.asarray(arrays["wrinkle"])
+    wrinkles = (soft @ wrinkle.T + soft @ (0.6 * line).T).T
+    angles = np.where(line > wrinkle, arrays["line_angle"], arrays["wrinkle_angle"])
+    depth = np.asarray(arrays["furrow"])[:, binding.furrow_region]
+    groove = np.where(binding.furrow_region >= 0, depth * binding.furrow_profile, 0.0)
+    max_depth = np.array([r.furrow.max_depth if r.furrow else 1.0
+                          for r in model.regions.regions.values()])[binding.furrow_region]
+    shade = np.clip(np.where(groove > 0, groove / max_depth, 0.0), 0.0, 1.0) * 0.8
+    flat = buffer.reshape(face.mesh.points, -1)
+    cut_grooves(flat, np.ascontiguousarray(face.mesh.triangles, dtype=np.int64), groove, 0.6)
+    head = _head(face, arrays, model, _batch_plan(face, model))
+    if head[3].any():
+        pose_points(flat, *head)
+    vertices = np.ascontiguousarray(buffer.transpose(1, 0, 2))
+    return Deformed(vertices, np.clip(wrinkles, 0, 1), np.asarray(angles)[:, binding.labels],
+                    shade)

@@ -79,3 +79,45 @@ def _pose(out, v, turning, matrices, offsets, share):
         out[v, j] = m[0, 0] * x + m[0, 1] * y + m[0, 2] * z + o[0]
         out[v, j + 1] = m[1, 0] * x + m[1, 1] * y + m[1, 2] * z + o[1]
         out[v, j + 2] = m[2, 0] * x + m[2, 1] * y + m[2, 2] * z + o[2]
+
+
+@njit(cache=True, nogil=True)
+def pose_points(out, head_class, matrices, offsets, moving):
+    """The head's pose alone, applied in place to point-major frames ``out`` (n, 3F), as
+    ``deform_frames`` applies it (for frames whose grooves were cut after skinning)."""
+    turning = np.flatnonzero(moving)
+    for v in range(out.shape[0]):
+        _pose(out, v, turning, matrices, offsets, head_class[v])
+
+
+@njit(cache=True, nogil=True)
+def cut_grooves(out, triangles, groove, scale):
+    """Sink each point of point-major frames ``out`` (n, 3F) along its area-weighted unit
+    normal by ``scale`` x ``groove`` (F, n) mm, in the frames that have a groove."""
+    points = out.shape[0]
+    normal = np.empty((points, 3))
+    for f in range(groove.shape[0]):
+        if not np.any(groove[f] != 0.0):
+            continue
+        j = 3 * f
+        normal[:] = 0.0
+        for k in range(triangles.shape[0]):
+            a, b, c = triangles[k, 0], triangles[k, 1], triangles[k, 2]
+            ux, uy, uz = out[b, j] - out[a, j], out[b, j + 1] - out[a, j + 1], \
+                out[b, j + 2] - out[a, j + 2]
+            wx, wy, wz = out[c, j] - out[a, j], out[c, j + 1] - out[a, j + 1], \
+                out[c, j + 2] - out[a, j + 2]
+            nx, ny, nz = uy * wz - uz * wy, uz * wx - ux * wz, ux * wy - uy * wx
+            for i in (a, b, c):
+                normal[i, 0] += nx
+                normal[i, 1] += ny
+                normal[i, 2] += nz
+        for i in range(points):
+            depth = scale * groove[f, i]
+            if depth == 0.0:
+                continue
+            length = np.sqrt(normal[i, 0] ** 2 + normal[i, 1] ** 2 + normal[i, 2] ** 2)
+            if length > 0:
+                out[i, j] -= normal[i, 0] / length * depth
+                out[i, j + 1] -= normal[i, 1] / length * depth
+                out[i, j + 2] -= normal[i, 2] / length * depth
