@@ -1,9 +1,10 @@
 """The default backend: a z-buffer rasteriser compiled with numba, pip-only, no GPU or OpenGL.
 
-Deferred: a first pass keeps, per sample, the nearest triangle and its perspective-correct
-barycentrics; a second pass shades each sample once (two-sided wrapped diffuse, Blinn-Phong
-specular, rim light, wrinkle normal ripples, furrow darkening); supersampled samples are then
-box-filtered into pixels and encoded as sRGB.
+Deferred: a set-up pass gives each triangle its planes over the sample grid (barycentrics over
+depth, inverse depth); the rasteriser keeps, per sample, the nearest triangle; a resolve pass
+then shades each pixel once where its samples see one smooth surface and per sample on
+silhouettes and overlaps (two-sided wrapped diffuse, Blinn-Phong specular, rim light, wrinkle
+normal ripples, furrow darkening), box-filters the samples and encodes sRGB.
 """
 
 from __future__ import annotations
@@ -25,6 +26,9 @@ MATERIALS = np.array([
     [0.20, 0.35, 60.0, 0.05],    # teeth
     [0.00, 0.02, 8.0, 0.00],     # mouth interior
 ], dtype=np.float64)
+# neighbouring samples whose inverse depths differ by less than this fraction (about 1.4 mm at
+# the standard camera distance) and that share a material belong to one smooth surface
+MERGE_DEPTH = 0.002
 
 
 @njit(cache=True)
@@ -54,183 +58,238 @@ def vertex_normals(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
     return out
 
 
+@njit(cache=True, parallel=True)
+def _setup(sx, sy, depth, tris, cull, width, height, planes, bounds):
+    """Per triangle: three planes over the sample grid, P0 and P1 (the first two barycentrics
+    over depth) and W (inverse depth), so that at a sample centre (cx, cy) the perspective-
+    correct barycentrics are P0/W, P1/W and 1 - both; and the sample rows and columns its box
+    covers (empty where it is culled, degenerate or reaches behind the camera)."""
+    for t in prange(tris.shape[0]):
+        i0, i1, i2 = tris[t, 0], tris[t, 1], tris[t, 2]
+        x0, x1, x2 = sx[i0], sx[i1], sx[i2]
+        y0, y1, y2 = sy[i0], sy[i1], sy[i2]
+        area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
+        bounds[t, 0], bounds[t, 1] = 0, -1
+        if depth[i0] <= 1.0 or depth[i1] <= 1.0 or depth[i2] <= 1.0 or abs(area) < 1e-12 \
+                or (cull[t] and area > 0.0):   # closed skin: its back faces are never seen
+            continue
+        inv = 1.0 / area
+        w0, w1, w2 = 1.0 / depth[i0], 1.0 / depth[i1], 1.0 / depth[i2]
+        a0, b0, c0 = -(y2 - y1) * inv, (x2 - x1) * inv, (x1 * y2 - x2 * y1) * inv
+        a1, b1, c1 = -(y0 - y2) * inv, (x0 - x2) * inv, (x2 * y0 - x0 * y2) * inv
+        planes[t, 0], planes[t, 1], planes[t, 2] = a0 * w0, b0 * w0, c0 * w0
+        planes[t, 3], planes[t, 4], planes[t, 5] = a1 * w1, b1 * w1, c1 * w1
+        planes[t, 6] = a0 * (w0 - w2) + a1 * (w1 - w2)
+        planes[t, 7] = b0 * (w0 - w2) + b1 * (w1 - w2)
+        planes[t, 8] = c0 * (w0 - w2) + c1 * (w1 - w2) + w2
+        # rows and columns whose sample centres (index + 0.5) can lie inside
+        bounds[t, 0] = max(int(np.ceil(min(y0, min(y1, y2)) - 0.5)), 0)
+        bounds[t, 1] = min(int(np.floor(max(y0, max(y1, y2)) - 0.5)), height - 1)
+        bounds[t, 2] = max(int(np.ceil(min(x0, min(x1, x2)) - 0.5)), 0)
+        bounds[t, 3] = min(int(np.floor(max(x0, max(x1, x2)) - 0.5)), width - 1)
+
+
 @njit(cache=True, inline="always")
-def _row_span(x0, y0, x1, y1, x2, y2, cy, inv, xmin, xmax):
-    """The columns of row cy inside the triangle, widened by a sample on each side (the exact
-    inside test still decides each sample): each barycentric is linear along the row."""
-    lo, hi = float(xmin), float(xmax)
-    for a, b in ((-(y2 - y1) * inv, (x1 * (y2 - cy) - x2 * (y1 - cy)) * inv),
-                 (-(y0 - y2) * inv, (x2 * (y0 - cy) - x0 * (y2 - cy)) * inv),
-                 (-(y1 - y0) * inv, (x0 * (y1 - cy) - x1 * (y0 - cy)) * inv)):
-        if a > 1e-12:
-            lo = max(lo, -b / a - 1.5)
-        elif a < -1e-12:
-            hi = min(hi, -b / a + 0.5)
-        elif b < -1e-9:
-            return 0, -1
-    if hi < lo:
-        return 0, -1
-    return int(np.floor(lo)), int(np.ceil(hi))
+def _span(a, b, c, cy, lo, hi):
+    """Narrow [lo, hi] to the columns where the plane a*cx + b*cy + c is not negative (with a
+    hair of slack: the exact test still decides each sample); hi < lo when none are."""
+    d = b * cy + c
+    if a > 1e-15:
+        lo = max(lo, -d / a - 0.5 - 1e-7)
+    elif a < -1e-15:
+        hi = min(hi, -d / a - 0.5 + 1e-7)
+    elif d < 0.0:
+        hi = lo - 1.0
+    return lo, hi
 
 
 @njit(cache=True, parallel=True)
-def _rasterise(sx, sy, depth, tris, cull, width, height, zbuf, tid, b0, b1):
-    """Depth-tested barycentrics per sample (the buffers are cleared here). Rows are split into
-    bands, one per task: a band owns its rows, so the parallel tasks never write the same
-    sample."""
+def _rasterise(planes, bounds, wbuf, tid):
+    """The nearest triangle per sample, by inverse depth (the buffers are cleared here). Rows are
+    split into bands, one per task: a band owns its rows, so no two tasks write one sample."""
+    height, width = wbuf.shape
     bands = 16
     rows_per_band = (height + bands - 1) // bands
     for band in prange(bands):
         band_lo = band * rows_per_band
         band_hi = min(height - 1, band_lo + rows_per_band - 1)
-        for py in range(band_lo, band_hi + 1):            # the band clears its own rows
+        for py in range(band_lo, band_hi + 1):
             for px in range(width):
-                zbuf[py, px] = np.inf
+                wbuf[py, px] = 0.0
                 tid[py, px] = -1
-        for t in range(tris.shape[0]):
-            i0, i1, i2 = tris[t, 0], tris[t, 1], tris[t, 2]
-            if depth[i0] <= 1.0 or depth[i1] <= 1.0 or depth[i2] <= 1.0:
-                continue
-            y0, y1, y2 = sy[i0], sy[i1], sy[i2]
-            ymin = max(int(np.floor(min(y0, min(y1, y2)))), band_lo)
-            ymax = min(int(np.ceil(max(y0, max(y1, y2)))), band_hi)
+        for t in range(planes.shape[0]):
+            ymin, ymax = max(bounds[t, 0], band_lo), min(bounds[t, 1], band_hi)
             if ymin > ymax:
                 continue
-            x0, x1, x2 = sx[i0], sx[i1], sx[i2]
-            area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
-            if abs(area) < 1e-12 or (cull[t] and area > 0.0):
-                continue                  # closed skin: its back faces are never seen
-            xmin = max(int(np.floor(min(x0, min(x1, x2)))), 0)
-            xmax = min(int(np.ceil(max(x0, max(x1, x2)))), width - 1)
-            if xmin > xmax:
-                continue
-            inv = 1.0 / area
-            w0i, w1i, w2i = 1.0 / depth[i0], 1.0 / depth[i1], 1.0 / depth[i2]
+            a0, b0, c0 = planes[t, 0], planes[t, 1], planes[t, 2]
+            a1, b1, c1 = planes[t, 3], planes[t, 4], planes[t, 5]
+            aw, bw, cw = planes[t, 6], planes[t, 7], planes[t, 8]
+            a2, b2, c2 = aw - a0 - a1, bw - b0 - b1, cw - c0 - c1
             for py in range(ymin, ymax + 1):
                 cy = py + 0.5
-                lo, hi = _row_span(x0, y0, x1, y1, x2, y2, cy, inv, xmin, xmax)
-                for px in range(lo, hi + 1):
-                    cx = px + 0.5
-                    e0 = ((x1 - cx) * (y2 - cy) - (x2 - cx) * (y1 - cy)) * inv
-                    e1 = ((x2 - cx) * (y0 - cy) - (x0 - cx) * (y2 - cy)) * inv
-                    e2 = 1.0 - e0 - e1
-                    if e0 < 0.0 or e1 < 0.0 or e2 < 0.0:
-                        continue
-                    wsum = e0 * w0i + e1 * w1i + e2 * w2i
-                    z = 1.0 / wsum
-                    if z < zbuf[py, px]:
-                        zbuf[py, px] = z
+                lo, hi = _span(a0, b0, c0, cy, float(bounds[t, 2]), float(bounds[t, 3]))
+                lo, hi = _span(a1, b1, c1, cy, lo, hi)
+                lo, hi = _span(a2, b2, c2, cy, lo, hi)
+                if hi < lo:
+                    continue
+                first = int(np.ceil(lo))
+                cx = first + 0.5
+                p0, p1, w = a0 * cx + b0 * cy + c0, a1 * cx + b1 * cy + c1, aw * cx + bw * cy + cw
+                for px in range(first, int(np.floor(hi)) + 1):
+                    if p0 >= 0.0 and p1 >= 0.0 and w - p0 - p1 >= 0.0 and w > wbuf[py, px]:
+                        wbuf[py, px] = w
                         tid[py, px] = t
-                        b0[py, px] = e0 * w0i * z
-                        b1[py, px] = e1 * w1i * z
+                    p0 += a0
+                    p1 += a1
+                    w += aw
 
 
-@njit(cache=True, fastmath=True, inline="always")
-def _dot(ax, ay, az, bx, by, bz):
-    return ax * bx + ay * by + az * bz
+# per-vertex attribute columns of the shading pass
+NORMAL, VIEW, COLOUR, WRINKLE, SHADE, ANGLE, POSITION = 0, 3, 6, 9, 10, 11, 12
+ATTRIBUTES = 16
 
 
-@njit(cache=True, fastmath=True, inline="always")
-def _shade_sample(t, a, b, tris, pos, nrm, col, mat, wrk, wang, shade, cam_pos, key, fill, rim,
-                  materials, wavelength, rgb):
-    """Shade one sample of triangle t at barycentrics (a, b, 1 - a - b) into rgb (linear)."""
-    i0, i1, i2 = tris[t, 0], tris[t, 1], tris[t, 2]
-    c = 1.0 - a - b
-    px_ = a * pos[i0, 0] + b * pos[i1, 0] + c * pos[i2, 0]
-    py_ = a * pos[i0, 1] + b * pos[i1, 1] + c * pos[i2, 1]
-    pz_ = a * pos[i0, 2] + b * pos[i1, 2] + c * pos[i2, 2]
-    nx = a * nrm[i0, 0] + b * nrm[i1, 0] + c * nrm[i2, 0]
-    ny = a * nrm[i0, 1] + b * nrm[i1, 1] + c * nrm[i2, 1]
-    nz = a * nrm[i0, 2] + b * nrm[i1, 2] + c * nrm[i2, 2]
-    m = mat[i0]
-    wr = a * wrk[i0] + b * wrk[i1] + c * wrk[i2]
-    sh = a * shade[i0] + b * shade[i1] + c * shade[i2]
-    vx, vy, vz = cam_pos[0] - px_, cam_pos[1] - py_, cam_pos[2] - pz_
-    vl = np.sqrt(vx * vx + vy * vy + vz * vz)
-    vx, vy, vz = vx / vl, vy / vl, vz / vl
-    nl = np.sqrt(nx * nx + ny * ny + nz * nz)
-    if nl > 0:
-        nx, ny, nz = nx / nl, ny / nl, nz / nl
-    if _dot(nx, ny, nz, vx, vy, vz) < 0.0:
-        nx, ny, nz = -nx, -ny, -nz
-    if wr > 1e-3:
-        ang = np.radians(a * wang[i0] + b * wang[i1] + c * wang[i2])
-        qx, qy = -np.sin(ang), np.cos(ang)
+@njit(cache=True, fastmath=True)
+def _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, materials, key, fill,
+                rim, wavelength, rgb, normal, view, base, extra):
+    """Linear RGB into ``rgb`` (3, n) for n samples (triangle, sample-grid position): two-sided
+    wrapped diffuse, Blinn-Phong specular, rim light, wrinkle normal ripples, furrow darkening.
+    Structure of arrays, loop by loop, so that the lighting loop vectorises."""
+    for j in range(n):
+        t, cx, cy = job_tri[j], job_x[j], job_y[j]
+        i0, i1, i2 = tris[t, 0], tris[t, 1], tris[t, 2]
+        z = 1.0 / (planes[t, 6] * cx + planes[t, 7] * cy + planes[t, 8])
+        a = (planes[t, 0] * cx + planes[t, 1] * cy + planes[t, 2]) * z
+        b = (planes[t, 3] * cx + planes[t, 4] * cy + planes[t, 5]) * z
+        c = 1.0 - a - b
+        for k in range(3):
+            normal[k, j] = a * att[i0, NORMAL + k] + b * att[i1, NORMAL + k] + c * att[i2, NORMAL + k]
+            view[k, j] = a * att[i0, VIEW + k] + b * att[i1, VIEW + k] + c * att[i2, VIEW + k]
+            base[k, j] = a * att[i0, COLOUR + k] + b * att[i1, COLOUR + k] + c * att[i2, COLOUR + k]
+        for k in range(5):          # wrinkle, shade, angle, x, y
+            extra[k, j] = a * att[i0, WRINKLE + k] + b * att[i1, WRINKLE + k] + c * att[i2, WRINKLE + k]
+    for j in range(n):              # unit normals, turned toward the viewer
+        nx, ny, nz = normal[0, j], normal[1, j], normal[2, j]
+        q = 1.0 / np.sqrt(max(nx * nx + ny * ny + nz * nz, 1e-30))
+        if nx * view[0, j] + ny * view[1, j] + nz * view[2, j] < 0.0:
+            q = -q
+        normal[0, j], normal[1, j], normal[2, j] = nx * q, ny * q, nz * q
+    for j in range(n):              # wrinkles ripple the normal across their direction
+        strength = extra[0, j]
+        if strength <= 1e-3:
+            continue
+        nx, ny, nz = normal[0, j], normal[1, j], normal[2, j]
+        angle = np.radians(extra[2, j])
+        qx, qy = -np.sin(angle), np.cos(angle)
         d = qx * nx + qy * ny
         tx, ty, tz = qx - d * nx, qy - d * ny, -d * nz
         tl = np.sqrt(tx * tx + ty * ty + tz * tz)
         if tl > 1e-6:
-            phase = 2.0 * np.pi * (px_ * qx + py_ * qy) / wavelength
-            k = 0.32 * wr * np.sin(phase) / tl
+            phase = 2.0 * np.pi * (extra[3, j] * qx + extra[4, j] * qy) / wavelength
+            k = 0.32 * strength * np.sin(phase) / tl
             nx, ny, nz = nx + k * tx, ny + k * ty, nz + k * tz
             nl = np.sqrt(nx * nx + ny * ny + nz * nz)
-            nx, ny, nz = nx / nl, ny / nl, nz / nl
-            sh = sh + 0.10 * wr * max(0.0, np.cos(phase))
-    wrap, spec, expo, rim_k = materials[m, 0], materials[m, 1], materials[m, 2], materials[m, 3]
-    dk = max(0.0, (_dot(nx, ny, nz, key[0], key[1], key[2]) + wrap) / (1.0 + wrap))
-    df = max(0.0, (_dot(nx, ny, nz, fill[0], fill[1], fill[2]) + wrap) / (1.0 + wrap))
-    hx, hy, hz = key[0] + vx, key[1] + vy, key[2] + vz
-    hl = np.sqrt(hx * hx + hy * hy + hz * hz)
-    x = max(0.0, _dot(nx, ny, nz, hx, hy, hz) / hl)
-    sp = spec * x / (expo - expo * x + x)          # Schlick's cheap stand-in for x ** expo
-    hx, hy, hz = fill[0] + vx, fill[1] + vy, fill[2] + vz
-    hl = np.sqrt(hx * hx + hy * hy + hz * hz)
-    x = max(0.0, _dot(nx, ny, nz, hx, hy, hz) / hl)
-    sp += 0.35 * spec * x / (expo - expo * x + x)
-    nv = max(0.0, _dot(nx, ny, nz, vx, vy, vz))
-    rimv = rim_k * (1.0 - nv) ** 3 * max(0.0, _dot(nx, ny, nz, rim[0], rim[1], rim[2]) + 0.3)
-    light = 0.22 + 0.95 * dk + 0.32 * df
-    occl = max(0.0, 1.0 - 0.6 * min(sh, 1.0))
-    for k in range(3):
-        base = a * col[i0, k] + b * col[i1, k] + c * col[i2, k]
-        rgb[k] = (base * light + sp + rimv) * occl
+            normal[0, j], normal[1, j], normal[2, j] = nx / nl, ny / nl, nz / nl
+            extra[1, j] += 0.10 * strength * max(0.0, np.cos(phase))
+    for j in range(n):
+        m = tri_material[job_tri[j]]
+        wrap, spec, expo, rim_k = materials[m, 0], materials[m, 1], materials[m, 2], materials[m, 3]
+        nx, ny, nz = normal[0, j], normal[1, j], normal[2, j]
+        vx, vy, vz = view[0, j], view[1, j], view[2, j]
+        unwrap = 1.0 / (1.0 + wrap)
+        dk = max(0.0, (nx * key[0] + ny * key[1] + nz * key[2] + wrap) * unwrap)
+        df = max(0.0, (nx * fill[0] + ny * fill[1] + nz * fill[2] + wrap) * unwrap)
+        hx, hy, hz = key[0] + vx, key[1] + vy, key[2] + vz
+        x = max(0.0, (nx * hx + ny * hy + nz * hz) / np.sqrt(hx * hx + hy * hy + hz * hz))
+        sp = spec * x / (expo - expo * x + x)          # Schlick's cheap stand-in for x ** expo
+        hx, hy, hz = fill[0] + vx, fill[1] + vy, fill[2] + vz
+        x = max(0.0, (nx * hx + ny * hy + nz * hz) / np.sqrt(hx * hx + hy * hy + hz * hz))
+        sp += 0.35 * spec * x / (expo - expo * x + x)
+        grazing = 1.0 - max(0.0, nx * vx + ny * vy + nz * vz)
+        rim_light = rim_k * grazing * grazing * grazing * \
+            max(0.0, nx * rim[0] + ny * rim[1] + nz * rim[2] + 0.3)
+        light = 0.22 + 0.95 * dk + 0.32 * df
+        occlusion = max(0.0, 1.0 - 0.6 * min(extra[1, j], 1.0))
+        for k in range(3):
+            rgb[k, j] = (base[k, j] * light + sp + rim_light) * occlusion
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def _shade_pixels(tid, b0, b1, s, tris, pos, nrm, col, mat, wrk, wang, shade, cam_pos, key,
-                  fill, rim, materials, background, wavelength, lut, image):
-    """Shade and anti-alias each pixel from its s x s samples: once where they all see the same
-    triangle, per sample on edges and silhouettes; then encode sRGB through a lookup table."""
+def _resolve(tid, wbuf, s, planes, tris, att, tri_material, materials, key, fill, rim,
+             background, wavelength, merge, lut, image):
+    """Each pixel from its s x s samples, shaded once where they all see one surface (one
+    triangle, or neighbouring triangles of one material at nearly one depth, whose shading is
+    continuous), per sample on silhouettes and where surfaces overlap; sRGB by lookup table."""
     height, width = image.shape[0], image.shape[1]
-    inv = 1.0 / (s * s)
+    weight = 1.0 / (s * s)
     steps = lut.shape[0] - 1
-    for y in prange(height):
-        rgb = np.empty(3)
-        acc = np.empty(3)
-        for x in range(width):
-            first = tid[y * s, x * s]
-            same = True
-            for dy in range(s):
-                for dx in range(s):
-                    if tid[y * s + dy, x * s + dx] != first:
-                        same = False
-            if same:
-                if first < 0:
-                    for k in range(3):
-                        acc[k] = background[k]
-                else:
-                    cy, cx = y * s + s // 2, x * s + s // 2
-                    _shade_sample(first, b0[cy, cx], b1[cy, cx], tris, pos, nrm, col, mat, wrk,
-                                  wang, shade, cam_pos, key, fill, rim, materials, wavelength,
-                                  acc)
-            else:
-                for k in range(3):
-                    acc[k] = 0.0
+    cap = width * s * s
+    backdrop = np.empty(3, dtype=np.uint8)
+    for k in range(3):
+        backdrop[k] = lut[int(min(max(background[k], 0.0), 1.0) * steps + 0.5)]
+    chunks = 16
+    rows_per_chunk = (height + chunks - 1) // chunks
+    for chunk in prange(chunks):
+        job_tri = np.empty(cap, dtype=np.int32)
+        job_x, job_y, job_w = np.empty(cap), np.empty(cap), np.empty(cap)
+        job_pixel = np.empty(cap, dtype=np.int32)
+        rgb, normal, view = np.empty((3, cap)), np.empty((3, cap)), np.empty((3, cap))
+        base, extra = np.empty((3, cap)), np.empty((5, cap))
+        acc = np.zeros((width, 3))
+        lit = np.empty(width, dtype=np.int32)
+        for y in range(chunk * rows_per_chunk, min(height, (chunk + 1) * rows_per_chunk)):
+            n = 0
+            lit_count = 0
+            for x in range(width):
+                first = tid[y * s, x * s]
+                same = True
+                for dy in range(s):
+                    for dx in range(s):
+                        if tid[y * s + dy, x * s + dx] != first:
+                            same = False
+                if same and first < 0:
+                    image[y, x, 0], image[y, x, 1], image[y, x, 2] = \
+                        backdrop[0], backdrop[1], backdrop[2]
+                    continue
+                lit[lit_count] = x
+                lit_count += 1
+                acc[x, 0] = acc[x, 1] = acc[x, 2] = 0.0
+                if not same:
+                    same = first >= 0
+                    nearest, farthest = 0.0, np.inf
+                    for dy in range(s):
+                        for dx in range(s):
+                            t = tid[y * s + dy, x * s + dx]
+                            if t < 0 or tri_material[t] != tri_material[first]:
+                                same = False
+                            w = wbuf[y * s + dy, x * s + dx]
+                            nearest, farthest = max(nearest, w), min(farthest, w)
+                    same = same and nearest - farthest < merge * nearest
+                if same:
+                    job_tri[n], job_x[n], job_y[n] = first, (x + 0.5) * s, (y + 0.5) * s
+                    job_w[n], job_pixel[n] = 1.0, x
+                    n += 1
+                    continue
                 for dy in range(s):
                     for dx in range(s):
                         t = tid[y * s + dy, x * s + dx]
                         if t < 0:
                             for k in range(3):
-                                acc[k] += background[k] * inv
+                                acc[x, k] += background[k] * weight
                         else:
-                            _shade_sample(t, b0[y * s + dy, x * s + dx], b1[y * s + dy, x * s + dx],
-                                          tris, pos, nrm, col, mat, wrk, wang, shade, cam_pos, key,
-                                          fill, rim, materials, wavelength, rgb)
-                            for k in range(3):
-                                acc[k] += rgb[k] * inv
-            for k in range(3):
-                c = min(max(acc[k], 0.0), 1.0)
-                image[y, x, k] = lut[int(c * steps + 0.5)]
+                            job_tri[n], job_x[n] = t, x * s + dx + 0.5
+                            job_y[n], job_w[n], job_pixel[n] = y * s + dy + 0.5, weight, x
+                            n += 1
+            _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, materials,
+                        key, fill, rim, wavelength, rgb, normal, view, base, extra)
+            for j in range(n):
+                x, w = job_pixel[j], job_w[j]
+                for k in range(3):
+                    acc[x, k] += w * rgb[k, j]
+            for i in range(lit_count):
+                x = lit[i]
+                for k in range(3):
+                    image[y, x, k] = lut[int(min(max(acc[x, k], 0.0), 1.0) * steps + 0.5)]
 
 
 def _srgb_table(size: int = 4096) -> np.ndarray:
@@ -251,41 +310,54 @@ class RasterRenderer(Renderer):
         width, height = settings.width * s, settings.height * s
         camera = view_camera(settings.view)
         verts = np.ascontiguousarray(scene.vertices, dtype=np.float64)
-        tris = np.ascontiguousarray(scene.triangles, dtype=np.int64)
+        tris = np.ascontiguousarray(scene.triangles, dtype=np.int32)
         local = (verts - camera.position) @ camera.rotation.T
         depth = -local[:, 2]
         focal = 0.5 * height / np.tan(np.radians(camera.fov_deg) / 2)
         safe = np.where(depth > 1e-6, depth, 1e-6)
         sx = width / 2 + focal * local[:, 0] / safe
         sy = height / 2 - focal * local[:, 1] / safe
-        zbuf, tid, b0, b1 = self._buffers(height, width)
         cull = scene.cull if scene.cull is not None else np.zeros(len(tris), dtype=np.bool_)
-        _rasterise(sx, sy, depth, tris, np.ascontiguousarray(cull, dtype=np.bool_), width, height,
-                   zbuf, tid, b0, b1)
-        normals = vertex_normals(verts, tris)
+        planes = np.empty((len(tris), 9))
+        bounds = np.empty((len(tris), 4), dtype=np.int32)
+        _setup(sx, sy, depth, tris, np.ascontiguousarray(cull, dtype=np.bool_), width, height,
+               planes, bounds)
+        wbuf, tid = self._buffers(height, width)
+        _rasterise(planes, bounds, wbuf, tid)
         to_world = camera.rotation.T
         lights = [to_world @ (l / np.linalg.norm(l)) for l in (KEY, FILL, RIM)]
         image = np.empty((settings.height, settings.width, 3), dtype=np.uint8)
-        _shade_pixels(tid, b0, b1, s, tris, verts, normals,
-                      np.ascontiguousarray(scene.colors, dtype=np.float64),
-                      np.ascontiguousarray(scene.material, dtype=np.int64),
-                      np.ascontiguousarray(scene.wrinkle, dtype=np.float64),
-                      np.ascontiguousarray(scene.wrinkle_angle, dtype=np.float64),
-                      np.ascontiguousarray(scene.shade, dtype=np.float64),
-                      camera.position.astype(np.float64), *lights, MATERIALS,
-                      _linear(np.array(settings.background, dtype=np.float64)),
-                      float(settings.wrinkle_wavelength_mm), SRGB, image)
+        material = np.asarray(scene.material, dtype=np.int32)
+        _resolve(tid, wbuf, s, planes, tris, _attributes(scene, verts, tris, camera.position),
+                 np.ascontiguousarray(material[tris[:, 0]]), MATERIALS, *lights,
+                 _linear(np.array(settings.background, dtype=np.float64)),
+                 float(settings.wrinkle_wavelength_mm), MERGE_DEPTH, SRGB, image)
         return image
 
     def _buffers(self, height: int, width: int):
-        """Depth, triangle and barycentric buffers, reused between frames of one size (the
+        """Inverse-depth and triangle buffers, reused between frames of one size (the
         rasteriser clears them)."""
         cached = getattr(self, "_cache", None)
         if cached is None or cached[0].shape != (height, width):
-            cached = (np.empty((height, width)), np.empty((height, width), dtype=np.int64),
-                      np.empty((height, width)), np.empty((height, width)))
+            cached = (np.empty((height, width), dtype=np.float32),
+                      np.empty((height, width), dtype=np.int32))
             self._cache = cached
         return cached
+
+
+def _attributes(scene: Scene, verts: np.ndarray, tris: np.ndarray, eye: np.ndarray) -> np.ndarray:
+    """(n, ATTRIBUTES) per-vertex inputs of the shading pass, one row per vertex: unit normal,
+    unit direction to the camera, colour, wrinkle strength, darkening, wrinkle angle, position."""
+    att = np.zeros((len(verts), ATTRIBUTES))
+    att[:, NORMAL:NORMAL + 3] = vertex_normals(verts, tris)
+    to_eye = eye - verts
+    att[:, VIEW:VIEW + 3] = to_eye / np.linalg.norm(to_eye, axis=1, keepdims=True)
+    att[:, COLOUR:COLOUR + 3] = scene.colors
+    att[:, WRINKLE] = scene.wrinkle
+    att[:, SHADE] = scene.shade
+    att[:, ANGLE] = scene.wrinkle_angle
+    att[:, POSITION:POSITION + 3] = verts
+    return att
 
 
 def _linear(srgb: np.ndarray) -> np.ndarray:
