@@ -179,11 +179,9 @@ def bench_render(model, faces, sizes, repeats):
 def bench_animate(model, faces, repeats):
     import tempfile
 
-    from structface.animate.animation import animate
-    from structface.animate.animation import frame_scene
+    from structface.animate.animation import animate, rendered_frames
     from structface.animate.script import load_script
     from structface.exchange.video import write_mp4
-    from structface.render import get_renderer
 
     script = load_script(Path(__file__).resolve().parents[1] / "examples" / "smile-and-blink.json",
                          model.aus)
@@ -193,13 +191,10 @@ def bench_animate(model, faces, repeats):
         t = timed(lambda: animate(script, model=model, face=face, fps=30), max(1, repeats // 3))
         frames = int(round(script.duration * 30))
         anim = animate(script, model=model, face=face, fps=30)
-        renderer = get_renderer()
         settings = RenderSettings(width=512, height=512)
         with tempfile.TemporaryDirectory() as folder:
             start = time.perf_counter()
-            write_mp4(Path(folder) / "a.mp4",
-                      (renderer.render(frame_scene(anim, i), settings) for i in range(frames)),
-                      (512, 512), 30)
+            write_mp4(Path(folder) / "a.mp4", rendered_frames(anim, settings), (512, 512), 30)
             video = time.perf_counter() - start
         rows.append({"face": name, "points": face.mesh.points, "frames": frames,
                      "frames_fps": frames / (t["median_ms"] / 1000), **t,

@@ -327,15 +327,13 @@ def _done(output: Path, quiet: bool) -> None:
 
 
 def _rendered(animation, settings, quiet: bool):
-    from structface.animate.animation import frame_scene
-    from structface.render import get_renderer
+    from structface.animate.animation import rendered_frames
     from rich.progress import Progress
 
-    renderer = get_renderer()
     with Progress(transient=True, disable=quiet or not sys.stderr.isatty()) as progress:
         task = progress.add_task("rendering", total=animation.frames)
-        for i in range(animation.frames):
-            yield renderer.render(frame_scene(animation, i), settings)
+        for image in rendered_frames(animation, settings):
+            yield image
             progress.advance(task)
 
 

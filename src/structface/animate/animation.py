@@ -70,3 +70,10 @@ def frame_scene(animation: Animation, index: int):
     return Scene(animation.vertices[index], mesh.triangles, mesh.colors, mesh.material,
                  animation.wrinkle[index], animation.wrinkle_angle[index], animation.shade[index],
                  mesh.cull_mask())
+
+
+def rendered_frames(animation: Animation, settings):
+    """The animation's frames as sRGB images, in order (``render.base.render_sequence``)."""
+    from structface.render.base import render_sequence
+
+    return render_sequence(lambda i: frame_scene(animation, i), animation.frames, settings)

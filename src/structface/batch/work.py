@@ -196,19 +196,17 @@ def _glb(face, animation) -> bytes:
 
 
 def _mp4(item: Item, animation, utterance) -> bytes:
-    from structface.animate.animation import frame_scene
+    from structface.animate.animation import rendered_frames
     from structface.exchange.video import write_mp4
-    from structface.render import get_renderer
     from structface.speech.front import write_wav
 
-    renderer, settings = get_renderer(), _settings(item)
+    settings = _settings(item)
     with tempfile.TemporaryDirectory() as folder:
         sound = None
         if utterance is not None:
             sound = Path(folder) / "speech.wav"
             write_wav(sound, utterance)
         path = Path(folder) / "item.mp4"
-        write_mp4(path, (renderer.render(frame_scene(animation, i), settings)
-                         for i in range(animation.frames)),
+        write_mp4(path, rendered_frames(animation, settings),
                   (settings.width, settings.height), animation.fps, audio=sound)
         return path.read_bytes()

@@ -275,7 +275,8 @@ def deform_sequence(face: Face, arrays: dict, model: Model) -> Deformed:
                           for r in model.regions.regions.values()])[binding.furrow_region]
     shade = np.clip(np.where(groove > 0, groove / max_depth, 0.0), 0.0, 1.0) * 0.8
     flat = buffer.reshape(face.mesh.points, -1)
-    cut_grooves(flat, np.ascontiguousarray(face.mesh.triangles, dtype=np.int64), groove, 0.6)
+    cut_grooves(flat, np.ascontiguousarray(face.mesh.triangles, dtype=np.int64),
+                np.ascontiguousarray(groove), 0.6)
     head = _head(face, arrays, model, _batch_plan(face, model))
     if head[3].any():
         pose_points(flat, *head)

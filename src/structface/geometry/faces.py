@@ -26,17 +26,16 @@ def describe_faces() -> list[dict]:
 
 def get_face(spec: str | None, model, landmarks: Path | None = None):
     """A face and the similarity back to its own frame (None for built-in heads)."""
-    from structface.geometry.face import default_face
-    from structface.geometry.userface import load_user_face
-
     spec = spec or DEFAULT_FACE
     if spec in RESOLUTIONS:
+        from structface.geometry.face import default_face
         if landmarks is not None:
             raise StructfaceError("--face-landmarks is for a mesh file, not a built-in face",
                                   value=spec)
         return default_face(spec, model), None
     path = Path(spec)
     if path.suffix.lower() in (".obj", ".ply", ".glb", ".gltf"):
+        from structface.geometry.userface import load_user_face  # SciPy's RBF: only here
         return load_user_face(path, model, landmarks)
     raise StructfaceError(f"unknown face; built-in faces are {', '.join(RESOLUTIONS)}, or give "
                           f"a mesh file (.obj, .ply, .glb)", value=spec)

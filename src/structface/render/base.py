@@ -96,11 +96,57 @@ _RENDERERS: dict = {}
 def get_renderer(name: str = "raster") -> Renderer:
     """The named backend (one instance per process, so it can keep its buffers)."""
     if name not in _RENDERERS:
-        if name != "raster":
-            raise StructfaceError("unknown renderer backend", value=name)
-        from structface.render.raster import RasterRenderer
-        _RENDERERS[name] = RasterRenderer()
+        _RENDERERS[name] = _new_renderer(name)
     return _RENDERERS[name]
+
+
+def _new_renderer(name: str) -> Renderer:
+    if name != "raster":
+        raise StructfaceError("unknown renderer backend", value=name)
+    from structface.render.raster import RasterRenderer
+    return RasterRenderer()
+
+
+def render_sequence(scene_at, count: int, settings: RenderSettings, *, name: str = "raster"):
+    """Images of ``scene_at(i)`` for i in 0..count-1, in order, rendered frame-parallel: each of
+    up to ``numba.get_num_threads()`` worker threads has its own renderer and runs its kernels
+    on one core. Whole frames in parallel beat parallel bands within each frame when an encoder
+    shares the cores: no frame waits at a band barrier for a core the encoder holds (9 s of
+    `say` video here: 3.5 s instead of 4.4-4.8 s)."""
+    import threading
+    from collections import deque
+    from concurrent.futures import ThreadPoolExecutor
+
+    import numba
+
+    if count <= 0:
+        return
+    yield get_renderer(name).render(scene_at(0), settings)
+    workers = min(numba.get_num_threads(), count - 1)
+    if workers < 2 or numba.threading_layer() == "workqueue":   # not safe from two threads
+        for i in range(1, count):
+            yield get_renderer(name).render(scene_at(i), settings)
+        return
+    local = threading.local()
+
+    def start():
+        numba.set_num_threads(1)                    # per thread
+        local.renderer = _new_renderer(name)
+
+    def frame(i):
+        return local.renderer.render(scene_at(i), settings)
+
+    pool = ThreadPoolExecutor(workers, initializer=start, thread_name_prefix="render")
+    try:
+        pending = deque()
+        for i in range(1, count):
+            pending.append(pool.submit(frame, i))
+            if len(pending) > 2 * workers:
+                yield pending.popleft().result()
+        while pending:
+            yield pending.popleft().result()
+    finally:
+        pool.shutdown(cancel_futures=True)
 
 
 def project(points, settings: RenderSettings) -> np.ndarray:

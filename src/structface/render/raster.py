@@ -31,7 +31,7 @@ MATERIALS = np.array([
 MERGE_DEPTH = 0.002
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _accumulate_normals(v, t, out):
     for k in range(t.shape[0]):
         a, b, c = t[k, 0], t[k, 1], t[k, 2]
@@ -58,12 +58,13 @@ def vertex_normals(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
     return out
 
 
-@njit(cache=True, parallel=True)
-def _setup(sx, sy, depth, tris, cull, width, height, planes, bounds):
+@njit(cache=True, parallel=True, nogil=True)
+def _setup(sx, sy, depth, tris, cull, width, height, planes, edges, bounds):
     """Per triangle: three planes over the sample grid, P0 and P1 (the first two barycentrics
     over depth) and W (inverse depth), so that at a sample centre (cx, cy) the perspective-
-    correct barycentrics are P0/W, P1/W and 1 - both; and the sample rows and columns its box
-    covers (empty where it is culled, degenerate or reaches behind the camera)."""
+    correct barycentrics are P0/W, P1/W and 1 - both; where each edge crosses a row (``_edge``);
+    and the sample rows and columns its box covers (empty where it is culled, degenerate or
+    reaches behind the camera)."""
     for t in prange(tris.shape[0]):
         i0, i1, i2 = tris[t, 0], tris[t, 1], tris[t, 2]
         x0, x1, x2 = sx[i0], sx[i1], sx[i2]
@@ -82,6 +83,9 @@ def _setup(sx, sy, depth, tris, cull, width, height, planes, bounds):
         planes[t, 6] = a0 * (w0 - w2) + a1 * (w1 - w2)
         planes[t, 7] = b0 * (w0 - w2) + b1 * (w1 - w2)
         planes[t, 8] = c0 * (w0 - w2) + c1 * (w1 - w2) + w2
+        _edge(a0, b0, c0, edges, t, 0)
+        _edge(a1, b1, c1, edges, t, 1)
+        _edge(-a0 - a1, -b0 - b1, 1.0 - c0 - c1, edges, t, 2)
         # rows and columns whose sample centres (index + 0.5) can lie inside
         bounds[t, 0] = max(int(np.ceil(min(y0, min(y1, y2)) - 0.5)), 0)
         bounds[t, 1] = min(int(np.floor(max(y0, max(y1, y2)) - 0.5)), height - 1)
@@ -90,21 +94,20 @@ def _setup(sx, sy, depth, tris, cull, width, height, planes, bounds):
 
 
 @njit(cache=True, inline="always")
-def _span(a, b, c, cy, lo, hi):
-    """Narrow [lo, hi] to the columns where the plane a*cx + b*cy + c is not negative (with a
-    hair of slack: the exact test still decides each sample); hi < lo when none are."""
-    d = b * cy + c
+def _edge(a, b, c, edges, t, k):
+    """Edge k of triangle t, whose barycentric a*cx + b*cy + c must not be negative, as the
+    column index where it crosses row centre cy: alpha + beta*cy, a lower bound (kind 1) or an
+    upper one (kind -1); a row-parallel edge (kind 0) keeps its value c + b*cy instead."""
     if a > 1e-15:
-        lo = max(lo, -d / a - 0.5 - 1e-7)
+        edges[t, k, 0], edges[t, k, 1], edges[t, k, 2] = 1.0, -c / a - 0.5, -b / a
     elif a < -1e-15:
-        hi = min(hi, -d / a - 0.5 + 1e-7)
-    elif d < 0.0:
-        hi = lo - 1.0
-    return lo, hi
+        edges[t, k, 0], edges[t, k, 1], edges[t, k, 2] = -1.0, -c / a - 0.5, -b / a
+    else:
+        edges[t, k, 0], edges[t, k, 1], edges[t, k, 2] = 0.0, c, b
 
 
-@njit(cache=True, parallel=True)
-def _rasterise(planes, bounds, wbuf, tid):
+@njit(cache=True, parallel=True, nogil=True)
+def _rasterise(planes, edges, bounds, wbuf, tid):
     """The nearest triangle per sample, by inverse depth (the buffers are cleared here). Rows are
     split into bands, one per task: a band owns its rows, so no two tasks write one sample."""
     height, width = wbuf.shape
@@ -124,12 +127,17 @@ def _rasterise(planes, bounds, wbuf, tid):
             a0, b0, c0 = planes[t, 0], planes[t, 1], planes[t, 2]
             a1, b1, c1 = planes[t, 3], planes[t, 4], planes[t, 5]
             aw, bw, cw = planes[t, 6], planes[t, 7], planes[t, 8]
-            a2, b2, c2 = aw - a0 - a1, bw - b0 - b1, cw - c0 - c1
             for py in range(ymin, ymax + 1):
                 cy = py + 0.5
-                lo, hi = _span(a0, b0, c0, cy, float(bounds[t, 2]), float(bounds[t, 3]))
-                lo, hi = _span(a1, b1, c1, cy, lo, hi)
-                lo, hi = _span(a2, b2, c2, cy, lo, hi)
+                lo, hi = float(bounds[t, 2]), float(bounds[t, 3])
+                for k in range(3):          # a hair of slack: the exact test decides
+                    x = edges[t, k, 1] + edges[t, k, 2] * cy
+                    if edges[t, k, 0] > 0.0:
+                        lo = max(lo, x - 1e-7)
+                    elif edges[t, k, 0] < 0.0:
+                        hi = min(hi, x + 1e-7)
+                    elif x < 0.0:
+                        hi = lo - 1.0
                 if hi < lo:
                     continue
                 first = int(np.ceil(lo))
@@ -214,7 +222,7 @@ def _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, mater
             rgb[k, j] = (base[k, j] * light + sp + rim_light) * occlusion
 
 
-@njit(cache=True, parallel=True, fastmath=True)
+@njit(cache=True, parallel=True, fastmath=True, nogil=True)
 def _resolve(tid, wbuf, s, planes, tris, att, tri_material, materials, key, fill, rim,
              background, wavelength, merge, lut, image):
     """Each pixel from its s x s samples, shaded once where they all see one surface (one
@@ -235,11 +243,9 @@ def _resolve(tid, wbuf, s, planes, tris, att, tri_material, materials, key, fill
         job_pixel = np.empty(cap, dtype=np.int32)
         rgb, normal, view = np.empty((3, cap)), np.empty((3, cap)), np.empty((3, cap))
         base, extra = np.empty((3, cap)), np.empty((5, cap))
-        acc = np.zeros((width, 3))
-        lit = np.empty(width, dtype=np.int32)
+        uncovered = np.zeros(width)      # per pixel: the share of its samples that see nothing
         for y in range(chunk * rows_per_chunk, min(height, (chunk + 1) * rows_per_chunk)):
             n = 0
-            lit_count = 0
             for x in range(width):
                 first = tid[y * s, x * s]
                 same = True
@@ -251,9 +257,7 @@ def _resolve(tid, wbuf, s, planes, tris, att, tri_material, materials, key, fill
                     image[y, x, 0], image[y, x, 1], image[y, x, 2] = \
                         backdrop[0], backdrop[1], backdrop[2]
                     continue
-                lit[lit_count] = x
-                lit_count += 1
-                acc[x, 0] = acc[x, 1] = acc[x, 2] = 0.0
+                uncovered[x] = 0.0
                 if not same:
                     same = first >= 0
                     nearest, farthest = 0.0, np.inf
@@ -274,22 +278,25 @@ def _resolve(tid, wbuf, s, planes, tris, att, tri_material, materials, key, fill
                     for dx in range(s):
                         t = tid[y * s + dy, x * s + dx]
                         if t < 0:
-                            for k in range(3):
-                                acc[x, k] += background[k] * weight
+                            uncovered[x] += weight
                         else:
                             job_tri[n], job_x[n] = t, x * s + dx + 0.5
                             job_y[n], job_w[n], job_pixel[n] = y * s + dy + 0.5, weight, x
                             n += 1
             _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, materials,
                         key, fill, rim, wavelength, rgb, normal, view, base, extra)
-            for j in range(n):
-                x, w = job_pixel[j], job_w[j]
-                for k in range(3):
-                    acc[x, k] += w * rgb[k, j]
-            for i in range(lit_count):
-                x = lit[i]
-                for k in range(3):
-                    image[y, x, k] = lut[int(min(max(acc[x, k], 0.0), 1.0) * steps + 0.5)]
+            j = 0
+            while j < n:                   # a pixel's jobs are consecutive
+                x = job_pixel[j]
+                r = g = b = 0.0
+                while j < n and job_pixel[j] == x:
+                    w = job_w[j]
+                    r, g, b = r + w * rgb[0, j], g + w * rgb[1, j], b + w * rgb[2, j]
+                    j += 1
+                u = uncovered[x]
+                image[y, x, 0] = lut[int(min(max(r + u * background[0], 0.0), 1.0) * steps + 0.5)]
+                image[y, x, 1] = lut[int(min(max(g + u * background[1], 0.0), 1.0) * steps + 0.5)]
+                image[y, x, 2] = lut[int(min(max(b + u * background[2], 0.0), 1.0) * steps + 0.5)]
 
 
 def _srgb_table(size: int = 4096) -> np.ndarray:
@@ -319,11 +326,12 @@ class RasterRenderer(Renderer):
         sy = height / 2 - focal * local[:, 1] / safe
         cull = scene.cull if scene.cull is not None else np.zeros(len(tris), dtype=np.bool_)
         planes = np.empty((len(tris), 9))
+        edges = np.empty((len(tris), 3, 3))
         bounds = np.empty((len(tris), 4), dtype=np.int32)
         _setup(sx, sy, depth, tris, np.ascontiguousarray(cull, dtype=np.bool_), width, height,
-               planes, bounds)
+               planes, edges, bounds)
         wbuf, tid = self._buffers(height, width)
-        _rasterise(planes, bounds, wbuf, tid)
+        _rasterise(planes, edges, bounds, wbuf, tid)
         to_world = camera.rotation.T
         lights = [to_world @ (l / np.linalg.norm(l)) for l in (KEY, FILL, RIM)]
         image = np.empty((settings.height, settings.width, 3), dtype=np.uint8)

@@ -221,17 +221,14 @@ def create_app(*, output: Path | None = None):
                 write_glb(target, face.mesh.vertices, face.mesh.triangles, face.mesh.colors,
                           animation.vertices, animation.times)
             else:
-                from structface.animate.animation import frame_scene
+                from structface.animate.animation import rendered_frames
                 from structface.exchange.video import write_mp4
-                from structface.render import get_renderer
-                renderer = get_renderer()
                 settings = RenderSettings(width=512, height=512)
                 audio = body.get("audio")
                 audio_path = None
                 if isinstance(audio, str) and audio.startswith("/files/"):
                     audio_path = _inside(out_dir, audio[len("/files/"):])
-                write_mp4(target, (renderer.render(frame_scene(animation, i), settings)
-                                   for i in range(animation.frames)), (512, 512), 30.0,
+                write_mp4(target, rendered_frames(animation, settings), (512, 512), 30.0,
                           audio=audio_path)
         return {"url": f"/files/{name}"}
 
