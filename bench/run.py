@@ -18,7 +18,8 @@ Measured here:
            doubling of points above 5,000 (1.0 = exactly linear; 1.2 = 20% dearer per point).
   render   frames per second of the default renderer at 512x512 and 1024x1024, per face.
   say      wall time of `say` from text to a finished 512x512, 30 fps MP4 against the duration
-           of the speech, for a 10-second utterance (realtime_factor = audio_s / wall_s).
+           of the speech, for a 10-second utterance (realtime_factor = audio_s / wall_s): as a
+           command in a fresh process (`wall_s`), and in a warm process (`wall_s_in_process`).
   animate  per face: frames per second of a 3-second script turned into frames (keyframe solves,
            region dynamics, skin stretching, smoothing, in-betweening), without rendering; and
            of the whole MP4 at 512x512.
@@ -206,7 +207,12 @@ SAY_TEXT = ("Julia prefers popcorn, but her brother likes peanuts and pretzels. 
             "films on Friday evenings, and nobody ever agrees on the ending.")
 
 
-def bench_say(model, face_name="head-5000"):
+def bench_say(model, face_name="head-5000", repeats=3):
+    """`say` from text to a finished 512x512, 30 fps MP4: as a command (a fresh process: Python,
+    imports and compiled-kernel loading included) and in a warm process (as the studio or a
+    batch worker runs it), each the median of ``repeats`` runs."""
+    import os
+    import subprocess
     import tempfile
 
     from structface.cli import main as cli
@@ -214,14 +220,27 @@ def bench_say(model, face_name="head-5000"):
     with tempfile.TemporaryDirectory() as folder:
         out = Path(folder) / "say.mp4"
         script = Path(folder) / "say.json"
-        start = time.perf_counter()
-        code = cli(["say", SAY_TEXT, "-o", str(out), "--script-out", str(script), "--face",
-                    face_name, "--size", "512x512", "--fps", "30", "-q"])
-        wall = time.perf_counter() - start
-        if code != 0:
-            raise SystemExit("say failed")
+        args = ["say", SAY_TEXT, "-o", str(out), "--script-out", str(script), "--face",
+                face_name, "--size", "512x512", "--fps", "30", "-q"]
+        env = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parents[1] / "src"))
+        command, warm = [], []
+        for _ in range(repeats):
+            start = time.perf_counter()
+            done = subprocess.run([sys.executable, "-m", "structface", *args], env=env,
+                                  capture_output=True)
+            command.append(time.perf_counter() - start)
+            if done.returncode != 0:
+                raise SystemExit("say failed: " + done.stderr.decode(errors="replace"))
+            start = time.perf_counter()
+            if cli(args) != 0:
+                raise SystemExit("say failed")
+            warm.append(time.perf_counter() - start)
         audio = json.loads(script.read_text())["duration"]
-    return {"face": face_name, "audio_s": audio, "wall_s": wall, "realtime_factor": audio / wall}
+    wall, warm_wall = float(np.median(command)), float(np.median(warm))
+    return {"face": face_name, "audio_s": audio, "wall_s": wall, "realtime_factor": audio / wall,
+            "wall_s_min": min(command), "wall_s_max": max(command),
+            "wall_s_in_process": warm_wall, "realtime_factor_in_process": audio / warm_wall,
+            "wall_s_in_process_min": min(warm), "wall_s_in_process_max": max(warm)}
 
 
 BATCH_SPEC = """format: structface-batch/1
@@ -309,7 +328,9 @@ def main(argv=None):
         print(f"render {r['face']:<12} {r['size']}x{r['size']}: {r['fps']:6.1f} fps "
               f"({r['min_ms']:.1f}-{r['max_ms']:.1f} ms)")
     print(f"say {spoken['audio_s']:.1f} s of speech -> MP4 512x512 30 fps on {spoken['face']}: "
-          f"{spoken['wall_s']:.1f} s wall, {spoken['realtime_factor']:.2f}x real time")
+          f"{spoken['wall_s']:.2f} s as a command ({spoken['realtime_factor']:.2f}x real time), "
+          f"{spoken['wall_s_in_process']:.2f} s in a warm process "
+          f"({spoken['realtime_factor_in_process']:.2f}x)")
     for r in animation:
         print(f"animate {r['face']:<11} {r['frames']} frames: {r['frames_fps']:6.1f} frames/s "
               f"without rendering; MP4 512x512 {r['mp4_512_fps']:.1f} frames/s")

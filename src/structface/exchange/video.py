@@ -30,6 +30,7 @@ def write_mp4(path: Path, frames, size: tuple[int, int], fps: float, *,
     with atomic_path(path) as temp:
         writer = imageio_ffmpeg.write_frames(
             str(temp), size, fps=fps, quality=None, macro_block_size=1, codec="libx264",
+            ffmpeg_log_level="error",     # not "Guessed Channel Layout" for every mono WAV
             pix_fmt_out="yuv420p", audio_path=str(audio) if audio else None,
             audio_codec="aac" if audio else None,
             output_params=["-crf", str(CRF), "-preset", PRESET, "-movflags", "+faststart"]
