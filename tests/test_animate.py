@@ -274,3 +274,42 @@ def test_pchip_equals_scipy_and_never_overshoots(ys, gaps):
         low = np.minimum(values[i], values[i + 1]) - 1e-9
         high = np.maximum(values[i], values[i + 1]) + 1e-9
         assert np.all((ours[inside] >= low) & (ours[inside] <= high))
+
+
+def _follow_step_by_step(times, targets, rise_tau, fall_tau, step):
+    """The region dynamics written plainly: one first-order step at a time toward the linearly
+    interpolated keyframe targets, sampled when a keyframe time is reached."""
+    fine = np.arange(times[0], times[-1] + step / 2, step)
+    current, out, k = targets[0].copy(), [targets[0].copy()], 1
+    for t in fine[1:]:
+        goal = np.array([np.interp(t, times, targets[:, c]) for c in range(targets.shape[1])])
+        tau = np.where(np.abs(goal) > np.abs(current), rise_tau, fall_tau)
+        current = current + (goal - current) * (1.0 - np.exp(-step / tau))
+        while k < len(times) and t >= times[k] - 1e-9:
+            out.append(current.copy())
+            k += 1
+    while k < len(times):
+        out.append(current.copy())
+        k += 1
+    return np.array(out)
+
+
+def test_region_dynamics_follow_their_time_constants(model):
+    from structface.animate.timeline import DYNAMICS_STEP, LAGGED, apply_dynamics
+    names = model.regions.names
+    rng = np.random.default_rng(8)
+    times = np.concatenate([[0.0], np.sort(rng.uniform(0.05, 1.2, 12)), [1.3]])
+    arrays = {name: rng.normal(size=(len(times), len(names), 3)) for name in
+              ("displacement", "rotation", "translation", "own", "carried")}
+    arrays.update({name: rng.normal(size=(len(times), len(names))) for name in
+                   ("wrinkle", "line", "furrow", "wrinkle_angle", "line_angle")})
+    lagged = apply_dynamics(times, arrays, model, names)
+    contract = np.array([model.regions.regions[n].contract_ms for n in names]) / 1000
+    relax = np.array([model.regions.regions[n].relax_ms for n in names]) / 1000
+    for name in LAGGED:
+        width = int(np.prod(arrays[name].shape[2:]))
+        expected = _follow_step_by_step(times, arrays[name].reshape(len(times), -1),
+                                        np.repeat(contract, width), np.repeat(relax, width),
+                                        DYNAMICS_STEP)
+        assert np.allclose(lagged[name].reshape(len(times), -1), expected, atol=1e-12), name
+    assert lagged["own"] is arrays["own"]              # not lagged: passed through

@@ -69,3 +69,36 @@ def test_batch_skinning_into_a_reused_buffer(solver):
                           deform_batch(face, arrays, MODEL))
     with pytest.raises(ValueError, match="shape"):
         deform_batch(face, arrays, MODEL, out=np.empty((face.mesh.points, 2, 3)))
+
+
+def test_deform_sequence_equals_deform_frame_by_frame(solver):
+    """Grooves, wrinkles, shading and the head's pose included: the batch is ``deform`` for many
+    states at once, within rounding."""
+    from structface.geometry.face import deform, deform_sequence
+    from structface.geometry.faces import get_face
+    face, _ = get_face("head-1200", MODEL)
+    frames = [api._terms(text, MODEL) for text in ("0", "6+12E", "51C+61B+12C", "1+2+4",
+                                                     "9+10+17+54C", "26E+43E")]
+    arrays = solver.solve(solver.intensities(frames, MODEL.aus))
+    batch = deform_sequence(face, arrays, MODEL)
+    assert batch.vertices.shape == (len(frames), face.mesh.points, 3)
+    for f, state in enumerate(solver.states(arrays)):
+        one = deform(face, state, MODEL)
+        assert np.allclose(batch.vertices[f], one.vertices, atol=1e-9), f
+        for name in ("wrinkle", "wrinkle_angle", "shade"):
+            assert np.allclose(getattr(batch, name)[f], getattr(one, name), atol=1e-12), name
+    assert np.any(batch.shade[1] > 0) and np.any(batch.vertices[2] != batch.vertices[0])
+
+
+def test_lids_are_kept_outside_the_eyes_in_many_frames_at_once():
+    from structface.geometry.face import keep_lids_outside
+    from structface.geometry.faces import get_face
+    face, _ = get_face("head-1200", MODEL)
+    rng = np.random.default_rng(4)
+    frames = face.mesh.vertices + rng.normal(scale=1.5, size=(4, face.mesh.points, 3))
+    together = keep_lids_outside(face, frames)
+    for f in range(len(frames)):
+        assert np.array_equal(together[f], keep_lids_outside(face, frames[f]))
+    centre, radius, lids = face.eyes[0]
+    moved = np.abs(frames[:, lids] - face.mesh.vertices[lids]).max(axis=-1) > 0.05
+    assert np.all(np.linalg.norm(together[:, lids] - centre, axis=-1)[moved] >= radius)

@@ -98,3 +98,20 @@ def test_a_face_detector_finds_the_face(model, face30000, expr, view):
                 found.append((x, y, w, h))
     assert any(x <= inside[0] <= x + w and y <= inside[1] <= y + h
                for x, y, w, h in found), (view, expr, found, inside)
+
+
+def test_frame_parallel_rendering_gives_the_serial_frames_in_order(model, face1200):
+    from structface.render import get_renderer
+    from structface.render.base import Scene, render_sequence
+    settings = RenderSettings(width=96, height=96)
+    poses = [api.pose(expr, model=model, face=face1200)
+             for expr in ("0", "26E", "6+12E", "1+2+4E", "51C", "43E", "9+10", "20+25")]
+    scenes = [Scene(p.deformed.vertices, face1200.mesh.triangles, face1200.mesh.colors,
+                    face1200.mesh.material, p.deformed.wrinkle, p.deformed.wrinkle_angle,
+                    p.deformed.shade, face1200.mesh.cull_mask()) for p in poses]
+    together = list(render_sequence(lambda i: scenes[i], len(scenes), settings))
+    one_by_one = [get_renderer().render(scene, settings) for scene in scenes]
+    assert len(together) == len(scenes)
+    for a, b in zip(together, one_by_one):
+        assert np.array_equal(a, b)
+    assert len({a.tobytes() for a in together}) == len(scenes)
