@@ -75,6 +75,8 @@ def solve_keyframes(script: AUScript, model: Model, homes, pivots, *, step: floa
     arrays = solver.solve(np.minimum(intensity, 1.0))
     if dynamics:
         arrays = apply_dynamics(times, arrays, model, solver.names)
+    for array in arrays.values():
+        array.setflags(write=False)
     return Keyframes(times, tuple(solver.names), MappingProxyType(arrays))
 
 
