@@ -29,7 +29,7 @@ from numba import njit
 from structface.animate.script import AUScript
 from structface.animate.spline import pchip
 from structface.model.bundle import Model
-from structface.solve.ual import FaceState
+from structface.solve.ual import FaceState, frame_states
 
 KEY_STEP = 0.1              # seconds between regular keyframes
 DYNAMICS_STEP = 0.004       # seconds, the dynamics integration step
@@ -46,15 +46,7 @@ class Keyframes:
 
     @cached_property
     def states(self) -> tuple[FaceState, ...]:
-        return tuple(FaceState(self.names, **{key: _frozen(array[f])
-                                              for key, array in self.arrays.items()})
-                     for f in range(len(self.times)))
-
-
-def _frozen(array: np.ndarray) -> np.ndarray:
-    array = np.ascontiguousarray(array)
-    array.setflags(write=False)
-    return array
+        return tuple(frame_states(self.names, self.arrays))
 
 
 def keyframe_times(script: AUScript, step: float = KEY_STEP) -> np.ndarray:

@@ -21,7 +21,7 @@ from structface.model.directions import axis_limits, rotation_axis, rotation_lim
 from structface.model.facs import AUTerm
 from structface.model.macros import expand, reach, refusal
 from structface.solve.kernels import line_amounts, resolve_waves
-from structface.solve.ual import FaceState, macro_names, rigid_transform_batch
+from structface.solve.ual import FaceState, frame_states, macro_names, rigid_transform_batch
 
 
 @dataclass(frozen=True)
@@ -381,15 +381,7 @@ class BatchSolver:
         return carried, out.reshape(F, -1)
 
     def states(self, arrays: dict) -> list[FaceState]:
-        out = []
-        for f in range(arrays["displacement"].shape[0]):
-            values = {}
-            for key, array in arrays.items():
-                a = np.ascontiguousarray(array[f])
-                a.setflags(write=False)
-                values[key] = a
-            out.append(FaceState(self.names, **values))
-        return out
+        return frame_states(self.names, arrays)
 
 
 _SOLVERS: dict = {}

@@ -86,6 +86,19 @@ class FaceState:
         return self.names.index(name)
 
 
+def frame_states(names, arrays) -> list[FaceState]:
+    """One read-only FaceState per frame of (F, regions, ...) state arrays (``solve.batch``)."""
+    out = []
+    for f in range(np.shape(arrays["displacement"])[0]):
+        values = {}
+        for key, array in arrays.items():
+            a = np.ascontiguousarray(array[f])
+            a.setflags(write=False)
+            values[key] = a
+        out.append(FaceState(tuple(names), **values))
+    return out
+
+
 def _frozen(array: np.ndarray) -> np.ndarray:
     array = np.ascontiguousarray(array, dtype=float)
     array.setflags(write=False)
