@@ -15,7 +15,7 @@ import numpy as np
 from structface.geometry.binding import MeshBinding, bind_mesh
 from structface.geometry.mesh import Mesh
 from structface.model.bundle import Model
-from structface.geometry.kernels import cut_grooves, deform_frames, pose_points
+from structface.geometry.kernels import cut_grooves, deform_frames, pose_points, vertex_normals
 from structface.solve.ual import FaceState, rigid_affine_batch, rigid_transform
 
 EYE_CLEARANCE = 0.35
@@ -110,7 +110,6 @@ def deform(face: Face, state: FaceState, model: Model) -> Deformed:
                           for r in model.regions.regions.values()])[binding.furrow_region]
     shade = np.clip(np.where(groove > 0, groove / max_depth, 0.0), 0.0, 1.0) * 0.8
     if np.any(groove != 0):
-        from structface.render.raster import vertex_normals
         normals = vertex_normals(moved, face.mesh.triangles)
         moved -= normals * (0.6 * groove)[:, None]
     moved = head_pose(moved, binding.labels, state, model, face.pivots)

@@ -1,5 +1,6 @@
 """The compiled per-frame deformation of ``face.deform_batch``: skin stretching, rigid figures,
-lids kept outside the eyes and the head's pose, one pass over the points per frame."""
+lids kept outside the eyes and the head's pose, one pass over the points per frame; furrow grooves
+cut along area-weighted vertex normals (which the renderer shades with too)."""
 
 from __future__ import annotations
 
@@ -95,29 +96,45 @@ def cut_grooves(out, triangles, groove, scale):
     """Sink each point of point-major frames ``out`` (n, 3F) along its area-weighted unit
     normal by ``scale`` x ``groove`` (F, n) mm, in the frames that have a groove."""
     points = out.shape[0]
+    frame = np.empty((points, 3))
     normal = np.empty((points, 3))
     for f in range(groove.shape[0]):
         if not np.any(groove[f] != 0.0):
             continue
         j = 3 * f
+        for i in range(points):
+            frame[i, 0], frame[i, 1], frame[i, 2] = out[i, j], out[i, j + 1], out[i, j + 2]
         normal[:] = 0.0
-        for k in range(triangles.shape[0]):
-            a, b, c = triangles[k, 0], triangles[k, 1], triangles[k, 2]
-            ux, uy, uz = out[b, j] - out[a, j], out[b, j + 1] - out[a, j + 1], \
-                out[b, j + 2] - out[a, j + 2]
-            wx, wy, wz = out[c, j] - out[a, j], out[c, j + 1] - out[a, j + 1], \
-                out[c, j + 2] - out[a, j + 2]
-            nx, ny, nz = uy * wz - uz * wy, uz * wx - ux * wz, ux * wy - uy * wx
-            for i in (a, b, c):
-                normal[i, 0] += nx
-                normal[i, 1] += ny
-                normal[i, 2] += nz
+        _accumulate_normals(frame, triangles, normal)
         for i in range(points):
             depth = scale * groove[f, i]
-            if depth == 0.0:
-                continue
-            length = np.sqrt(normal[i, 0] ** 2 + normal[i, 1] ** 2 + normal[i, 2] ** 2)
-            if length > 0:
-                out[i, j] -= normal[i, 0] / length * depth
-                out[i, j + 1] -= normal[i, 1] / length * depth
-                out[i, j + 2] -= normal[i, 2] / length * depth
+            if depth != 0.0:
+                for a in range(3):
+                    out[i, j + a] -= normal[i, a] * depth
+
+
+@njit(cache=True, nogil=True)
+def _accumulate_normals(v, t, out):
+    for k in range(t.shape[0]):
+        a, b, c = t[k, 0], t[k, 1], t[k, 2]
+        ux, uy, uz = v[b, 0] - v[a, 0], v[b, 1] - v[a, 1], v[b, 2] - v[a, 2]
+        wx, wy, wz = v[c, 0] - v[a, 0], v[c, 1] - v[a, 1], v[c, 2] - v[a, 2]
+        nx, ny, nz = uy * wz - uz * wy, uz * wx - ux * wz, ux * wy - uy * wx
+        for i in (a, b, c):
+            out[i, 0] += nx
+            out[i, 1] += ny
+            out[i, 2] += nz
+    for i in range(out.shape[0]):
+        length = np.sqrt(out[i, 0] ** 2 + out[i, 1] ** 2 + out[i, 2] ** 2)
+        if length > 0:
+            out[i, 0] /= length
+            out[i, 1] /= length
+            out[i, 2] /= length
+
+
+def vertex_normals(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """Area-weighted vertex normals (n, 3), unit length."""
+    out = np.zeros((len(vertices), 3))
+    _accumulate_normals(np.ascontiguousarray(vertices, dtype=np.float64),
+                        np.ascontiguousarray(triangles, dtype=np.int64), out)
+    return out

@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
+from structface.geometry.kernels import vertex_normals
 from structface.render.base import Renderer, RenderSettings, Scene, view_camera
 
 # lights in camera space (x right, y up, z toward the viewer): key from upper left, fill from
@@ -29,33 +30,6 @@ MATERIALS = np.array([
 # neighbouring samples whose inverse depths differ by less than this fraction (about 1.4 mm at
 # the standard camera distance) and that share a material belong to one smooth surface
 MERGE_DEPTH = 0.002
-
-
-@njit(cache=True, nogil=True)
-def _accumulate_normals(v, t, out):
-    for k in range(t.shape[0]):
-        a, b, c = t[k, 0], t[k, 1], t[k, 2]
-        ux, uy, uz = v[b, 0] - v[a, 0], v[b, 1] - v[a, 1], v[b, 2] - v[a, 2]
-        wx, wy, wz = v[c, 0] - v[a, 0], v[c, 1] - v[a, 1], v[c, 2] - v[a, 2]
-        nx, ny, nz = uy * wz - uz * wy, uz * wx - ux * wz, ux * wy - uy * wx
-        for i in (a, b, c):
-            out[i, 0] += nx
-            out[i, 1] += ny
-            out[i, 2] += nz
-    for i in range(out.shape[0]):
-        length = np.sqrt(out[i, 0] ** 2 + out[i, 1] ** 2 + out[i, 2] ** 2)
-        if length > 0:
-            out[i, 0] /= length
-            out[i, 1] /= length
-            out[i, 2] /= length
-
-
-def vertex_normals(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
-    """Area-weighted vertex normals (n, 3), unit length."""
-    out = np.zeros((len(vertices), 3))
-    _accumulate_normals(np.ascontiguousarray(vertices, dtype=np.float64),
-                        np.ascontiguousarray(triangles, dtype=np.int64), out)
-    return out
 
 
 @njit(cache=True, parallel=True, nogil=True)
