@@ -229,9 +229,7 @@ def deform_batch(face: Face, arrays: dict, model: Model, out: np.ndarray | None 
             model.regions.regions[names[r]], face.pivots[names[r]], rotation[:, r],
             translation[:, r])
     moving = rotation[:, ids].any(axis=2) | translation[:, ids].any(axis=2)
-    head = _head(face, arrays, model, plan)
-    if not pose:
-        head = head[:3] + (np.zeros(frames, dtype=bool),)
+    head = _head(face, arrays, model, plan) if pose else _still(plan, frames)
     if out is None:
         out = np.empty((face.mesh.points, frames, 3))
     elif out.shape != (face.mesh.points, frames, 3) or out.dtype != float \
@@ -248,13 +246,17 @@ def _head(face: Face, arrays: dict, model: Model, plan: _BatchPlan) -> tuple:
     """(class per point, matrices (F, 2, 3, 3), offsets (F, 2, 3), moving (F,)): the head's pose
     per frame, in full and the neck's share, as the kernels take it."""
     names = model.regions.names
-    frames = np.shape(arrays["rotation"])[0]
     if HEAD_FIGURE not in names:
-        return (plan.head_class, np.zeros((frames, 2, 3, 3)), np.zeros((frames, 2, 3)),
-                np.zeros(frames, dtype=bool))
+        return _still(plan, np.shape(arrays["rotation"])[0])
     k = names.index(HEAD_FIGURE)
     return (plan.head_class,) + _head_moves(model, face.pivots[HEAD_FIGURE],
                                             arrays["rotation"][:, k], arrays["translation"][:, k])
+
+
+def _still(plan: _BatchPlan, frames: int) -> tuple:
+    """The head's pose in ``_head``'s form for frames where it does not move."""
+    return (plan.head_class, np.zeros((frames, 2, 3, 3)), np.zeros((frames, 2, 3)),
+            np.zeros(frames, dtype=bool))
 
 
 def deform_sequence(face: Face, arrays: dict, model: Model) -> Deformed:
