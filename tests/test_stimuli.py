@@ -140,6 +140,8 @@ def test_batch_on_the_command_line(spec, tmp_path, capsys):
     (("steps: 2", "steps: 0"), "1 to 1000 steps"),
     (("faces: [head-400]", "faces: [head-4]"), "unknown face"),
     (("seed: 11", "seed: -1"), "seed must be"),
+    (("sizes: [48x48]\nformats: [png, obj, json]", "sizes: [48x47]\nformats: [png, mp4]"),
+     "an MP4 needs an even width and height"),
 ])
 def test_bad_specs_are_refused_before_any_work(tmp_path, capsys, change, message):
     (tmp_path / "blink.json").write_text(json.dumps(BLINK))

@@ -82,6 +82,11 @@ def _size(text: str) -> tuple[int, int]:
     return width, height
 
 
+def _check_video_size(settings) -> None:
+    from structface.exchange.video import check_size
+    check_size(settings.width, settings.height)
+
+
 def _background(text: str) -> tuple[float, float, float]:
     value = text.strip().lstrip("#")
     if len(value) != 6 or any(c not in "0123456789abcdefABCDEF" for c in value):
@@ -282,6 +287,8 @@ def animate(
         width, height = _size(size)
         settings = RenderSettings(width=width, height=height, view=view,
                                   background=_background(background)).checked()
+        if output.suffix.lower() == ".mp4":
+            _check_video_size(settings)
     model = _model(regions, actions, descriptions, aus, landmarks)
     the_script = load_script(script, model.aus)
     suffix = output.suffix.lower()
@@ -420,6 +427,7 @@ def say(
         width, height = _size(size)
         settings = RenderSettings(width=width, height=height, view=view,
                                   background=_background(background)).checked()
+        _check_video_size(settings)
     model = _model(None, None, None, None, None)
     utterance, script = run_say(text=text, audio=audio, textgrid=textgrid, transcript=transcript,
                                 emotion=emotion, rate=rate, seed=seed,
@@ -582,4 +590,9 @@ def entry() -> None:
     signal.signal(signal.SIGTERM, stop)
     if hasattr(signal, "SIGHUP"):
         signal.signal(signal.SIGHUP, stop)
-    sys.exit(main())
+    code = main()
+    # the interpreter's last collections walk every object numba made (0.1-0.2 s here);
+    # nothing needs finalising then, so spare them
+    import gc
+    gc.freeze()
+    sys.exit(code)

@@ -5,16 +5,28 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from numba import njit
 
 from structface.errors import StructfaceError
 from structface.exchange.atomic import atomic_path
 
-
-# x264's constant rate factor and speed preset: CRF 10 is near-transparent for rendered faces
-# (43.2 dB PSNR against the frames, the yuv420p ceiling being 43.9 dB); "veryfast" encodes a
-# 512x512 sequence in half the CPU time of the default "medium" at the same size, 0.2 dB lower.
+# x264's constant rate factor, speed preset and motion search. CRF 10 is near-transparent for
+# rendered faces. On a 9-s, 512x512 `say` sequence (2-core machine), against the frames:
+# preset medium 2.75 s of CPU, 959 KB, 43.43 dB PSNR; veryfast 1.15 s, 927 KB, 43.22 dB; with
+# our own 4:2:0 conversion below instead of ffmpeg's, and the cheapest motion search (diamond,
+# subpixel level 1, intra-only 8x8/4x4 partitions) but the lookahead and macroblock tree kept:
+# 0.60 s, 1.11 MB, 43.50 dB ("superfast", which drops the tree, is 2.8 MB at the same CRF).
 CRF = 10
 PRESET = "veryfast"
+X264_PARAMS = "me=dia:subme=1:partitions=i8x8,i4x4"
+# ffmpeg's AAC "fast" coder: 9 s of speech in 0.07 s of CPU instead of the default two-loop
+# search's 0.27 s, and no worse for speech (33.7 dB SNR against the WAV, against 25.2)
+
+
+def check_size(width: int, height: int) -> None:
+    """H.264 in 4:2:0 (what players accept) has chroma at half resolution: even sizes only."""
+    if width % 2 or height % 2:
+        raise StructfaceError("an MP4 needs an even width and height", value=f"{width}x{height}")
 
 
 def write_mp4(path: Path, frames, size: tuple[int, int], fps: float, *,
@@ -24,25 +36,74 @@ def write_mp4(path: Path, frames, size: tuple[int, int], fps: float, *,
     import imageio_ffmpeg
 
     path = Path(path)
+    width, height = size
+    check_size(width, height)
     if audio is not None and not Path(audio).is_file():
         raise StructfaceError("audio file not found", source=str(audio))
+    planes = np.empty(width * height * 3 // 2, dtype=np.uint8)
     count = 0
     with atomic_path(path) as temp:
         writer = imageio_ffmpeg.write_frames(
             str(temp), size, fps=fps, quality=None, macro_block_size=1, codec="libx264",
             ffmpeg_log_level="error",     # not "Guessed Channel Layout" for every mono WAV
-            pix_fmt_out="yuv420p", audio_path=str(audio) if audio else None,
-            audio_codec="aac" if audio else None,
-            output_params=["-crf", str(CRF), "-preset", PRESET, "-movflags", "+faststart"]
-            + (["-shortest"] if audio else []))
+            pix_fmt_in="yuv420p", pix_fmt_out="yuv420p",
+            audio_path=str(audio) if audio else None, audio_codec="aac" if audio else None,
+            output_params=["-crf", str(CRF), "-preset", PRESET, "-x264-params", X264_PARAMS,
+                           "-colorspace", "smpte170m", "-color_range", "tv",
+                           "-movflags", "+faststart"]
+            + (["-aac_coder", "fast", "-shortest"] if audio else []))
         writer.send(None)
         try:
             for frame in frames:
-                writer.send(np.ascontiguousarray(frame, dtype=np.uint8))
+                frame = np.asarray(frame)
+                if frame.shape != (height, width, 3) or frame.dtype != np.uint8:
+                    raise ValueError(f"frame {count} is {frame.shape} {frame.dtype}, "
+                                     f"not ({height}, {width}, 3) uint8")
+                _yuv420(frame, planes)
+                writer.send(planes)       # written before send returns: the buffer is reused
                 count += 1
         finally:
             writer.close()
     return count
+
+
+# BT.601, limited range, in 16.16 fixed point over 0-255 inputs: luma, then Cb and Cr (whose
+# inputs are the sums of four pixels, hence the further division by 4)
+_Y = tuple(np.int32(round(c / 255 * 65536)) for c in (65.481, 128.553, 24.966))
+_CB = tuple(np.int32(round(c / 255 * 16384)) for c in (-37.797, -74.203, 112.0))
+_CR = tuple(np.int32(round(c / 255 * 16384)) for c in (112.0, -93.786, -18.214))
+_LUMA_OFFSET, _CHROMA_OFFSET = np.int32((16 << 16) + (1 << 15)), np.int32((128 << 16) + (1 << 15))
+
+
+@njit(cache=True, nogil=True)
+def _yuv420(image, out):
+    """sRGB (h, w, 3) uint8 to planar Y'CbCr 4:2:0 in ``out`` (Y, then Cb, then Cr): ITU-R
+    BT.601 coefficients, limited range (16-235 luma, 16-240 chroma), each chroma sample from
+    the mean of its 2x2 pixels. Doing it here rather than in ffmpeg is cheaper and closer
+    (0.3 dB PSNR) than swscale's default conversion."""
+    height, width = image.shape[0], image.shape[1]
+    half = width // 2
+    pixels = image.reshape(-1)
+    cb_at = height * width
+    cr_at = cb_at + (height // 2) * half
+    for i in range(height * width):
+        r, g, b = np.int32(pixels[3 * i]), np.int32(pixels[3 * i + 1]), np.int32(pixels[3 * i + 2])
+        out[i] = np.uint8((_LUMA_OFFSET + _Y[0] * r + _Y[1] * g + _Y[2] * b) >> 16)
+    for cy in range(height // 2):
+        for cx in range(half):
+            i = 6 * (cy * width + cx)              # pixel (2cx, 2cy) and the one below it
+            j = i + 3 * width
+            r = np.int32(pixels[i]) + np.int32(pixels[i + 3]) + np.int32(pixels[j]) + \
+                np.int32(pixels[j + 3])
+            g = np.int32(pixels[i + 1]) + np.int32(pixels[i + 4]) + np.int32(pixels[j + 1]) + \
+                np.int32(pixels[j + 4])
+            b = np.int32(pixels[i + 2]) + np.int32(pixels[i + 5]) + np.int32(pixels[j + 2]) + \
+                np.int32(pixels[j + 5])
+            c = cy * half + cx
+            out[cb_at + c] = np.uint8((_CHROMA_OFFSET + _CB[0] * r + _CB[1] * g + _CB[2] * b)
+                                      >> 16)
+            out[cr_at + c] = np.uint8((_CHROMA_OFFSET + _CR[0] * r + _CR[1] * g + _CR[2] * b)
+                                      >> 16)
 
 
 def probe(path: Path) -> dict:
