@@ -17,7 +17,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.sparse.csgraph import dijkstra
 
 from structface.geometry.mesh import Mesh
 from structface.geometry.skin import skin_neighbours
@@ -122,6 +121,8 @@ def region_labels(mesh: Mesh, regions: RegionDB, landmark_positions, homes) -> n
     keep = free[edges[:, 0]] & free[edges[:, 1]]
     e = edges[keep]
     length = np.linalg.norm(v[e[:, 0]] - v[e[:, 1]], axis=1) + 1e-9
+    from scipy.sparse.csgraph import dijkstra    # only when a face is bound, not when it loads
+
     graph = sp.coo_matrix((length, (e[:, 0], e[:, 1])), shape=(mesh.points, mesh.points)).tocsr()
     dist, _, sources = dijkstra(graph, directed=False, indices=np.array(seeds), min_only=True,
                                 return_predecessors=True)

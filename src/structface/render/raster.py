@@ -81,9 +81,11 @@ def _edge(a, b, c, edges, t, k):
 
 
 @njit(cache=True, parallel=True, nogil=True)
-def _rasterise(planes, edges, bounds, wbuf, tid):
-    """The nearest triangle per sample, by inverse depth (the buffers are cleared here). Rows are
-    split into bands, one per task: a band owns its rows, so no two tasks write one sample."""
+def _rasterise(planes, edges, bounds, wbuf, tid, spans):
+    """The nearest triangle per sample, by inverse depth. ``spans`` holds, per sample row, the
+    columns the last frame may have written (lo > hi: none): only those are cleared, and the
+    row's new span is kept for the resolve pass and the next frame. Rows are split into
+    bands, one per task: a band owns its rows, so no two tasks write one sample."""
     height, width = wbuf.shape
     bands = 16
     rows_per_band = (height + bands - 1) // bands
@@ -91,20 +93,19 @@ def _rasterise(planes, edges, bounds, wbuf, tid):
         band_lo = band * rows_per_band
         band_hi = min(height - 1, band_lo + rows_per_band - 1)
         for py in range(band_lo, band_hi + 1):
-            for px in range(width):
+            for px in range(spans[py, 0], spans[py, 1] + 1):
                 wbuf[py, px] = 0.0
                 tid[py, px] = -1
+            spans[py, 0], spans[py, 1] = width, -1
         for t in range(planes.shape[0]):
             ymin, ymax = max(bounds[t, 0], band_lo), min(bounds[t, 1], band_hi)
             if ymin > ymax:
                 continue
-            a0, b0, c0 = planes[t, 0], planes[t, 1], planes[t, 2]
-            a1, b1, c1 = planes[t, 3], planes[t, 4], planes[t, 5]
             aw, bw, cw = planes[t, 6], planes[t, 7], planes[t, 8]
             for py in range(ymin, ymax + 1):
                 cy = py + 0.5
                 lo, hi = float(bounds[t, 2]), float(bounds[t, 3])
-                for k in range(3):          # a hair of slack: the exact test decides
+                for k in range(3):
                     x = edges[t, k, 1] + edges[t, k, 2] * cy
                     if edges[t, k, 0] > 0.0:
                         lo = max(lo, x - 1e-7)
@@ -114,15 +115,17 @@ def _rasterise(planes, edges, bounds, wbuf, tid):
                         hi = lo - 1.0
                 if hi < lo:
                     continue
-                first = int(np.ceil(lo))
-                cx = first + 0.5
-                p0, p1, w = a0 * cx + b0 * cy + c0, a1 * cx + b1 * cy + c1, aw * cx + bw * cy + cw
-                for px in range(first, int(np.floor(hi)) + 1):
-                    if p0 >= 0.0 and p1 >= 0.0 and w - p0 - p1 >= 0.0 and w > wbuf[py, px]:
+                # the span is the inside test itself, with a hair of slack so that neighbours
+                # overlap rather than leave a crack; the depth test settles the overlap
+                first, last = int(np.ceil(lo)), int(np.floor(hi))
+                if first > last:
+                    continue
+                spans[py, 0], spans[py, 1] = min(spans[py, 0], first), max(spans[py, 1], last)
+                w = aw * (first + 0.5) + bw * cy + cw
+                for px in range(first, last + 1):
+                    if w > wbuf[py, px]:
                         wbuf[py, px] = w
                         tid[py, px] = t
-                    p0 += a0
-                    p1 += a1
                     w += aw
 
 
@@ -148,8 +151,9 @@ def _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, mater
             normal[k, j] = a * att[i0, NORMAL + k] + b * att[i1, NORMAL + k] + c * att[i2, NORMAL + k]
             view[k, j] = a * att[i0, VIEW + k] + b * att[i1, VIEW + k] + c * att[i2, VIEW + k]
             base[k, j] = a * att[i0, COLOUR + k] + b * att[i1, COLOUR + k] + c * att[i2, COLOUR + k]
-        for k in range(5):          # wrinkle, shade, angle, x, y
+        for k in range(2):          # wrinkle, shade
             extra[k, j] = a * att[i0, WRINKLE + k] + b * att[i1, WRINKLE + k] + c * att[i2, WRINKLE + k]
+        extra[2, j], extra[3, j] = a, b     # for the wrinkles' angle and position, if any
     for j in range(n):              # unit normals, turned toward the viewer
         nx, ny, nz = normal[0, j], normal[1, j], normal[2, j]
         q = 1.0 / np.sqrt(max(nx * nx + ny * ny + nz * nz, 1e-30))
@@ -160,14 +164,20 @@ def _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, mater
         strength = extra[0, j]
         if strength <= 1e-3:
             continue
+        t = job_tri[j]
+        i0, i1, i2 = tris[t, 0], tris[t, 1], tris[t, 2]
+        a, b = extra[2, j], extra[3, j]
+        c = 1.0 - a - b
+        angle = np.radians(a * att[i0, ANGLE] + b * att[i1, ANGLE] + c * att[i2, ANGLE])
+        px = a * att[i0, POSITION] + b * att[i1, POSITION] + c * att[i2, POSITION]
+        py = a * att[i0, POSITION + 1] + b * att[i1, POSITION + 1] + c * att[i2, POSITION + 1]
         nx, ny, nz = normal[0, j], normal[1, j], normal[2, j]
-        angle = np.radians(extra[2, j])
         qx, qy = -np.sin(angle), np.cos(angle)
         d = qx * nx + qy * ny
         tx, ty, tz = qx - d * nx, qy - d * ny, -d * nz
         tl = np.sqrt(tx * tx + ty * ty + tz * tz)
         if tl > 1e-6:
-            phase = 2.0 * np.pi * (extra[3, j] * qx + extra[4, j] * qy) / wavelength
+            phase = 2.0 * np.pi * (px * qx + py * qy) / wavelength
             k = 0.32 * strength * np.sin(phase) / tl
             nx, ny, nz = nx + k * tx, ny + k * ty, nz + k * tz
             nl = np.sqrt(nx * nx + ny * ny + nz * nz)
@@ -197,11 +207,12 @@ def _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, mater
 
 
 @njit(cache=True, parallel=True, fastmath=True, nogil=True)
-def _resolve(tid, wbuf, s, planes, tris, att, tri_material, materials, key, fill, rim,
+def _resolve(tid, wbuf, spans, s, planes, tris, att, tri_material, materials, key, fill, rim,
              background, wavelength, merge, lut, image):
     """Each pixel from its s x s samples, shaded once where they all see one surface (one
     triangle, or neighbouring triangles of one material at nearly one depth, whose shading is
-    continuous), per sample on silhouettes and where surfaces overlap; sRGB by lookup table."""
+    continuous), per sample on silhouettes and where surfaces overlap; sRGB by lookup table.
+    Pixels outside their sample rows' spans are background."""
     height, width = image.shape[0], image.shape[1]
     weight = 1.0 / (s * s)
     steps = lut.shape[0] - 1
@@ -220,7 +231,15 @@ def _resolve(tid, wbuf, s, planes, tris, att, tri_material, materials, key, fill
         uncovered = np.zeros(width)      # per pixel: the share of its samples that see nothing
         for y in range(chunk * rows_per_chunk, min(height, (chunk + 1) * rows_per_chunk)):
             n = 0
+            lo, hi = spans[y * s, 0], spans[y * s, 1]
+            for dy in range(1, s):
+                lo, hi = min(lo, spans[y * s + dy, 0]), max(hi, spans[y * s + dy, 1])
+            lo, hi = lo // s, hi // s
             for x in range(width):
+                if x < lo or x > hi:
+                    image[y, x, 0], image[y, x, 1], image[y, x, 2] = \
+                        backdrop[0], backdrop[1], backdrop[2]
+                    continue
                 first = tid[y * s, x * s]
                 same = True
                 for dy in range(s):
@@ -304,25 +323,27 @@ class RasterRenderer(Renderer):
         bounds = np.empty((len(tris), 4), dtype=np.int32)
         _setup(sx, sy, depth, tris, np.ascontiguousarray(cull, dtype=np.bool_), width, height,
                planes, edges, bounds)
-        wbuf, tid = self._buffers(height, width)
-        _rasterise(planes, edges, bounds, wbuf, tid)
+        wbuf, tid, spans = self._buffers(height, width)
+        _rasterise(planes, edges, bounds, wbuf, tid, spans)
         to_world = camera.rotation.T
         lights = [to_world @ (l / np.linalg.norm(l)) for l in (KEY, FILL, RIM)]
         image = np.empty((settings.height, settings.width, 3), dtype=np.uint8)
         material = np.asarray(scene.material, dtype=np.int32)
-        _resolve(tid, wbuf, s, planes, tris, _attributes(scene, verts, tris, camera.position),
+        _resolve(tid, wbuf, spans, s, planes, tris, _attributes(scene, verts, tris, camera.position),
                  np.ascontiguousarray(material[tris[:, 0]]), MATERIALS, *lights,
                  _linear(np.array(settings.background, dtype=np.float64)),
                  float(settings.wrinkle_wavelength_mm), MERGE_DEPTH, SRGB, image)
         return image
 
     def _buffers(self, height: int, width: int):
-        """Inverse-depth and triangle buffers, reused between frames of one size (the
-        rasteriser clears them)."""
+        """Inverse-depth and triangle buffers and their rows' written spans, reused between
+        frames of one size (the rasteriser clears what it wrote)."""
         cached = getattr(self, "_cache", None)
         if cached is None or cached[0].shape != (height, width):
+            spans = np.empty((height, 2), dtype=np.int64)
+            spans[:, 0], spans[:, 1] = 0, width - 1           # all of it, the first time
             cached = (np.empty((height, width), dtype=np.float32),
-                      np.empty((height, width), dtype=np.int32))
+                      np.empty((height, width), dtype=np.int32), spans)
             self._cache = cached
         return cached
 
