@@ -105,7 +105,7 @@ def cut_grooves(out, triangles, groove, scale):
         for i in range(points):
             frame[i, 0], frame[i, 1], frame[i, 2] = out[i, j], out[i, j + 1], out[i, j + 2]
         normal[:] = 0.0
-        _accumulate_normals(frame, triangles, normal)
+        accumulate_normals(frame, triangles, normal)
         for i in range(points):
             depth = scale * groove[f, i]
             if depth != 0.0:
@@ -114,7 +114,9 @@ def cut_grooves(out, triangles, groove, scale):
 
 
 @njit(cache=True, nogil=True)
-def _accumulate_normals(v, t, out):
+def accumulate_normals(v, t, out):
+    """Adds each triangle's area-weighted normal to its corners' rows of ``out`` (n, 3), then
+    makes the rows unit length."""
     for k in range(t.shape[0]):
         a, b, c = t[k, 0], t[k, 1], t[k, 2]
         ux, uy, uz = v[b, 0] - v[a, 0], v[b, 1] - v[a, 1], v[b, 2] - v[a, 2]
@@ -135,6 +137,6 @@ def _accumulate_normals(v, t, out):
 def vertex_normals(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
     """Area-weighted vertex normals (n, 3), unit length."""
     out = np.zeros((len(vertices), 3))
-    _accumulate_normals(np.ascontiguousarray(vertices, dtype=np.float64),
+    accumulate_normals(np.ascontiguousarray(vertices, dtype=np.float64),
                         np.ascontiguousarray(triangles, dtype=np.int64), out)
     return out

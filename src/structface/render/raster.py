@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from structface.geometry.kernels import vertex_normals
+from structface.geometry.kernels import accumulate_normals
 from structface.render.base import Renderer, RenderSettings, Scene, view_camera
 
 # lights in camera space (x right, y up, z toward the viewer): key from upper left, fill from
@@ -241,11 +241,15 @@ def _resolve(tid, wbuf, spans, s, planes, tris, att, tri_material, materials, ke
                         backdrop[0], backdrop[1], backdrop[2]
                     continue
                 first = tid[y * s, x * s]
-                same = True
-                for dy in range(s):
-                    for dx in range(s):
-                        if tid[y * s + dy, x * s + dx] != first:
-                            same = False
+                if s == 2:              # the default, unrolled: 0.4 ms of 11 a frame
+                    same = (tid[y * 2, x * 2 + 1] == first) & (tid[y * 2 + 1, x * 2] == first) & \
+                        (tid[y * 2 + 1, x * 2 + 1] == first)
+                else:
+                    same = True
+                    for dy in range(s):
+                        for dx in range(s):
+                            if tid[y * s + dy, x * s + dx] != first:
+                                same = False
                 if same and first < 0:
                     image[y, x, 0], image[y, x, 1], image[y, x, 2] = \
                         backdrop[0], backdrop[1], backdrop[2]
@@ -351,16 +355,25 @@ class RasterRenderer(Renderer):
 def _attributes(scene: Scene, verts: np.ndarray, tris: np.ndarray, eye: np.ndarray) -> np.ndarray:
     """(n, ATTRIBUTES) per-vertex inputs of the shading pass, one row per vertex: unit normal,
     unit direction to the camera, colour, wrinkle strength, darkening, wrinkle angle, position."""
-    att = np.zeros((len(verts), ATTRIBUTES))
-    att[:, NORMAL:NORMAL + 3] = vertex_normals(verts, tris)
-    to_eye = eye - verts
-    att[:, VIEW:VIEW + 3] = to_eye / np.linalg.norm(to_eye, axis=1, keepdims=True)
-    att[:, COLOUR:COLOUR + 3] = scene.colors
-    att[:, WRINKLE] = scene.wrinkle
-    att[:, SHADE] = scene.shade
-    att[:, ANGLE] = scene.wrinkle_angle
-    att[:, POSITION:POSITION + 3] = verts
+    att = np.empty((len(verts), ATTRIBUTES))
+    as_float = lambda a: np.ascontiguousarray(a, dtype=np.float64)
+    _fill_attributes(verts, tris, as_float(eye), as_float(scene.colors), as_float(scene.wrinkle),
+                     as_float(scene.shade), as_float(scene.wrinkle_angle), att)
     return att
+
+
+@njit(cache=True, nogil=True)
+def _fill_attributes(verts, tris, eye, colors, wrinkle, shade, angle, att):
+    att[:, :] = 0.0
+    accumulate_normals(verts, tris, att[:, NORMAL:NORMAL + 3])
+    for i in range(verts.shape[0]):
+        dx, dy, dz = eye[0] - verts[i, 0], eye[1] - verts[i, 1], eye[2] - verts[i, 2]
+        q = 1.0 / np.sqrt(max(dx * dx + dy * dy + dz * dz, 1e-30))
+        att[i, VIEW], att[i, VIEW + 1], att[i, VIEW + 2] = dx * q, dy * q, dz * q
+        for k in range(3):
+            att[i, COLOUR + k] = colors[i, k]
+            att[i, POSITION + k] = verts[i, k]
+        att[i, WRINKLE], att[i, SHADE], att[i, ANGLE] = wrinkle[i], shade[i], angle[i]
 
 
 def _linear(srgb: np.ndarray) -> np.ndarray:
