@@ -29,6 +29,17 @@ def check_size(width: int, height: int) -> None:
         raise StructfaceError("an MP4 needs an even width and height", value=f"{width}x{height}")
 
 
+def _encoder_threads() -> int:
+    """x264's threads: a quarter of the cores, since the renderer keeps all of them busy. On 2
+    cores one x264 thread encodes the `say` sequence in 0.7-0.8 s of CPU instead of 0.95-1.05 s
+    with its automatic frame threads, the same stream, and still 380 frames/s, faster than the
+    frames come."""
+    import os
+
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    return max(1, (cores or 1) // 4)
+
+
 def write_mp4(path: Path, frames, size: tuple[int, int], fps: float, *,
               audio: Path | None = None) -> int:
     """Encode RGB frames (an iterable of (h, w, 3) uint8) to ``path`` as H.264; whole or not at
@@ -48,7 +59,8 @@ def write_mp4(path: Path, frames, size: tuple[int, int], fps: float, *,
             ffmpeg_log_level="error",     # not "Guessed Channel Layout" for every mono WAV
             pix_fmt_in="yuv420p", pix_fmt_out="yuv420p",
             audio_path=str(audio) if audio else None, audio_codec="aac" if audio else None,
-            output_params=["-crf", str(CRF), "-preset", PRESET, "-x264-params", X264_PARAMS,
+            output_params=["-crf", str(CRF), "-preset", PRESET,
+                           "-x264-params", f"{X264_PARAMS}:threads={_encoder_threads()}",
                            "-colorspace", "smpte170m", "-color_range", "tv",
                            "-movflags", "+faststart"]
             + (["-aac_coder", "fast", "-shortest"] if audio else []))
