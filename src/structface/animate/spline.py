@@ -28,7 +28,8 @@ def _end_slope(h0, h1, m0, m1):
 @njit(cache=True, parallel=True)
 def pchip(times, values, at):
     """(K,) increasing knot times, (K, M) values, (F,) times inside [times[0], times[-1]] ->
-    (F, M): each column through its knots, never overshooting them."""
+    (F, M): each column through its knots, never overshooting them. Columns go in blocks,
+    knot by knot and frame by frame along rows, so that memory is read in order."""
     k, columns = values.shape
     frames = at.shape[0]
     out = np.empty((frames, columns))
@@ -37,26 +38,35 @@ def pchip(times, values, at):
     for f in range(frames):
         i = np.searchsorted(times, at[f], side="right") - 1
         segment[f] = min(max(i, 0), k - 2)
-    for c in prange(columns):
-        m = np.empty(k - 1)
-        d = np.empty(k)
+    block = 256
+    for b in prange((columns + block - 1) // block):
+        lo = b * block
+        width = min(columns, lo + block) - lo
+        m = np.empty((k - 1, width))
+        d = np.empty((k, width))
         for i in range(k - 1):
-            m[i] = (values[i + 1, c] - values[i, c]) / h[i]
+            for c in range(width):
+                m[i, c] = (values[i + 1, lo + c] - values[i, lo + c]) / h[i]
         if k == 2:
-            d[0] = d[1] = m[0]
+            for c in range(width):
+                d[0, c] = d[1, c] = m[0, c]
         else:
             for i in range(1, k - 1):
-                if _sign(m[i - 1]) != _sign(m[i]) or m[i - 1] == 0.0 or m[i] == 0.0:
-                    d[i] = 0.0
-                else:
-                    w1, w2 = 2.0 * h[i] + h[i - 1], h[i] + 2.0 * h[i - 1]
-                    d[i] = (w1 + w2) / (w1 / m[i - 1] + w2 / m[i])
-            d[0] = _end_slope(h[0], h[1], m[0], m[1])
-            d[k - 1] = _end_slope(h[k - 2], h[k - 3], m[k - 2], m[k - 3])
+                w1, w2 = 2.0 * h[i] + h[i - 1], h[i] + 2.0 * h[i - 1]
+                for c in range(width):
+                    before, after = m[i - 1, c], m[i, c]
+                    if _sign(before) != _sign(after) or before == 0.0 or after == 0.0:
+                        d[i, c] = 0.0
+                    else:
+                        d[i, c] = (w1 + w2) / (w1 / before + w2 / after)
+            for c in range(width):
+                d[0, c] = _end_slope(h[0], h[1], m[0, c], m[1, c])
+                d[k - 1, c] = _end_slope(h[k - 2], h[k - 3], m[k - 2, c], m[k - 3, c])
         for f in range(frames):
             i = segment[f]
             dt = at[f] - times[i]
-            c2 = (3.0 * m[i] - 2.0 * d[i] - d[i + 1]) / h[i]
-            c3 = (d[i] + d[i + 1] - 2.0 * m[i]) / (h[i] * h[i])
-            out[f, c] = values[i, c] + dt * (d[i] + dt * (c2 + dt * c3))
+            for c in range(width):
+                c2 = (3.0 * m[i, c] - 2.0 * d[i, c] - d[i + 1, c]) / h[i]
+                c3 = (d[i, c] + d[i + 1, c] - 2.0 * m[i, c]) / (h[i] * h[i])
+                out[f, lo + c] = values[i, lo + c] + dt * (d[i, c] + dt * (c2 + dt * c3))
     return out

@@ -145,10 +145,19 @@ def smoothing_weights(times: np.ndarray, centroids: np.ndarray, region_class: np
 def smooth_points(points: np.ndarray, weights: np.ndarray, point_class: np.ndarray) -> np.ndarray:
     """Move each point of each inner keyframe toward the mean of its neighbouring keyframes by
     its class weight; the result is a convex combination of that point's keyframe positions."""
+    return _smooth(np.ascontiguousarray(points, dtype=float), np.ascontiguousarray(weights),
+                   np.ascontiguousarray(point_class, dtype=np.int64))
+
+
+@njit(cache=True, nogil=True)
+def _smooth(points, weights, point_class):
     out = points.copy()
-    for i in range(1, len(points) - 1):
-        w = weights[i][point_class][:, None]
-        out[i] = (1.0 - w) * points[i] + w * 0.5 * (points[i - 1] + points[i + 1])
+    for i in range(1, points.shape[0] - 1):
+        for p in range(points.shape[1]):
+            w = weights[i, point_class[p]]
+            for a in range(points.shape[2]):
+                out[i, p, a] = (1.0 - w) * points[i, p, a] + \
+                    w * 0.5 * (points[i - 1, p, a] + points[i + 1, p, a])
     return out
 
 

@@ -9,6 +9,8 @@ normal ripples, furrow darkening), box-filters the samples and encodes sRGB.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from numba import njit, prange
 
@@ -305,6 +307,27 @@ def _srgb_table(size: int = 4096) -> np.ndarray:
 SRGB = _srgb_table()
 
 
+@functools.lru_cache(maxsize=None)
+def _view(view: str):
+    """The view's camera and the key, fill and rim lights' unit directions in world space."""
+    camera = view_camera(view)
+    return camera, tuple(camera.rotation.T @ (l / np.linalg.norm(l)) for l in (KEY, FILL, RIM))
+
+
+@njit(cache=True, nogil=True)
+def _project(verts, rotation, position, focal, width, height, sx, sy, depth):
+    """Sample-grid coordinates and depth in front of the camera of each vertex."""
+    for i in range(verts.shape[0]):
+        x, y, z = verts[i, 0] - position[0], verts[i, 1] - position[1], verts[i, 2] - position[2]
+        cx = rotation[0, 0] * x + rotation[0, 1] * y + rotation[0, 2] * z
+        cy = rotation[1, 0] * x + rotation[1, 1] * y + rotation[1, 2] * z
+        d = -(rotation[2, 0] * x + rotation[2, 1] * y + rotation[2, 2] * z)
+        depth[i] = d
+        safe = max(d, 1e-6)
+        sx[i] = width / 2 + focal * cx / safe
+        sy[i] = height / 2 - focal * cy / safe
+
+
 class RasterRenderer(Renderer):
     name = "raster"
 
@@ -312,15 +335,12 @@ class RasterRenderer(Renderer):
         settings = settings.checked()
         s = settings.supersample
         width, height = settings.width * s, settings.height * s
-        camera = view_camera(settings.view)
+        camera, lights = _view(settings.view)
         verts = np.ascontiguousarray(scene.vertices, dtype=np.float64)
         tris = np.ascontiguousarray(scene.triangles, dtype=np.int32)
-        local = (verts - camera.position) @ camera.rotation.T
-        depth = -local[:, 2]
-        focal = 0.5 * height / np.tan(np.radians(camera.fov_deg) / 2)
-        safe = np.where(depth > 1e-6, depth, 1e-6)
-        sx = width / 2 + focal * local[:, 0] / safe
-        sy = height / 2 - focal * local[:, 1] / safe
+        sx, sy, depth = np.empty(len(verts)), np.empty(len(verts)), np.empty(len(verts))
+        _project(verts, camera.rotation, camera.position,
+                 0.5 * height / np.tan(np.radians(camera.fov_deg) / 2), width, height, sx, sy, depth)
         cull = scene.cull if scene.cull is not None else np.zeros(len(tris), dtype=np.bool_)
         planes = np.empty((len(tris), 9))
         edges = np.empty((len(tris), 3, 3))
@@ -329,8 +349,6 @@ class RasterRenderer(Renderer):
                planes, edges, bounds)
         wbuf, tid, spans = self._buffers(height, width)
         _rasterise(planes, edges, bounds, wbuf, tid, spans)
-        to_world = camera.rotation.T
-        lights = [to_world @ (l / np.linalg.norm(l)) for l in (KEY, FILL, RIM)]
         image = np.empty((settings.height, settings.width, 3), dtype=np.uint8)
         material = np.asarray(scene.material, dtype=np.int32)
         _resolve(tid, wbuf, spans, s, planes, tris, _attributes(scene, verts, tris, camera.position),
