@@ -115,3 +115,24 @@ def test_frame_parallel_rendering_gives_the_serial_frames_in_order(model, face12
     for a, b in zip(together, one_by_one):
         assert np.array_equal(a, b)
     assert len({a.tobytes() for a in together}) == len(scenes)
+
+
+def test_a_renderer_reused_between_frames_leaves_nothing_behind(model, face1200):
+    """The rasteriser clears only what the previous frame wrote: a profile then a front view
+    through one renderer must equal the front view from a fresh one."""
+    from structface.render.base import Scene
+    from structface.render.raster import RasterRenderer
+
+    def scene(p):
+        mesh, d = p.face.mesh, p.deformed
+        return Scene(d.vertices, mesh.triangles, mesh.colors, mesh.material, d.wrinkle,
+                     d.wrinkle_angle, d.shade, mesh.cull_mask())
+
+    settings = RenderSettings(width=96, height=80)
+    front = scene(api.pose("26E", model=model, face=face1200))
+    profile = scene(api.pose("1+2+4E", model=model, face=face1200))
+    reused = RasterRenderer()
+    first = reused.render(profile, RenderSettings(width=96, height=80, view="profile"))
+    again = reused.render(front, settings)
+    assert np.array_equal(again, RasterRenderer().render(front, settings))
+    assert not np.array_equal(first, again)
