@@ -21,6 +21,7 @@ PRESET = "veryfast"
 X264_PARAMS = "me=dia:subme=1:partitions=i8x8,i4x4"
 # ffmpeg's AAC "fast" coder: 9 s of speech in 0.07 s of CPU instead of the default two-loop
 # search's 0.27 s, and no worse for speech (33.7 dB SNR against the WAV, against 25.2)
+AAC_PARAMS = ["-aac_coder", "fast"]
 
 
 def check_size(width: int, height: int) -> None:
@@ -31,9 +32,9 @@ def check_size(width: int, height: int) -> None:
 
 def _encoder_threads() -> int:
     """x264's threads: a quarter of the cores, since the renderer keeps all of them busy. On 2
-    cores one x264 thread encodes the `say` sequence in 0.7-0.8 s of CPU instead of 0.95-1.05 s
-    with its automatic frame threads, the same stream, and still 380 frames/s, faster than the
-    frames come."""
+    cores one x264 thread encodes the `say` sequence in 0.74-0.90 s of CPU instead of 1.0-1.3 s
+    with its automatic frame threads, the same stream, and still at 300-380 frames/s, faster
+    than the frames come."""
     import os
 
     cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
@@ -63,11 +64,11 @@ def write_mp4(path: Path, frames, size: tuple[int, int], fps: float, *,
                            "-x264-params", f"{X264_PARAMS}:threads={_encoder_threads()}",
                            "-colorspace", "smpte170m", "-color_range", "tv",
                            "-movflags", "+faststart"]
-            + (["-aac_coder", "fast", "-shortest"] if audio else []))
+            + (AAC_PARAMS + ["-shortest"] if audio else []))
         writer.send(None)
         try:
             for frame in frames:
-                frame = np.asarray(frame)
+                frame = np.ascontiguousarray(frame)
                 if frame.shape != (height, width, 3) or frame.dtype != np.uint8:
                     raise ValueError(f"frame {count} is {frame.shape} {frame.dtype}, "
                                      f"not ({height}, {width}, 3) uint8")
