@@ -312,5 +312,9 @@ def _check_item(item: Item, where: _Where) -> None:
             raise where.error(f"views are {', '.join(VIEWS)}", "views", value=item.view)
         if not re.fullmatch(r"\d{2,4}x\d{2,4}", item.size):
             raise where.error("a size is WIDTHxHEIGHT, e.g. 256x256", "sizes", value=item.size)
-        if item.format == "mp4" and any(int(n) % 2 for n in item.size.split("x")):
-            raise where.error("an MP4 needs an even width and height", "sizes", value=item.size)
+        if item.format == "mp4":
+            from structface.exchange.video import check_size
+            try:
+                check_size(*(int(n) for n in item.size.split("x")))
+            except StructfaceError as exc:
+                raise where.error(exc.reason, "sizes", value=item.size) from None
