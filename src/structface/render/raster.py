@@ -10,8 +10,10 @@ normal ripples, furrow darkening), box-filters the samples and encodes sRGB.
 from __future__ import annotations
 
 import functools
+import threading
 
 import numpy as np
+import numba
 from numba import njit, prange
 
 from structface.geometry.kernels import accumulate_normals
@@ -23,24 +25,29 @@ KEY = np.array([-0.55, 0.55, 0.63])
 FILL = np.array([0.75, 0.05, 0.66])
 RIM = np.array([0.35, 0.55, -0.76])
 # per material: wrap, specular strength, specular exponent, rim strength
-MATERIALS = np.array([
+_SURFACES = np.array([
     [0.35, 0.10, 24.0, 0.22],    # skin
     [0.05, 1.20, 400.0, 0.05],   # eye (glossy cornea)
     [0.20, 0.35, 60.0, 0.05],    # teeth
     [0.00, 0.02, 8.0, 0.00],     # mouth interior
 ], dtype=np.float64)
+# as the shading pass reads them: wrap, 1 / (1 + wrap), specular strength and exponent, rim
+MATERIALS = np.column_stack([_SURFACES[:, 0], 1.0 / (1.0 + _SURFACES[:, 0]), _SURFACES[:, 1:]])
 # neighbouring samples whose inverse depths differ by less than this fraction (about 1.4 mm at
 # the standard camera distance) and that share a material belong to one smooth surface
 MERGE_DEPTH = 0.002
+# rows of samples are rasterised in this many bands, and rows of pixels resolved in this many
+# chunks, one task each
+RASTER_BANDS = RESOLVE_CHUNKS = 16
 
 
 @njit(cache=True, parallel=True, nogil=True)
 def _setup(sx, sy, depth, tris, cull, width, height, planes, edges, bounds):
     """Per triangle: three planes over the sample grid, P0 and P1 (the first two barycentrics
     over depth) and W (inverse depth), so that at a sample centre (cx, cy) the perspective-
-    correct barycentrics are P0/W, P1/W and 1 - both; where each edge crosses a row (``_edge``);
-    and the sample rows and columns its box covers (empty where it is culled, degenerate or
-    reaches behind the camera)."""
+    correct barycentrics are P0/W, P1/W and 1 - both; where its edges cross each row
+    (``_edges``); and the sample rows and columns its box covers (empty where it is culled,
+    degenerate or reaches behind the camera)."""
     for t in prange(tris.shape[0]):
         i0, i1, i2 = tris[t, 0], tris[t, 1], tris[t, 2]
         x0, x1, x2 = sx[i0], sx[i1], sx[i2]
@@ -59,37 +66,46 @@ def _setup(sx, sy, depth, tris, cull, width, height, planes, edges, bounds):
         planes[t, 6] = a0 * (w0 - w2) + a1 * (w1 - w2)
         planes[t, 7] = b0 * (w0 - w2) + b1 * (w1 - w2)
         planes[t, 8] = c0 * (w0 - w2) + c1 * (w1 - w2) + w2
-        _edge(a0, b0, c0, edges, t, 0)
-        _edge(a1, b1, c1, edges, t, 1)
-        _edge(-a0 - a1, -b0 - b1, 1.0 - c0 - c1, edges, t, 2)
         # rows and columns whose sample centres (index + 0.5) can lie inside
-        bounds[t, 0] = max(int(np.ceil(min(y0, min(y1, y2)) - 0.5)), 0)
-        bounds[t, 1] = min(int(np.floor(max(y0, max(y1, y2)) - 0.5)), height - 1)
+        ymin = max(int(np.ceil(min(y0, min(y1, y2)) - 0.5)), 0)
+        ymax = min(int(np.floor(max(y0, max(y1, y2)) - 0.5)), height - 1)
+        ymin, ymax = _edges(a0, b0, c0, edges, t, 0, ymin, ymax)
+        ymin, ymax = _edges(a1, b1, c1, edges, t, 1, ymin, ymax)
+        ymin, ymax = _edges(-a0 - a1, -b0 - b1, 1.0 - c0 - c1, edges, t, 2, ymin, ymax)
+        bounds[t, 0], bounds[t, 1] = ymin, ymax
         bounds[t, 2] = max(int(np.ceil(min(x0, min(x1, x2)) - 0.5)), 0)
         bounds[t, 3] = min(int(np.floor(max(x0, max(x1, x2)) - 0.5)), width - 1)
 
 
 @njit(cache=True, inline="always")
-def _edge(a, b, c, edges, t, k):
-    """Edge k of triangle t, whose barycentric a*cx + b*cy + c must not be negative, as the
-    column index where it crosses row centre cy: alpha + beta*cy, a lower bound (kind 1) or an
-    upper one (kind -1); a row-parallel edge (kind 0) keeps its value c + b*cy instead."""
+def _edges(a, b, c, edges, t, k, ymin, ymax):
+    """Edge k of triangle t, whose barycentric a*cx + b*cy + c must not be negative, as where
+    it crosses row centre cy: the column alpha + beta*cy, stored as a lower bound on the
+    columns inside (``edges[t, 2k:2k+2]``) or an upper one (``edges[t, 6+2k:8+2k]``), the
+    other set to let everything through; the bounds keep a hair of slack, so that neighbours
+    overlap rather than leave a crack. A row-parallel edge bounds the rows instead (the
+    returned ymin, ymax), by the same test on each row as inside."""
+    lo, hi = 2 * k, 6 + 2 * k
+    edges[t, lo], edges[t, lo + 1], edges[t, hi], edges[t, hi + 1] = -1e30, 0.0, 1e30, 0.0
     if a > 1e-15:
-        edges[t, k, 0], edges[t, k, 1], edges[t, k, 2] = 1.0, -c / a - 0.5, -b / a
+        edges[t, lo], edges[t, lo + 1] = -c / a - 0.5 - 1e-7, -b / a
     elif a < -1e-15:
-        edges[t, k, 0], edges[t, k, 1], edges[t, k, 2] = -1.0, -c / a - 0.5, -b / a
+        edges[t, hi], edges[t, hi + 1] = -c / a - 0.5 + 1e-7, -b / a
     else:
-        edges[t, k, 0], edges[t, k, 1], edges[t, k, 2] = 0.0, c, b
+        while ymin <= ymax and c + b * (ymin + 0.5) < 0.0:
+            ymin += 1
+        while ymax >= ymin and c + b * (ymax + 0.5) < 0.0:
+            ymax -= 1
+    return ymin, ymax
 
 
 @njit(cache=True, parallel=True, nogil=True)
-def _rasterise(planes, edges, bounds, wbuf, tid, spans):
+def _rasterise(planes, edges, bounds, wbuf, tid, spans, bands):
     """The nearest triangle per sample, by inverse depth. ``spans`` holds, per sample row, the
     columns the last frame may have written (lo > hi: none): only those are cleared, and the
     row's new span is kept for the resolve pass and the next frame. Rows are split into
     bands, one per task: a band owns its rows, so no two tasks write one sample."""
     height, width = wbuf.shape
-    bands = 16
     rows_per_band = (height + bands - 1) // bands
     for band in prange(bands):
         band_lo = band * rows_per_band
@@ -106,19 +122,13 @@ def _rasterise(planes, edges, bounds, wbuf, tid, spans):
             aw, bw, cw = planes[t, 6], planes[t, 7], planes[t, 8]
             for py in range(ymin, ymax + 1):
                 cy = py + 0.5
-                lo, hi = float(bounds[t, 2]), float(bounds[t, 3])
-                for k in range(3):
-                    x = edges[t, k, 1] + edges[t, k, 2] * cy
-                    if edges[t, k, 0] > 0.0:
-                        lo = max(lo, x - 1e-7)
-                    elif edges[t, k, 0] < 0.0:
-                        hi = min(hi, x + 1e-7)
-                    elif x < 0.0:
-                        hi = lo - 1.0
+                # the span is the inside test itself; the depth test settles the overlap
+                lo = max(max(float(bounds[t, 2]), edges[t, 0] + edges[t, 1] * cy),
+                         max(edges[t, 2] + edges[t, 3] * cy, edges[t, 4] + edges[t, 5] * cy))
+                hi = min(min(float(bounds[t, 3]), edges[t, 6] + edges[t, 7] * cy),
+                         min(edges[t, 8] + edges[t, 9] * cy, edges[t, 10] + edges[t, 11] * cy))
                 if hi < lo:
                     continue
-                # the span is the inside test itself, with a hair of slack so that neighbours
-                # overlap rather than leave a crack; the depth test settles the overlap
                 first, last = int(np.ceil(lo)), int(np.floor(hi))
                 if first > last:
                     continue
@@ -132,18 +142,24 @@ def _rasterise(planes, edges, bounds, wbuf, tid, spans):
 
 
 # per-vertex attribute columns of the shading pass
-NORMAL, VIEW, COLOUR, WRINKLE, SHADE, ANGLE, POSITION = 0, 3, 6, 9, 10, 11, 12
+NORMAL, VIEW, COLOUR, WRINKLE, SHADE, DIRECTION, POSITION = 0, 3, 6, 9, 10, 11, 13
 ATTRIBUTES = 16
 
 
-@njit(cache=True, fastmath=True)
+@njit(cache=True, fastmath=True, inline="always")
 def _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, materials, key, fill,
-                rim, wavelength, rgb, normal, view, base, extra):
+                rim, wavelength, rgb, normal, view, base, extra, surface):
     """Linear RGB into ``rgb`` (3, n) for n samples (triangle, sample-grid position): two-sided
     wrapped diffuse, Blinn-Phong specular, rim light, wrinkle normal ripples, furrow darkening.
-    Structure of arrays, loop by loop, so that the lighting loop vectorises."""
+    Structure of arrays, loop by loop, so that the loops vectorise: everything the lighting
+    loop reads, the material's terms too (``surface``), lies in rows indexed by job, and the
+    function is inlined where its work arrays are made, so LLVM knows they alias nothing
+    (not inlined, the lighting loop stayed scalar: 10.5 ms a frame instead of 9.5)."""
     for j in range(n):
         t, cx, cy = job_tri[j], job_x[j], job_y[j]
+        m = tri_material[t]
+        for k in range(5):
+            surface[k, j] = materials[m, k]
         i0, i1, i2 = tris[t, 0], tris[t, 1], tris[t, 2]
         z = 1.0 / (planes[t, 6] * cx + planes[t, 7] * cy + planes[t, 8])
         a = (planes[t, 0] * cx + planes[t, 1] * cy + planes[t, 2]) * z
@@ -170,11 +186,15 @@ def _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, mater
         i0, i1, i2 = tris[t, 0], tris[t, 1], tris[t, 2]
         a, b = extra[2, j], extra[3, j]
         c = 1.0 - a - b
-        angle = np.radians(a * att[i0, ANGLE] + b * att[i1, ANGLE] + c * att[i2, ANGLE])
+        qx = a * att[i0, DIRECTION] + b * att[i1, DIRECTION] + c * att[i2, DIRECTION]
+        qy = a * att[i0, DIRECTION + 1] + b * att[i1, DIRECTION + 1] + c * att[i2, DIRECTION + 1]
+        q = np.sqrt(qx * qx + qy * qy)
+        if q < 1e-6:
+            continue
+        qx, qy = qx / q, qy / q
         px = a * att[i0, POSITION] + b * att[i1, POSITION] + c * att[i2, POSITION]
         py = a * att[i0, POSITION + 1] + b * att[i1, POSITION + 1] + c * att[i2, POSITION + 1]
         nx, ny, nz = normal[0, j], normal[1, j], normal[2, j]
-        qx, qy = -np.sin(angle), np.cos(angle)
         d = qx * nx + qy * ny
         tx, ty, tz = qx - d * nx, qy - d * ny, -d * nz
         tl = np.sqrt(tx * tx + ty * ty + tz * tz)
@@ -186,11 +206,10 @@ def _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, mater
             normal[0, j], normal[1, j], normal[2, j] = nx / nl, ny / nl, nz / nl
             extra[1, j] += 0.10 * strength * max(0.0, np.cos(phase))
     for j in range(n):
-        m = tri_material[job_tri[j]]
-        wrap, spec, expo, rim_k = materials[m, 0], materials[m, 1], materials[m, 2], materials[m, 3]
+        wrap, unwrap, spec, expo = surface[0, j], surface[1, j], surface[2, j], surface[3, j]
+        rim_k = surface[4, j]
         nx, ny, nz = normal[0, j], normal[1, j], normal[2, j]
         vx, vy, vz = view[0, j], view[1, j], view[2, j]
-        unwrap = 1.0 / (1.0 + wrap)
         dk = max(0.0, (nx * key[0] + ny * key[1] + nz * key[2] + wrap) * unwrap)
         df = max(0.0, (nx * fill[0] + ny * fill[1] + nz * fill[2] + wrap) * unwrap)
         hx, hy, hz = key[0] + vx, key[1] + vy, key[2] + vz
@@ -214,23 +233,25 @@ def _resolve(tid, wbuf, spans, s, planes, tris, att, tri_material, materials, ke
     """Each pixel from its s x s samples, shaded once where they all see one surface (one
     triangle, or neighbouring triangles of one material at nearly one depth, whose shading is
     continuous), per sample on silhouettes and where surfaces overlap; sRGB by lookup table.
-    Pixels outside their sample rows' spans are background."""
+    Pixels outside their sample rows' spans are background. The job lists are allocated
+    here, not passed in: LLVM then knows that they alias nothing (passed in, the shading loops
+    no longer vectorise: 16 ms a frame instead of 11)."""
     height, width = image.shape[0], image.shape[1]
     weight = 1.0 / (s * s)
     steps = lut.shape[0] - 1
     cap = width * s * s
+    chunks = RESOLVE_CHUNKS
     backdrop = np.empty(3, dtype=np.uint8)
     for k in range(3):
         backdrop[k] = lut[int(min(max(background[k], 0.0), 1.0) * steps + 0.5)]
-    chunks = 16
     rows_per_chunk = (height + chunks - 1) // chunks
     for chunk in prange(chunks):
         job_tri = np.empty(cap, dtype=np.int32)
         job_x, job_y, job_w = np.empty(cap), np.empty(cap), np.empty(cap)
         job_pixel = np.empty(cap, dtype=np.int32)
         rgb, normal, view = np.empty((3, cap)), np.empty((3, cap)), np.empty((3, cap))
-        base, extra = np.empty((3, cap)), np.empty((5, cap))
-        uncovered = np.zeros(width)      # per pixel: the share of its samples that see nothing
+        base, extra, surface = np.empty((3, cap)), np.empty((5, cap)), np.empty((5, cap))
+        uncovered = np.empty(width)     # per pixel: the share of its samples that see nothing
         for y in range(chunk * rows_per_chunk, min(height, (chunk + 1) * rows_per_chunk)):
             n = 0
             lo, hi = spans[y * s, 0], spans[y * s, 1]
@@ -283,7 +304,7 @@ def _resolve(tid, wbuf, spans, s, planes, tris, att, tri_material, materials, ke
                             job_y[n], job_w[n], job_pixel[n] = y * s + dy + 0.5, weight, x
                             n += 1
             _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, materials,
-                        key, fill, rim, wavelength, rgb, normal, view, base, extra)
+                        key, fill, rim, wavelength, rgb, normal, view, base, extra, surface)
             j = 0
             while j < n:                   # a pixel's jobs are consecutive
                 x = job_pixel[j]
@@ -331,6 +352,9 @@ def _project(verts, rotation, position, focal, width, height, sx, sy, depth):
 class RasterRenderer(Renderer):
     name = "raster"
 
+    def __init__(self):
+        self._local = threading.local()     # work space per thread: renders may overlap
+
     def render(self, scene: Scene, settings: RenderSettings) -> np.ndarray:
         settings = settings.checked()
         s = settings.supersample
@@ -338,46 +362,59 @@ class RasterRenderer(Renderer):
         camera, lights = _view(settings.view)
         verts = np.ascontiguousarray(scene.vertices, dtype=np.float64)
         tris = np.ascontiguousarray(scene.triangles, dtype=np.int32)
-        sx, sy, depth = np.empty(len(verts)), np.empty(len(verts)), np.empty(len(verts))
+        work = self._work
+        sx, sy, depth = (work(name, (len(verts),)) for name in ("sx", "sy", "depth"))
         _project(verts, camera.rotation, camera.position,
                  0.5 * height / np.tan(np.radians(camera.fov_deg) / 2), width, height, sx, sy, depth)
         cull = scene.cull if scene.cull is not None else np.zeros(len(tris), dtype=np.bool_)
-        planes = np.empty((len(tris), 9))
-        edges = np.empty((len(tris), 3, 3))
-        bounds = np.empty((len(tris), 4), dtype=np.int32)
+        planes, edges = work("planes", (len(tris), 9)), work("edges", (len(tris), 12))
+        bounds = work("bounds", (len(tris), 4), np.int32)
         _setup(sx, sy, depth, tris, np.ascontiguousarray(cull, dtype=np.bool_), width, height,
                planes, edges, bounds)
         wbuf, tid, spans = self._buffers(height, width)
-        _rasterise(planes, edges, bounds, wbuf, tid, spans)
+        # on one thread, one band: each band passes over every triangle
+        _rasterise(planes, edges, bounds, wbuf, tid, spans,
+                   1 if numba.get_num_threads() == 1 else RASTER_BANDS)
         image = np.empty((settings.height, settings.width, 3), dtype=np.uint8)
         material = np.asarray(scene.material, dtype=np.int32)
-        _resolve(tid, wbuf, spans, s, planes, tris, _attributes(scene, verts, tris, camera.position),
+        att = work("attributes", (len(verts), ATTRIBUTES))
+        _attributes(scene, verts, tris, camera.position, att)
+        _resolve(tid, wbuf, spans, s, planes, tris, att,
                  np.ascontiguousarray(material[tris[:, 0]]), MATERIALS, *lights,
                  _linear(np.array(settings.background, dtype=np.float64)),
                  float(settings.wrinkle_wavelength_mm), MERGE_DEPTH, SRGB, image)
         return image
 
+    def _work(self, name: str, shape: tuple, dtype=np.float64) -> np.ndarray:
+        """A work array kept between frames (fresh memory each frame cost page faults: 1.4 ms
+        of a 11.4-ms frame here)."""
+        arrays = self._local.__dict__.setdefault("arrays", {})
+        array = arrays.get(name)
+        if array is None or array.shape != shape or array.dtype != dtype:
+            array = arrays[name] = np.empty(shape, dtype=dtype)
+        return array
+
     def _buffers(self, height: int, width: int):
         """Inverse-depth and triangle buffers and their rows' written spans, reused between
         frames of one size (the rasteriser clears what it wrote)."""
-        cached = getattr(self, "_cache", None)
+        cached = getattr(self._local, "buffers", None)
         if cached is None or cached[0].shape != (height, width):
             spans = np.empty((height, 2), dtype=np.int64)
             spans[:, 0], spans[:, 1] = 0, width - 1           # all of it, the first time
             cached = (np.empty((height, width), dtype=np.float32),
                       np.empty((height, width), dtype=np.int32), spans)
-            self._cache = cached
+            self._local.buffers = cached
         return cached
 
 
-def _attributes(scene: Scene, verts: np.ndarray, tris: np.ndarray, eye: np.ndarray) -> np.ndarray:
-    """(n, ATTRIBUTES) per-vertex inputs of the shading pass, one row per vertex: unit normal,
-    unit direction to the camera, colour, wrinkle strength, darkening, wrinkle angle, position."""
-    att = np.empty((len(verts), ATTRIBUTES))
+def _attributes(scene: Scene, verts: np.ndarray, tris: np.ndarray, eye: np.ndarray,
+                att: np.ndarray) -> None:
+    """Fill ``att`` (n, ATTRIBUTES), the per-vertex inputs of the shading pass, one row per
+    vertex: unit normal, unit direction to the camera, colour, wrinkle strength, darkening,
+    unit direction across the wrinkle, position."""
     as_float = lambda a: np.ascontiguousarray(a, dtype=np.float64)
     _fill_attributes(verts, tris, as_float(eye), as_float(scene.colors), as_float(scene.wrinkle),
                      as_float(scene.shade), as_float(scene.wrinkle_angle), att)
-    return att
 
 
 @njit(cache=True, nogil=True)
@@ -391,7 +428,11 @@ def _fill_attributes(verts, tris, eye, colors, wrinkle, shade, angle, att):
         for k in range(3):
             att[i, COLOUR + k] = colors[i, k]
             att[i, POSITION + k] = verts[i, k]
-        att[i, WRINKLE], att[i, SHADE], att[i, ANGLE] = wrinkle[i], shade[i], angle[i]
+        att[i, WRINKLE], att[i, SHADE] = wrinkle[i], shade[i]
+        # across the wrinkle (its angle is from horizontal): interpolated as a vector, so the
+        # shading pass needs no sine or cosine of it
+        radians = np.radians(angle[i])
+        att[i, DIRECTION], att[i, DIRECTION + 1] = -np.sin(radians), np.cos(radians)
 
 
 def _linear(srgb: np.ndarray) -> np.ndarray:
