@@ -162,6 +162,19 @@ def test_smoothing_keeps_points_in_their_keyframe_hull():
         assert np.all(smoothed[i] >= lo - 1e-12) and np.all(smoothed[i] <= hi + 1e-12)
 
 
+def test_smoothing_reads_point_major_memory_to_the_same_result():
+    rng = np.random.default_rng(6)
+    k, n = 9, 150          # more points than one block of the point-major kernel
+    weights = rng.uniform(0, 0.5, size=(k, 3))
+    point_class = rng.integers(0, 3, n)
+    point_major = rng.normal(size=(n, k, 3))
+    view = point_major.transpose(1, 0, 2)
+    smoothed = smooth_points(view, weights, point_class)
+    assert smoothed.flags.c_contiguous and smoothed.shape == (k, n, 3)
+    assert np.array_equal(smoothed, smooth_points(np.ascontiguousarray(view), weights,
+                                                  point_class))
+
+
 def test_an_animation_has_duration_times_fps_frames(model, small_face):
     script = parse_script(json.dumps(SCRIPT), model.aus, source="s")
     for fps in (10, 24):

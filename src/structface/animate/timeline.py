@@ -24,7 +24,7 @@ from types import MappingProxyType
 from typing import Mapping
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from structface.animate.script import AUScript
 from structface.animate.spline import pchip
@@ -144,9 +144,17 @@ def smoothing_weights(times: np.ndarray, centroids: np.ndarray, region_class: np
 
 def smooth_points(points: np.ndarray, weights: np.ndarray, point_class: np.ndarray) -> np.ndarray:
     """Move each point of each inner keyframe toward the mean of its neighbouring keyframes by
-    its class weight; the result is a convex combination of that point's keyframe positions."""
-    return _smooth(np.ascontiguousarray(points, dtype=float), np.ascontiguousarray(weights),
-                   np.ascontiguousarray(point_class, dtype=np.int64))
+    its class weight; the result is a convex combination of that point's keyframe positions.
+    ``points`` is (K, n, 3); where it is a view of point-major memory (``deform_sequence``'s),
+    it is read in that order, and the (K, n, 3) result is written without a transposed copy."""
+    weights = np.ascontiguousarray(weights, dtype=float)
+    point_class = np.ascontiguousarray(point_class, dtype=np.int64)
+    point_major = np.asarray(points).transpose(1, 0, 2)
+    if point_major.flags.c_contiguous and point_major.dtype == np.float64:
+        out = np.empty(np.shape(points))
+        _smooth_point_major(point_major, weights, point_class, out)
+        return out
+    return _smooth(np.ascontiguousarray(points, dtype=float), weights, point_class)
 
 
 @njit(cache=True, nogil=True)
@@ -159,6 +167,26 @@ def _smooth(points, weights, point_class):
                 out[i, p, a] = (1.0 - w) * points[i, p, a] + \
                     w * 0.5 * (points[i - 1, p, a] + points[i + 1, p, a])
     return out
+
+
+@njit(cache=True, parallel=True, nogil=True)
+def _smooth_point_major(points, weights, point_class, out):
+    """``_smooth`` from (n, K, 3) into (K, n, 3), in blocks of points: a block's keyframes stay
+    in cache while each keyframe's rows of the block are written in order."""
+    n, keys = points.shape[0], points.shape[1]
+    block = 64
+    for b in prange((n + block - 1) // block):
+        first, last = b * block, min(n, (b + 1) * block)
+        for i in range(keys):
+            inner = 0 < i < keys - 1
+            for p in range(first, last):
+                w = weights[i, point_class[p]] if inner else 0.0
+                for a in range(points.shape[2]):
+                    if inner:
+                        out[i, p, a] = (1.0 - w) * points[p, i, a] + \
+                            w * 0.5 * (points[p, i - 1, a] + points[p, i + 1, a])
+                    else:
+                        out[i, p, a] = points[p, i, a]
 
 
 def inbetween(times: np.ndarray, keyed: np.ndarray, frame_times: np.ndarray) -> np.ndarray:

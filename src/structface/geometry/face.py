@@ -261,8 +261,9 @@ def _still(plan: _BatchPlan, frames: int) -> tuple:
 
 def deform_sequence(face: Face, arrays: dict, model: Model) -> Deformed:
     """``deform`` for many region states at once (``solve.batch`` arrays, (K, regions, ...)):
-    vertices (K, n, 3) and the surface attributes (K, n), in the same order of steps: skin
-    stretching, rigid figures and lids; furrow grooves; the head's pose."""
+    vertices (K, n, 3) (a view of point-major memory) and the surface attributes (K, n), in
+    the same order of steps: skin stretching, rigid figures and lids; furrow grooves; the
+    head's pose."""
     binding = face.binding
     buffer = np.empty((face.mesh.points, np.shape(arrays["displacement"])[0], 3))
     deform_batch(face, arrays, model, out=buffer, pose=False)
@@ -281,6 +282,6 @@ def deform_sequence(face: Face, arrays: dict, model: Model) -> Deformed:
     head = _head(face, arrays, model, _batch_plan(face, model))
     if head[3].any():
         pose_points(flat, *head)
-    vertices = np.ascontiguousarray(buffer.transpose(1, 0, 2))
-    return Deformed(vertices, np.clip(wrinkles, 0, 1), np.asarray(angles)[:, binding.labels],
+    # (K, n, 3) as a view of the point-major buffer: smoothing reads it in that order
+    return Deformed(buffer.transpose(1, 0, 2), np.clip(wrinkles, 0, 1), np.asarray(angles)[:, binding.labels],
                     shade)

@@ -5,7 +5,7 @@ cut along area-weighted vertex normals (which the renderer shades with too)."""
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 
 @njit(cache=True, nogil=True)
@@ -91,26 +91,29 @@ def pose_points(out, head_class, matrices, offsets, moving):
         _pose(out, v, turning, matrices, offsets, head_class[v])
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, parallel=True, nogil=True)
 def cut_grooves(out, triangles, groove, scale):
     """Sink each point of point-major frames ``out`` (n, 3F) along its area-weighted unit
-    normal by ``scale`` x ``groove`` (F, n) mm, in the frames that have a groove."""
-    points = out.shape[0]
-    frame = np.empty((points, 3))
-    normal = np.empty((points, 3))
-    for f in range(groove.shape[0]):
-        if not np.any(groove[f] != 0.0):
-            continue
-        j = 3 * f
-        for i in range(points):
-            frame[i, 0], frame[i, 1], frame[i, 2] = out[i, j], out[i, j + 1], out[i, j + 2]
-        normal[:] = 0.0
-        accumulate_normals(frame, triangles, normal)
-        for i in range(points):
-            depth = scale * groove[f, i]
-            if depth != 0.0:
-                for a in range(3):
-                    out[i, j + a] -= normal[i, a] * depth
+    normal by ``scale`` x ``groove`` (F, n) mm, in the frames that have a groove. Frames go in
+    parallel, a run of them per task."""
+    points, frames = out.shape[0], groove.shape[0]
+    tasks = 8
+    for task in prange(tasks):
+        frame = np.empty((points, 3))
+        normal = np.empty((points, 3))
+        for f in range(task * frames // tasks, (task + 1) * frames // tasks):
+            if not np.any(groove[f] != 0.0):
+                continue
+            j = 3 * f
+            for i in range(points):
+                frame[i, 0], frame[i, 1], frame[i, 2] = out[i, j], out[i, j + 1], out[i, j + 2]
+            normal[:] = 0.0
+            accumulate_normals(frame, triangles, normal)
+            for i in range(points):
+                depth = scale * groove[f, i]
+                if depth != 0.0:
+                    for a in range(3):
+                        out[i, j + a] -= normal[i, a] * depth
 
 
 @njit(cache=True, nogil=True)
