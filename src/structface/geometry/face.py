@@ -12,6 +12,7 @@ from typing import Mapping
 
 import numpy as np
 
+from structface.geometry import meshcache
 from structface.geometry.binding import MeshBinding, bind_mesh
 from structface.geometry.mesh import Mesh
 from structface.model.bundle import Model
@@ -52,7 +53,8 @@ def make_face(mesh: Mesh, model: Model, landmark_positions: Mapping[str, np.ndar
               smooth: bool = True) -> Face:
     homes = model.regions.homes(landmark_positions)
     pivots = model.regions.pivots(landmark_positions)
-    binding = bind_mesh(mesh, model.regions, landmark_positions, homes, smooth=smooth)
+    binding = meshcache.cached_binding(mesh, model.regions, landmark_positions, homes, smooth,
+                                       bind_mesh)
     eyes = []
     for side in ("left", "right"):
         part = mesh.part_mask(f"{side}-eyeball")

@@ -1,4 +1,5 @@
-"""A disk cache for generated meshes, keyed by the generator's own source and data.
+"""A disk cache for generated meshes, keyed by the generator's own source and data, and for
+meshes' bindings to a region database, keyed by the binding's source and everything it reads.
 
 Set STRUCTFACE_CACHE to choose the folder (default: ~/.cache/structface); delete it at will.
 """
@@ -16,6 +17,7 @@ from structface.exchange.atomic import atomic_output
 from structface.geometry.mesh import Mesh
 
 SOURCES = ("headshape.py", "head.py", "sdf.py", "mesh.py")
+BINDING_SOURCES = ("binding.py", "skin.py", "mesh.py", "meshcache.py")
 
 
 def _key(name: str) -> str:
@@ -53,3 +55,68 @@ def cached(name: str, generate) -> Mesh:
     except OSError:
         pass                          # no cache where the disk is read-only
     return mesh
+
+
+def cached_binding(mesh: Mesh, regions, landmark_positions, homes, smooth: bool, bind):
+    """``bind(mesh, regions, landmark_positions, homes, smooth=smooth)``, from the disk when
+    the same mesh was bound to the same regions before (binding a 5,000-point head takes
+    0.2-0.3 s; loading it, a few milliseconds)."""
+    path = folder() / f"binding-{_binding_key(mesh, regions, landmark_positions, homes, smooth)}.npz"
+    if path.is_file():
+        try:
+            with np.load(path, allow_pickle=False) as data:
+                return _binding_from(data)
+        except (OSError, ValueError, KeyError):
+            pass                      # a damaged cache entry is bound again
+    binding = bind(mesh, regions, landmark_positions, homes, smooth=smooth)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with atomic_output(path) as handle:
+            np.savez(handle, **_binding_arrays(binding))
+    except OSError:
+        pass
+    return binding
+
+
+def _binding_key(mesh: Mesh, regions, landmark_positions, homes, smooth: bool) -> str:
+    here = Path(__file__).parent
+    digest = hashlib.sha256(b"smooth" if smooth else b"sharp")
+    for source in BINDING_SOURCES:
+        digest.update((here / source).read_bytes())
+    for array in (mesh.vertices, mesh.triangles, mesh.part):
+        digest.update(np.ascontiguousarray(array).tobytes())
+    digest.update(json.dumps([list(mesh.part_names), sorted(mesh.landmarks.items())]).encode())
+    digest.update(repr(regions).encode())           # frozen dataclasses: a full, stable repr
+    for points in (landmark_positions, homes):
+        for name in sorted(points):
+            digest.update(name.encode())
+            digest.update(np.asarray(points[name], dtype=float).tobytes())
+    return digest.hexdigest()[:24]
+
+
+def _binding_arrays(binding) -> dict:
+    soft = binding.soft.tocsr()
+    rigid = binding.rigid
+    return {"labels": binding.labels, "furrow_region": binding.furrow_region,
+            "furrow_profile": binding.furrow_profile, "centroids": binding.centroids,
+            "soft_data": soft.data, "soft_indices": soft.indices, "soft_indptr": soft.indptr,
+            "soft_shape": np.array(soft.shape),
+            "rigid_regions": np.array([r for r, _, _ in rigid], dtype=np.int64),
+            "rigid_sizes": np.array([len(v) for _, v, _ in rigid], dtype=np.int64),
+            "rigid_vertices": np.concatenate([v for _, v, _ in rigid] or [np.zeros(0, int)]),
+            "rigid_weights": np.concatenate([w for _, _, w in rigid] or [np.zeros(0)])}
+
+
+def _binding_from(data):
+    import scipy.sparse as sp
+
+    from structface.geometry.binding import MeshBinding
+
+    soft = sp.csr_matrix((data["soft_data"], data["soft_indices"], data["soft_indptr"]),
+                         shape=tuple(data["soft_shape"]))
+    ends = np.cumsum(data["rigid_sizes"])
+    rigid = tuple((int(r), data["rigid_vertices"][end - size:end],
+                   data["rigid_weights"][end - size:end])
+                  for r, size, end in zip(data["rigid_regions"], data["rigid_sizes"], ends))
+    return MeshBinding(data["labels"], data["furrow_region"], data["furrow_profile"], soft,
+                       rigid, data["centroids"])

@@ -37,8 +37,8 @@ MATERIALS = np.column_stack([_SURFACES[:, 0], 1.0 / (1.0 + _SURFACES[:, 0]), _SU
 # the standard camera distance) and that share a material belong to one smooth surface
 MERGE_DEPTH = 0.002
 # rows of samples are rasterised in this many bands, and rows of pixels resolved in this many
-# chunks, one task each
-RASTER_BANDS = RESOLVE_CHUNKS = 16
+# chunks, one task each, where several threads share a frame
+TASKS = 16
 
 
 @njit(cache=True, parallel=True, nogil=True)
@@ -229,21 +229,17 @@ def _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, mater
 
 @njit(cache=True, parallel=True, fastmath=True, nogil=True)
 def _resolve(tid, wbuf, spans, s, planes, tris, att, tri_material, materials, key, fill, rim,
-             background, wavelength, merge, lut, image):
+             background, wavelength, merge, lut, image, chunks):
     """Each pixel from its s x s samples, shaded once where they all see one surface (one
     triangle, or neighbouring triangles of one material at nearly one depth, whose shading is
     continuous), per sample on silhouettes and where surfaces overlap; sRGB by lookup table.
-    Pixels outside their sample rows' spans are background. The job lists are allocated
+    ``image`` comes filled with the background, which pixels that see nothing keep. The job lists are allocated
     here, not passed in: LLVM then knows that they alias nothing (passed in, the shading loops
     no longer vectorise: 16 ms a frame instead of 11)."""
     height, width = image.shape[0], image.shape[1]
     weight = 1.0 / (s * s)
     steps = lut.shape[0] - 1
     cap = width * s * s
-    chunks = RESOLVE_CHUNKS
-    backdrop = np.empty(3, dtype=np.uint8)
-    for k in range(3):
-        backdrop[k] = lut[int(min(max(background[k], 0.0), 1.0) * steps + 0.5)]
     rows_per_chunk = (height + chunks - 1) // chunks
     for chunk in prange(chunks):
         job_tri = np.empty(cap, dtype=np.int32)
@@ -257,12 +253,7 @@ def _resolve(tid, wbuf, spans, s, planes, tris, att, tri_material, materials, ke
             lo, hi = spans[y * s, 0], spans[y * s, 1]
             for dy in range(1, s):
                 lo, hi = min(lo, spans[y * s + dy, 0]), max(hi, spans[y * s + dy, 1])
-            lo, hi = lo // s, hi // s
-            for x in range(width):
-                if x < lo or x > hi:
-                    image[y, x, 0], image[y, x, 1], image[y, x, 2] = \
-                        backdrop[0], backdrop[1], backdrop[2]
-                    continue
+            for x in range(max(lo // s, 0), min(hi // s, width - 1) + 1):
                 first = tid[y * s, x * s]
                 if s == 2:              # the default, unrolled: 0.4 ms of 11 a frame
                     same = (tid[y * 2, x * 2 + 1] == first) & (tid[y * 2 + 1, x * 2] == first) & \
@@ -274,8 +265,6 @@ def _resolve(tid, wbuf, spans, s, planes, tris, att, tri_material, materials, ke
                             if tid[y * s + dy, x * s + dx] != first:
                                 same = False
                 if same and first < 0:
-                    image[y, x, 0], image[y, x, 1], image[y, x, 2] = \
-                        backdrop[0], backdrop[1], backdrop[2]
                     continue
                 uncovered[x] = 0.0
                 if not same:
@@ -372,17 +361,18 @@ class RasterRenderer(Renderer):
         _setup(sx, sy, depth, tris, np.ascontiguousarray(cull, dtype=np.bool_), width, height,
                planes, edges, bounds)
         wbuf, tid, spans = self._buffers(height, width)
-        # on one thread, one band: each band passes over every triangle
-        _rasterise(planes, edges, bounds, wbuf, tid, spans,
-                   1 if numba.get_num_threads() == 1 else RASTER_BANDS)
-        image = np.empty((settings.height, settings.width, 3), dtype=np.uint8)
+        # on one thread, one task each: every band passes over every triangle, and every
+        # resolve chunk makes its own job lists
+        tasks = 1 if numba.get_num_threads() == 1 else TASKS
+        _rasterise(planes, edges, bounds, wbuf, tid, spans, tasks)
+        image = self._backdrop(settings).copy()
         material = np.asarray(scene.material, dtype=np.int32)
         att = work("attributes", (len(verts), ATTRIBUTES))
         _attributes(scene, verts, tris, camera.position, att)
         _resolve(tid, wbuf, spans, s, planes, tris, att,
                  np.ascontiguousarray(material[tris[:, 0]]), MATERIALS, *lights,
                  _linear(np.array(settings.background, dtype=np.float64)),
-                 float(settings.wrinkle_wavelength_mm), MERGE_DEPTH, SRGB, image)
+                 float(settings.wrinkle_wavelength_mm), MERGE_DEPTH, SRGB, image, tasks)
         return image
 
     def _work(self, name: str, shape: tuple, dtype=np.float64) -> np.ndarray:
@@ -393,6 +383,18 @@ class RasterRenderer(Renderer):
         if array is None or array.shape != shape or array.dtype != dtype:
             array = arrays[name] = np.empty(shape, dtype=dtype)
         return array
+
+    def _backdrop(self, settings: RenderSettings) -> np.ndarray:
+        """An image of the background alone: each frame starts as a copy of it (a block copy;
+        filling the background pixel by pixel in the resolve pass cost 0.5 ms a frame)."""
+        key = (settings.height, settings.width, tuple(settings.background))
+        cached = getattr(self._local, "backdrop", None)
+        if cached is None or cached[0] != key:
+            linear = np.clip(_linear(np.array(settings.background, dtype=float)), 0.0, 1.0)
+            colour = SRGB[np.floor(linear * (len(SRGB) - 1) + 0.5).astype(int)]
+            cached = (key, np.broadcast_to(colour, key[:2] + (3,)).copy())
+            self._local.backdrop = cached
+        return cached[1]
 
     def _buffers(self, height: int, width: int):
         """Inverse-depth and triangle buffers and their rows' written spans, reused between
