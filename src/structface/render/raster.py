@@ -199,12 +199,12 @@ def _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, mater
         tx, ty, tz = qx - d * nx, qy - d * ny, -d * nz
         tl = np.sqrt(tx * tx + ty * ty + tz * tz)
         if tl > 1e-6:
-            phase = 2.0 * np.pi * (px * qx + py * qy) / wavelength
-            k = 0.32 * strength * np.sin(phase) / tl
+            sine, cosine = _sin_cos_turns((px * qx + py * qy) / wavelength)
+            k = 0.32 * strength * sine / tl
             nx, ny, nz = nx + k * tx, ny + k * ty, nz + k * tz
             nl = np.sqrt(nx * nx + ny * ny + nz * nz)
             normal[0, j], normal[1, j], normal[2, j] = nx / nl, ny / nl, nz / nl
-            extra[1, j] += 0.10 * strength * max(0.0, np.cos(phase))
+            extra[1, j] += 0.10 * strength * max(0.0, cosine)
     for j in range(n):
         wrap, unwrap, spec, expo = surface[0, j], surface[1, j], surface[2, j], surface[3, j]
         rim_k = surface[4, j]
@@ -225,6 +225,61 @@ def _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, mater
         occlusion = max(0.0, 1.0 - 0.6 * min(extra[1, j], 1.0))
         for k in range(3):
             rgb[k, j] = (base[k, j] * light + sp + rim_light) * occlusion
+
+
+@njit(cache=True, inline="always")
+def _sin_cos_turns(turns):
+    """sin and cos of 2 pi x turns, within 2e-5, by polynomials (the wrinkles' ripple needs no
+    more, and libm's two calls were most of the cost of a wrinkled sample): the fraction of a
+    turn in [-1/2, 1/2], then the half angle's Taylor series, doubled."""
+    half = np.pi * (turns - np.floor(turns + 0.5))        # in [-pi/2, pi/2]
+    x2 = half * half
+    s = half * (1.0 + x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 / 362880))))
+    c = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24 + x2 * (-1.0 / 720 + x2 * (1.0 / 40320
+                                                                    - x2 / 3628800))))
+    return 2.0 * s * c, 1.0 - 2.0 * s * s
+
+
+EMPTY, ONE_SURFACE, PER_SAMPLE = 0, 1, 2
+
+
+@njit(cache=True, inline="always")
+def _pixel_kind(tid, wbuf, tri_material, s, y, x, merge):
+    """What pixel (x, y)'s s x s samples see: nothing; one surface (one triangle, or
+    neighbouring triangles of one material within ``merge`` of one inverse depth), shaded once;
+    or more, shaded per sample. For 2 x 2 samples, the default, without a branch but the last:
+    which way a pixel goes is hard to predict (a quarter of them lie on triangle edges), and
+    mispredicted branches cost more than doing every test."""
+    if s == 2:
+        t0, t1 = tid[2 * y, 2 * x], tid[2 * y, 2 * x + 1]
+        t2, t3 = tid[2 * y + 1, 2 * x], tid[2 * y + 1, 2 * x + 1]
+        one_triangle = (t0 == t1) & (t0 == t2) & (t0 == t3)
+        covered = (t0 >= 0) & (t1 >= 0) & (t2 >= 0) & (t3 >= 0)
+        m0, m1 = tri_material[max(t0, 0)], tri_material[max(t1, 0)]
+        m2, m3 = tri_material[max(t2, 0)], tri_material[max(t3, 0)]
+        w0, w1 = np.float64(wbuf[2 * y, 2 * x]), np.float64(wbuf[2 * y, 2 * x + 1])
+        w2, w3 = np.float64(wbuf[2 * y + 1, 2 * x]), np.float64(wbuf[2 * y + 1, 2 * x + 1])
+        nearest, farthest = max(max(w0, w1), max(w2, w3)), min(min(w0, w1), min(w2, w3))
+        merged = covered & (m0 == m1) & (m0 == m2) & (m0 == m3) & \
+            (nearest - farthest < merge * nearest)
+        return ONE_SURFACE if (one_triangle & covered) | merged else \
+            (EMPTY if one_triangle else PER_SAMPLE)
+    first = tid[y * s, x * s]
+    one_triangle, covered, one_material = True, True, True
+    nearest, farthest = 0.0, np.inf
+    for dy in range(s):
+        for dx in range(s):
+            t = tid[y * s + dy, x * s + dx]
+            one_triangle = one_triangle and t == first
+            covered = covered and t >= 0
+            one_material = one_material and tri_material[max(t, 0)] == tri_material[max(first, 0)]
+            w = wbuf[y * s + dy, x * s + dx]
+            nearest, farthest = max(nearest, w), min(farthest, w)
+    if one_triangle:
+        return ONE_SURFACE if covered else EMPTY
+    if covered and one_material and nearest - farthest < merge * nearest:
+        return ONE_SURFACE
+    return PER_SAMPLE
 
 
 @njit(cache=True, parallel=True, fastmath=True, nogil=True)
@@ -254,32 +309,12 @@ def _resolve(tid, wbuf, spans, s, planes, tris, att, tri_material, materials, ke
             for dy in range(1, s):
                 lo, hi = min(lo, spans[y * s + dy, 0]), max(hi, spans[y * s + dy, 1])
             for x in range(max(lo // s, 0), min(hi // s, width - 1) + 1):
-                first = tid[y * s, x * s]
-                if s == 2:              # the default, unrolled: 0.4 ms of 11 a frame
-                    same = (tid[y * 2, x * 2 + 1] == first) & (tid[y * 2 + 1, x * 2] == first) & \
-                        (tid[y * 2 + 1, x * 2 + 1] == first)
-                else:
-                    same = True
-                    for dy in range(s):
-                        for dx in range(s):
-                            if tid[y * s + dy, x * s + dx] != first:
-                                same = False
-                if same and first < 0:
+                kind = _pixel_kind(tid, wbuf, tri_material, s, y, x, merge)
+                if kind == EMPTY:
                     continue
                 uncovered[x] = 0.0
-                if not same:
-                    same = first >= 0
-                    nearest, farthest = 0.0, np.inf
-                    for dy in range(s):
-                        for dx in range(s):
-                            t = tid[y * s + dy, x * s + dx]
-                            if t < 0 or tri_material[t] != tri_material[first]:
-                                same = False
-                            w = wbuf[y * s + dy, x * s + dx]
-                            nearest, farthest = max(nearest, w), min(farthest, w)
-                    same = same and nearest - farthest < merge * nearest
-                if same:
-                    job_tri[n], job_x[n], job_y[n] = first, (x + 0.5) * s, (y + 0.5) * s
+                if kind == ONE_SURFACE:
+                    job_tri[n], job_x[n], job_y[n] = tid[y * s, x * s], (x + 0.5) * s, (y + 0.5) * s
                     job_w[n], job_pixel[n] = 1.0, x
                     n += 1
                     continue
