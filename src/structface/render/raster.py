@@ -36,9 +36,10 @@ MATERIALS = np.column_stack([_SURFACES[:, 0], 1.0 / (1.0 + _SURFACES[:, 0]), _SU
 # neighbouring samples whose inverse depths differ by less than this fraction (about 1.4 mm at
 # the standard camera distance) and that share a material belong to one smooth surface
 MERGE_DEPTH = 0.002
-# rows of samples are rasterised in this many bands, and rows of pixels resolved in this many
-# chunks, one task each, where several threads share a frame
+# where several threads share a frame, its bands go to this many tasks in turn
 TASKS = 16
+# pixel rows per band: at 512 pixels wide and 2 x 2 samples, a band's buffers take 512 KB
+BAND = 32
 
 
 @njit(cache=True, parallel=True, nogil=True)
@@ -99,46 +100,45 @@ def _edges(a, b, c, edges, t, k, ymin, ymax):
     return ymin, ymax
 
 
-@njit(cache=True, parallel=True, nogil=True)
-def _rasterise(planes, edges, bounds, wbuf, tid, spans, bands):
-    """The nearest triangle per sample, by inverse depth. ``spans`` holds, per sample row, the
-    columns the last frame may have written (lo > hi: none): only those are cleared, and the
-    row's new span is kept for the resolve pass and the next frame. Rows are split into
-    bands, one per task: a band owns its rows, so no two tasks write one sample."""
-    height, width = wbuf.shape
-    rows_per_band = (height + bands - 1) // bands
-    for band in prange(bands):
-        band_lo = band * rows_per_band
-        band_hi = min(height - 1, band_lo + rows_per_band - 1)
-        for py in range(band_lo, band_hi + 1):
-            for px in range(spans[py, 0], spans[py, 1] + 1):
-                wbuf[py, px] = 0.0
-                tid[py, px] = -1
-            spans[py, 0], spans[py, 1] = width, -1
-        for t in range(planes.shape[0]):
-            ymin, ymax = max(bounds[t, 0], band_lo), min(bounds[t, 1], band_hi)
-            if ymin > ymax:
+@njit(cache=True, inline="always")
+def _rasterise_band(planes, edges, bounds, wbuf, tid, spans, row0, height):
+    """The nearest triangle per sample, by inverse depth, in sample rows row0 onward (as many
+    as ``wbuf`` holds, and below ``height``), into band buffers whose row 0 is row0.
+    ``spans`` holds, per buffer row, the columns the band drawn there last may have written
+    (lo > hi: none): only those are cleared, and the row's new span is kept for the resolve
+    pass and the next band."""
+    width = wbuf.shape[1]
+    last_row = min(height, row0 + wbuf.shape[0]) - 1
+    for row in range(wbuf.shape[0]):
+        for px in range(spans[row, 0], spans[row, 1] + 1):
+            wbuf[row, px] = 0.0
+            tid[row, px] = -1
+        spans[row, 0], spans[row, 1] = width, -1
+    for t in range(planes.shape[0]):
+        ymin, ymax = max(bounds[t, 0], row0), min(bounds[t, 1], last_row)
+        if ymin > ymax:
+            continue
+        aw, bw, cw = planes[t, 6], planes[t, 7], planes[t, 8]
+        for py in range(ymin, ymax + 1):
+            cy = py + 0.5
+            # the span is the inside test itself; the depth test settles the overlap
+            lo = max(max(float(bounds[t, 2]), edges[t, 0] + edges[t, 1] * cy),
+                     max(edges[t, 2] + edges[t, 3] * cy, edges[t, 4] + edges[t, 5] * cy))
+            hi = min(min(float(bounds[t, 3]), edges[t, 6] + edges[t, 7] * cy),
+                     min(edges[t, 8] + edges[t, 9] * cy, edges[t, 10] + edges[t, 11] * cy))
+            if hi < lo:
                 continue
-            aw, bw, cw = planes[t, 6], planes[t, 7], planes[t, 8]
-            for py in range(ymin, ymax + 1):
-                cy = py + 0.5
-                # the span is the inside test itself; the depth test settles the overlap
-                lo = max(max(float(bounds[t, 2]), edges[t, 0] + edges[t, 1] * cy),
-                         max(edges[t, 2] + edges[t, 3] * cy, edges[t, 4] + edges[t, 5] * cy))
-                hi = min(min(float(bounds[t, 3]), edges[t, 6] + edges[t, 7] * cy),
-                         min(edges[t, 8] + edges[t, 9] * cy, edges[t, 10] + edges[t, 11] * cy))
-                if hi < lo:
-                    continue
-                first, last = int(np.ceil(lo)), int(np.floor(hi))
-                if first > last:
-                    continue
-                spans[py, 0], spans[py, 1] = min(spans[py, 0], first), max(spans[py, 1], last)
-                w = aw * (first + 0.5) + bw * cy + cw
-                for px in range(first, last + 1):
-                    if w > wbuf[py, px]:
-                        wbuf[py, px] = w
-                        tid[py, px] = t
-                    w += aw
+            first, last = int(np.ceil(lo)), int(np.floor(hi))
+            if first > last:
+                continue
+            row = py - row0
+            spans[row, 0], spans[row, 1] = min(spans[row, 0], first), max(spans[row, 1], last)
+            w = aw * (first + 0.5) + bw * cy + cw
+            for px in range(first, last + 1):
+                if w > wbuf[row, px]:
+                    wbuf[row, px] = w
+                    tid[row, px] = t
+                w += aw
 
 
 # per-vertex attribute columns of the shading pass
@@ -283,64 +283,84 @@ def _pixel_kind(tid, wbuf, tri_material, s, y, x, merge):
 
 
 @njit(cache=True, parallel=True, fastmath=True, nogil=True)
-def _resolve(tid, wbuf, spans, s, planes, tris, att, tri_material, materials, key, fill, rim,
-             background, wavelength, merge, lut, image, chunks):
-    """Each pixel from its s x s samples, shaded once where they all see one surface (one
-    triangle, or neighbouring triangles of one material at nearly one depth, whose shading is
-    continuous), per sample on silhouettes and where surfaces overlap; sRGB by lookup table.
-    ``image`` comes filled with the background, which pixels that see nothing keep. The job lists are allocated
-    here, not passed in: LLVM then knows that they alias nothing (passed in, the shading loops
-    no longer vectorise: 16 ms a frame instead of 11)."""
+def _draw(planes, edges, bounds, s, tris, att, tri_material, materials, key, fill, rim,
+          background, wavelength, merge, lut, image, wbuf, tid, spans):
+    """The image, band by band of pixel rows: a band's samples rasterised into the task's band
+    buffers (``wbuf``, ``tid``, ``spans``: tasks x band rows x sample columns), then resolved
+    while they are still in cache (whole-frame buffers, 8 MB at 512 x 512 pixels, went out to
+    memory between the two passes). Each pixel comes from its s x s samples, shaded once
+    where they all see one surface (one triangle, or neighbouring triangles of one material at
+    nearly one depth, whose shading is continuous), per sample on silhouettes and where
+    surfaces overlap; sRGB by lookup table. ``image`` comes filled with the background, which
+    pixels that see nothing keep. The job lists are allocated here, not passed in: LLVM then
+    knows that they alias nothing (passed in, the shading loops no longer vectorise: 16 ms a
+    frame instead of 11)."""
     height, width = image.shape[0], image.shape[1]
+    tasks, band = wbuf.shape[0], wbuf.shape[1] // s
+    bands = (height + band - 1) // band
     weight = 1.0 / (s * s)
     steps = lut.shape[0] - 1
     cap = width * s * s
-    rows_per_chunk = (height + chunks - 1) // chunks
-    for chunk in prange(chunks):
+    for task in prange(tasks):
         job_tri = np.empty(cap, dtype=np.int32)
         job_x, job_y, job_w = np.empty(cap), np.empty(cap), np.empty(cap)
         job_pixel = np.empty(cap, dtype=np.int32)
         rgb, normal, view = np.empty((3, cap)), np.empty((3, cap)), np.empty((3, cap))
         base, extra, surface = np.empty((3, cap)), np.empty((5, cap)), np.empty((5, cap))
         uncovered = np.empty(width)     # per pixel: the share of its samples that see nothing
-        for y in range(chunk * rows_per_chunk, min(height, (chunk + 1) * rows_per_chunk)):
-            n = 0
-            lo, hi = spans[y * s, 0], spans[y * s, 1]
-            for dy in range(1, s):
-                lo, hi = min(lo, spans[y * s + dy, 0]), max(hi, spans[y * s + dy, 1])
-            for x in range(max(lo // s, 0), min(hi // s, width - 1) + 1):
-                kind = _pixel_kind(tid, wbuf, tri_material, s, y, x, merge)
-                if kind == EMPTY:
-                    continue
-                uncovered[x] = 0.0
-                if kind == ONE_SURFACE:
-                    job_tri[n], job_x[n], job_y[n] = tid[y * s, x * s], (x + 0.5) * s, (y + 0.5) * s
-                    job_w[n], job_pixel[n] = 1.0, x
-                    n += 1
-                    continue
-                for dy in range(s):
-                    for dx in range(s):
-                        t = tid[y * s + dy, x * s + dx]
-                        if t < 0:
-                            uncovered[x] += weight
-                        else:
-                            job_tri[n], job_x[n] = t, x * s + dx + 0.5
-                            job_y[n], job_w[n], job_pixel[n] = y * s + dy + 0.5, weight, x
-                            n += 1
-            _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, materials,
-                        key, fill, rim, wavelength, rgb, normal, view, base, extra, surface)
-            j = 0
-            while j < n:                   # a pixel's jobs are consecutive
-                x = job_pixel[j]
-                r = g = b = 0.0
-                while j < n and job_pixel[j] == x:
-                    w = job_w[j]
-                    r, g, b = r + w * rgb[0, j], g + w * rgb[1, j], b + w * rgb[2, j]
-                    j += 1
-                u = uncovered[x]
-                image[y, x, 0] = lut[int(min(max(r + u * background[0], 0.0), 1.0) * steps + 0.5)]
-                image[y, x, 1] = lut[int(min(max(g + u * background[1], 0.0), 1.0) * steps + 0.5)]
-                image[y, x, 2] = lut[int(min(max(b + u * background[2], 0.0), 1.0) * steps + 0.5)]
+        band_w, band_t, band_spans = wbuf[task], tid[task], spans[task]
+        for b in range(task, bands, tasks):
+            _rasterise_band(planes, edges, bounds, band_w, band_t, band_spans, b * band * s,
+                            height * s)
+            for y in range(b * band, min(height, (b + 1) * band)):
+                ly = y - b * band               # the pixel row within the band
+                n = 0
+                lo, hi = band_spans[ly * s, 0], band_spans[ly * s, 1]
+                for dy in range(1, s):
+                    lo = min(lo, band_spans[ly * s + dy, 0])
+                    hi = max(hi, band_spans[ly * s + dy, 1])
+                for x in range(max(lo // s, 0), min(hi // s, width - 1) + 1):
+                    kind = _pixel_kind(band_t, band_w, tri_material, s, ly, x, merge)
+                    if kind == EMPTY:
+                        continue
+                    uncovered[x] = 0.0
+                    if kind == ONE_SURFACE:
+                        job_tri[n], job_x[n] = band_t[ly * s, x * s], (x + 0.5) * s
+                        job_y[n], job_w[n], job_pixel[n] = (y + 0.5) * s, 1.0, x
+                        n += 1
+                        continue
+                    for dy in range(s):
+                        for dx in range(s):
+                            t = band_t[ly * s + dy, x * s + dx]
+                            if t < 0:
+                                uncovered[x] += weight
+                            else:
+                                job_tri[n], job_x[n] = t, x * s + dx + 0.5
+                                job_y[n], job_w[n], job_pixel[n] = y * s + dy + 0.5, weight, x
+                                n += 1
+                _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material,
+                            materials, key, fill, rim, wavelength, rgb, normal, view, base,
+                            extra, surface)
+                _write_pixels(n, job_pixel, job_w, rgb, uncovered, background, lut, steps,
+                              image, y)
+
+
+@njit(cache=True, inline="always")
+def _write_pixels(n, job_pixel, job_w, rgb, uncovered, background, lut, steps, image, y):
+    """Row y's pixels that have jobs: their jobs' weighted colours (a pixel's jobs are
+    consecutive) and the background over their uncovered share, encoded."""
+    j = 0
+    while j < n:
+        x = job_pixel[j]
+        r = g = b = 0.0
+        while j < n and job_pixel[j] == x:
+            w = job_w[j]
+            r, g, b = r + w * rgb[0, j], g + w * rgb[1, j], b + w * rgb[2, j]
+            j += 1
+        u = uncovered[x]
+        image[y, x, 0] = lut[int(min(max(r + u * background[0], 0.0), 1.0) * steps + 0.5)]
+        image[y, x, 1] = lut[int(min(max(g + u * background[1], 0.0), 1.0) * steps + 0.5)]
+        image[y, x, 2] = lut[int(min(max(b + u * background[2], 0.0), 1.0) * steps + 0.5)]
 
 
 def _srgb_table(size: int = 4096) -> np.ndarray:
@@ -395,19 +415,16 @@ class RasterRenderer(Renderer):
         bounds = work("bounds", (len(tris), 4), np.int32)
         _setup(sx, sy, depth, tris, np.ascontiguousarray(cull, dtype=np.bool_), width, height,
                planes, edges, bounds)
-        wbuf, tid, spans = self._buffers(height, width)
-        # on one thread, one task each: every band passes over every triangle, and every
-        # resolve chunk makes its own job lists
-        tasks = 1 if numba.get_num_threads() == 1 else TASKS
-        _rasterise(planes, edges, bounds, wbuf, tid, spans, tasks)
         image = self._backdrop(settings).copy()
         material = np.asarray(scene.material, dtype=np.int32)
         att = work("attributes", (len(verts), ATTRIBUTES))
         _attributes(scene, verts, tris, camera.position, att)
-        _resolve(tid, wbuf, spans, s, planes, tris, att,
-                 np.ascontiguousarray(material[tris[:, 0]]), MATERIALS, *lights,
-                 _linear(np.array(settings.background, dtype=np.float64)),
-                 float(settings.wrinkle_wavelength_mm), MERGE_DEPTH, SRGB, image, tasks)
+        # on one thread, one task: each task makes its own job lists and band buffers
+        tasks = 1 if numba.get_num_threads() == 1 else TASKS
+        _draw(planes, edges, bounds, s, tris, att, np.ascontiguousarray(material[tris[:, 0]]),
+              MATERIALS, *lights, _linear(np.array(settings.background, dtype=np.float64)),
+              float(settings.wrinkle_wavelength_mm), MERGE_DEPTH, SRGB, image,
+              *self._buffers(tasks, BAND * s, width))
         return image
 
     def _work(self, name: str, shape: tuple, dtype=np.float64) -> np.ndarray:
@@ -431,15 +448,15 @@ class RasterRenderer(Renderer):
             self._local.backdrop = cached
         return cached[1]
 
-    def _buffers(self, height: int, width: int):
-        """Inverse-depth and triangle buffers and their rows' written spans, reused between
-        frames of one size (the rasteriser clears what it wrote)."""
+    def _buffers(self, tasks: int, rows: int, width: int):
+        """Each task's band buffers (inverse depth, triangle) and their rows' written spans,
+        reused between bands and frames of one size (the rasteriser clears what it wrote)."""
         cached = getattr(self._local, "buffers", None)
-        if cached is None or cached[0].shape != (height, width):
-            spans = np.empty((height, 2), dtype=np.int64)
-            spans[:, 0], spans[:, 1] = 0, width - 1           # all of it, the first time
-            cached = (np.empty((height, width), dtype=np.float32),
-                      np.empty((height, width), dtype=np.int32), spans)
+        if cached is None or cached[0].shape != (tasks, rows, width):
+            spans = np.empty((tasks, rows, 2), dtype=np.int64)
+            spans[..., 0], spans[..., 1] = 0, width - 1           # all of it, the first time
+            cached = (np.empty((tasks, rows, width), dtype=np.float32),
+                      np.empty((tasks, rows, width), dtype=np.int32), spans)
             self._local.buffers = cached
         return cached
 
