@@ -10,15 +10,15 @@ from numba import njit
 from structface.errors import StructfaceError
 from structface.exchange.atomic import atomic_path
 
-# x264's constant rate factor, speed preset and motion search. CRF 10 is near-transparent for
-# rendered faces. On a 9-s, 512x512 `say` sequence (2-core machine), against the frames:
-# preset medium 2.75 s of CPU, 959 KB, 43.43 dB PSNR; veryfast 1.15 s, 927 KB, 43.22 dB; with
-# our own 4:2:0 conversion below instead of ffmpeg's, and the cheapest motion search (diamond,
-# subpixel level 1, intra-only 8x8/4x4 partitions) but the lookahead and macroblock tree kept:
-# 0.60 s, 1.11 MB, 43.50 dB ("superfast", which drops the tree, is 2.8 MB at the same CRF).
-CRF = 10
-PRESET = "veryfast"
-X264_PARAMS = "me=dia:subme=1:partitions=i8x8,i4x4"
+# x264's constant rate factor and speed preset. On a 9-s, 512x512 `say` sequence (2-core
+# machine), against the frames, x264 on one thread, with our own 4:2:0 conversion below:
+# preset veryfast at CRF 10 with the cheapest motion search (diamond, subpixel level 1,
+# intra-only 8x8/4x4 partitions): 0.85 s of CPU, 1.11 MB, 43.50 dB PSNR (worst frame 43.10);
+# ultrafast at CRF 14: 0.40 s of CPU, 2.34 MB, 43.78 dB (worst 43.31). Rendered faces are smooth
+# and the encoder shares the cores with the renderer, so the encoder that spends half the CPU
+# for the same quality wins; the price is a file twice the size (about 2 Mbit/s).
+CRF = 14
+PRESET = "ultrafast"
 # ffmpeg's AAC "fast" coder: 9 s of speech in 0.07 s of CPU instead of the default two-loop
 # search's 0.27 s, and no worse for speech (33.7 dB SNR against the WAV, against 25.2)
 AAC_PARAMS = ["-aac_coder", "fast"]
@@ -32,9 +32,9 @@ def check_size(width: int, height: int) -> None:
 
 def _encoder_threads() -> int:
     """x264's threads: a quarter of the cores, since the renderer keeps all of them busy. On 2
-    cores one x264 thread encodes the `say` sequence in 0.74-0.90 s of CPU instead of 1.0-1.3 s
-    with its automatic frame threads, the same stream, and still at 300-380 frames/s, faster
-    than the frames come."""
+    cores one x264 thread encoded the `say` sequence (preset veryfast) in 0.74-0.90 s of CPU
+    instead of 1.0-1.3 s with its automatic frame threads, the same stream, and still at
+    300-380 frames/s, faster than the frames come."""
     import os
 
     cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
@@ -61,7 +61,7 @@ def write_mp4(path: Path, frames, size: tuple[int, int], fps: float, *,
             pix_fmt_in="yuv420p", pix_fmt_out="yuv420p",
             audio_path=str(audio) if audio else None, audio_codec="aac" if audio else None,
             output_params=["-crf", str(CRF), "-preset", PRESET,
-                           "-x264-params", f"{X264_PARAMS}:threads={_encoder_threads()}",
+                           "-x264-params", f"threads={_encoder_threads()}",
                            "-colorspace", "smpte170m", "-color_range", "tv",
                            "-movflags", "+faststart"]
             + (AAC_PARAMS + ["-shortest"] if audio else []))
