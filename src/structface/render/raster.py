@@ -101,12 +101,12 @@ def _edges(a, b, c, edges, t, k, ymin, ymax):
 
 
 @njit(cache=True, inline="always")
-def _rasterise_band(planes, edges, bounds, wbuf, tid, spans, row0, height):
+def _rasterise_band(planes, edges, bounds, wbuf, tid, spans, row0, height, triangles):
     """The nearest triangle per sample, by inverse depth, in sample rows row0 onward (as many
     as ``wbuf`` holds, and below ``height``), into band buffers whose row 0 is row0.
     ``spans`` holds, per buffer row, the columns the band drawn there last may have written
     (lo > hi: none): only those are cleared, and the row's new span is kept for the resolve
-    pass and the next band."""
+    pass and the next band. ``triangles`` lists the triangles that reach the band, in order."""
     width = wbuf.shape[1]
     last_row = min(height, row0 + wbuf.shape[0]) - 1
     for row in range(wbuf.shape[0]):
@@ -114,10 +114,8 @@ def _rasterise_band(planes, edges, bounds, wbuf, tid, spans, row0, height):
             wbuf[row, px] = 0.0
             tid[row, px] = -1
         spans[row, 0], spans[row, 1] = width, -1
-    for t in range(planes.shape[0]):
+    for t in triangles:
         ymin, ymax = max(bounds[t, 0], row0), min(bounds[t, 1], last_row)
-        if ymin > ymax:
-            continue
         aw, bw, cw = planes[t, 6], planes[t, 7], planes[t, 8]
         for py in range(ymin, ymax + 1):
             cy = py + 0.5
@@ -142,15 +140,17 @@ def _rasterise_band(planes, edges, bounds, wbuf, tid, spans, row0, height):
 
 
 # per-vertex attribute columns of the shading pass
-NORMAL, VIEW, COLOUR, WRINKLE, SHADE, DIRECTION, POSITION = 0, 3, 6, 9, 10, 11, 13
-ATTRIBUTES = 16
+NORMAL, COLOUR, WRINKLE, SHADE, DIRECTION, POSITION = 0, 3, 6, 7, 8, 10
+ATTRIBUTES = 13
 
 
 @njit(cache=True, fastmath=True, inline="always")
 def _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, materials, key, fill,
-                rim, wavelength, rgb, normal, view, base, extra, surface):
+                rim, rays, wavelength, rgb, normal, view, base, extra, surface):
     """Linear RGB into ``rgb`` (3, n) for n samples (triangle, sample-grid position): two-sided
     wrapped diffuse, Blinn-Phong specular, rim light, wrinkle normal ripples, furrow darkening.
+    The direction to the viewer is exact: back along the ray through the sample, which is
+    rays[0] + rays[1] * x + rays[2] * y, normalised.
     Structure of arrays, loop by loop, so that the loops vectorise: everything the lighting
     loop reads, the material's terms too (``surface``), lies in rows indexed by job, and the
     function is inlined where its work arrays are made, so LLVM knows they alias nothing
@@ -167,11 +167,17 @@ def _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, mater
         c = 1.0 - a - b
         for k in range(3):
             normal[k, j] = a * att[i0, NORMAL + k] + b * att[i1, NORMAL + k] + c * att[i2, NORMAL + k]
-            view[k, j] = a * att[i0, VIEW + k] + b * att[i1, VIEW + k] + c * att[i2, VIEW + k]
             base[k, j] = a * att[i0, COLOUR + k] + b * att[i1, COLOUR + k] + c * att[i2, COLOUR + k]
         for k in range(2):          # wrinkle, shade
             extra[k, j] = a * att[i0, WRINKLE + k] + b * att[i1, WRINKLE + k] + c * att[i2, WRINKLE + k]
         extra[2, j], extra[3, j] = a, b     # for the wrinkles' angle and position, if any
+    for j in range(n):              # unit directions to the viewer
+        cx, cy = job_x[j], job_y[j]
+        vx = rays[0, 0] + rays[1, 0] * cx + rays[2, 0] * cy
+        vy = rays[0, 1] + rays[1, 1] * cx + rays[2, 1] * cy
+        vz = rays[0, 2] + rays[1, 2] * cx + rays[2, 2] * cy
+        q = 1.0 / np.sqrt(vx * vx + vy * vy + vz * vz)
+        view[0, j], view[1, j], view[2, j] = vx * q, vy * q, vz * q
     for j in range(n):              # unit normals, turned toward the viewer
         nx, ny, nz = normal[0, j], normal[1, j], normal[2, j]
         q = 1.0 / np.sqrt(max(nx * nx + ny * ny + nz * nz, 1e-30))
@@ -283,7 +289,7 @@ def _pixel_kind(tid, wbuf, tri_material, s, y, x, merge):
 
 
 @njit(cache=True, parallel=True, fastmath=True, nogil=True)
-def _draw(planes, edges, bounds, s, tris, att, tri_material, materials, key, fill, rim,
+def _draw(planes, edges, bounds, s, tris, att, tri_material, materials, key, fill, rim, rays,
           background, wavelength, merge, lut, image, wbuf, tid, spans):
     """The image, band by band of pixel rows: a band's samples rasterised into the task's band
     buffers (``wbuf``, ``tid``, ``spans``: tasks x band rows x sample columns), then resolved
@@ -301,6 +307,7 @@ def _draw(planes, edges, bounds, s, tris, att, tri_material, materials, key, fil
     weight = 1.0 / (s * s)
     steps = lut.shape[0] - 1
     cap = width * s * s
+    first, order = _bin_by_band(bounds, band * s, bands)
     for task in prange(tasks):
         job_tri = np.empty(cap, dtype=np.int32)
         job_x, job_y, job_w = np.empty(cap), np.empty(cap), np.empty(cap)
@@ -311,7 +318,7 @@ def _draw(planes, edges, bounds, s, tris, att, tri_material, materials, key, fil
         band_w, band_t, band_spans = wbuf[task], tid[task], spans[task]
         for b in range(task, bands, tasks):
             _rasterise_band(planes, edges, bounds, band_w, band_t, band_spans, b * band * s,
-                            height * s)
+                            height * s, order[first[b]:first[b + 1]])
             for y in range(b * band, min(height, (b + 1) * band)):
                 ly = y - b * band               # the pixel row within the band
                 n = 0
@@ -339,10 +346,30 @@ def _draw(planes, edges, bounds, s, tris, att, tri_material, materials, key, fil
                                 job_y[n], job_w[n], job_pixel[n] = y * s + dy + 0.5, weight, x
                                 n += 1
                 _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material,
-                            materials, key, fill, rim, wavelength, rgb, normal, view, base,
-                            extra, surface)
+                            materials, key, fill, rim, rays, wavelength, rgb, normal, view,
+                            base, extra, surface)
                 _write_pixels(n, job_pixel, job_w, rgb, uncovered, background, lut, steps,
                               image, y)
+
+
+@njit(cache=True, nogil=True)
+def _bin_by_band(bounds, rows, bands):
+    """The triangles that reach each band of ``rows`` sample rows, band by band and in order
+    within each: band b's are ``order[first[b]:first[b + 1]]``."""
+    count = np.zeros(bands + 1, dtype=np.int64)
+    for t in range(bounds.shape[0]):
+        if bounds[t, 0] <= bounds[t, 1]:
+            for b in range(bounds[t, 0] // rows, bounds[t, 1] // rows + 1):
+                count[b + 1] += 1
+    first = np.cumsum(count)
+    order = np.empty(first[-1], dtype=np.int64)
+    filled = first[:-1].copy()
+    for t in range(bounds.shape[0]):
+        if bounds[t, 0] <= bounds[t, 1]:
+            for b in range(bounds[t, 0] // rows, bounds[t, 1] // rows + 1):
+                order[filled[b]] = t
+                filled[b] += 1
+    return first, order
 
 
 @njit(cache=True, inline="always")
@@ -408,8 +435,8 @@ class RasterRenderer(Renderer):
         tris = np.ascontiguousarray(scene.triangles, dtype=np.int32)
         work = self._work
         sx, sy, depth = (work(name, (len(verts),)) for name in ("sx", "sy", "depth"))
-        _project(verts, camera.rotation, camera.position,
-                 0.5 * height / np.tan(np.radians(camera.fov_deg) / 2), width, height, sx, sy, depth)
+        focal = 0.5 * height / np.tan(np.radians(camera.fov_deg) / 2)
+        _project(verts, camera.rotation, camera.position, focal, width, height, sx, sy, depth)
         cull = scene.cull if scene.cull is not None else np.zeros(len(tris), dtype=np.bool_)
         planes, edges = work("planes", (len(tris), 9)), work("edges", (len(tris), 12))
         bounds = work("bounds", (len(tris), 4), np.int32)
@@ -418,11 +445,12 @@ class RasterRenderer(Renderer):
         image = self._backdrop(settings).copy()
         material = np.asarray(scene.material, dtype=np.int32)
         att = work("attributes", (len(verts), ATTRIBUTES))
-        _attributes(scene, verts, tris, camera.position, att)
+        _attributes(scene, verts, tris, att)
         # on one thread, one task: each task makes its own job lists and band buffers
         tasks = 1 if numba.get_num_threads() == 1 else TASKS
         _draw(planes, edges, bounds, s, tris, att, np.ascontiguousarray(material[tris[:, 0]]),
-              MATERIALS, *lights, _linear(np.array(settings.background, dtype=np.float64)),
+              MATERIALS, *lights, _rays(camera, focal, width, height),
+              _linear(np.array(settings.background, dtype=np.float64)),
               float(settings.wrinkle_wavelength_mm), MERGE_DEPTH, SRGB, image,
               *self._buffers(tasks, BAND * s, width))
         return image
@@ -461,24 +489,28 @@ class RasterRenderer(Renderer):
         return cached
 
 
-def _attributes(scene: Scene, verts: np.ndarray, tris: np.ndarray, eye: np.ndarray,
-                att: np.ndarray) -> None:
+def _rays(camera, focal: float, width: int, height: int) -> np.ndarray:
+    """(3, 3): at sample-grid position (x, y), rays[0] + rays[1] x + rays[2] y points from the
+    surface seen there back to the camera (in world space, not unit length)."""
+    right, up, back = camera.rotation
+    return np.stack([back + right * width / (2 * focal) - up * height / (2 * focal),
+                     -right / focal, up / focal])
+
+
+def _attributes(scene: Scene, verts: np.ndarray, tris: np.ndarray, att: np.ndarray) -> None:
     """Fill ``att`` (n, ATTRIBUTES), the per-vertex inputs of the shading pass, one row per
-    vertex: unit normal, unit direction to the camera, colour, wrinkle strength, darkening,
-    unit direction across the wrinkle, position."""
+    vertex: unit normal, colour, wrinkle strength, darkening, unit direction across the
+    wrinkle, position."""
     as_float = lambda a: np.ascontiguousarray(a, dtype=np.float64)
-    _fill_attributes(verts, tris, as_float(eye), as_float(scene.colors), as_float(scene.wrinkle),
+    _fill_attributes(verts, tris, as_float(scene.colors), as_float(scene.wrinkle),
                      as_float(scene.shade), as_float(scene.wrinkle_angle), att)
 
 
 @njit(cache=True, nogil=True)
-def _fill_attributes(verts, tris, eye, colors, wrinkle, shade, angle, att):
+def _fill_attributes(verts, tris, colors, wrinkle, shade, angle, att):
     att[:, :] = 0.0
     accumulate_normals(verts, tris, att[:, NORMAL:NORMAL + 3])
     for i in range(verts.shape[0]):
-        dx, dy, dz = eye[0] - verts[i, 0], eye[1] - verts[i, 1], eye[2] - verts[i, 2]
-        q = 1.0 / np.sqrt(max(dx * dx + dy * dy + dz * dz, 1e-30))
-        att[i, VIEW], att[i, VIEW + 1], att[i, VIEW + 2] = dx * q, dy * q, dz * q
         for k in range(3):
             att[i, COLOUR + k] = colors[i, k]
             att[i, POSITION + k] = verts[i, k]
