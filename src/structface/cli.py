@@ -335,11 +335,16 @@ def _done(output: Path, quiet: bool) -> None:
 
 def _rendered(animation, settings, quiet: bool):
     from structface.animate.animation import rendered_frames
+
+    frames = rendered_frames(animation, settings)
+    if quiet or not sys.stderr.isatty():          # nor rich's import (0.05 s)
+        yield from frames
+        return
     from rich.progress import Progress
 
-    with Progress(transient=True, disable=quiet or not sys.stderr.isatty()) as progress:
+    with Progress(transient=True) as progress:
         task = progress.add_task("rendering", total=animation.frames)
-        for image in rendered_frames(animation, settings):
+        for image in frames:
             yield image
             progress.advance(task)
 

@@ -435,7 +435,9 @@ class RasterRenderer(Renderer):
         tris = np.ascontiguousarray(scene.triangles, dtype=np.int32)
         work = self._work
         sx, sy, depth = (work(name, (len(verts),)) for name in ("sx", "sy", "depth"))
-        focal = 0.5 * height / np.tan(np.radians(camera.fov_deg) / 2)
+        # a Python float: numba's first look at a NumPy scalar type walks the ABCs' subclass
+        # registries, 0.2 s in a fresh `say` process
+        focal = float(0.5 * height / np.tan(np.radians(camera.fov_deg) / 2))
         _project(verts, camera.rotation, camera.position, focal, width, height, sx, sy, depth)
         cull = scene.cull if scene.cull is not None else np.zeros(len(tris), dtype=np.bool_)
         planes, edges = work("planes", (len(tris), 9)), work("edges", (len(tris), 12))
