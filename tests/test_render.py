@@ -136,3 +136,12 @@ def test_a_renderer_reused_between_frames_leaves_nothing_behind(model, face1200)
     again = reused.render(front, settings)
     assert np.array_equal(again, RasterRenderer().render(front, settings))
     assert not np.array_equal(first, again)
+
+
+def test_the_wrinkle_ripple_sine_and_cosine_are_within_their_stated_error():
+    from structface.render.raster import _sin_cos_turns
+
+    for turns in np.linspace(-40.0, 40.0, 4001):
+        sine, cosine = _sin_cos_turns(turns)
+        assert abs(sine - np.sin(2 * np.pi * turns)) < 2e-5
+        assert abs(cosine - np.cos(2 * np.pi * turns)) < 2e-5
