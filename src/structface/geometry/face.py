@@ -285,5 +285,5 @@ def deform_sequence(face: Face, arrays: dict, model: Model) -> Deformed:
     if head[3].any():
         pose_points(flat, *head)
     # (K, n, 3) as a view of the point-major buffer: smoothing reads it in that order
-    return Deformed(buffer.transpose(1, 0, 2), np.clip(wrinkles, 0, 1), np.asarray(angles)[:, binding.labels],
-                    shade)
+    return Deformed(buffer.transpose(1, 0, 2), np.clip(wrinkles, 0, 1),
+                    np.asarray(angles)[:, binding.labels], shade)

@@ -61,7 +61,8 @@ def cached_binding(mesh: Mesh, regions, landmark_positions, homes, smooth: bool,
     """``bind(mesh, regions, landmark_positions, homes, smooth=smooth)``, from the disk when
     the same mesh was bound to the same regions before (binding a 5,000-point head takes
     0.2-0.3 s; loading it, a few milliseconds)."""
-    path = folder() / f"binding-{_binding_key(mesh, regions, landmark_positions, homes, smooth)}.npz"
+    key = _binding_key(mesh, regions, landmark_positions, homes, smooth)
+    path = folder() / f"binding-{key}.npz"
     if path.is_file():
         try:
             with np.load(path, allow_pickle=False) as data:

@@ -1,10 +1,11 @@
 """The default backend: a z-buffer rasteriser compiled with numba, pip-only, no GPU or OpenGL.
 
 Deferred: a set-up pass gives each triangle its planes over the sample grid (barycentrics over
-depth, inverse depth); the rasteriser keeps, per sample, the nearest triangle; a resolve pass
-then shades each pixel once where its samples see one smooth surface and per sample on
-silhouettes and overlaps (two-sided wrapped diffuse, Blinn-Phong specular, rim light, wrinkle
-normal ripples, furrow darkening), box-filters the samples and encodes sRGB.
+depth, inverse depth); then, band by band of pixel rows, the rasteriser keeps per sample the
+nearest triangle and a resolve pass shades each pixel once where its samples see one smooth
+surface and per sample on silhouettes and overlaps (two-sided wrapped diffuse, Blinn-Phong
+specular, rim light, wrinkle normal ripples, furrow darkening), box-filters the samples and
+encodes sRGB.
 """
 
 from __future__ import annotations
@@ -253,9 +254,7 @@ EMPTY, ONE_SURFACE, PER_SAMPLE = 0, 1, 2
 def _pixel_kind(tid, wbuf, tri_material, s, y, x, merge):
     """What pixel (x, y)'s s x s samples see: nothing; one surface (one triangle, or
     neighbouring triangles of one material within ``merge`` of one inverse depth), shaded once;
-    or more, shaded per sample. For 2 x 2 samples, the default, without a branch but the last:
-    which way a pixel goes is hard to predict (a quarter of them lie on triangle edges), and
-    mispredicted branches cost more than doing every test."""
+    or more, shaded per sample. The default 2 x 2 samples are tested unrolled."""
     if s == 2:
         t0, t1 = tid[2 * y, 2 * x], tid[2 * y, 2 * x + 1]
         t2, t3 = tid[2 * y + 1, 2 * x], tid[2 * y + 1, 2 * x + 1]
@@ -313,7 +312,7 @@ def _draw(planes, edges, bounds, s, tris, att, tri_material, materials, key, fil
         job_x, job_y, job_w = np.empty(cap), np.empty(cap), np.empty(cap)
         job_pixel = np.empty(cap, dtype=np.int32)
         rgb, normal, view = np.empty((3, cap)), np.empty((3, cap)), np.empty((3, cap))
-        base, extra, surface = np.empty((3, cap)), np.empty((5, cap)), np.empty((5, cap))
+        base, extra, surface = np.empty((3, cap)), np.empty((4, cap)), np.empty((5, cap))
         uncovered = np.empty(width)     # per pixel: the share of its samples that see nothing
         band_w, band_t, band_spans = wbuf[task], tid[task], spans[task]
         for b in range(task, bands, tasks):
@@ -468,7 +467,8 @@ class RasterRenderer(Renderer):
 
     def _backdrop(self, settings: RenderSettings) -> np.ndarray:
         """An image of the background alone: each frame starts as a copy of it (a block copy;
-        filling the background pixel by pixel in the resolve pass cost 0.5 ms a frame)."""
+        filling the background pixel by pixel in the resolve pass took 0.5 ms of an empty
+        512 x 512 frame)."""
         key = (settings.height, settings.width, tuple(settings.background))
         cached = getattr(self._local, "backdrop", None)
         if cached is None or cached[0] != key:
