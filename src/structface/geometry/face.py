@@ -16,7 +16,8 @@ from structface.geometry import meshcache
 from structface.geometry.binding import MeshBinding, bind_mesh
 from structface.geometry.mesh import Mesh
 from structface.model.bundle import Model
-from structface.geometry.kernels import cut_grooves, deform_frames, pose_points, vertex_normals
+from structface.geometry.kernels import (cut_grooves, deform_frames, pose_points,
+                                         surface_attributes, vertex_normals)
 from structface.solve.ual import FaceState, rigid_affine_batch, rigid_transform
 
 EYE_CLEARANCE = 0.35
@@ -266,24 +267,32 @@ def deform_sequence(face: Face, arrays: dict, model: Model) -> Deformed:
     vertices (K, n, 3) (a view of point-major memory) and the surface attributes (K, n), in
     the same order of steps: skin stretching, rigid figures and lids; furrow grooves; the
     head's pose."""
-    binding = face.binding
     buffer = np.empty((face.mesh.points, np.shape(arrays["displacement"])[0], 3))
     deform_batch(face, arrays, model, out=buffer, pose=False)
-    soft = binding.soft
-    line, wrinkle = np.asarray(arrays["line"]), np.asarray(arrays["wrinkle"])
-    wrinkles = (soft @ wrinkle.T + soft @ (0.6 * line).T).T
-    angles = np.where(line > wrinkle, arrays["line_angle"], arrays["wrinkle_angle"])
-    depth = np.asarray(arrays["furrow"])[:, binding.furrow_region]
-    groove = np.where(binding.furrow_region >= 0, depth * binding.furrow_profile, 0.0)
-    max_depth = np.array([r.furrow.max_depth if r.furrow else 1.0
-                          for r in model.regions.regions.values()])[binding.furrow_region]
-    shade = np.clip(np.where(groove > 0, groove / max_depth, 0.0), 0.0, 1.0) * 0.8
+    wrinkles, angles, groove, shade = _surface_sequence(face, arrays, model)
     flat = buffer.reshape(face.mesh.points, -1)
-    cut_grooves(flat, np.ascontiguousarray(face.mesh.triangles, dtype=np.int64),
-                np.ascontiguousarray(groove), 0.6)
+    cut_grooves(flat, np.ascontiguousarray(face.mesh.triangles, dtype=np.int64), groove, 0.6)
     head = _head(face, arrays, model, _batch_plan(face, model))
     if head[3].any():
         pose_points(flat, *head)
     # (K, n, 3) as a view of the point-major buffer: smoothing reads it in that order
-    return Deformed(buffer.transpose(1, 0, 2), np.clip(wrinkles, 0, 1),
-                    np.asarray(angles)[:, binding.labels], shade)
+    return Deformed(buffer.transpose(1, 0, 2), wrinkles, angles, shade)
+
+
+def _surface_sequence(face: Face, arrays: dict, model: Model) -> tuple:
+    """Each step's (K, n) wrinkle strength, wrinkle angle, furrow groove depth and darkening
+    (``geometry.kernels.surface_attributes``)."""
+    binding = face.binding
+    soft = binding.soft.tocsr()
+    max_depth = np.array([r.furrow.max_depth if r.furrow else 1.0
+                          for r in model.regions.regions.values()])[binding.furrow_region]
+    steps, n = np.shape(arrays["wrinkle"])[0], face.mesh.points
+    out = [np.empty((steps, n)) for _ in range(4)]
+    as_float = lambda name: np.ascontiguousarray(arrays[name], dtype=np.float64)
+    surface_attributes(soft.indptr, soft.indices, np.ascontiguousarray(soft.data, dtype=float),
+                       np.ascontiguousarray(binding.labels), as_float("wrinkle"),
+                       as_float("line"), as_float("wrinkle_angle"), as_float("line_angle"),
+                       as_float("furrow"), np.ascontiguousarray(binding.furrow_region),
+                       np.ascontiguousarray(binding.furrow_profile, dtype=float), max_depth,
+                       *out)
+    return tuple(out)

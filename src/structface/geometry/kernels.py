@@ -92,6 +92,34 @@ def pose_points(out, head_class, matrices, offsets, moving):
 
 
 @njit(cache=True, parallel=True, nogil=True)
+def surface_attributes(indptr, indices, weights, labels, wrinkle, line, wrinkle_angle,
+                       line_angle, furrow, furrow_region, furrow_profile, max_depth,
+                       out_wrinkle, out_angle, out_groove, out_shade):
+    """Per frame and point, (F, n) from the regions' (F, R) states: wrinkle strength (the skin
+    weights' blend, rows ``indptr``/``indices``/``weights`` of a CSR matrix, of the regions'
+    wrinkles plus 0.6 of their lines, summed as two products, at most 1); the angle of its own
+    region's (``labels``) wrinkle or line, whichever is stronger; the depth of its furrow's
+    groove (``furrow_region``, -1 for none, times ``furrow_profile``); and the darkening that
+    groove gives, 0.8 at its region's ``max_depth``. Frames go in parallel."""
+    for f in prange(wrinkle.shape[0]):
+        for v in range(labels.shape[0]):
+            wrinkles = lines = 0.0
+            for j in range(indptr[v], indptr[v + 1]):
+                wrinkles += weights[j] * wrinkle[f, indices[j]]
+                lines += weights[j] * (0.6 * line[f, indices[j]])
+            out_wrinkle[f, v] = min(max(wrinkles + lines, 0.0), 1.0)
+            r = labels[v]
+            out_angle[f, v] = line_angle[f, r] if line[f, r] > wrinkle[f, r] else \
+                wrinkle_angle[f, r]
+            groove = 0.0
+            if furrow_region[v] >= 0:
+                groove = furrow[f, furrow_region[v]] * furrow_profile[v]
+            out_groove[f, v] = groove
+            out_shade[f, v] = min(max(groove / max_depth[v], 0.0), 1.0) * 0.8 \
+                if groove > 0.0 else 0.0
+
+
+@njit(cache=True, parallel=True, nogil=True)
 def cut_grooves(out, triangles, groove, scale):
     """Sink each point of point-major frames ``out`` (n, 3F) along its area-weighted unit
     normal by ``scale`` x ``groove`` (F, n) mm, in the frames that have a groove. Frames go in
