@@ -55,12 +55,13 @@ def animate(script: AUScript, *, model: Model, face=None, fps: float = 30.0,
     if HEAD_FIGURE not in keys.names or \
             not np.any(keys.arrays["rotation"][:, keys.names.index(HEAD_FIGURE)]):
         vertices = keep_lids_outside(face, vertices)
-    attrs = {name: inbetween(keys.times, getattr(deformed, name), times)
-             for name in ("wrinkle", "shade")}
+    attrs = {}
+    for name in ("wrinkle", "shade"):
+        values = inbetween(keys.times, getattr(deformed, name), times)
+        attrs[name] = np.clip(values, 0, 1, out=values)      # a new array: clipped in place
     nearest = np.clip(np.searchsorted(keys.times, times), 0, len(keys.times) - 1)
-    return Animation(script, fps, times, keys, face, points, vertices,
-                     np.clip(attrs["wrinkle"], 0, 1), deformed.wrinkle_angle[nearest],
-                     np.clip(attrs["shade"], 0, 1))
+    return Animation(script, fps, times, keys, face, points, vertices, attrs["wrinkle"],
+                     deformed.wrinkle_angle[nearest], attrs["shade"])
 
 
 def frame_scene(animation: Animation, index: int):
