@@ -33,9 +33,17 @@ def folder() -> Path:
     return Path(os.environ.get("STRUCTFACE_CACHE", Path.home() / ".cache" / "structface"))
 
 
+def _readable(path: Path) -> bool:
+    """Whether there is an entry to read (a cache folder that cannot be read is no cache)."""
+    try:
+        return path.is_file()
+    except OSError:
+        return False
+
+
 def cached(name: str, generate) -> Mesh:
     path = folder() / f"{name}-{_key(name)}.npz"
-    if path.is_file():
+    if _readable(path):
         try:
             with np.load(path, allow_pickle=False) as data:
                 meta = json.loads(str(data["meta"]))
@@ -63,7 +71,7 @@ def cached_binding(mesh: Mesh, regions, landmark_positions, homes, smooth: bool,
     0.2-0.3 s; loading it, a few milliseconds)."""
     key = _binding_key(mesh, regions, landmark_positions, homes, smooth)
     path = folder() / f"binding-{key}.npz"
-    if path.is_file():
+    if _readable(path):
         try:
             with np.load(path, allow_pickle=False) as data:
                 return _binding_from(data)
