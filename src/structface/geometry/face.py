@@ -101,22 +101,16 @@ def deform(face: Face, state: FaceState, model: Model) -> Deformed:
                                  state.translation[r], v[verts])
         moved[verts] += weights[:, None] * (target - v[verts])
     moved = keep_lids_outside(face, moved)
-    # surface attributes from the regions' scalars, blended like the motion
-    wrinkle = binding.soft @ np.asarray(state.wrinkle) + binding.soft @ (0.6 * np.asarray(state.line))
-    angles = np.where(np.asarray(state.line) > np.asarray(state.wrinkle), state.line_angle,
-                      state.wrinkle_angle)
-    wrinkle_angle = np.asarray(angles)[binding.labels]
-    # furrows: a groove along each strip, as deep as the solve says, softly edged
-    depth = np.asarray(state.furrow)[binding.furrow_region]
-    groove = np.where(binding.furrow_region >= 0, depth * binding.furrow_profile, 0.0)
-    max_depth = np.array([r.furrow.max_depth if r.furrow else 1.0
-                          for r in model.regions.regions.values()])[binding.furrow_region]
-    shade = np.clip(np.where(groove > 0, groove / max_depth, 0.0), 0.0, 1.0) * 0.8
+    # surface attributes from the regions' scalars, blended like the motion; furrows: a groove
+    # along each strip, as deep as the solve says, softly edged
+    one_step = {name: np.asarray(getattr(state, name))[None] for name in SURFACE_STATES}
+    wrinkle, wrinkle_angle, groove, shade = (a[0] for a in _surface_sequence(face, one_step,
+                                                                             model))
     if np.any(groove != 0):
         normals = vertex_normals(moved, face.mesh.triangles)
         moved -= normals * (0.6 * groove)[:, None]
     moved = head_pose(moved, binding.labels, state, model, face.pivots)
-    return Deformed(moved, np.clip(wrinkle, 0, 1), wrinkle_angle, shade)
+    return Deformed(moved, wrinkle, wrinkle_angle, shade)
 
 
 def keep_lids_outside(face: Face, vertices: np.ndarray) -> np.ndarray:
@@ -279,9 +273,13 @@ def deform_sequence(face: Face, arrays: dict, model: Model) -> Deformed:
     return Deformed(buffer.transpose(1, 0, 2), wrinkles, angles, shade)
 
 
+# the region state arrays the surface attributes come from
+SURFACE_STATES = ("wrinkle", "line", "wrinkle_angle", "line_angle", "furrow")
+
+
 def _surface_sequence(face: Face, arrays: dict, model: Model) -> tuple:
     """Each step's (K, n) wrinkle strength, wrinkle angle, furrow groove depth and darkening
-    (``geometry.kernels.surface_attributes``)."""
+    (``geometry.kernels.surface_attributes``) from the (K, regions) ``SURFACE_STATES``."""
     binding = face.binding
     soft = binding.soft.tocsr()
     max_depth = np.array([r.furrow.max_depth if r.furrow else 1.0
