@@ -33,6 +33,25 @@ def folder() -> Path:
     return Path(os.environ.get("STRUCTFACE_CACHE", Path.home() / ".cache" / "structface"))
 
 
+def _through(path: Path, load, make, save):
+    """``load(entry)`` of the npz entry at ``path`` where there is a sound one; otherwise
+    ``make()``, stored there by ``save(handle, value)`` where the disk allows."""
+    if _readable(path):
+        try:
+            with np.load(path, allow_pickle=False) as data:
+                return load(data)
+        except (OSError, ValueError, KeyError):
+            pass                      # a damaged cache entry is made again
+    value = make()
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with atomic_output(path) as handle:
+            save(handle, value)
+    except OSError:
+        pass                          # no cache where the disk is read-only
+    return value
+
+
 def _readable(path: Path) -> bool:
     """Whether there is an entry to read (a cache folder that cannot be read is no cache)."""
     try:
@@ -42,27 +61,18 @@ def _readable(path: Path) -> bool:
 
 
 def cached(name: str, generate) -> Mesh:
-    path = folder() / f"{name}-{_key(name)}.npz"
-    if _readable(path):
-        try:
-            with np.load(path, allow_pickle=False) as data:
-                meta = json.loads(str(data["meta"]))
-                return Mesh(name, data["vertices"], data["triangles"], data["colors"],
-                            data["material"], data["part"], tuple(meta["parts"]),
-                            meta["landmarks"])
-        except (OSError, ValueError, KeyError):
-            pass                      # a damaged cache entry is regenerated
-    mesh = generate(name)
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
+    def load(data):
+        meta = json.loads(str(data["meta"]))
+        return Mesh(name, data["vertices"], data["triangles"], data["colors"], data["material"],
+                    data["part"], tuple(meta["parts"]), meta["landmarks"])
+
+    def save(handle, mesh):
         meta = json.dumps({"parts": list(mesh.part_names), "landmarks": dict(mesh.landmarks)})
-        with atomic_output(path) as handle:
-            np.savez_compressed(handle, vertices=mesh.vertices, triangles=mesh.triangles,
-                                colors=mesh.colors, material=mesh.material, part=mesh.part,
-                                meta=np.array(meta))
-    except OSError:
-        pass                          # no cache where the disk is read-only
-    return mesh
+        np.savez_compressed(handle, vertices=mesh.vertices, triangles=mesh.triangles,
+                            colors=mesh.colors, material=mesh.material, part=mesh.part,
+                            meta=np.array(meta))
+
+    return _through(folder() / f"{name}-{_key(name)}.npz", load, lambda: generate(name), save)
 
 
 def cached_binding(mesh: Mesh, regions, landmark_positions, homes, smooth: bool, bind):
@@ -70,21 +80,9 @@ def cached_binding(mesh: Mesh, regions, landmark_positions, homes, smooth: bool,
     the same mesh was bound to the same regions before (binding a 5,000-point head takes
     0.2-0.3 s; loading it, a few milliseconds)."""
     key = _binding_key(mesh, regions, landmark_positions, homes, smooth)
-    path = folder() / f"binding-{key}.npz"
-    if _readable(path):
-        try:
-            with np.load(path, allow_pickle=False) as data:
-                return _binding_from(data)
-        except (OSError, ValueError, KeyError):
-            pass                      # a damaged cache entry is bound again
-    binding = bind(mesh, regions, landmark_positions, homes, smooth=smooth)
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        with atomic_output(path) as handle:
-            np.savez(handle, **_binding_arrays(binding))
-    except OSError:
-        pass
-    return binding
+    return _through(folder() / f"binding-{key}.npz", _binding_from,
+                    lambda: bind(mesh, regions, landmark_positions, homes, smooth=smooth),
+                    lambda handle, binding: np.savez(handle, **_binding_arrays(binding)))
 
 
 def _binding_key(mesh: Mesh, regions, landmark_positions, homes, smooth: bool) -> str:
