@@ -587,7 +587,13 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def entry() -> None:
+    import gc
     import signal
+
+    # the collector's default pace (a collection every 700 net allocations) suits programs of
+    # short-lived objects; a command is mostly the imports of numba and scipy, which live to
+    # the end: `say` ran 366 collections at that pace (0.13 s). Less often, not never.
+    gc.set_threshold(50_000, 20, 100)
 
     def stop(signum, _frame):          # unwind, so that temporary outputs are removed
         raise SystemExit(128 + signum)
@@ -598,6 +604,5 @@ def entry() -> None:
     code = main()
     # the interpreter's last collections walk every object numba made (0.1-0.2 s here);
     # nothing needs finalising then, so spare them
-    import gc
     gc.freeze()
     sys.exit(code)
