@@ -203,8 +203,9 @@ def bench_animate(model, faces, repeats):
     return rows
 
 
-SAY_TEXT = ("Julia prefers popcorn, but her brother likes peanuts and pretzels. They watch old "
-            "films on Friday evenings, and nobody ever agrees on the ending.")
+# the "10-second utterance": 9.97 s of speech at the normal rate
+SAY_TEXT = ("Julia prefers popcorn, but her brother likes salted peanuts and pretzels. They watch "
+            "old films together on Friday evenings, and nobody ever agrees on the ending.")
 
 
 def bench_say(model, face_name="head-5000", repeats=3):

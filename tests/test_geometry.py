@@ -109,6 +109,30 @@ def test_weights_are_a_partition_of_unity(model):
     assert np.allclose(total, 1.0)
 
 
+def test_crease_weights_are_each_vertex_own_region_blurred_within_its_smoothing(model):
+    face, _ = get_face("head-1200", model)
+    crease, labels = face.binding.crease.tocsr(), face.binding.labels
+    assert np.allclose(np.asarray(crease.sum(axis=1)).ravel(), 1.0)
+    own = np.asarray(crease[np.arange(face.mesh.points), labels]).ravel()
+    assert np.median(own) == 1.0 and own.min() > 0.0     # most vertices are wholly their own
+
+
+def test_forehead_wrinkles_stay_off_the_scalp(model):
+    """AU1+2 wrinkle the forehead up to the hairline; the scalp (wrinkle capacity 0) does not
+    wear them, although its front follows the forehead's motion in part."""
+    face, _ = get_face("head-5000", model)
+    v, names = face.mesh.vertices, model.regions.names
+    wrinkle = api.pose("1+2", model=model, face=face).deformed.wrinkle
+    forehead = np.isin(face.binding.labels, [names.index(n) for n in names
+                                              if n.endswith("forehead-lateral")
+                                              or n == "forehead-central"])
+    assert wrinkle[forehead].max() > 0.2
+    crown = (v[:, 1] > 90.0) & (face.mesh.part == face.mesh.part_names.index("skin"))
+    assert crown.sum() > 100 and wrinkle[crown].max() == 0.0
+    midline_forehead = forehead & (np.abs(v[:, 0]) < 3.0)
+    assert v[midline_forehead, 1].max() < 76.0        # trichion, the hairline, is at y = 72
+
+
 def test_neutral_pose_leaves_the_mesh_unchanged(model):
     face, _ = get_face("head-1200", model)
     p = api.pose("0", model=model, face=face)
@@ -243,7 +267,9 @@ def test_a_cached_binding_is_the_binding_and_follows_the_regions(tmp_path, monke
     assert len(calls) == 1
     for name in ("labels", "furrow_region", "furrow_profile", "centroids"):
         assert np.array_equal(getattr(fresh, name), getattr(stored, name), equal_nan=True)
-    assert (fresh.soft != stored.soft).nnz == 0 and fresh.soft.shape == stored.soft.shape
+    for name in ("soft", "crease"):
+        a, b = getattr(fresh, name), getattr(stored, name)
+        assert (a != b).nnz == 0 and a.shape == b.shape
     assert [(r, v.tolist(), w.tolist()) for r, v, w in fresh.rigid] == \
         [(r, v.tolist(), w.tolist()) for r, v, w in stored.rigid]
     # other regions, or the sharp (unsmoothed) weights, are bound afresh

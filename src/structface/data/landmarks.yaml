@@ -86,6 +86,9 @@ bilateral:
   contour-6:           {at: [  47.0,  -82.0,  -26.2], region: below-corner}
   contour-7:           {at: [  35.0,  -95.0,  -15.7], region: below-corner}
   contour-8:           {at: [  19.0, -106.0,   -0.5], region: chin-boss}
+  # the scalp about as far behind the hairline as the forehead's sites are below it, so that
+  # the forehead (which wrinkles) ends at the hairline and the scalp (which does not) begins
+  scalp-front-side:    {at: [  37.0,   81.0,  -30.0], region: scalp}
 
 midline:
   trichion:            {at: [   0.0,   72.0,   -3.7], region: forehead-central}
@@ -110,6 +113,7 @@ midline:
   jaw-joint:           {at: [   0.0,  -14.0,  -72.0], region: jaw}
   head-pivot:          {at: [   0.0,  -48.0,  -92.0], region: skull}
   vertex:              {at: [   0.0,  105.7,  -77.7], region: scalp}
+  scalp-front:         {at: [   0.0,   91.1,  -26.4], region: scalp}
   opisthocranion:      {at: [   0.0,   39.1, -178.8], region: scalp}
   neck-front:          {at: [   0.0, -135.0,  -24.0], region: neck-front}
 

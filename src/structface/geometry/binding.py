@@ -29,7 +29,11 @@ RIGID_PARTS = {"left-eyeball": "left-eyeball", "right-eyeball": "right-eyeball",
 @dataclass(frozen=True)
 class MeshBinding:
     """How each vertex follows the regions: ``soft`` (n x R sparse) blends region displacements;
-    ``rigid`` lists (region index, vertex indices, weights) that follow a rigid figure."""
+    ``rigid`` lists (region index, vertex indices, weights) that follow a rigid figure;
+    ``crease`` (n x R sparse) blends the regions' wrinkles and lines: each region's show on its
+    own vertices, fading over its smoothing distance into its neighbours' (not by the skin
+    weights, which let a vertex follow the nearest neighbouring region's centroid wherever it
+    lies: the scalp followed the forehead, and so wore its wrinkles, to the crown)."""
 
     labels: np.ndarray                 # (n,) region index of each vertex
     furrow_region: np.ndarray          # (n,) the furrow a vertex's groove follows, or -1
@@ -37,6 +41,7 @@ class MeshBinding:
     soft: sp.csr_matrix                # (n, R)
     rigid: tuple                       # ((region index, vertices, weights), ...)
     centroids: np.ndarray              # (R, 3) centroid of each region's vertices (nan if none)
+    crease: sp.csr_matrix              # (n, R)
 
 
 def mesh_edges(triangles: np.ndarray) -> np.ndarray:
@@ -170,8 +175,12 @@ def bind_mesh(mesh: Mesh, regions: RegionDB, landmark_positions, homes, *,
         vals += [w, 1.0 - w]
     weights = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
                             shape=(mesh.points, n_regions))
+    own = sp.csr_matrix((np.ones(mesh.points), (np.arange(mesh.points), labels)),
+                        shape=(mesh.points, n_regions))
+    crease = own
     if smooth:
         weights = _smooth(weights, mesh, labels, regions, rigid_region)
+        crease = _smooth(own, mesh, labels, regions, rigid_region)
     rigid = []
     weights = weights.tocsc()
     for r in np.flatnonzero(rigid_region):
@@ -184,7 +193,7 @@ def bind_mesh(mesh: Mesh, regions: RegionDB, landmark_positions, homes, *,
         soft[:, r] = 0
     groove_region, groove_profile = furrow_grooves(mesh, regions, landmark_positions, labels)
     return MeshBinding(labels, groove_region, groove_profile, soft.tocsr(), tuple(rigid),
-                       centroids)
+                       centroids, crease.tocsr())
 
 
 def _smooth(weights, mesh: Mesh, labels, regions: RegionDB, rigid_region) -> sp.csr_matrix:

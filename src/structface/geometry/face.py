@@ -281,13 +281,14 @@ def _surface_sequence(face: Face, arrays: dict, model: Model) -> tuple:
     """Each step's (K, n) wrinkle strength, wrinkle angle, furrow groove depth and darkening
     (``geometry.kernels.surface_attributes``) from the (K, regions) ``SURFACE_STATES``."""
     binding = face.binding
-    soft = binding.soft.tocsr()
+    crease = binding.crease.tocsr()
     max_depth = np.array([r.furrow.max_depth if r.furrow else 1.0
                           for r in model.regions.regions.values()])[binding.furrow_region]
     steps, n = np.shape(arrays["wrinkle"])[0], face.mesh.points
     out = [np.empty((steps, n)) for _ in range(4)]
     as_float = lambda name: np.ascontiguousarray(arrays[name], dtype=np.float64)
-    surface_attributes(soft.indptr, soft.indices, np.ascontiguousarray(soft.data, dtype=float),
+    surface_attributes(crease.indptr, crease.indices,
+                       np.ascontiguousarray(crease.data, dtype=float),
                        np.ascontiguousarray(binding.labels), as_float("wrinkle"),
                        as_float("line"), as_float("wrinkle_angle"), as_float("line_angle"),
                        as_float("furrow"), np.ascontiguousarray(binding.furrow_region),

@@ -102,12 +102,10 @@ def _binding_key(mesh: Mesh, regions, landmark_positions, homes, smooth: bool) -
 
 
 def _binding_arrays(binding) -> dict:
-    soft = binding.soft.tocsr()
     rigid = binding.rigid
     return {"labels": binding.labels, "furrow_region": binding.furrow_region,
             "furrow_profile": binding.furrow_profile, "centroids": binding.centroids,
-            "soft_data": soft.data, "soft_indices": soft.indices, "soft_indptr": soft.indptr,
-            "soft_shape": np.array(soft.shape),
+            **_sparse_arrays("soft", binding.soft), **_sparse_arrays("crease", binding.crease),
             "rigid_regions": np.array([r for r, _, _ in rigid], dtype=np.int64),
             "rigid_sizes": np.array([len(v) for _, v, _ in rigid], dtype=np.int64),
             "rigid_vertices": np.concatenate([v for _, v, _ in rigid] or [np.zeros(0, int)]),
@@ -119,11 +117,18 @@ def _binding_from(data):
 
     from structface.geometry.binding import MeshBinding
 
-    soft = sp.csr_matrix((data["soft_data"], data["soft_indices"], data["soft_indptr"]),
-                         shape=tuple(data["soft_shape"]))
+    soft, crease = (sp.csr_matrix((data[f"{name}_data"], data[f"{name}_indices"],
+                                   data[f"{name}_indptr"]), shape=tuple(data[f"{name}_shape"]))
+                    for name in ("soft", "crease"))
     ends = np.cumsum(data["rigid_sizes"])
     rigid = tuple((int(r), data["rigid_vertices"][end - size:end],
                    data["rigid_weights"][end - size:end])
                   for r, size, end in zip(data["rigid_regions"], data["rigid_sizes"], ends))
     return MeshBinding(data["labels"], data["furrow_region"], data["furrow_profile"], soft,
-                       rigid, data["centroids"])
+                       rigid, data["centroids"], crease)
+
+
+def _sparse_arrays(name: str, matrix) -> dict:
+    matrix = matrix.tocsr()
+    return {f"{name}_data": matrix.data, f"{name}_indices": matrix.indices,
+            f"{name}_indptr": matrix.indptr, f"{name}_shape": np.array(matrix.shape)}
