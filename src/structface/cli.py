@@ -70,6 +70,7 @@ FaceLandmarksOpt = typer.Option(None, "--face-landmarks", help="Landmark file (J
 ViewOpt = typer.Option("front", "--view", help="front, three-quarter or profile (images).")
 SizeOpt = typer.Option("512x512", "--size", help="Image size WIDTHxHEIGHT.")
 BackgroundOpt = typer.Option("eef0f2", "--background", help="Background colour, hex.")
+QuietOpt = typer.Option(False, "--quiet", "-q", help="No progress bar.")
 
 
 def _size(text: str) -> tuple[int, int]:
@@ -243,7 +244,7 @@ def animate(
     background: str = BackgroundOpt,
     audio: Optional[Path] = typer.Option(None, "--audio", help="Audio for the MP4 (default: the "
                                          "script's `audio`).", dir_okay=False),
-    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
+    quiet: bool = QuietOpt,
     regions: Optional[Path] = RegionsOpt,
     actions: Optional[Path] = ActionsOpt,
     descriptions: Optional[Path] = DescriptionsOpt,
@@ -402,7 +403,7 @@ def say(
     view: str = ViewOpt,
     size: str = SizeOpt,
     background: str = BackgroundOpt,
-    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
+    quiet: bool = QuietOpt,
 ):
     """Say an utterance with an emotion: speech, a timed AU script from the behaviour rules, and
     the talking face with the sound in sync.
