@@ -102,3 +102,25 @@ def test_lids_are_kept_outside_the_eyes_in_many_frames_at_once():
     centre, radius, lids = face.eyes[0]
     moved = np.abs(frames[:, lids] - face.mesh.vertices[lids]).max(axis=-1) > 0.05
     assert np.all(np.linalg.norm(together[:, lids] - centre, axis=-1)[moved] >= radius)
+
+
+def test_lagged_keyframes_keep_their_carried_part_fitting_the_figures():
+    """The animation's lag changes displacement and the figures' pose together; what the
+    figures carry (which the skinning applies vertex by vertex) is made to fit the lagged pose
+    again, and the own part is the rest."""
+    from structface.animate.script import AUEvent, AUScript
+    from structface.animate.timeline import solve_keyframes
+    from structface.solve.batch import solver_for
+
+    homes, pivots = api.face_frame(MODEL)
+    script = AUScript((AUEvent(26, None, intensity=1.0, start=0.1, apex=0.25, release=0.45,
+                               end=0.55),
+                       AUEvent(61, None, intensity=0.8, start=0.2, apex=0.3, release=0.5,
+                               end=0.6)), 0.9)
+    keys = solve_keyframes(script, MODEL, homes, pivots)
+    arrays = keys.arrays
+    solver = solver_for(MODEL, homes, pivots)
+    assert np.abs(arrays["carried"]).max() > 1.0
+    assert np.allclose(arrays["carried"], solver.carried(arrays["rotation"],
+                                                          arrays["translation"]), atol=1e-12)
+    assert np.allclose(arrays["own"] + arrays["carried"], arrays["displacement"], atol=1e-12)

@@ -133,6 +133,31 @@ def test_forehead_wrinkles_stay_off_the_scalp(model):
     assert v[midline_forehead, 1].max() < 76.0        # trichion, the hairline, is at y = 72
 
 
+def test_what_the_jaw_carries_turns_with_it_vertex_by_vertex(model):
+    """Skin the jaw carries moves as the jaw moves each of its vertices, in a share: under a
+    jaw turn alone each such vertex's motion is parallel to the jaw's own motion there; not
+    its regions' homes' translations blended, which beside the turning jaw creased the chin."""
+    from structface.solve.ual import rigid_transform
+    face, _ = get_face("head-5000", model)
+    names = model.regions.names
+    p = api.pose("26E", model=model, face=face)
+    jaw = names.index("jaw")
+    soft = face.binding.soft.tocsr()
+    still = ~np.asarray(p.state.own).any(axis=1)          # regions with no motion of their own
+    only_carried = np.asarray(soft[:, ~still].sum(axis=1)).ravel() == 0
+    motion = p.deformed.vertices - face.mesh.vertices
+    turn = rigid_transform(model.regions.regions["jaw"], face.pivots["jaw"],
+                           p.state.rotation[jaw], p.state.translation[jaw],
+                           face.mesh.vertices) - face.mesh.vertices
+    skin = face.mesh.part == face.mesh.part_names.index("skin")
+    grooved = face.binding.furrow_region >= 0               # a furrow's groove moves them too
+    moving = only_carried & skin & ~grooved & (np.linalg.norm(motion, axis=1) > 0.5)
+    assert moving.sum() > 100
+    sine = np.linalg.norm(np.cross(motion[moving], turn[moving]), axis=1) / (
+        np.linalg.norm(motion[moving], axis=1) * np.linalg.norm(turn[moving], axis=1))
+    assert sine.max() < 1e-6
+
+
 def test_neutral_pose_leaves_the_mesh_unchanged(model):
     face, _ = get_face("head-1200", model)
     p = api.pose("0", model=model, face=face)

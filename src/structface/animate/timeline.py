@@ -66,7 +66,7 @@ def solve_keyframes(script: AUScript, model: Model, homes, pivots, *, step: floa
         intensity[:, solver.channel_index[channel]] += curve
     arrays = solver.solve(np.minimum(intensity, 1.0))
     if dynamics:
-        arrays = apply_dynamics(times, arrays, model, solver.names)
+        arrays = solver.recarried(apply_dynamics(times, arrays, model, solver.names))
     for array in arrays.values():
         array.setflags(write=False)
     return Keyframes(times, tuple(solver.names), MappingProxyType(arrays))

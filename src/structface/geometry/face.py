@@ -92,14 +92,14 @@ def deform(face: Face, state: FaceState, model: Model) -> Deformed:
     v = face.mesh.vertices
     names = state.names
     binding = face.binding
-    moved = v + binding.soft @ np.asarray(state.displacement)
-    for r, verts, weights in binding.rigid:
-        region = model.regions.regions[names[r]]
-        if names[r] == HEAD_FIGURE:
-            continue
-        target = rigid_transform(region, face.pivots[names[r]], state.rotation[r],
-                                 state.translation[r], v[verts])
-        moved[verts] += weights[:, None] * (target - v[verts])
+    rotation, translation = np.asarray(state.rotation), np.asarray(state.translation)
+    # the figures carry each vertex themselves (``_figure_shares``), not through its regions
+    moved = v + binding.soft @ (np.asarray(state.displacement) - np.asarray(state.carried))
+    for r, verts, up, down in _figure_shares(face, model):
+        target = rigid_transform(model.regions.regions[names[r]], face.pivots[names[r]],
+                                 rotation[r], translation[r], v[verts])
+        delta = target - v[verts]
+        moved[verts] += np.where(delta > 0, delta * up, delta * down)
     moved = keep_lids_outside(face, moved)
     # surface attributes from the regions' scalars, blended like the motion; furrows: a groove
     # along each strip, as deep as the solve says, softly edged
@@ -111,6 +111,46 @@ def deform(face: Face, state: FaceState, model: Model) -> Deformed:
         moved -= normals * (0.6 * groove)[:, None]
     moved = head_pose(moved, binding.labels, state, model, face.pivots)
     return Deformed(moved, wrinkle, wrinkle_angle, shade)
+
+
+def _solver(face: Face, model: Model):
+    from structface.solve.batch import solver_for
+    return solver_for(model, dict(face.homes), dict(face.pivots))
+
+
+def _figure_shares(face: Face, model: Model) -> list:
+    """Per rigid figure but the head: (region index, vertices, share of its motion where that
+    motion is positive (m, 3), where negative (m, 3)). The figure's own vertices take it all,
+    times their weight; the regions it carries, their carry factors, blended by the skin
+    weights. So carried motion moves each vertex as the figure moves that vertex, not as it
+    moves the carried region's home: a chin translated as a whole beside a turning jaw creased
+    the skin along their border."""
+    key = (id(face), id(model))
+    cached = _SHARES.get(key)
+    if cached is not None and cached[0] is face and cached[1] is model:
+        return cached[2]
+    names = model.regions.names
+    soft = face.binding.soft.tocsr()
+    parts: dict = {}
+    for r, verts, weights in face.binding.rigid:
+        if names[r] != HEAD_FIGURE:
+            share = np.repeat(np.asarray(weights, dtype=float)[:, None], 3, axis=1)
+            parts.setdefault(r, []).append((np.asarray(verts, dtype=np.int64), share, share))
+    for r, _, targets, up, down in _solver(face, model).carry_groups:
+        if names[r] == HEAD_FIGURE:
+            continue
+        up_share, down_share = np.asarray(soft[:, targets] @ up), np.asarray(soft[:, targets] @ down)
+        verts = np.flatnonzero(up_share.any(axis=1) | down_share.any(axis=1))
+        parts.setdefault(int(r), []).append((verts, up_share[verts], down_share[verts]))
+    shares = [(r, *(np.concatenate([part[k] for part in parts[r]]) for k in range(3)))
+              for r in sorted(parts)]
+    if len(_SHARES) > 8:
+        _SHARES.clear()
+    _SHARES[key] = (face, model, shares)
+    return shares
+
+
+_SHARES: dict = {}
 
 
 def keep_lids_outside(face: Face, vertices: np.ndarray) -> np.ndarray:
@@ -173,18 +213,18 @@ def _batch_plan(face: Face, model: Model) -> _BatchPlan:
         return cached[2]
     names = model.regions.names
     soft = face.binding.soft.tocsr()
-    rigid = [(r, verts, w) for r, verts, w in face.binding.rigid if names[r] != HEAD_FIGURE]
+    shares = _figure_shares(face, model)
     lids = [np.asarray(l, dtype=np.int64) for _, _, l in face.eyes]
     neck_ids = [names.index(n) for n in (model.regions.members(NECK_GROUP) or ())]
     plan = _BatchPlan(
         soft=(soft.indptr.astype(np.int64), soft.indices.astype(np.int64),
               soft.data.astype(float)),
-        figures=(np.cumsum([0] + [len(v) for _, v, _ in rigid]).astype(np.int64),
-                 np.concatenate([np.asarray(v, dtype=np.int64) for _, v, _ in rigid] +
-                                [np.zeros(0, dtype=np.int64)]),
-                 np.concatenate([np.asarray(w, dtype=float) for _, _, w in rigid] +
-                                [np.zeros(0)])),
-        figure_ids=tuple(int(r) for r, _, _ in rigid),
+        figures=(np.cumsum([0] + [len(v) for _, v, _, _ in shares]).astype(np.int64),
+                 np.concatenate([v for _, v, _, _ in shares] + [np.zeros(0, dtype=np.int64)]),
+                 *(np.ascontiguousarray(np.concatenate([s[k] for s in shares] +
+                                                       [np.zeros((0, 3))]))
+                   for k in (2, 3))),
+        figure_ids=tuple(int(r) for r, _, _, _ in shares),
         eyes=(np.cumsum([0] + [len(l) for l in lids]).astype(np.int64),
               np.concatenate(lids + [np.zeros(0, dtype=np.int64)]),
               np.array([c for c, _, _ in face.eyes], dtype=float).reshape(-1, 3),
@@ -209,15 +249,17 @@ def _head_moves(model, pivot, rotation, translation):
 
 def deform_batch(face: Face, arrays: dict, model: Model, out: np.ndarray | None = None, *,
                  pose: bool = True):
-    """Vertex positions (F, n, 3) for batch-solved region states (``solve.batch``): skin
-    stretching, rigid figures, lids outside the eyes and (with ``pose``) the head's pose. Furrow
+    """Vertex positions (F, n, 3) for batch-solved region states (``solve.batch``'s
+    displacement, its carried part, rotation and translation): skin stretching, rigid figures
+    and what they carry, lids outside the eyes and (with ``pose``) the head's pose. Furrow
     grooves and surface shading are ``deform_sequence``'s. The result is a view of a point-major
     buffer (n, F, 3): ``out``, when given (reused across batches, it saves the allocation)."""
     plan = _batch_plan(face, model)
     names = model.regions.names
-    disp = np.asarray(arrays["displacement"], dtype=float)
-    frames = disp.shape[0]
     rotation, translation = arrays["rotation"], arrays["translation"]
+    # the figures carry each vertex themselves (``_figure_shares``), not through its regions
+    disp = np.asarray(arrays["displacement"], dtype=float) - arrays["carried"]
+    frames = disp.shape[0]
     ids = list(plan.figure_ids)
     matrices = np.zeros((frames, len(ids), 3, 3))
     offsets = np.zeros((frames, len(ids), 3))

@@ -14,14 +14,15 @@ def deform_frames(rest, soft, displacement, figures, figure_moves, eyes, head, o
     so that the inner loops run over a point's frames and vectorise.
 
     ``soft`` (indptr, indices, weights): each point's blend of region displacements (R, 3F).
-    ``figures`` (start, vertices, weights): points following rigid figures, which move by
-    ``figure_moves`` (matrices (F, G, 3, 3), offsets (F, G, 3), moving (F, G)); the points
-    take ``weight`` of their figure's motion from rest. ``eyes`` (start, vertices, centres,
+    ``figures`` (start, vertices, up, down): points following rigid figures, which move by
+    ``figure_moves`` (matrices (F, G, 3, 3), offsets (F, G, 3), moving (F, G)); each point
+    takes, per axis, the share ``up`` (m, 3) of its figure's motion from rest where that
+    motion is positive, ``down`` where it is negative. ``eyes`` (start, vertices, centres,
     radii): lid points that moved and fell inside an eyeball's clearance sphere go to its
     surface. ``head`` (class per point, matrices (F, K, 3, 3), offsets (F, K, 3), moving (F,)):
     the head's pose, a share of it per point class."""
     indptr, indices, weights = soft
-    fig_start, fig_vertices, fig_weights = figures
+    fig_start, fig_vertices, fig_up, fig_down = figures
     fig_matrix, fig_offset, fig_moving = figure_moves
     eye_start, eye_vertices, centres, radii = eyes
     head_class, head_matrix, head_offset, head_moving = head
@@ -46,11 +47,11 @@ def deform_frames(rest, soft, displacement, figures, figure_moves, eyes, head, o
                 continue
             m, o = fig_matrix[f, g], fig_offset[f, g]
             for e in range(fig_start[g], fig_start[g + 1]):
-                v, w = fig_vertices[e], fig_weights[e]
+                v = fig_vertices[e]
                 for a in range(3):
-                    moved = m[a, 0] * rest[v, 0] + m[a, 1] * rest[v, 1] + m[a, 2] * rest[v, 2] \
-                        + o[a]
-                    out[v, 3 * f + a] += w * (moved - rest[v, a])
+                    delta = m[a, 0] * rest[v, 0] + m[a, 1] * rest[v, 1] + m[a, 2] * rest[v, 2] \
+                        + o[a] - rest[v, a]
+                    out[v, 3 * f + a] += delta * (fig_up[e, a] if delta > 0.0 else fig_down[e, a])
     for k in range(len(eye_start) - 1):
         for e in range(eye_start[k], eye_start[k + 1]):
             v = eye_vertices[e]

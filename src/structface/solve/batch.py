@@ -363,6 +363,21 @@ class BatchSolver:
         return rigid_transform_batch(self.db.regions[self.names[i]], self.pivot[i], rotation,
                                      translation, points)
 
+    def carried(self, rotation, translation) -> np.ndarray:
+        """(F, R, 3): the motion the rigid figures, turned and moved so, carry to each region
+        (the second part of ``solve``'s displacement), as it is at the region's home."""
+        return self._carries(np.asarray(rotation, dtype=float),
+                             np.asarray(translation, dtype=float))[0]
+
+    def recarried(self, arrays: dict) -> dict:
+        """``arrays`` whose displacement, rotation and translation were changed together (the
+        animation's lag), with ``carried`` and ``own`` made to fit them again: the carried
+        part from the figures' new pose, and the rest of the displacement as the own part."""
+        out = dict(arrays)
+        out["carried"] = self.carried(arrays["rotation"], arrays["translation"])
+        out["own"] = np.asarray(arrays["displacement"], dtype=float) - out["carried"]
+        return out
+
     def _carries(self, rotation, translation):
         """What the rigid figures carry: (F, n, 3) per region and (F, 3 x carry pairs) as the
         second wave's extra frontier. Only frames where a figure moves are transformed."""
