@@ -294,7 +294,8 @@ hierarchy:
   head:
     children:
       skull: {site: head-pivot}
-      scalp: {site: vertex + opisthocranion + scalp-front + left-scalp-front-side + right-scalp-front-side}
+      scalp: {site: vertex + opisthocranion + scalp-front + left-scalp-front-side
+                      + right-scalp-front-side}
       ear: {bilateral: true, site: tragion + ear-top + ear-lobe}
       face:
         children:

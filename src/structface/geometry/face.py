@@ -101,8 +101,8 @@ def deform(face: Face, state: FaceState, model: Model) -> Deformed:
         delta = target - v[verts]
         moved[verts] += np.where(delta > 0, delta * up, delta * down)
     moved = keep_lids_outside(face, moved)
-    # surface attributes from the regions' scalars, blended like the motion; furrows: a groove
-    # along each strip, as deep as the solve says, softly edged
+    # surface attributes from the regions' scalars, blended by the crease weights; furrows: a
+    # groove along each strip, as deep as the solve says, softly edged
     one_step = {name: np.asarray(getattr(state, name))[None] for name in SURFACE_STATES}
     wrinkle, wrinkle_angle, groove, shade = (a[0] for a in _surface_sequence(face, one_step,
                                                                              model))
@@ -139,7 +139,8 @@ def _figure_shares(face: Face, model: Model) -> list:
     for r, _, targets, up, down in _solver(face, model).carry_groups:
         if names[r] == HEAD_FIGURE:
             continue
-        up_share, down_share = np.asarray(soft[:, targets] @ up), np.asarray(soft[:, targets] @ down)
+        carried = soft[:, targets]
+        up_share, down_share = np.asarray(carried @ up), np.asarray(carried @ down)
         verts = np.flatnonzero(up_share.any(axis=1) | down_share.any(axis=1))
         parts.setdefault(int(r), []).append((verts, up_share[verts], down_share[verts]))
     shares = [(r, *(np.concatenate([part[k] for part in parts[r]]) for k in range(3)))

@@ -96,9 +96,10 @@ def pose_points(out, head_class, matrices, offsets, moving):
 def surface_attributes(indptr, indices, weights, labels, wrinkle, line, wrinkle_angle,
                        line_angle, furrow, furrow_region, furrow_profile, max_depth,
                        out_wrinkle, out_angle, out_groove, out_shade):
-    """Per frame and point, (F, n) from the regions' (F, R) states: wrinkle strength (the crease
-    weights' blend (``MeshBinding.crease``), rows ``indptr``/``indices``/``weights`` of a CSR matrix, of the regions'
-    wrinkles plus 0.6 of their lines, summed as two products, at most 1); the angle of its own
+    """Per frame and point, (F, n) from the regions' (F, R) states: wrinkle strength (the
+    crease weights' blend, ``MeshBinding.crease`` as the rows ``indptr``/``indices``/``weights``
+    of a CSR matrix, of the regions' wrinkles plus 0.6 of their lines, summed as two products,
+    at most 1); the angle of its own
     region's (``labels``) wrinkle or line, whichever is stronger; the depth of its furrow's
     groove (``furrow_region``, -1 for none, times ``furrow_profile``); and the darkening that
     groove gives, 0.8 at its region's ``max_depth``. Frames go in parallel."""
