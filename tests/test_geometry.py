@@ -25,8 +25,8 @@ def test_four_resolutions_from_about_400_to_30000_points_and_more():
 @pytest.mark.parametrize("name", SMALL)
 def test_the_head_has_its_parts(name):
     mesh = build_head(name)
-    for part in ("skin", "left-eyeball", "right-eyeball", "upper-teeth", "lower-teeth",
-                 "tongue", "mouth"):
+    for part in ("skin", "left-eyeball", "right-eyeball", "left-caruncle", "right-caruncle",
+                 "upper-teeth", "lower-teeth", "tongue", "mouth"):
         assert mesh.part_mask(part).any(), part
     assert mesh.triangles.max() < mesh.points
     assert np.all(np.isfinite(mesh.vertices))
@@ -50,6 +50,22 @@ def test_every_resolution_is_the_same_face():
         medians.append(np.median(errors))
     assert medians == sorted(medians, reverse=True)
     assert medians[-1] < 2.5
+
+
+def test_the_eye_inner_corner_slopes_from_the_nose_and_shows_its_caruncle():
+    """At the canthi's height the skin falls from the nose's side to the lids without a cliff
+    (the socket alone left a 16.5 mm drop within 1 mm there, a wedge in three-quarter views),
+    and the caruncle lies behind the corner of the lid opening, not in front of the skin."""
+    from structface.geometry.head import EYE_INNER
+    from structface.geometry.headshape import surface_point
+    xs = np.arange(12.0, 23.0, 0.5)
+    z = surface_point(np.column_stack([xs, np.full(len(xs), EYE_INNER[1])]))[:, 2]
+    assert np.abs(np.diff(z)).max() < 4.0                  # mm per 0.5 mm across
+    mesh = build_head("head-5000")
+    caruncle = mesh.vertices[mesh.part_mask("left-caruncle")]
+    corner = surface_point(np.array([EYE_INNER]))[0]
+    assert caruncle[:, 2].max() < corner[2] - 2.0
+    assert caruncle[:, 0].min() < EYE_INNER[0] < caruncle[:, 0].max()
 
 
 def test_landmark_file_lies_on_the_generated_surface():

@@ -11,14 +11,16 @@
 #
 # Proportions (approximate adult averages; Farkas, "Anthropometry of the Head and Face", 1994;
 # DESIGN.md): interpupillary 63 mm, eye fissure about 30 mm, intercanthal about 33 mm, nose width at
-# the alae 34 mm, mouth width 50 mm, nasion to menton 121 mm, head breadth 150 mm.
+# the alae 34 mm, mouth width 50 mm, nasion to menton 121 mm, head breadth 150 mm. The lid opening's
+# inner corner sits 1.5 mm lateral of the canthal angle, at the caruncle (fissure 28.5 mm and
+# intercanthal 35 mm as the eye-corner landmarks measure them, both within the adult range).
 format: structface-landmarks/1
 units: mm
 
 bilateral:
   pupil:               {at: [  31.5,    0.0,    0.7], region: eyeball}
   eyeball-centre:      {at: [  31.5,    0.0,  -12.0], region: eyeball}
-  eye-inner-corner:    {at: [  16.0,   -1.0,    8.5], region: eye-inner-canthus}
+  eye-inner-corner:    {at: [  17.5,   -1.0,    4.1], region: eye-inner-canthus}
   eye-outer-corner:    {at: [  46.0,    1.5,   -8.8], region: eye-outer-canthus}
   upper-lid-inner:     {at: [  24.4,    4.3,   -1.9], region: upper-lid}
   upper-lid-mid:       {at: [  31.5,    5.6,   -0.2], region: upper-lid}

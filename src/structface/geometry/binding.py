@@ -23,6 +23,7 @@ from structface.geometry.skin import skin_neighbours
 from structface.model.regions import RegionDB
 
 RIGID_PARTS = {"left-eyeball": "left-eyeball", "right-eyeball": "right-eyeball",
+               "left-caruncle": "skull", "right-caruncle": "skull",
                "upper-teeth": "skull", "lower-teeth": "jaw", "tongue": "tongue"}
 
 

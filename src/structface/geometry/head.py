@@ -57,10 +57,11 @@ GUM = np.array([0.55, 0.20, 0.20])
 TONGUE = np.array([0.55, 0.20, 0.19])
 MOUTH = np.array([0.10, 0.025, 0.025])
 LID_RIM = np.array([0.62, 0.30, 0.26])
+CARUNCLE = np.array([0.66, 0.32, 0.30])
 
 STOMION_Y = -66.0
 MOUTH_CORNER_X = 25.0
-EYE_INNER = np.array([16.0, -1.0])
+EYE_INNER = np.array([17.5, -1.0])
 EYE_OUTER = np.array([46.0, 1.5])
 
 
@@ -259,6 +260,16 @@ def _eyeball(builder: MeshBuilder, side: int, res: Resolution) -> np.ndarray:
     return builder.add(name, verts, tris, colour, MATERIAL_EYE)
 
 
+def _caruncle(builder: MeshBuilder, side: int, res: Resolution) -> np.ndarray:
+    """The caruncle: the small pink mound in the eye's inner corner, between the lids' meeting
+    and the eyeball, which the lid opening shows there."""
+    rows, cols = max(4, res.eye[0] // 2), max(6, res.eye[1] // 2)
+    verts, tris, _ = uv_sphere((0.0, 0.0, 0.0), 1.0, rows, cols)
+    verts = np.array([side * 17.6, -1.3, -6.6]) + verts * np.array([2.6, 1.8, 3.0])
+    name = "left-caruncle" if side > 0 else "right-caruncle"
+    return builder.add(name, verts, tris, np.tile(CARUNCLE, (len(verts), 1)), MATERIAL_TEETH)
+
+
 def _arch(y_top, y_bottom, half_width, depth, front_z, n, thickness=6.0):
     """A band of teeth along an elliptic arch: outer face, edge and inner face."""
     t = np.linspace(-1.25, 1.25, n)
@@ -375,6 +386,8 @@ def _generate(name: str) -> Mesh:
     builder = MeshBuilder()
     builder.add("skin", vertices, skin_tris, colours, MATERIAL_SKIN)
     eyes = {"left": _eyeball(builder, 1, res), "right": _eyeball(builder, -1, res)}
+    for side in (1, -1):
+        _caruncle(builder, side, res)
     _teeth(builder, res)
     _mouth_parts(builder, res)
     mesh = builder.build(name, {})

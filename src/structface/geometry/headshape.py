@@ -45,6 +45,10 @@ def skin_sdf(p: np.ndarray) -> np.ndarray:
     d = smax(d, -socket, 8.0)
     lids = np.linalg.norm(q - np.array([31.5, 0.0, -12.0]), axis=-1) - (EYE_RADIUS + LID_THICKNESS)
     d = smin(d, lids, 4.5)
+    # the inner corner: skin sloping from the nose's side down to the lids, where the socket
+    # alone left a pit 16 mm deep between the nose and the eyeball
+    canthus = ellipsoid(q, (16.5, -0.5, -4.0), (4.5, 4.0, 8.0))
+    d = smin(d, canthus, 3.0)
     # nose: bridge, tip, alae, columella
     bridge = capsule(p, (0.0, 9.0, 2.5), (0.0, -29.0, 20.5), 6.0, 7.5)
     tip = ellipsoid(p, (0.0, -33.5, 20.5), (8.5, 8.0, 8.5))
