@@ -99,9 +99,11 @@ def test_lids_are_kept_outside_the_eyes_in_many_frames_at_once():
     together = keep_lids_outside(face, frames)
     for f in range(len(frames)):
         assert np.array_equal(together[f], keep_lids_outside(face, frames[f]))
-    centre, radius, lids = face.eyes[0]
+    centre, radius, lids, reach = face.eyes[0]
+    assert np.all(reach > radius)
     moved = np.abs(frames[:, lids] - face.mesh.vertices[lids]).max(axis=-1) > 0.05
-    assert np.all(np.linalg.norm(together[:, lids] - centre, axis=-1)[moved] >= radius)
+    distance = np.linalg.norm(together[:, lids] - centre, axis=-1)
+    assert np.all((distance >= reach - 1e-9)[moved])
 
 
 def test_lagged_keyframes_keep_their_carried_part_fitting_the_figures():

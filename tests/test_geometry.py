@@ -195,6 +195,21 @@ def test_lids_close_fully_over_the_eyeball(model):
         assert np.linalg.norm(p.deformed.vertices[near] - centre, axis=1).min() > 12.5
 
 
+def test_closed_lids_cover_the_cornea_between_their_vertices_too(model):
+    """A closed lid's triangles, not only its vertices, stay outside the eyeball: on the coarse
+    default head their long edges dipped 1.6 mm into it and the cornea showed through."""
+    face, _ = get_face("head-5000", model)
+    for expression in ("43E", "45"):
+        v = api.pose(expression, model=model, face=face).deformed.vertices
+        for centre, radius, lids, _ in face.eyes:
+            pole = centre + np.array([0.0, 0.0, radius])
+            over = np.isin(face.mesh.triangles, lids).all(axis=1)
+            centroid = v[face.mesh.triangles[over]].mean(axis=1)
+            close = np.linalg.norm(centroid - pole, axis=1) < 8.0
+            assert close.sum() > 3
+            assert np.linalg.norm(centroid[close] - centre, axis=1).min() >= radius
+
+
 def test_mouth_opens_and_shows_the_interior(model):
     face, _ = get_face("head-1200", model)
     closed = api.pose("0", model=model, face=face)

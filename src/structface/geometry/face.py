@@ -21,6 +21,8 @@ from structface.geometry.kernels import (cut_grooves, deform_frames, pose_points
 from structface.solve.ual import FaceState, rigid_affine_batch, rigid_transform
 
 EYE_CLEARANCE = 0.35
+MAX_LID_SAG = 2.0           # mm: the most a coarse lid is held off the eye for its long edges
+LID_STRETCH = 1.5           # a closing lid's edges over the cornea grow to about this times rest
 HEAD_FIGURE = "skull"
 NECK_GROUP = "neck"
 NECK_SHARE = 0.5
@@ -35,7 +37,7 @@ class Face:
     homes: Mapping[str, np.ndarray]
     pivots: Mapping[str, np.ndarray]
     binding: MeshBinding
-    eyes: tuple                      # ((centre, radius, lid vertex indices), ...)
+    eyes: tuple                      # ((centre, radius, lid vertex indices, their reach), ...)
 
     @property
     def name(self) -> str:
@@ -65,8 +67,24 @@ def make_face(mesh: Mesh, model: Model, landmark_positions: Mapping[str, np.ndar
         radius = float(np.linalg.norm(mesh.vertices[part] - centre, axis=1).max())
         near = np.linalg.norm(mesh.vertices - centre, axis=1) < radius + 12.0
         lids = np.flatnonzero(near & mesh.part_mask("skin"))
-        eyes.append((centre, radius, lids))
+        eyes.append((centre, radius, lids, _lid_reach(mesh, lids, radius)))
     return Face(mesh, dict(landmark_positions), homes, pivots, binding, tuple(eyes))
+
+
+def _lid_reach(mesh: Mesh, lids: np.ndarray, radius: float) -> np.ndarray:
+    """How far from the eye's centre each lid vertex is kept: the eyeball (cornea included),
+    the clearance, and the sag of the vertex's longest edge as the closed lid stretches it,
+    whose chord over the ball dips inward by about length^2 / (8 radius): on a coarse head the
+    closed lid's long triangles otherwise let the cornea through (head-5000: edges stretched to
+    12.7 mm over the cornea, 1.6 mm of sag)."""
+    edges = np.concatenate([mesh.triangles[:, [0, 1]], mesh.triangles[:, [1, 2]],
+                            mesh.triangles[:, [2, 0]]])
+    length = np.linalg.norm(mesh.vertices[edges[:, 0]] - mesh.vertices[edges[:, 1]], axis=1)
+    longest = np.zeros(mesh.points)
+    np.maximum.at(longest, edges[:, 0], length)
+    np.maximum.at(longest, edges[:, 1], length)
+    sag = np.minimum((LID_STRETCH * longest[lids]) ** 2 / (8.0 * radius), MAX_LID_SAG)
+    return radius + EYE_CLEARANCE + sag
 
 
 _FACES: dict = {}
@@ -159,11 +177,11 @@ def keep_lids_outside(face: Face, vertices: np.ndarray) -> np.ndarray:
     cornea included). ``vertices`` (..., n, 3) are in the head frame, before any head turn."""
     out = np.array(vertices, dtype=float)
     rest = face.mesh.vertices
-    for centre, radius, lids in face.eyes:
+    for centre, _, lids, reach in face.eyes:
         lid = out[..., lids, :]
         moved = np.abs(lid - rest[lids]).max(axis=-1) > 0.05
         out[..., lids, :] = np.where(moved[..., None],
-                                     _outside_sphere(lid, centre, radius + EYE_CLEARANCE), lid)
+                                     _outside_sphere(lid, centre, reach[:, None]), lid)
     return out
 
 
@@ -215,7 +233,7 @@ def _batch_plan(face: Face, model: Model) -> _BatchPlan:
     names = model.regions.names
     soft = face.binding.soft.tocsr()
     shares = _figure_shares(face, model)
-    lids = [np.asarray(l, dtype=np.int64) for _, _, l in face.eyes]
+    lids = [np.asarray(l, dtype=np.int64) for _, _, l, _ in face.eyes]
     neck_ids = [names.index(n) for n in (model.regions.members(NECK_GROUP) or ())]
     plan = _BatchPlan(
         soft=(soft.indptr.astype(np.int64), soft.indices.astype(np.int64),
@@ -228,8 +246,9 @@ def _batch_plan(face: Face, model: Model) -> _BatchPlan:
         figure_ids=tuple(int(r) for r, _, _, _ in shares),
         eyes=(np.cumsum([0] + [len(l) for l in lids]).astype(np.int64),
               np.concatenate(lids + [np.zeros(0, dtype=np.int64)]),
-              np.array([c for c, _, _ in face.eyes], dtype=float).reshape(-1, 3),
-              np.array([r + EYE_CLEARANCE for _, r, _ in face.eyes], dtype=float)),
+              np.array([c for c, _, _, _ in face.eyes], dtype=float).reshape(-1, 3),
+              np.concatenate([np.asarray(r, dtype=float) for _, _, _, r in face.eyes] +
+                             [np.zeros(0)])),
         head_class=np.isin(face.binding.labels, neck_ids).astype(np.int64))
     if len(_PLANS) > 8:
         _PLANS.clear()

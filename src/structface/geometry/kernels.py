@@ -18,13 +18,13 @@ def deform_frames(rest, soft, displacement, figures, figure_moves, eyes, head, o
     ``figure_moves`` (matrices (F, G, 3, 3), offsets (F, G, 3), moving (F, G)); each point
     takes, per axis, the share ``up`` (m, 3) of its figure's motion from rest where that
     motion is positive, ``down`` where it is negative. ``eyes`` (start, vertices, centres,
-    radii): lid points that moved and fell inside an eyeball's clearance sphere go to its
-    surface. ``head`` (class per point, matrices (F, K, 3, 3), offsets (F, K, 3), moving (F,)):
+    reach): lid points that moved and came nearer an eyeball's centre than their ``reach``
+    go out to it. ``head`` (class per point, matrices (F, K, 3, 3), offsets (F, K, 3), moving (F,)):
     the head's pose, a share of it per point class."""
     indptr, indices, weights = soft
     fig_start, fig_vertices, fig_up, fig_down = figures
     fig_matrix, fig_offset, fig_moving = figure_moves
-    eye_start, eye_vertices, centres, radii = eyes
+    eye_start, eye_vertices, centres, reach = eyes
     head_class, head_matrix, head_offset, head_moving = head
     points, frames = rest.shape[0], displacement.shape[1] // 3
     late = np.zeros(points, dtype=np.bool_)        # points the figures or the lids move again
@@ -63,8 +63,8 @@ def deform_frames(rest, soft, displacement, figures, figure_moves, eyes, head, o
                 dx, dy, dz = (out[v, j] - centres[k, 0], out[v, j + 1] - centres[k, 1],
                               out[v, j + 2] - centres[k, 2])
                 dist = np.sqrt(dx * dx + dy * dy + dz * dz)
-                if dist < radii[k]:
-                    scale = radii[k] / max(dist, 1e-9)
+                if dist < reach[e]:
+                    scale = reach[e] / max(dist, 1e-9)
                     out[v, j] = centres[k, 0] + dx * scale
                     out[v, j + 1] = centres[k, 1] + dy * scale
                     out[v, j + 2] = centres[k, 2] + dz * scale
