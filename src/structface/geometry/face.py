@@ -143,10 +143,10 @@ def _figure_shares(face: Face, model: Model) -> list:
     weights. So carried motion moves each vertex as the figure moves that vertex, not as it
     moves the carried region's home: a chin translated as a whole beside a turning jaw creased
     the skin along their border."""
-    key = (id(face), id(model))
-    cached = _SHARES.get(key)
-    if cached is not None and cached[0] is face and cached[1] is model:
-        return cached[2]
+    return _per_face(_SHARES, face, model, _make_figure_shares)
+
+
+def _make_figure_shares(face: Face, model: Model) -> list:
     names = model.regions.names
     soft = face.binding.soft.tocsr()
     parts: dict = {}
@@ -161,12 +161,21 @@ def _figure_shares(face: Face, model: Model) -> list:
         up_share, down_share = np.asarray(carried @ up), np.asarray(carried @ down)
         verts = np.flatnonzero(up_share.any(axis=1) | down_share.any(axis=1))
         parts.setdefault(int(r), []).append((verts, up_share[verts], down_share[verts]))
-    shares = [(r, *(np.concatenate([part[k] for part in parts[r]]) for k in range(3)))
-              for r in sorted(parts)]
-    if len(_SHARES) > 8:
-        _SHARES.clear()
-    _SHARES[key] = (face, model, shares)
-    return shares
+    return [(r, *(np.concatenate([part[k] for part in parts[r]]) for k in range(3)))
+            for r in sorted(parts)]
+
+
+def _per_face(cache: dict, face: Face, model: Model, make):
+    """``make(face, model)``, kept in ``cache`` for that face and model (a few at a time)."""
+    key = (id(face), id(model))
+    cached = cache.get(key)
+    if cached is not None and cached[0] is face and cached[1] is model:
+        return cached[2]
+    value = make(face, model)
+    if len(cache) > 8:
+        cache.clear()
+    cache[key] = (face, model, value)
+    return value
 
 
 _SHARES: dict = {}
@@ -226,16 +235,16 @@ _PLANS: dict = {}
 
 
 def _batch_plan(face: Face, model: Model) -> _BatchPlan:
-    key = (id(face), id(model))
-    cached = _PLANS.get(key)
-    if cached is not None and cached[0] is face and cached[1] is model:
-        return cached[2]
+    return _per_face(_PLANS, face, model, _make_batch_plan)
+
+
+def _make_batch_plan(face: Face, model: Model) -> _BatchPlan:
     names = model.regions.names
     soft = face.binding.soft.tocsr()
     shares = _figure_shares(face, model)
     lids = [np.asarray(l, dtype=np.int64) for _, _, l, _ in face.eyes]
     neck_ids = [names.index(n) for n in (model.regions.members(NECK_GROUP) or ())]
-    plan = _BatchPlan(
+    return _BatchPlan(
         soft=(soft.indptr.astype(np.int64), soft.indices.astype(np.int64),
               soft.data.astype(float)),
         figures=(np.cumsum([0] + [len(v) for _, v, _, _ in shares]).astype(np.int64),
@@ -250,10 +259,6 @@ def _batch_plan(face: Face, model: Model) -> _BatchPlan:
               np.concatenate([np.asarray(r, dtype=float) for _, _, _, r in face.eyes] +
                              [np.zeros(0)])),
         head_class=np.isin(face.binding.labels, neck_ids).astype(np.int64))
-    if len(_PLANS) > 8:
-        _PLANS.clear()
-    _PLANS[key] = (face, model, plan)
-    return plan
 
 
 def _head_moves(model, pivot, rotation, translation):
