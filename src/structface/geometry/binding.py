@@ -180,8 +180,7 @@ def bind_mesh(mesh: Mesh, regions: RegionDB, landmark_positions, homes, *,
                         shape=(mesh.points, n_regions))
     crease = own
     if smooth:
-        weights = _smooth(weights, mesh, labels, regions, rigid_region)
-        crease = _smooth(own, mesh, labels, regions, rigid_region)
+        weights, crease = _smooth((weights, own), mesh, labels, regions, rigid_region)
     rigid = []
     weights = weights.tocsc()
     for r in np.flatnonzero(rigid_region):
@@ -197,9 +196,10 @@ def bind_mesh(mesh: Mesh, regions: RegionDB, landmark_positions, homes, *,
                        centroids, crease.tocsr())
 
 
-def _smooth(weights, mesh: Mesh, labels, regions: RegionDB, rigid_region) -> sp.csr_matrix:
-    """Average each vertex's weights with its neighbours', a few times, never across a furrow:
-    an ordinary vertex listens only to ordinary vertices of its own or a neighbouring region."""
+def _smooth(matrices: tuple, mesh: Mesh, labels, regions: RegionDB, rigid_region) -> tuple:
+    """Each of ``matrices`` (n x R weights) with every vertex's row averaged with its
+    neighbours', a few times, never across a furrow (an ordinary vertex listens only to
+    ordinary vertices of its own or a neighbouring region), and normalised per row."""
     names = regions.names
     neighbours = skin_neighbours(regions)
     index = {n: i for i, n in enumerate(names)}
@@ -227,6 +227,8 @@ def _smooth(weights, mesh: Mesh, labels, regions: RegionDB, rigid_region) -> sp.
     reach = np.array([regions.regions[n].smoothing for n in names])[labels]
     steps = int(np.clip(round((reach.max() / spacing) ** 2), 0, 60))
     identity = sp.identity(n, format="csr")
+    widths = [m.shape[1] for m in matrices]
+    weights = sp.hstack(matrices, format="csr")     # one pass of the same blur for them all
     for step in range(1, steps + 1):
         # a vertex keeps blending while the blur radius (~ spacing * sqrt(step)) is within its
         # region's smoothing distance
@@ -235,5 +237,10 @@ def _smooth(weights, mesh: Mesh, labels, regions: RegionDB, rigid_region) -> sp.
         weights = (mix @ weights).tocsr()
         weights.data[weights.data < 1e-4] = 0.0
         weights.eliminate_zeros()
+    ends = np.cumsum(widths)
+    return tuple(_normalised(weights[:, end - width:end]) for width, end in zip(widths, ends))
+
+
+def _normalised(weights) -> sp.csr_matrix:
     totals = np.asarray(weights.sum(axis=1)).ravel()
     return (sp.diags(1.0 / np.where(totals > 0, totals, 1.0)) @ weights).tocsr()
