@@ -13,7 +13,7 @@ from typing import Mapping
 import numpy as np
 
 from structface.geometry import meshcache
-from structface.geometry.binding import MeshBinding, bind_mesh
+from structface.geometry.binding import MeshBinding, bind_mesh, mesh_edges
 from structface.geometry.mesh import Mesh
 from structface.model.bundle import Model
 from structface.geometry.kernels import (cut_grooves, deform_frames, pose_points,
@@ -77,8 +77,7 @@ def _lid_reach(mesh: Mesh, lids: np.ndarray, radius: float) -> np.ndarray:
     whose chord over the ball dips inward by about length^2 / (8 radius): on a coarse head the
     closed lid's long triangles otherwise let the cornea through (head-5000: edges stretched to
     12.7 mm over the cornea, 1.6 mm of sag)."""
-    edges = np.concatenate([mesh.triangles[:, [0, 1]], mesh.triangles[:, [1, 2]],
-                            mesh.triangles[:, [2, 0]]])
+    edges = mesh_edges(mesh.triangles)
     length = np.linalg.norm(mesh.vertices[edges[:, 0]] - mesh.vertices[edges[:, 1]], axis=1)
     longest = np.zeros(mesh.points)
     np.maximum.at(longest, edges[:, 0], length)
