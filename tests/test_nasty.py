@@ -47,6 +47,7 @@ CASES = {
     "actions-unknown-region.macros": ("--actions", "line"),
     "actions-truncated.macros": ("--actions", "line"),
     "aus-bad-letter.yaml": ("--aus", "letter B must be at most 1"),
+    "aus-empty-curves.yaml": ("--aus", "curves must be a mapping"),
     "descriptions-truncated.txt": ("--descriptions", "line"),
     "speech-8bit.wav": ("wav", "8-bit samples"),
     "speech-truncated.wav": ("wav", "shorter than 0.1 s"),

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import io
 import json
+import re
 import sys
 import wave
 from pathlib import Path
@@ -129,8 +130,8 @@ def main() -> None:
     (OUT / "script-with-bom.json").write_bytes(b"\xef\xbb\xbf" + text.encode())
 
     (OUT / "regions-duplicate-name.yaml").write_text(replaced(
-        "regions.yaml", "      scalp: {site: vertex + opisthocranion}",
-        "      scalp: {site: vertex + opisthocranion}\n      forehead-central: {site: vertex}"))
+        "regions.yaml", "      skull: {site: head-pivot}",
+        "      skull: {site: head-pivot}\n      forehead-central: {site: vertex}"))
     (OUT / "regions-inheritance-cycle.yaml").write_text(replaced(
         "regions.yaml", "  region:\n", "  region:\n    parent: region\n"))
     (OUT / "regions-nan-motion.yaml").write_text(replaced(
@@ -150,6 +151,8 @@ def main() -> None:
     macros = default_path("actions.macros").read_text()
     (OUT / "actions-truncated.macros").write_text(macros[: len(macros) // 3])
     (OUT / "aus-bad-letter.yaml").write_text(replaced("aus.yaml", "B: 0.25", "B: 2.5"))
+    aus = default_path("aus.yaml").read_text()
+    (OUT / "aus-empty-curves.yaml").write_text(re.sub(r"(?m)^curves:\n(  .*\n)+", "curves:\n", aus))
     descriptions = default_path("au_descriptions.txt").read_text()
     (OUT / "descriptions-truncated.txt").write_text(descriptions[: len(descriptions) // 2])
 

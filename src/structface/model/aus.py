@@ -106,7 +106,8 @@ def load_aus(path: Path | None = None) -> AUCatalog:
                               line=intensity.line_of("letters"), value=letters)
     unscored = validate.number(intensity.get("unscored", 0.5), what="unscored", source=source,
                                line=intensity.line_of("unscored"), low=0, high=1)
-    curves = _curves(data.get("curves", {}), source)
+    curves = _curves(validate.mapping(data.get("curves", {}), what="curves", source=source,
+                                      line=data.line_of("curves")), source)
     aus = {}
     table = validate.mapping(data.get("aus"), what="aus", source=source, line=data.line_of("aus"))
     for key, entry in table.items():
