@@ -58,7 +58,7 @@ def make_face(mesh: Mesh, model: Model, landmark_positions: Mapping[str, np.ndar
     pivots = model.regions.pivots(landmark_positions)
     binding = meshcache.cached_binding(mesh, model.regions, landmark_positions, homes, smooth,
                                        bind_mesh)
-    eyes = []
+    eyes, longest = [], _longest_edges(mesh)
     for side in ("left", "right"):
         part = mesh.part_mask(f"{side}-eyeball")
         if not part.any():
@@ -67,23 +67,28 @@ def make_face(mesh: Mesh, model: Model, landmark_positions: Mapping[str, np.ndar
         radius = float(np.linalg.norm(mesh.vertices[part] - centre, axis=1).max())
         near = np.linalg.norm(mesh.vertices - centre, axis=1) < radius + 12.0
         lids = np.flatnonzero(near & mesh.part_mask("skin"))
-        eyes.append((centre, radius, lids, _lid_reach(mesh, lids, radius)))
+        eyes.append((centre, radius, lids, _lid_reach(longest[lids], radius)))
     return Face(mesh, dict(landmark_positions), homes, pivots, binding, tuple(eyes))
 
 
-def _lid_reach(mesh: Mesh, lids: np.ndarray, radius: float) -> np.ndarray:
+def _lid_reach(longest: np.ndarray, radius: float) -> np.ndarray:
     """How far from the eye's centre each lid vertex is kept: the eyeball (cornea included),
-    the clearance, and the sag of the vertex's longest edge as the closed lid stretches it,
-    whose chord over the ball dips inward by about length^2 / (8 radius): on a coarse head the
-    closed lid's long triangles otherwise let the cornea through (head-5000: edges stretched to
-    12.7 mm over the cornea, 1.6 mm of sag)."""
+    the clearance, and the sag of the vertex's longest edge (``longest``) as the closed lid
+    stretches it, whose chord over the ball dips inward by about length^2 / (8 radius): on a
+    coarse head the closed lid's long triangles otherwise let the cornea through (head-5000:
+    edges stretched to 12.7 mm over the cornea, 1.6 mm of sag)."""
+    sag = np.minimum((LID_STRETCH * longest) ** 2 / (8.0 * radius), MAX_LID_SAG)
+    return radius + EYE_CLEARANCE + sag
+
+
+def _longest_edges(mesh: Mesh) -> np.ndarray:
+    """Per vertex, the length of its longest edge."""
     edges = mesh_edges(mesh.triangles)
     length = np.linalg.norm(mesh.vertices[edges[:, 0]] - mesh.vertices[edges[:, 1]], axis=1)
     longest = np.zeros(mesh.points)
     np.maximum.at(longest, edges[:, 0], length)
     np.maximum.at(longest, edges[:, 1], length)
-    sag = np.minimum((LID_STRETCH * longest[lids]) ** 2 / (8.0 * radius), MAX_LID_SAG)
-    return radius + EYE_CLEARANCE + sag
+    return longest
 
 
 _FACES: dict = {}
