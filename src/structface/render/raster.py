@@ -258,6 +258,8 @@ def _pixel_kind(tid, wbuf, tri_material, s, y, x, merge):
     if s == 2:
         t0, t1 = tid[2 * y, 2 * x], tid[2 * y, 2 * x + 1]
         t2, t3 = tid[2 * y + 1, 2 * x], tid[2 * y + 1, 2 * x + 1]
+        if (t0 == t1) & (t0 == t2) & (t0 == t3):      # most pixels: no depths to compare
+            return ONE_SURFACE if t0 >= 0 else EMPTY
         one_triangle = (t0 == t1) & (t0 == t2) & (t0 == t3)
         covered = (t0 >= 0) & (t1 >= 0) & (t2 >= 0) & (t3 >= 0)
         m0, m1 = tri_material[max(t0, 0)], tri_material[max(t1, 0)]
