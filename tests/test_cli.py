@@ -170,3 +170,11 @@ def test_usage_errors_print_no_traceback(capsys):
     assert code == 2 and "Missing" in err and "Traceback" not in err
     code, out, err = run(capsys, "pose", "12", "--no-such-option")
     assert code == 2 and "Traceback" not in err
+
+
+def test_help_lists_each_command_with_its_whole_summary(capsys, monkeypatch):
+    monkeypatch.setenv("COLUMNS", "200")
+    code, out, err = run(capsys, "--help")
+    assert code == 0
+    say_line = next(line for line in out.splitlines() if " say " in line)
+    assert "behaviour rules, and the talking face with the sound in sync" in say_line

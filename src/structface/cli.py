@@ -565,6 +565,21 @@ def export_data(
         typer.echo(str(folder / name))
 
 
+def _one_line_summaries() -> None:
+    """Each command's summary in `structface --help` is its docstring's first paragraph as one
+    line: typer's rich help keeps the docstring's line breaks there ("and" / "the talking
+    face ...")."""
+    import inspect
+
+    for info in app.registered_commands:
+        if info.short_help is None and info.callback is not None and info.callback.__doc__:
+            first = inspect.cleandoc(info.callback.__doc__).split("\n\n")[0]
+            info.short_help = " ".join(first.split())
+
+
+_one_line_summaries()
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the CLI; user mistakes print one line to stderr and exit non-zero, never a traceback."""
     try:
