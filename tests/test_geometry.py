@@ -222,6 +222,43 @@ def test_mouth_opens_and_shows_the_interior(model):
     assert drop.mean() < -8.0
 
 
+@pytest.mark.parametrize("name", ["head-5000", "head-30000"])
+def test_the_mouth_opens_along_one_row_doubled_between_its_corners(model, name):
+    """The lips' meeting line is one skin row whose vertices are doubled between the corners:
+    closed, each upper-lip vertex lies on its lower twin, the corners at +-25 mm; no triangle
+    joins the two lips; and the slit opens for 26 along its whole length."""
+    face, _ = get_face(name, model)
+    mesh = face.mesh
+    skin = mesh.part_mask("skin")
+    v = mesh.vertices
+    on_line = skin & (np.abs(v[:, 1] - (-66.0 - 0.8 * np.clip(v[:, 0] / 25, -1, 1) ** 2)) < 1e-6) \
+        & (np.abs(v[:, 0]) <= 25.0 + 1e-9) & (v[:, 2] > 0)
+    corners = mesh.landmarks["left-mouth-corner"], mesh.landmarks["right-mouth-corner"]
+    assert sorted(np.round(np.abs(v[list(corners), 0]), 6)) == [25.0, 25.0]
+    twins = {}
+    for i in np.flatnonzero(on_line):
+        twins.setdefault(tuple(np.round(v[i], 6)), []).append(i)
+    pairs = [ids for ids in twins.values() if len(ids) == 2]
+    assert len(pairs) >= 9 and all(len(ids) in (1, 2) for ids in twins.values())
+    upper, lower = {a for a, b in pairs}, {b for a, b in pairs}
+    joined = np.isin(mesh.triangles, list(upper)).any(axis=1) & \
+        np.isin(mesh.triangles, list(lower)).any(axis=1)
+    assert not joined.any()
+    opened = api.pose("26E", model=model, face=face).deformed.vertices
+    middle = [(a, b) for a, b in pairs if abs(v[a, 0]) < 12.0]
+    assert min(abs(opened[a, 1] - opened[b, 1]) for a, b in middle) > 8.0
+
+
+def test_the_default_head_has_vertices_inside_its_lips(model):
+    """head-5000's lip colour lies on vertices between each vermilion border and the lips'
+    meeting line (it had none there: its lips were a blur)."""
+    mesh = build_head("head-5000")
+    v, skin = mesh.vertices, mesh.part_mask("skin")
+    front = skin & (np.abs(v[:, 0]) < 6.0) & (v[:, 2] > 0)
+    assert np.any(front & (v[:, 1] > -63.0) & (v[:, 1] < -59.0))      # upper vermilion
+    assert np.any(front & (v[:, 1] < -69.0) & (v[:, 1] > -75.0))      # lower vermilion
+
+
 def test_eyes_rotate_with_gaze(model):
     face, _ = get_face("head-1200", model)
     p = api.pose("61E", model=model, face=face)
