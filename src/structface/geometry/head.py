@@ -68,14 +68,22 @@ EYE_INNER = np.array([17.5, -1.0])
 EYE_OUTER = np.array([46.0, 1.5])
 
 
-def _warp(n: int, lo: float, hi: float, dense_lo: float, dense_hi: float, sparse: float,
-          endpoint: bool = True, fine: tuple[float, float, float] | None = None) -> np.ndarray:
-    """n samples from lo to hi, spaced 1/sparse times closer inside [dense_lo, dense_hi], and
-    ``fine[2]`` times closer again inside [fine[0], fine[1]]."""
-    grid = np.linspace(lo, hi, 8001)
+def _density(grid: np.ndarray, dense_lo: float, dense_hi: float, sparse: float,
+             fine: tuple[float, float, float] | None = None) -> np.ndarray:
+    """Sample density over ``grid``: 1 inside [dense_lo, dense_hi], ``sparse`` outside, and
+    ``fine[2]`` times more inside [fine[0], fine[1]]."""
     density = np.where((grid >= dense_lo) & (grid <= dense_hi), 1.0, sparse)
     if fine is not None:
         density = np.where((grid >= fine[0]) & (grid <= fine[1]), density * fine[2], density)
+    return density
+
+
+def _warp(n: int, lo: float, hi: float, dense_lo: float, dense_hi: float, sparse: float,
+          endpoint: bool = True, fine: tuple[float, float, float] | None = None) -> np.ndarray:
+    """n samples from lo to hi spaced by ``_density``: 1/sparse times closer inside
+    [dense_lo, dense_hi], and ``fine[2]`` times closer again inside [fine[0], fine[1]]."""
+    grid = np.linspace(lo, hi, 8001)
+    density = _density(grid, dense_lo, dense_hi, sparse, fine)
     cdf = np.concatenate([[0.0], np.cumsum(0.5 * (density[1:] + density[:-1]) * np.diff(grid))])
     cdf /= cdf[-1]
     targets = np.linspace(0.0, 1.0, n + (0 if endpoint else 1))
@@ -92,10 +100,15 @@ def eye_margins(t: np.ndarray, side: int = 1) -> tuple[np.ndarray, np.ndarray]:
     return (np.column_stack([side * x, upper]), np.column_stack([side * x, lower]))
 
 
+def mouth_line(x: np.ndarray) -> np.ndarray:
+    """The height (y) of the line where the lips meet, at x: it drops a little to the corners."""
+    return STOMION_Y - 0.8 * np.clip(x / MOUTH_CORNER_X, -1, 1) ** 2
+
+
 def mouth_margins(t: np.ndarray, half_height: float) -> tuple[np.ndarray, np.ndarray]:
     """Upper and lower edges of the mouth cut (x, y) at t in [-1, 1] from corner to corner."""
     x = MOUTH_CORNER_X * t
-    line = STOMION_Y - 0.8 * t ** 2
+    line = mouth_line(x)
     bulge = half_height * (1.0 - t ** 2) ** 0.7
     return np.column_stack([x, line + bulge]), np.column_stack([x, line - bulge])
 
@@ -108,19 +121,25 @@ def mouth_margins(t: np.ndarray, half_height: float) -> tuple[np.ndarray, np.nda
 LIP_BAND = (np.radians(-50.0), np.radians(-29.0))
 
 
+# the skin rows' elevations from the skull centre: their range, and the face's band where
+# they lie 1/ROW_SPARSE times closer than elsewhere
+ROW_RANGE = (np.radians(-86.0), np.radians(86.0))
+ROW_DENSE = (np.radians(-62.0), np.radians(42.0))
+ROW_SPARSE = 0.4
+
+
 def _rows(res: Resolution) -> int:
     """Skin rows: ``res.rows`` spaced as before over the face, plus those the lip band adds."""
-    grid = np.linspace(-86.0, 86.0, 1721)
-    base = np.where((grid >= -62.0) & (grid <= 42.0), 1.0, 0.4)
-    band = (grid >= np.degrees(LIP_BAND[0])) & (grid <= np.degrees(LIP_BAND[1]))
-    return int(round(res.rows * np.where(band, base * res.lips, base).sum() / base.sum()))
+    grid = np.linspace(*ROW_RANGE, 1721)
+    base = _density(grid, *ROW_DENSE, ROW_SPARSE)
+    banded = _density(grid, *ROW_DENSE, ROW_SPARSE, fine=(*LIP_BAND, res.lips))
+    return int(round(res.rows * banded.sum() / base.sum()))
 
 
 def _skin_grid(res: Resolution):
     rows = _rows(res)
     theta = _warp(res.columns, -np.pi, np.pi, -1.25, 1.25, 0.45, endpoint=False)
-    phi = _warp(rows, np.radians(-86.0), np.radians(86.0), np.radians(-62.0),
-                np.radians(42.0), 0.4, fine=(*LIP_BAND, res.lips))
+    phi = _warp(rows, *ROW_RANGE, *ROW_DENSE, ROW_SPARSE, fine=(*LIP_BAND, res.lips))
     p, t = np.meshgrid(phi, theta, indexing="ij")
     directions = np.stack([np.cos(p) * np.sin(t), np.sin(p), np.cos(p) * np.cos(t)], -1)
     directions = directions.reshape(-1, 3)
@@ -264,10 +283,8 @@ def _lay_on_mouth_line(vertices, rows: int, columns: int, row: int, slit: list) 
     skull centre rises toward the corners (head-30000: 0.4 mm above the line at the middle,
     3.6 mm at the corners), and moving that row alone folded the triangles beside it."""
     grid = vertices[: rows * columns].reshape(rows, columns, 3)   # a view: moves in place
-    x = grid[row, slit, 0]
-    target = STOMION_Y - 0.8 * np.clip(x / MOUTH_CORNER_X, -1, 1) ** 2
     shift = np.zeros(columns)
-    shift[slit] = target - grid[row, slit, 1]
+    shift[slit] = mouth_line(grid[row, slit, 0]) - grid[row, slit, 1]
     for end, step in ((slit[-1], 1), (slit[0], -1)):         # fading past each corner
         c = (end + step) % columns
         while (gap := abs(grid[row, c, 0] - grid[row, end, 0])) < MOUTH_LINE_REACH:
@@ -451,8 +468,7 @@ def _generate(name: str) -> Mesh:
     closing = np.array(sorted(upper))
     if len(closing):
         x = vertices[closing, 0]
-        t = np.clip(x / MOUTH_CORNER_X, -1, 1)
-        target = np.column_stack([x, STOMION_Y - 0.8 * t ** 2])
+        target = np.column_stack([x, mouth_line(x)])
         vertices[closing] = shape.surface_point(target, vertices[closing, 2])
     skin_colour = _skin_colours(vertices)
     n_skin = len(vertices)

@@ -260,7 +260,6 @@ def _pixel_kind(tid, wbuf, tri_material, s, y, x, merge):
         t2, t3 = tid[2 * y + 1, 2 * x], tid[2 * y + 1, 2 * x + 1]
         if (t0 == t1) & (t0 == t2) & (t0 == t3):      # most pixels: no depths to compare
             return ONE_SURFACE if t0 >= 0 else EMPTY
-        one_triangle = (t0 == t1) & (t0 == t2) & (t0 == t3)
         covered = (t0 >= 0) & (t1 >= 0) & (t2 >= 0) & (t3 >= 0)
         m0, m1 = tri_material[max(t0, 0)], tri_material[max(t1, 0)]
         m2, m3 = tri_material[max(t2, 0)], tri_material[max(t3, 0)]
@@ -269,8 +268,7 @@ def _pixel_kind(tid, wbuf, tri_material, s, y, x, merge):
         nearest, farthest = max(max(w0, w1), max(w2, w3)), min(min(w0, w1), min(w2, w3))
         merged = covered & (m0 == m1) & (m0 == m2) & (m0 == m3) & \
             (nearest - farthest < merge * nearest)
-        return ONE_SURFACE if (one_triangle & covered) | merged else \
-            (EMPTY if one_triangle else PER_SAMPLE)
+        return ONE_SURFACE if merged else PER_SAMPLE
     first = tid[y * s, x * s]
     one_triangle, covered, one_material = True, True, True
     nearest, farthest = 0.0, np.inf
