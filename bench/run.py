@@ -3,6 +3,11 @@
 Report keys (issue 7): `solve` (per face: points, fps_single, fps_batch, blendshape_fps_batch,
 ratio_to_blendshape = our cost per frame / the blendshape's), `scaling_slope`, `render` (points,
 size, fps), `say` (audio_s, wall_s, realtime_factor), `peak_memory_mb`; and `animate`.
+Each solve, render, say and animate entry has its own `peak_memory_mb` (and the blendshape's
+`blendshape_peak_memory_mb`): the process's peak resident memory while that measurement ran
+(Linux's high-water mark reset before it), beside `..._before_mb`, what the process held as it
+began; for `say` as a command, the command's own process. The top-level `peak_memory_mb` is
+the largest of them.
 
 "AU vector -> deformed points" is the batch region solve (solve.batch) plus skin stretching and
 rigid figures (geometry.face.deform_batch), for random frames with five active AU channels. The
@@ -109,8 +114,10 @@ def bench_solve(model, faces, repeats, batch=1000):
                 out = buffer[:face.mesh.points * len(frames) * 3].reshape(-1, len(frames), 3)
                 _ = ours(frames, out)
 
-        single = timed(lambda: ours(one), repeats)
-        batched = timed(streamed, max(1, repeats // 3))
+        memory = {}
+        with memory_peak(memory):
+            single = timed(lambda: ours(one), repeats)
+            batched = timed(streamed, max(1, repeats // 3))
         # the blendshape floor: one basis per AU channel from our own displacements
         eye = np.eye(len(solver.channels))
         bases = ours(eye) - face.mesh.vertices[None]
@@ -123,7 +130,7 @@ def bench_solve(model, faces, repeats, batch=1000):
                 chunk = weights[:, start:start + CHUNK]
                 np.matmul(matrix, chunk, out=product[:, :chunk.shape[1]])
 
-        with one_blas_thread():
+        with one_blas_thread(), memory_peak(memory, "blendshape_peak_memory_mb"):
             blendshape = timed(blend, max(1, repeats // 3))
         blendshape_all = timed(blend, max(1, repeats // 3))
         per_frame = batched["median_ms"] / batch
@@ -134,7 +141,8 @@ def bench_solve(model, faces, repeats, batch=1000):
                      "blendshape_fps_batch": 1000.0 / floor, "blendshape": blendshape,
                      "ratio_to_blendshape": per_frame / floor,
                      "blendshape_fps_batch_all_cores": batch * 1000.0 / blendshape_all["median_ms"],
-                     "ratio_to_blendshape_all_cores": batched["median_ms"] / blendshape_all["median_ms"]})
+                     "ratio_to_blendshape_all_cores": batched["median_ms"] / blendshape_all["median_ms"],
+                     **memory})
     return rows
 
 
@@ -160,8 +168,54 @@ def slope(rows, key="skin"):
 
 
 def peak_memory_mb() -> float:
+    """This process's peak resident memory so far (or since the last ``memory_peak`` reset)."""
+    status = Path("/proc/self/status")
+    if status.exists():
+        for line in status.read_text().splitlines():
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1]) / 1024.0
     import resource
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def resident_mb() -> float:
+    status = Path("/proc/self/status")
+    for line in status.read_text().splitlines() if status.exists() else ():
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1]) / 1024.0
+    return float("nan")
+
+
+@contextlib.contextmanager
+def memory_peak(into: dict, key: str = "peak_memory_mb"):
+    """The process's peak resident memory while the block runs, in MB, into ``into[key]``, and
+    its resident memory as the block began into ``into[key without _mb + "_before_mb"]``: each
+    measurement's own peak, since Linux's high-water mark is reset first (writing 5 to
+    /proc/self/clear_refs). Elsewhere the peak is the process's so far."""
+    before = resident_mb()
+    try:
+        Path("/proc/self/clear_refs").write_text("5")
+    except OSError:
+        pass
+    yield
+    into[key] = peak_memory_mb()
+    into[key.removesuffix("_mb") + "_before_mb"] = before
+
+
+def run_measured(args: list, env: dict) -> tuple[float, int, float, bytes]:
+    """Wall seconds, exit status, peak resident memory (MB) and standard error of a command."""
+    import os
+    import subprocess
+    import tempfile
+
+    with tempfile.TemporaryFile() as errors:
+        start = time.perf_counter()
+        child = subprocess.Popen(args, env=env, stdout=subprocess.DEVNULL, stderr=errors)
+        _, status, usage = os.wait4(child.pid, 0)
+        wall = time.perf_counter() - start
+        child.returncode = os.waitstatus_to_exitcode(status)
+        errors.seek(0)
+        return wall, child.returncode, usage.ru_maxrss / 1024.0, errors.read()
 
 
 def bench_render(model, faces, sizes, repeats):
@@ -171,9 +225,11 @@ def bench_render(model, faces, sizes, repeats):
         posed = api.pose(EXPRESSION, model=model, face=face)
         for size in sizes:
             settings = RenderSettings(width=size, height=size)
-            t = timed(lambda: api.render(posed, settings), repeats)
+            memory = {}
+            with memory_peak(memory):
+                t = timed(lambda: api.render(posed, settings), repeats)
             rows.append({"face": name, "points": face.mesh.points, "size": size,
-                         "fps": 1000.0 / t["median_ms"], **t})
+                         "fps": 1000.0 / t["median_ms"], **t, **memory})
     return rows
 
 
@@ -193,13 +249,14 @@ def bench_animate(model, faces, repeats):
         frames = int(round(script.duration * 30))
         anim = animate(script, model=model, face=face, fps=30)
         settings = RenderSettings(width=512, height=512)
-        with tempfile.TemporaryDirectory() as folder:
+        memory = {}
+        with tempfile.TemporaryDirectory() as folder, memory_peak(memory):
             start = time.perf_counter()
             write_mp4(Path(folder) / "a.mp4", rendered_frames(anim, settings), (512, 512), 30)
             video = time.perf_counter() - start
         rows.append({"face": name, "points": face.mesh.points, "frames": frames,
                      "frames_fps": frames / (t["median_ms"] / 1000), **t,
-                     "mp4_512_seconds": video, "mp4_512_fps": frames / video})
+                     "mp4_512_seconds": video, "mp4_512_fps": frames / video, **memory})
     return rows
 
 
@@ -212,9 +269,9 @@ def bench_say(model, face_name="head-5000", repeats=3):
     """`say` from text to a finished 512x512, 30 fps MP4: as a command (a fresh process: Python,
     imports and compiled-kernel loading included; one untimed run first, so that bytecode and
     kernel caches exist as they do after installation) and in a warm process (as the studio or
-    a batch worker runs it), each the median of ``repeats`` runs."""
+    a batch worker runs it), each the median of ``repeats`` runs; with the peak resident memory
+    of the command's process (not counting ffmpeg, its child) and of the warm process."""
     import os
-    import subprocess
     import tempfile
 
     from structface.cli import main as cli
@@ -228,25 +285,27 @@ def bench_say(model, face_name="head-5000", repeats=3):
         # as an installed command runs: with its modules' bytecode (pip compiles it at install;
         # without it, every run compiles structface's sources again, 0.4-0.5 s here)
         env.pop("PYTHONDONTWRITEBYTECODE", None)
-        subprocess.run([sys.executable, "-m", "structface", *args], env=env, capture_output=True)
-        command, warm = [], []
+        command_line = [sys.executable, "-m", "structface", *args]
+        run_measured(command_line, env)
+        command, warm, command_peaks, memory = [], [], [], {}
         for _ in range(repeats):
-            start = time.perf_counter()
-            done = subprocess.run([sys.executable, "-m", "structface", *args], env=env,
-                                  capture_output=True)
-            command.append(time.perf_counter() - start)
-            if done.returncode != 0:
-                raise SystemExit("say failed: " + done.stderr.decode(errors="replace"))
-            start = time.perf_counter()
-            if cli(args) != 0:
-                raise SystemExit("say failed")
-            warm.append(time.perf_counter() - start)
+            wall, status, peak, errors = run_measured(command_line, env)
+            if status != 0:
+                raise SystemExit("say failed: " + errors.decode(errors="replace"))
+            command.append(wall)
+            command_peaks.append(peak)
+            with memory_peak(memory, "peak_memory_in_process_mb"):
+                start = time.perf_counter()
+                if cli(args) != 0:
+                    raise SystemExit("say failed")
+                warm.append(time.perf_counter() - start)
         audio = json.loads(script.read_text())["duration"]
     wall, warm_wall = float(np.median(command)), float(np.median(warm))
     return {"face": face_name, "audio_s": audio, "wall_s": wall, "realtime_factor": audio / wall,
             "wall_s_min": min(command), "wall_s_max": max(command),
             "wall_s_in_process": warm_wall, "realtime_factor_in_process": audio / warm_wall,
-            "wall_s_in_process_min": min(warm), "wall_s_in_process_max": max(warm)}
+            "wall_s_in_process_min": min(warm), "wall_s_in_process_max": max(warm),
+            "peak_memory_mb": max(command_peaks), **memory}
 
 
 BATCH_SPEC = """format: structface-batch/1
@@ -290,6 +349,19 @@ def bench_batch(workers=(1, 2)):
     return rows
 
 
+def peaks(value):
+    """Every peak memory figure in a report."""
+    if isinstance(value, dict):
+        for key, item in value.items():
+            if key.startswith("peak_memory") and not key.endswith("before_mb"):
+                yield item
+            else:
+                yield from peaks(item)
+    elif isinstance(value, list):
+        for item in value:
+            yield from peaks(item)
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true", help="print the report as JSON")
@@ -310,19 +382,23 @@ def main(argv=None):
     report = {"machine": platform.processor() or platform.machine(),
               "solve": solve, "scaling_slope": slope(solve, "batch"),
               "render": [{"points": r["points"], "size": r["size"], "fps": r["fps"],
-                          "face": r["face"], "min_ms": r["min_ms"], "max_ms": r["max_ms"]}
+                          "face": r["face"], "min_ms": r["min_ms"], "max_ms": r["max_ms"],
+                          "peak_memory_mb": r["peak_memory_mb"],
+                          "peak_memory_before_mb": r["peak_memory_before_mb"]}
                          for r in render],
-              "say": spoken, "peak_memory_mb": peak_memory_mb(),
-              "skin": skin, "animate": animation, "batch": batch, "expression": EXPRESSION}
+              "say": spoken, "skin": skin, "animate": animation, "batch": batch,
+              "expression": EXPRESSION}
+    report["peak_memory_mb"] = max(peaks(report))
     if args.json:
         print(json.dumps(report, indent=1))
         return
     print(f"{'face':<13}{'points':>8}{'fps single':>12}{'fps batch':>11}{'blendshape':>12}"
-          f"{'ratio':>7}{'all cores':>11}")
+          f"{'ratio':>7}{'all cores':>11}{'peak MB':>9}{'blend MB':>10}")
     for r in solve:
         print(f"{r['face']:<13}{r['points']:>8}{r['fps_single']:>12.0f}{r['fps_batch']:>11.0f}"
               f"{r['blendshape_fps_batch']:>12.0f}{r['ratio_to_blendshape']:>7.2f}"
-              f"{r['ratio_to_blendshape_all_cores']:>11.2f}")
+              f"{r['ratio_to_blendshape_all_cores']:>11.2f}{r['peak_memory_mb']:>9.0f}"
+              f"{r['blendshape_peak_memory_mb']:>10.0f}")
     print(f"batch cost per point, ratio per doubling of points above 5,000: "
           f"{report['scaling_slope']:.2f} (1.00 = linear)")
     print(f"{'face':<13}{'points':>8}{'solve ms':>10}{'skin ms':>10}   (one event, median of {repeats})")
@@ -332,19 +408,22 @@ def main(argv=None):
 
     for r in render:
         print(f"render {r['face']:<12} {r['size']}x{r['size']}: {r['fps']:6.1f} fps "
-              f"({r['min_ms']:.1f}-{r['max_ms']:.1f} ms)")
+              f"({r['min_ms']:.1f}-{r['max_ms']:.1f} ms), peak {r['peak_memory_mb']:.0f} MB")
     print(f"say {spoken['audio_s']:.1f} s of speech -> MP4 512x512 30 fps on {spoken['face']}: "
           f"{spoken['wall_s']:.2f} s as a command ({spoken['realtime_factor']:.2f}x real time), "
           f"{spoken['wall_s_in_process']:.2f} s in a warm process "
-          f"({spoken['realtime_factor_in_process']:.2f}x)")
+          f"({spoken['realtime_factor_in_process']:.2f}x); peak {spoken['peak_memory_mb']:.0f} MB "
+          f"as a command, {spoken['peak_memory_in_process_mb']:.0f} MB warm")
     for r in animation:
         print(f"animate {r['face']:<11} {r['frames']} frames: {r['frames_fps']:6.1f} frames/s "
-              f"without rendering; MP4 512x512 {r['mp4_512_fps']:.1f} frames/s")
+              f"without rendering; MP4 512x512 {r['mp4_512_fps']:.1f} frames/s, "
+              f"peak {r['peak_memory_mb']:.0f} MB")
     for r in batch:
         print(f"batch {r['items']} items (PNG 256x256 and OBJ, head-1200), {r['workers']} "
               f"worker{'s' if r['workers'] > 1 else ''}: {r['items_per_s']:.1f} items/s "
               f"({r['wall_s']:.1f} s)")
-    print(f"peak memory: {report['peak_memory_mb']:.0f} MB")
+    print(f"peak memory: {report['peak_memory_mb']:.0f} MB (the largest of the peaks above: "
+          f"each the whole process's, with what it held before)")
 
 
 if __name__ == "__main__":

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from strategies import MODEL, events
 from structface import api
@@ -126,3 +127,32 @@ def test_lagged_keyframes_keep_their_carried_part_fitting_the_figures():
     assert np.allclose(arrays["carried"], solver.carried(arrays["rotation"],
                                                           arrays["translation"]), atol=1e-12)
     assert np.allclose(arrays["own"] + arrays["carried"], arrays["displacement"], atol=1e-12)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 10 ** 6))
+def test_compiled_figure_motion_equals_the_reference_rigid_transform(seed):
+    from structface.solve.kernels import figure_motions
+    from structface.solve.ual import glide_table, rigid_transform
+    rng = np.random.default_rng(seed)
+    homes, pivots = api.face_frame(MODEL)
+    names = MODEL.regions.names
+    rigid = [i for i, n in enumerate(names) if MODEL.regions.regions[n].is_rigid]
+    table = (np.array([pivots.get(n, (0.0, 0.0, 0.0)) for n in names], dtype=float),
+             *glide_table(MODEL.regions, names))
+    rotation = np.zeros((3, len(names), 3))
+    translation = np.zeros((3, len(names), 3))
+    rotation[:, rigid] = rng.uniform(-30, 30, (3, len(rigid), 3))
+    translation[:, rigid] = rng.uniform(-5, 5, (3, len(rigid), 3))
+    rotation[0] = translation[0] = 0.0              # a frame where nothing moves
+    share = rng.uniform(0.2, 1.0)
+    matrices, offsets, moving = figure_motions(rotation, translation, np.array(rigid),
+                                               np.full(len(rigid), share), *table)
+    points = rng.uniform(-80, 80, (5, 3))
+    assert not moving[0].any() and moving[1:].all()
+    for f in range(3):
+        for g, i in enumerate(rigid):
+            region = MODEL.regions.regions[names[i]]
+            expected = rigid_transform(region, pivots[names[i]], rotation[f, i] * share,
+                                       translation[f, i] * share, points)
+            assert np.allclose(points @ matrices[f, g].T + offsets[f, g], expected, atol=1e-9)

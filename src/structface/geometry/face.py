@@ -18,7 +18,8 @@ from structface.geometry.mesh import Mesh
 from structface.model.bundle import Model
 from structface.geometry.kernels import (cut_grooves, deform_frames, pose_points,
                                          surface_attributes, vertex_normals)
-from structface.solve.ual import FaceState, rigid_affine_batch, rigid_transform
+from structface.solve.kernels import figure_motions
+from structface.solve.ual import FaceState, glide_table, rigid_transform
 
 EYE_CLEARANCE = 0.35
 MAX_LID_SAG = 2.0           # mm: the most a coarse lid is held off the eye for its long edges
@@ -230,9 +231,10 @@ class _BatchPlan:
 
     soft: tuple
     figures: tuple
-    figure_ids: tuple
+    figure_ids: np.ndarray
     eyes: tuple
     head_class: np.ndarray
+    motion: tuple                  # (pivots (R, 3), glide start, glide rows): kernels' figures
 
 
 _PLANS: dict = {}
@@ -256,24 +258,23 @@ def _make_batch_plan(face: Face, model: Model) -> _BatchPlan:
                  *(np.ascontiguousarray(np.concatenate([s[k] for s in shares] +
                                                        [np.zeros((0, 3))]))
                    for k in (2, 3))),
-        figure_ids=tuple(int(r) for r, _, _, _ in shares),
+        figure_ids=np.array([r for r, _, _, _ in shares], dtype=np.int64),
         eyes=(np.cumsum([0] + [len(l) for l in lids]).astype(np.int64),
               np.concatenate(lids + [np.zeros(0, dtype=np.int64)]),
               np.array([c for c, _, _, _ in face.eyes], dtype=float).reshape(-1, 3),
               np.concatenate([np.asarray(r, dtype=float) for _, _, _, r in face.eyes] +
                              [np.zeros(0)])),
-        head_class=np.isin(face.binding.labels, neck_ids).astype(np.int64))
+        head_class=np.isin(face.binding.labels, neck_ids).astype(np.int64),
+        motion=(np.array([face.pivots.get(n, (0.0, 0.0, 0.0)) for n in names], dtype=float),
+                *glide_table(model.regions, names)))
 
 
-def _head_moves(model, pivot, rotation, translation):
+def _head_moves(plan: _BatchPlan, head: int, rotation, translation):
     """(F, 2, 3, 3) matrices, (F, 2, 3) offsets and (F,) moving flags of the head's pose: its
     full motion and the neck's share of it."""
-    skull = model.regions.regions[HEAD_FIGURE]
-    parts = [rigid_affine_batch(skull, pivot, rotation * share, translation * share)
-             for share in (1.0, NECK_SHARE)]
-    return (np.ascontiguousarray(np.stack([m for m, _ in parts], axis=1)),
-            np.ascontiguousarray(np.stack([o for _, o in parts], axis=1)),
-            rotation.any(axis=1) | translation.any(axis=1))
+    matrices, offsets, moving = figure_motions(
+        rotation, translation, np.array([head, head]), np.array([1.0, NECK_SHARE]), *plan.motion)
+    return matrices, offsets, moving[:, 0]
 
 
 def deform_batch(face: Face, arrays: dict, model: Model, out: np.ndarray | None = None, *,
@@ -285,18 +286,12 @@ def deform_batch(face: Face, arrays: dict, model: Model, out: np.ndarray | None 
     buffer (n, F, 3): ``out``, when given (reused across batches, it saves the allocation)."""
     plan = _batch_plan(face, model)
     names = model.regions.names
-    rotation, translation = arrays["rotation"], arrays["translation"]
+    rotation, translation = _motions(arrays)
     # the figures carry each vertex themselves (``_figure_shares``), not through its regions
     disp = np.asarray(arrays["displacement"], dtype=float) - arrays["carried"]
     frames = disp.shape[0]
-    ids = list(plan.figure_ids)
-    matrices = np.zeros((frames, len(ids), 3, 3))
-    offsets = np.zeros((frames, len(ids), 3))
-    for g, r in enumerate(ids):
-        matrices[:, g], offsets[:, g] = rigid_affine_batch(
-            model.regions.regions[names[r]], face.pivots[names[r]], rotation[:, r],
-            translation[:, r])
-    moving = rotation[:, ids].any(axis=2) | translation[:, ids].any(axis=2)
+    ids = plan.figure_ids
+    figure_moves = figure_motions(rotation, translation, ids, np.ones(len(ids)), *plan.motion)
     head = _head(face, arrays, model, plan) if pose else _still(plan, frames)
     if out is None:
         out = np.empty((face.mesh.points, frames, 3))
@@ -305,8 +300,8 @@ def deform_batch(face: Face, arrays: dict, model: Model, out: np.ndarray | None 
         raise ValueError(f"out must be a C-contiguous float64 array of shape "
                          f"{(face.mesh.points, frames, 3)}")
     per_region = np.ascontiguousarray(disp.transpose(1, 0, 2)).reshape(len(names), 3 * frames)
-    deform_frames(face.mesh.vertices, plan.soft, per_region, plan.figures,
-                  (matrices, offsets, moving), plan.eyes, head, out.reshape(-1, 3 * frames))
+    deform_frames(face.mesh.vertices, plan.soft, per_region, plan.figures, figure_moves,
+                  plan.eyes, head, out.reshape(-1, 3 * frames))
     return out.transpose(1, 0, 2)
 
 
@@ -316,9 +311,13 @@ def _head(face: Face, arrays: dict, model: Model, plan: _BatchPlan) -> tuple:
     names = model.regions.names
     if HEAD_FIGURE not in names:
         return _still(plan, np.shape(arrays["rotation"])[0])
-    k = names.index(HEAD_FIGURE)
-    return (plan.head_class,) + _head_moves(model, face.pivots[HEAD_FIGURE],
-                                            arrays["rotation"][:, k], arrays["translation"][:, k])
+    return (plan.head_class,) + _head_moves(plan, names.index(HEAD_FIGURE), *_motions(arrays))
+
+
+def _motions(arrays: dict) -> tuple[np.ndarray, np.ndarray]:
+    """The (F, regions, 3) rotations and translations of batch-solved states, as the kernels
+    take them."""
+    return tuple(np.ascontiguousarray(arrays[k], dtype=float) for k in ("rotation", "translation"))
 
 
 def _still(plan: _BatchPlan, frames: int) -> tuple:

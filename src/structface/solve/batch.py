@@ -5,8 +5,10 @@ AU channel as a unit vector per macro line; each origin's breadth-first layers o
 graph; and, per wave, scatter operators (flat CSR arrays) that pass each pair's clipped motion on
 to the next pairs, with a factor per sign since factors are per direction. The compiled loop
 (``solve.kernels.resolve_waves``) then touches only the pairs that move in each frame; the rigid
-figures, their carries and the scalars are vectorised over frames. ``tests/test_batch.py`` checks
-it against the reference resolver on random events.
+figures, their carries, the scalars and the furrow strips are compiled loops over frames too
+(``kernels.rigid_frames``, ``carry_frames``, ``frame_scalars``, ``finish_frames``), so that a
+batch costs a few kernel calls however few frames it has. ``tests/test_batch.py`` checks it
+against the reference resolver on random events.
 """
 
 from __future__ import annotations
@@ -20,8 +22,9 @@ from structface.model.directions import axis_limits, rotation_axis, rotation_lim
     signed_factors, unit
 from structface.model.facs import AUTerm
 from structface.model.macros import expand, reach, refusal
-from structface.solve.kernels import line_amounts, resolve_waves
-from structface.solve.ual import FaceState, frame_states, macro_names, rigid_transform_batch
+from structface.solve.kernels import carry_frames, finish_frames, frame_scalars, line_amounts, \
+    resolve_waves, rigid_frames
+from structface.solve.ual import FaceState, frame_states, glide_table, macro_names
 
 
 @dataclass(frozen=True)
@@ -65,10 +68,10 @@ class BatchSolver:
         self.deepen_lines = np.flatnonzero(kinds == "deepen")
         self.deepen_regions = np.array([self.lines[l].region for l in self.deepen_lines],
                                        dtype=np.int64)
-        self.rigid_turns, self.rigid_shifts = self._rigid_operators(n)
         self.curves = self._curve_tables(catalog)
         self._build_graph()
         self._build_waves()
+        self._build_kernel_tables()
 
     # ------------------------------------------------------------------------------ set-up
     def _build_channels(self, macros, catalog):
@@ -91,16 +94,6 @@ class BatchSolver:
                         origin = name if prim.above <= 0 else f"{name}>{prim.above:g}"
                         self.lines.extend(self._lines_for(c, origin, prim, region))
         self.channel_index = {ch: i for i, ch in enumerate(self.channels)}
-
-    def _rigid_operators(self, n):
-        """(rigid lines, 3n) matrices from the rigid lines' amounts to rotations (degrees) and
-        translations (mm) of their figures."""
-        turns, shifts = np.zeros((len(self.rigid_lines), 3 * n)), np.zeros((len(self.rigid_lines), 3 * n))
-        for row, l in enumerate(self.rigid_lines):
-            line = self.lines[l]
-            target = turns if line.kind == "rotate" else shifts
-            target[row, 3 * line.region:3 * line.region + 3] += line.vector
-        return turns, shifts
 
     def _curve_tables(self, catalog):
         """Each channel's intensity curve as padded knot arrays for ``kernels.line_amounts``."""
@@ -234,6 +227,36 @@ class BatchSolver:
         self.furrow_low = np.array([-spec.max_flatten for _, spec in furrows])
         self.furrow_high = np.array([spec.max_depth for _, spec in furrows])
 
+    def _build_kernel_tables(self):
+        """The rigid figures, scalars, carries and furrow strips as flat arrays for the
+        compiled per-frame steps (``solve.kernels``)."""
+        n = len(self.names)
+        self.pivots = np.zeros((n, 3))
+        for i, pivot in self.pivot.items():
+            self.pivots[i] = pivot
+        self.glide_start, self.glide = glide_table(self.db, self.names)
+        self.rigid_ids = np.array(self.rigid, dtype=np.int64)
+        rigid_lines = [self.lines[l] for l in self.rigid_lines]
+        self.rigid_line_table = (np.asarray(self.rigid_lines, dtype=np.int64),
+                                 np.array([l.region for l in rigid_lines], dtype=np.int64),
+                                 np.array([l.vector for l in rigid_lines]).reshape(-1, 3))
+        self.rigid_line_turns = np.array([l.kind == "rotate" for l in rigid_lines], dtype=bool)
+        self.scalar_tables = {kind: _groups_table(groups)
+                              for kind, groups in self.scalar_groups.items()}
+        groups = self.carry_groups
+        self.carry_table = (
+            np.array([i for i, *_ in groups], dtype=np.int64),
+            np.cumsum([0] + [len(t) for _, _, t, _, _ in groups]).astype(np.int64),
+            np.concatenate([s for _, s, _, _, _ in groups] + [np.zeros(0, np.int64)]),
+            np.concatenate([t for _, _, t, _, _ in groups] + [np.zeros(0, np.int64)]),
+            np.concatenate([p for *_, p, _ in groups] + [np.zeros((0, 3))]).reshape(-1, 3),
+            np.concatenate([q for *_, q in groups] + [np.zeros((0, 3))]).reshape(-1, 3))
+        follow = list(self.furrow_follow.items())
+        self.follow_table = (np.array([t for t, _ in follow], dtype=np.int64),
+                             np.cumsum([0] + [len(s) for _, s in follow]).astype(np.int64),
+                             np.array([x for _, s in follow for x in s], dtype=np.int64))
+        self.furrow_table = (self.furrow_ids, self.furrow_low, self.furrow_high)
+
     def _group_carries(self):
         """Carry targets grouped by the rigid figure they ride on, with their frontier slots."""
         groups = defaultdict(list)
@@ -296,72 +319,29 @@ class BatchSolver:
         """The wave-by-wave resolution for (F, lines) line amounts."""
         L = np.ascontiguousarray(L, dtype=float)
         F, n = L.shape[0], len(self.names)
-        scalars = self._scalars(L)
-        clipped = scalars.pop("clipped")
+        clipped = np.zeros((F, n), dtype=bool)
+        scalars = {}
+        for kind, angle in (("wrinkle", "wrinkle_angle"), ("line", "line_angle")):
+            scalars[kind], scalars[angle] = np.zeros((F, n)), np.zeros((F, n))
+            frame_scalars(L, self.scalar_tables[kind], clipped, scalars[kind], scalars[angle])
         furrow = np.zeros((F, n))
         np.add.at(furrow, (slice(None), self.deepen_regions), L[:, self.deepen_lines])
-        rotation, translation, rigid_hit = self._rigid(L)
-        clipped |= rigid_hit
+        rotation, translation = np.zeros((F, n, 3)), np.zeros((F, n, 3))
+        rigid_frames(L, self.rigid_line_table, self.rigid_line_turns, self.rigid_ids,
+                     self.rot_low, self.rot_high, self.low, self.high, rotation, translation,
+                     clipped)
         carried, carries = self._carries(rotation, translation)
         own = np.zeros((F, 3 * n))
-        clipped_waves = np.zeros((F, n), dtype=bool)
         resolve_waves(L, carries, 1, self.request0, self.moves, self.move_base, self.deepens,
                       self.deepen_base, self.stage_rows, self.stage_offsets, self.low.ravel(),
-                      self.high.ravel(), own, clipped_waves, furrow)
-        clipped |= clipped_waves
-        return self._finish(own.reshape(F, n, 3), carried, rotation, translation, furrow,
-                            clipped, scalars)
-
-    def _rigid(self, L: np.ndarray):
-        """Rotations and translations of the rigid figures (clipped), and (F, regions) flags of
-        which figures clipped."""
-        F, n = L.shape[0], len(self.names)
-        amounts = L[:, self.rigid_lines]
-        rotation = (amounts @ self.rigid_turns).reshape(F, n, 3)
-        translation = (amounts @ self.rigid_shifts).reshape(F, n, 3)
-        hit = np.zeros((F, n), dtype=bool)
-        r = self.rigid
-        turn, shift = rotation[:, r], translation[:, r]
-        rotation[:, r] = np.clip(turn, self.rot_low[r], self.rot_high[r])
-        translation[:, r] = np.clip(shift, self.low[r], self.high[r])
-        hit[:, r] = np.any(rotation[:, r] != turn, axis=2) | np.any(translation[:, r] != shift,
-                                                                    axis=2)
-        return rotation, translation, hit
-
-    def _finish(self, own, carried, rotation, translation, furrow, clipped, scalars) -> dict:
-        """Clip furrow depths, place the rigid figures' homes, let furrow strips follow."""
-        depth = furrow[:, self.furrow_ids]
-        limited = np.clip(depth, self.furrow_low, self.furrow_high)
-        clipped[:, self.furrow_ids] |= limited != depth
-        furrow[:, self.furrow_ids] = limited
-        displacement = own + carried
-        for i in self.rigid:
-            home = self.homes[i]
-            displacement[:, i] = self._transform(i, rotation[:, i], translation[:, i], home) - home
-        for t, sources in self.furrow_follow.items():
-            displacement[:, t] = displacement[:, sources].mean(axis=1)
+                      self.high.ravel(), own, clipped, furrow)
+        own = own.reshape(F, n, 3)
+        displacement = finish_frames(own, carried, rotation, translation, furrow, clipped,
+                                     self.furrow_table, self.rigid_ids, self.homes, self.pivots,
+                                     self.glide_start, self.glide, self.follow_table)
         return {"displacement": displacement, "own": own, "carried": carried,
                 "rotation": rotation, "translation": translation, "furrow": furrow,
                 "clipped": clipped, **scalars}
-
-    def _scalars(self, L: np.ndarray) -> dict:
-        F, n = L.shape[0], len(self.names)
-        clipped = np.zeros((F, n), dtype=bool)
-        wrinkle, line_s = np.zeros((F, n)), np.zeros((F, n))
-        w_angle, l_angle = np.zeros((F, n)), np.zeros((F, n))
-        for kind, values, angles in (("wrinkle", wrinkle, w_angle), ("line", line_s, l_angle)):
-            for r, mine, line_angles in self.scalar_groups[kind]:
-                amounts = L[:, mine]
-                total = amounts.sum(axis=1)
-                clipped[:, r] |= total > 1.0
-                values[:, r] = np.minimum(1.0, total)
-                angles[:, r] = np.where(total > 0, line_angles[np.argmax(amounts, axis=1)], 0.0)
-        return {"wrinkle": wrinkle, "wrinkle_angle": w_angle, "line": line_s,
-                "line_angle": l_angle, "clipped": clipped}
-
-    def _transform(self, i, rotation, translation, points):
-        return rigid_transform_batch(self.db.regions[self.names[i]], self.pivot[i], rotation,
-                                     translation, points)
 
     def carried(self, rotation, translation) -> np.ndarray:
         """(F, R, 3): the motion the rigid figures, turned and moved so, carry to each region
@@ -383,17 +363,11 @@ class BatchSolver:
         second wave's extra frontier. Only frames where a figure moves are transformed."""
         F = rotation.shape[0]
         carried = np.zeros((F, len(self.names), 3))
-        out = np.zeros((F, len(self.carry_targets), 3))
-        for i, slots, targets, pos, neg in self.carry_groups:
-            moving = np.flatnonzero(rotation[:, i].any(axis=1) | translation[:, i].any(axis=1))
-            if not len(moving):
-                continue
-            homes = self.homes[targets]
-            delta = self._transform(i, rotation[moving, i], translation[moving, i], homes) - homes
-            passed = np.where(delta > 0, delta * pos, delta * neg)
-            out[np.ix_(moving, slots)] = passed
-            carried[np.ix_(moving, targets)] += passed
-        return carried, out.reshape(F, -1)
+        out = np.zeros((F, 3 * len(self.carry_targets)))
+        carry_frames(np.ascontiguousarray(rotation), np.ascontiguousarray(translation),
+                     self.carry_table, self.homes, self.pivots, self.glide_start, self.glide,
+                     carried, out)
+        return carried, out
 
     def states(self, arrays: dict) -> list[FaceState]:
         return frame_states(self.names, arrays)
@@ -423,6 +397,15 @@ def _scatter(entries, sources):
     return (start, np.array([e[1] for e in entries], dtype=np.int64),
             np.array([e[2] for e in entries], dtype=float),
             np.array([e[3] for e in entries], dtype=float))
+
+
+def _groups_table(groups):
+    """(region, start, lines, line angles) arrays for ``kernels.frame_scalars`` from
+    (region, line ids, line angles) groups."""
+    return (np.array([r for r, _, _ in groups], dtype=np.int64),
+            np.cumsum([0] + [len(ids) for _, ids, _ in groups]).astype(np.int64),
+            np.concatenate([ids for _, ids, _ in groups] + [np.zeros(0)]).astype(np.int64),
+            np.concatenate([a for _, _, a in groups] + [np.zeros(0)]).astype(float))
 
 
 def _concatenated(operators):

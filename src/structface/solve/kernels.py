@@ -158,3 +158,153 @@ def _curve(s, xs, ys, count):
             return y0 if xs[j] == x0 else y0 + (ys[j] - y0) * (s - x0) / (xs[j] - x0)
         x0, y0 = xs[j], ys[j]
     return ys[count - 1]
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _affine(rx, ry, rz, tx, ty, tz, pivot, glide, lo, hi, m, o):
+    """One frame of a rigid figure's motion as ``m`` (3, 3) and ``o`` (3,), so that a point p
+    goes to m @ p + o: rotation (degrees about x, y, z, R = Ry Rx Rz, as
+    ``directions.rotation_matrix``) about ``pivot``, the translation, and the glide its type
+    couples to rotation (``ual.rigid_glide``: ``glide`` rows lo..hi are axis, sign and the
+    vector per degree, as ``ual.glide_table`` lays them out)."""
+    degree = np.pi / 180.0
+    cx, sx = np.cos(rx * degree), np.sin(rx * degree)
+    cy, sy = np.cos(ry * degree), np.sin(ry * degree)
+    cz, sz = np.cos(rz * degree), np.sin(rz * degree)
+    m[0, 0], m[0, 1], m[0, 2] = cy * cz + sy * sx * sz, sy * sx * cz - cy * sz, sy * cx
+    m[1, 0], m[1, 1], m[1, 2] = cx * sz, cx * cz, -sx
+    m[2, 0], m[2, 1], m[2, 2] = cy * sx * sz - sy * cz, sy * sz + cy * sx * cz, cy * cx
+    for a in range(3):
+        o[a] = pivot[a] - (m[a, 0] * pivot[0] + m[a, 1] * pivot[1] + m[a, 2] * pivot[2])
+    o[0], o[1], o[2] = o[0] + tx, o[1] + ty, o[2] + tz
+    angles = (rx, ry, rz)
+    for g in range(lo, hi):
+        turn = max(angles[int(glide[g, 0])] * glide[g, 1], 0.0)
+        for a in range(3):
+            o[a] += turn * glide[g, 2 + a]
+
+
+@njit(cache=True, nogil=True)
+def figure_motions(rotation, translation, ids, shares, pivots, glide_start, glide):
+    """(F, G, 3, 3) matrices, (F, G, 3) offsets and (F, G) moving flags of the rigid figures
+    ``ids`` at ``shares`` of their (F, regions, 3) rotation and translation (figure i pivots on
+    ``pivots[i]``, its glide rows are ``glide_start[i]:glide_start[i + 1]``)."""
+    frames, count = rotation.shape[0], len(ids)
+    matrices, offsets = np.empty((frames, count, 3, 3)), np.empty((frames, count, 3))
+    moving = np.zeros((frames, count), dtype=np.bool_)
+    for f in range(frames):
+        for g in range(count):
+            i, k = ids[g], shares[g]
+            r, t = rotation[f, i], translation[f, i]
+            _affine(r[0] * k, r[1] * k, r[2] * k, t[0] * k, t[1] * k, t[2] * k, pivots[i],
+                    glide, glide_start[i], glide_start[i + 1], matrices[f, g], offsets[f, g])
+            moving[f, g] = (r[0] != 0.0) | (r[1] != 0.0) | (r[2] != 0.0) | (t[0] != 0.0) | \
+                (t[1] != 0.0) | (t[2] != 0.0)
+    return matrices, offsets, moving
+
+
+@njit(cache=True, nogil=True)
+def frame_scalars(L, groups, clipped, values, angles):
+    """Wrinkle or line depth per region and frame: the sum of its lines' amounts (at most 1,
+    clipped above), at the angle of its largest line. ``groups`` (region, start, lines,
+    line angles): region k's lines are ``lines[start[k]:start[k + 1]]``."""
+    region, start, lines, line_angles = groups
+    for f in range(L.shape[0]):
+        for k in range(len(region)):
+            r = region[k]
+            total, best, at = 0.0, -np.inf, 0
+            for e in range(start[k], start[k + 1]):
+                v = L[f, lines[e]]
+                total += v
+                if v > best:
+                    best, at = v, e
+            clipped[f, r] |= total > 1.0
+            values[f, r] = min(1.0, total)
+            angles[f, r] = line_angles[at] if total > 0.0 else 0.0
+
+
+@njit(cache=True, nogil=True)
+def rigid_frames(L, lines, turns, rigid, rot_low, rot_high, low, high, rotation, translation,
+                 clipped):
+    """Each rigid figure's rotation and translation per frame (into (F, regions, 3) zeros):
+    its lines' amounts times their vectors (``lines``: line, region, is-rotation, vector),
+    clipped at its limits, flagged in ``clipped`` where they clip."""
+    line_ids, regions, vectors = lines
+    for f in range(L.shape[0]):
+        for k in range(len(line_ids)):
+            a = L[f, line_ids[k]]
+            if a == 0.0:
+                continue
+            target = rotation if turns[k] else translation
+            for axis in range(3):
+                target[f, regions[k], axis] += a * vectors[k, axis]
+        for i in rigid:
+            for axis in range(3):
+                turn, shift = rotation[f, i, axis], translation[f, i, axis]
+                rotation[f, i, axis] = min(max(turn, rot_low[i, axis]), rot_high[i, axis])
+                translation[f, i, axis] = min(max(shift, low[i, axis]), high[i, axis])
+                if rotation[f, i, axis] != turn or translation[f, i, axis] != shift:
+                    clipped[f, i] = True
+
+
+@njit(cache=True, nogil=True)
+def carry_frames(rotation, translation, groups, homes, pivots, glide_start, glide, carried,
+                 out):
+    """What the rigid figures carry where they move: each carried region's home moved with its
+    figure, the motion passed on at the carry's factor per sign, added to ``carried`` (F,
+    regions, 3) and set as the second wave's extra frontier ``out`` (F, 3 x slots).
+    ``groups`` (figure, start, slots, targets, positive, negative): figure g carries entries
+    ``start[g]:start[g + 1]``."""
+    figure, start, slots, targets, positive, negative = groups
+    m, o = np.empty((3, 3)), np.empty(3)
+    for g in range(len(figure)):
+        i = figure[g]
+        for f in range(rotation.shape[0]):
+            r, t = rotation[f, i], translation[f, i]
+            if not ((r[0] != 0.0) | (r[1] != 0.0) | (r[2] != 0.0) | (t[0] != 0.0)
+                    | (t[1] != 0.0) | (t[2] != 0.0)):
+                continue
+            _affine(r[0], r[1], r[2], t[0], t[1], t[2], pivots[i], glide, glide_start[i],
+                    glide_start[i + 1], m, o)
+            for e in range(start[g], start[g + 1]):
+                home = homes[targets[e]]
+                for a in range(3):
+                    d = m[a, 0] * home[0] + m[a, 1] * home[1] + m[a, 2] * home[2] + o[a] - home[a]
+                    passed = d * positive[e, a] if d > 0.0 else d * negative[e, a]
+                    out[f, 3 * slots[e] + a] = passed
+                    carried[f, targets[e], a] += passed
+
+
+@njit(cache=True, nogil=True)
+def finish_frames(own, carried, rotation, translation, furrow, clipped, furrows, rigid, homes,
+                  pivots, glide_start, glide, follow):
+    """(F, regions, 3) displacements: own plus carried motion; the rigid figures' homes moved
+    with them; each furrow strip at the mean of the regions that deepen it (``follow``:
+    target, start, sources, in order). Furrow depths are clipped in place (``furrows``: ids,
+    low, high), flagged in ``clipped``."""
+    ids, deepest_flat, deepest = furrows
+    targets, start, sources = follow
+    displacement = own + carried
+    m, o = np.empty((3, 3)), np.empty(3)
+    for f in range(own.shape[0]):
+        for k in range(len(ids)):
+            depth = furrow[f, ids[k]]
+            limited = min(max(depth, deepest_flat[k]), deepest[k])
+            if limited != depth:
+                clipped[f, ids[k]] = True
+            furrow[f, ids[k]] = limited
+        for i in rigid:
+            r, t, home = rotation[f, i], translation[f, i], homes[i]
+            _affine(r[0], r[1], r[2], t[0], t[1], t[2], pivots[i], glide, glide_start[i],
+                    glide_start[i + 1], m, o)
+            for a in range(3):
+                displacement[f, i, a] = m[a, 0] * home[0] + m[a, 1] * home[1] \
+                    + m[a, 2] * home[2] + o[a] - home[a]
+        for k in range(len(targets)):
+            count = start[k + 1] - start[k]
+            for a in range(3):
+                total = 0.0
+                for e in range(start[k], start[k + 1]):
+                    total += displacement[f, sources[e], a]
+                displacement[f, targets[k], a] = total / count
+    return displacement

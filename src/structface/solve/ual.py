@@ -241,6 +241,22 @@ def rigid_glide(region, rotation: np.ndarray) -> np.ndarray:
     return glide
 
 
+def glide_table(regions, names) -> tuple[np.ndarray, np.ndarray]:
+    """Every region's glide (``rigid_glide``) as rows of (axis, sign, vector per degree) for the
+    compiled solve and skinning (``solve.kernels``): region i's rows are
+    ``rows[start[i]:start[i + 1]]``."""
+    rows, start = [], [0]
+    for name in names:
+        region = regions.regions[name]
+        for direction, per_degree in (region.rigid.glide_per_degree.items()
+                                      if region.rigid is not None else ()):
+            axis, sign = rotation_axis(direction, region.side)
+            vec = mirror(per_degree) if region.side < 0 else np.asarray(per_degree, dtype=float)
+            rows.append([axis, sign, *vec])
+        start.append(len(rows))
+    return np.array(start, dtype=np.int64), np.array(rows, dtype=float).reshape(-1, 5)
+
+
 def rigid_transform(region, pivot, rotation, translation, points) -> np.ndarray:
     """Positions of ``points`` moved by a rigid figure's rotation (about its pivot, with the glide
     its type couples to rotation) and translation."""
@@ -248,29 +264,6 @@ def rigid_transform(region, pivot, rotation, translation, points) -> np.ndarray:
     pivot = np.asarray(pivot, dtype=float)
     return (np.asarray(points, dtype=float) - pivot) @ matrix.T + pivot + translation \
         + rigid_glide(region, rotation)
-
-
-def rigid_affine_batch(region, pivot, rotation, translation):
-    """A rigid figure's motion for frames at once ((F, 3) rotation and translation) as
-    matrices (F, 3, 3) and offsets (F, 3): a point p goes to ``matrix @ p + offset``."""
-    matrices = rotation_matrix(rotation)
-    pivot = np.asarray(pivot, dtype=float)
-    offset = pivot - matrices @ pivot + translation + rigid_glide(region, rotation)
-    return matrices, offset
-
-
-def rigid_transform_batch(region, pivot, rotation, translation, points) -> np.ndarray:
-    """``rigid_transform`` for frames at once: (F, 3) rotation and translation; ``points`` are
-    one point (3,) or a set shared by all frames (m, 3), giving (F, 3) or (F, m, 3), or a set per
-    frame (F, m, 3)."""
-    matrices, offset = rigid_affine_batch(region, pivot, rotation, translation)
-    points = np.asarray(points, dtype=float)
-    if points.ndim == 1:
-        return matrices @ points + offset
-    if points.ndim == 2:                     # tensordot: ten times faster here than einsum
-        return np.tensordot(matrices, points, axes=([2], [1])).transpose(0, 2, 1) \
-            + offset[:, None, :]
-    return points @ matrices.transpose(0, 2, 1) + offset[:, None, :]
 
 
 _GRAPHS: dict = {}
