@@ -229,17 +229,11 @@ def test_the_mouth_opens_along_one_row_doubled_between_its_corners(model, name):
     joins the two lips; and the slit opens for 26 along its whole length."""
     face, _ = get_face(name, model)
     mesh = face.mesh
-    skin = mesh.part_mask("skin")
     v = mesh.vertices
-    on_line = skin & (np.abs(v[:, 1] - (-66.0 - 0.8 * np.clip(v[:, 0] / 25, -1, 1) ** 2)) < 1e-6) \
-        & (np.abs(v[:, 0]) <= 25.0 + 1e-9) & (v[:, 2] > 0)
     corners = mesh.landmarks["left-mouth-corner"], mesh.landmarks["right-mouth-corner"]
     assert sorted(np.round(np.abs(v[list(corners), 0]), 6)) == [25.0, 25.0]
-    twins = {}
-    for i in np.flatnonzero(on_line):
-        twins.setdefault(tuple(np.round(v[i], 6)), []).append(i)
-    pairs = [ids for ids in twins.values() if len(ids) == 2]
-    assert len(pairs) >= 9 and all(len(ids) in (1, 2) for ids in twins.values())
+    pairs = _slit_twins(mesh)
+    assert len(pairs) >= 9
     upper, lower = {a for a, b in pairs}, {b for a, b in pairs}
     joined = np.isin(mesh.triangles, list(upper)).any(axis=1) & \
         np.isin(mesh.triangles, list(lower)).any(axis=1)
@@ -247,6 +241,46 @@ def test_the_mouth_opens_along_one_row_doubled_between_its_corners(model, name):
     opened = api.pose("26E", model=model, face=face).deformed.vertices
     middle = [(a, b) for a, b in pairs if abs(v[a, 0]) < 12.0]
     assert min(abs(opened[a, 1] - opened[b, 1]) for a, b in middle) > 8.0
+
+
+@pytest.mark.parametrize("name", ["head-5000", "head-30000"])
+def test_the_open_mouth_tapers_to_its_corners_without_steps(model, name):
+    """Opened (26E), the slit stays open to near the corners: at every pair of twins within
+    85% of the half-width, the gap is at least a quarter of the middle's; and the upper lip's
+    edge drops toward the corners without a step (at most 1.2 mm per mm between neighbours).
+    The lateral lips' inner edges belonged to the lip corner, which the jaw carries: the upper
+    edge stepped down 4.5 mm within 1.8 mm on head-30000, and head-5000's slit did not open at
+    x = +-20.4 mm."""
+    face, _ = get_face(name, model)
+    mesh = face.mesh
+    v = mesh.vertices
+    opened = api.pose("26E", model=model, face=face).deformed.vertices
+    # the upper twin is the one whose triangles lie above the line
+    height, count = np.zeros(len(v)), np.zeros(len(v))
+    np.add.at(height, mesh.triangles.ravel(), np.repeat(v[mesh.triangles].mean(axis=1)[:, 1], 3))
+    np.add.at(count, mesh.triangles.ravel(), 1.0)
+    height /= np.maximum(count, 1.0)
+    rows = []
+    for a, b in _slit_twins(mesh):
+        up, low = (a, b) if height[a] > height[b] else (b, a)
+        rows.append((v[up, 0], opened[up, 1] - v[up, 1], opened[up, 1] - opened[low, 1]))
+    rows.sort()
+    x, drop, gap = (np.array(c) for c in zip(*rows))
+    middle = gap[np.argmin(np.abs(x))]
+    assert np.all(gap[np.abs(x) <= 0.85 * 25.0] >= 0.25 * middle)
+    assert np.all(np.abs(np.diff(drop)) <= 1.2 * np.diff(x) + 1e-9)
+
+
+def _slit_twins(mesh) -> list:
+    """The pairs of twin vertices along the lips' meeting line (closed, at one position)."""
+    v, skin = mesh.vertices, mesh.part_mask("skin")
+    on_line = skin & (np.abs(v[:, 1] - (-66.0 - 0.8 * np.clip(v[:, 0] / 25, -1, 1) ** 2)) < 1e-6) \
+        & (np.abs(v[:, 0]) <= 25.0 + 1e-9) & (v[:, 2] > 0)
+    twins = {}
+    for i in np.flatnonzero(on_line):
+        twins.setdefault(tuple(np.round(v[i], 6)), []).append(i)
+    assert all(len(ids) in (1, 2) for ids in twins.values())
+    return [ids for ids in twins.values() if len(ids) == 2]
 
 
 def test_the_default_head_has_vertices_inside_its_lips(model):

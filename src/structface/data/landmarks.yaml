@@ -68,6 +68,8 @@ bilateral:
   inner-mouth-corner:  {at: [  22.0,  -66.6,    5.8], region: lip-corner}
   inner-upper-lip:     {at: [   9.0,  -66.1,   10.9], region: upper-lip-red-medial}
   inner-lower-lip:     {at: [   9.0,  -66.1,   10.9], region: lower-lip-red-medial}
+  inner-upper-lip-lateral: {at: [  18.0,  -66.4,    7.4], region: upper-lip-red-lateral}
+  inner-lower-lip-lateral: {at: [  18.0,  -66.4,    7.4], region: lower-lip-red-lateral}
   lower-lip-lateral:   {at: [  15.0,  -72.0,    9.4], region: lower-lip-red-lateral}
   lower-lip-medial:    {at: [   6.0,  -75.0,   10.4], region: lower-lip-red-medial}
   lower-lip-skin-outer: {at: [  14.0,  -82.0,    1.5], region: lower-lip-skin-lateral}

@@ -372,7 +372,7 @@ hierarchy:
                     children:
                       upper-lip-red-central: {site: upper-lip-top + inner-upper-lip-mid}
                       upper-lip-red-medial: {bilateral: true, site: upper-lip-peak + inner-upper-lip}
-                      upper-lip-red-lateral: {bilateral: true, site: upper-lip-lateral}
+                      upper-lip-red-lateral: {bilateral: true, site: upper-lip-lateral + inner-upper-lip-lateral}
               lip-corner: {bilateral: true, site: mouth-corner + inner-mouth-corner}
               lower-lip:
                 children:
@@ -380,7 +380,7 @@ hierarchy:
                     children:
                       lower-lip-red-central: {site: lower-lip-bottom + inner-lower-lip-mid}
                       lower-lip-red-medial: {bilateral: true, site: lower-lip-medial + inner-lower-lip}
-                      lower-lip-red-lateral: {bilateral: true, site: lower-lip-lateral}
+                      lower-lip-red-lateral: {bilateral: true, site: lower-lip-lateral + inner-lower-lip-lateral}
                   lower-lip-skin-central: {site: lower-lip-skin}
                   lower-lip-skin-lateral: {bilateral: true, site: lower-lip-skin-outer}
               perioral:

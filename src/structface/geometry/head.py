@@ -524,7 +524,8 @@ LID_LANDMARKS = {"upper-lid-inner": "upper-lid", "upper-lid-mid": "upper-lid",
                  "lower-lid-mid": "lower-lid", "lower-lid-outer": "lower-lid"}
 LIP_LANDMARKS = {"inner-upper-lip": "upper-lip", "inner-upper-lip-mid": "upper-lip",
                  "stomion": "upper-lip", "inner-lower-lip": "lower-lip",
-                 "inner-lower-lip-mid": "lower-lip"}
+                 "inner-lower-lip-mid": "lower-lip", "inner-upper-lip-lateral": "upper-lip",
+                 "inner-lower-lip-lateral": "lower-lip"}
 INTERIOR = ("eyeball-centre", "jaw-joint", "head-pivot", "tongue-tip")
 
 
@@ -550,6 +551,9 @@ def _landmark_vertices(mesh: Mesh, n_skin: int, margins: dict, eyes: dict) -> di
             candidates = np.array(margins[f"{prefix}-{LID_LANDMARKS[base]}"])
         elif base in LIP_LANDMARKS:
             candidates = np.array(margins[LIP_LANDMARKS[base]])
+            if base.endswith("-lateral"):       # inside the corners, which are the lip corner's
+                reach = np.abs(mesh.vertices[candidates, 0])
+                candidates = candidates[reach < reach.max() - 1e-6]
         elif base in ("eye-inner-corner", "eye-outer-corner"):
             candidates = np.array(margins[f"{prefix}-upper-lid"] + margins[f"{prefix}-lower-lid"])
         elif base in ("mouth-corner", "inner-mouth-corner"):
