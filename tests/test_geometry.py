@@ -293,6 +293,20 @@ def test_the_default_head_has_vertices_inside_its_lips(model):
     assert np.any(front & (v[:, 1] < -69.0) & (v[:, 1] > -75.0))      # lower vermilion
 
 
+def test_the_default_head_has_vertices_inside_its_brows():
+    """head-5000's brows lie on vertices: along each brow, every 5 mm has a vertex of at least
+    half the brow's colour (with 4.7-mm rows, most had none: the brows were faint blotches)."""
+    from structface.geometry.head import BROW, SKIN
+    mesh = build_head("head-5000")
+    v, skin = mesh.vertices, mesh.part_mask("skin")
+    dark = skin & (v[:, 2] > -30) & (v[:, 1] > 10) & (v[:, 1] < 35) & \
+        (np.linalg.norm(mesh.colors - BROW, axis=1) < 0.5 * np.linalg.norm(SKIN - BROW))
+    for side in (1, -1):
+        for start in range(16, 56, 5):
+            x = side * v[:, 0]
+            assert np.any(dark & (x >= start) & (x < start + 5)), (side, start)
+
+
 def test_eyes_rotate_with_gaze(model):
     face, _ = get_face("head-1200", model)
     p = api.pose("61E", model=model, face=face)

@@ -32,13 +32,14 @@ class Resolution:
     teeth: int          # samples along each dental arch
     inner: int          # extra rings turned inward at lips and lids
     lips: float = 1.0   # rows this many times closer in the lips' band (LIP_BAND)
+    brows: float = 1.0  # and in the brows' band (BROW_BAND)
     slit: bool = False  # open the mouth along a row (_split_mouth), not by a cut lens (_cut)
 
 
 RESOLUTIONS = {
     "head-400": Resolution(18, 11, (3, 6), 4, 1),
     "head-1200": Resolution(34, 19, (5, 10), 8, 1),
-    "head-5000": Resolution(80, 42, (10, 16), 16, 2, lips=2.4, slit=True),
+    "head-5000": Resolution(80, 42, (10, 16), 16, 2, lips=2.4, brows=2.0, slit=True),
     "head-30000": Resolution(224, 118, (20, 32), 40, 2, slit=True),
     "head-100000": Resolution(412, 218, (28, 44), 64, 2, slit=True),
 }
@@ -69,19 +70,19 @@ EYE_OUTER = np.array([46.0, 1.5])
 
 
 def _density(grid: np.ndarray, dense_lo: float, dense_hi: float, sparse: float,
-             fine: tuple[float, float, float] | None = None) -> np.ndarray:
+             fine: tuple = ()) -> np.ndarray:
     """Sample density over ``grid``: 1 inside [dense_lo, dense_hi], ``sparse`` outside, and
-    ``fine[2]`` times more inside [fine[0], fine[1]]."""
+    ``factor`` times more inside each band (lo, hi, factor) of ``fine``."""
     density = np.where((grid >= dense_lo) & (grid <= dense_hi), 1.0, sparse)
-    if fine is not None:
-        density = np.where((grid >= fine[0]) & (grid <= fine[1]), density * fine[2], density)
+    for band_lo, band_hi, factor in fine:
+        density = np.where((grid >= band_lo) & (grid <= band_hi), density * factor, density)
     return density
 
 
 def _warp(n: int, lo: float, hi: float, dense_lo: float, dense_hi: float, sparse: float,
-          endpoint: bool = True, fine: tuple[float, float, float] | None = None) -> np.ndarray:
+          endpoint: bool = True, fine: tuple = ()) -> np.ndarray:
     """n samples from lo to hi spaced by ``_density``: 1/sparse times closer inside
-    [dense_lo, dense_hi], and ``fine[2]`` times closer again inside [fine[0], fine[1]]."""
+    [dense_lo, dense_hi], and closer again inside the bands of ``fine``."""
     grid = np.linspace(lo, hi, 8001)
     density = _density(grid, dense_lo, dense_hi, sparse, fine)
     cdf = np.concatenate([[0.0], np.cumsum(0.5 * (density[1:] + density[:-1]) * np.diff(grid))])
@@ -119,6 +120,10 @@ def mouth_margins(t: np.ndarray, half_height: float) -> tuple[np.ndarray, np.nda
 # puts ``Resolution.lips`` times as many in the band (head-5000 otherwise had no vertex
 # between a lip's border and the lips' meeting line: its lips were a blur of colour).
 LIP_BAND = (np.radians(-50.0), np.radians(-29.0))
+# the brows' band: from below the tails (y about 14 mm on the brow ridge, 2 degrees) to above
+# the heads (31 mm, 15 degrees); ``Resolution.brows`` times as many rows there (head-5000's
+# 4.7-mm rows drew its 4- to 9-mm-wide brows as faint blotches)
+BROW_BAND = (np.radians(1.5), np.radians(16.0))
 
 
 # the skin rows' elevations from the skull centre: their range, and the face's band where
@@ -129,17 +134,22 @@ ROW_SPARSE = 0.4
 
 
 def _rows(res: Resolution) -> int:
-    """Skin rows: ``res.rows`` spaced as before over the face, plus those the lip band adds."""
+    """Skin rows: ``res.rows`` spaced as before over the face, plus those the bands add."""
     grid = np.linspace(*ROW_RANGE, 1721)
     base = _density(grid, *ROW_DENSE, ROW_SPARSE)
-    banded = _density(grid, *ROW_DENSE, ROW_SPARSE, fine=(*LIP_BAND, res.lips))
+    banded = _density(grid, *ROW_DENSE, ROW_SPARSE, fine=_bands(res))
     return int(round(res.rows * banded.sum() / base.sum()))
+
+
+def _bands(res: Resolution) -> tuple:
+    """The row bands a resolution makes denser: (lo, hi, factor) each."""
+    return ((*LIP_BAND, res.lips), (*BROW_BAND, res.brows))
 
 
 def _skin_grid(res: Resolution):
     rows = _rows(res)
     theta = _warp(res.columns, -np.pi, np.pi, -1.25, 1.25, 0.45, endpoint=False)
-    phi = _warp(rows, *ROW_RANGE, *ROW_DENSE, ROW_SPARSE, fine=(*LIP_BAND, res.lips))
+    phi = _warp(rows, *ROW_RANGE, *ROW_DENSE, ROW_SPARSE, fine=_bands(res))
     p, t = np.meshgrid(phi, theta, indexing="ij")
     directions = np.stack([np.cos(p) * np.sin(t), np.sin(p), np.cos(p) * np.cos(t)], -1)
     directions = directions.reshape(-1, 3)
