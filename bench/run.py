@@ -169,21 +169,25 @@ def slope(rows, key="skin"):
 
 def peak_memory_mb() -> float:
     """This process's peak resident memory so far (or since the last ``memory_peak`` reset)."""
-    status = Path("/proc/self/status")
-    if status.exists():
-        for line in status.read_text().splitlines():
-            if line.startswith("VmHWM:"):
-                return int(line.split()[1]) / 1024.0
-    import resource
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    peak = _status_mb("VmHWM")
+    if peak is None:
+        import resource
+        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    return peak
 
 
 def resident_mb() -> float:
+    resident = _status_mb("VmRSS")
+    return float("nan") if resident is None else resident
+
+
+def _status_mb(field: str) -> float | None:
+    """A memory figure of /proc/self/status (Linux), in MB; None elsewhere."""
     status = Path("/proc/self/status")
     for line in status.read_text().splitlines() if status.exists() else ():
-        if line.startswith("VmRSS:"):
+        if line.startswith(field + ":"):
             return int(line.split()[1]) / 1024.0
-    return float("nan")
+    return None
 
 
 @contextlib.contextmanager
@@ -294,11 +298,14 @@ def bench_say(model, face_name="head-5000", repeats=3):
                 raise SystemExit("say failed: " + errors.decode(errors="replace"))
             command.append(wall)
             command_peaks.append(peak)
-            with memory_peak(memory, "peak_memory_in_process_mb"):
+            run = {}
+            with memory_peak(run, "peak_memory_in_process_mb"):
                 start = time.perf_counter()
                 if cli(args) != 0:
                     raise SystemExit("say failed")
                 warm.append(time.perf_counter() - start)
+            if run["peak_memory_in_process_mb"] > memory.get("peak_memory_in_process_mb", 0.0):
+                memory = run
         audio = json.loads(script.read_text())["duration"]
     wall, warm_wall = float(np.median(command)), float(np.median(warm))
     return {"face": face_name, "audio_s": audio, "wall_s": wall, "realtime_factor": audio / wall,
