@@ -273,8 +273,9 @@ def test_the_open_mouth_tapers_to_its_corners_without_steps(model, name):
 
 def _slit_twins(mesh) -> list:
     """The pairs of twin vertices along the lips' meeting line (closed, at one position)."""
+    from structface.geometry.head import mouth_line
     v, skin = mesh.vertices, mesh.part_mask("skin")
-    on_line = skin & (np.abs(v[:, 1] - (-66.0 - 0.8 * np.clip(v[:, 0] / 25, -1, 1) ** 2)) < 1e-6) \
+    on_line = skin & (np.abs(v[:, 1] - mouth_line(v[:, 0])) < 1e-6) \
         & (np.abs(v[:, 0]) <= 25.0 + 1e-9) & (v[:, 2] > 0)
     twins = {}
     for i in np.flatnonzero(on_line):
@@ -302,8 +303,8 @@ def test_the_default_head_has_vertices_inside_its_brows():
     dark = skin & (v[:, 2] > -30) & (v[:, 1] > 10) & (v[:, 1] < 35) & \
         (np.linalg.norm(mesh.colors - BROW, axis=1) < 0.5 * np.linalg.norm(SKIN - BROW))
     for side in (1, -1):
+        x = side * v[:, 0]
         for start in range(16, 56, 5):
-            x = side * v[:, 0]
             assert np.any(dark & (x >= start) & (x < start + 5)), (side, start)
 
 

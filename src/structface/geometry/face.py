@@ -19,7 +19,7 @@ from structface.model.bundle import Model
 from structface.geometry.kernels import (cut_grooves, deform_frames, pose_points,
                                          surface_attributes, vertex_normals)
 from structface.solve.kernels import figure_motions
-from structface.solve.ual import FaceState, glide_table, rigid_transform
+from structface.solve.ual import FaceState, rigid_transform
 
 EYE_CLEARANCE = 0.35
 MAX_LID_SAG = 2.0           # mm: the most a coarse lid is held off the eye for its long edges
@@ -265,8 +265,7 @@ def _make_batch_plan(face: Face, model: Model) -> _BatchPlan:
               np.concatenate([np.asarray(r, dtype=float) for _, _, _, r in face.eyes] +
                              [np.zeros(0)])),
         head_class=np.isin(face.binding.labels, neck_ids).astype(np.int64),
-        motion=(np.array([face.pivots.get(n, (0.0, 0.0, 0.0)) for n in names], dtype=float),
-                *glide_table(model.regions, names)))
+        motion=_solver(face, model).motion_table)
 
 
 def _head_moves(plan: _BatchPlan, head: int, rotation, translation):

@@ -235,12 +235,13 @@ class BatchSolver:
         for i, pivot in self.pivot.items():
             self.pivots[i] = pivot
         self.glide_start, self.glide = glide_table(self.db, self.names)
+        self.motion_table = (self.pivots, self.glide_start, self.glide)
         self.rigid_ids = np.array(self.rigid, dtype=np.int64)
         rigid_lines = [self.lines[l] for l in self.rigid_lines]
         self.rigid_line_table = (np.asarray(self.rigid_lines, dtype=np.int64),
                                  np.array([l.region for l in rigid_lines], dtype=np.int64),
+                                 np.array([l.kind == "rotate" for l in rigid_lines], dtype=bool),
                                  np.array([l.vector for l in rigid_lines]).reshape(-1, 3))
-        self.rigid_line_turns = np.array([l.kind == "rotate" for l in rigid_lines], dtype=bool)
         self.scalar_tables = {kind: _groups_table(groups)
                               for kind, groups in self.scalar_groups.items()}
         groups = self.carry_groups
@@ -327,9 +328,8 @@ class BatchSolver:
         furrow = np.zeros((F, n))
         np.add.at(furrow, (slice(None), self.deepen_regions), L[:, self.deepen_lines])
         rotation, translation = np.zeros((F, n, 3)), np.zeros((F, n, 3))
-        rigid_frames(L, self.rigid_line_table, self.rigid_line_turns, self.rigid_ids,
-                     self.rot_low, self.rot_high, self.low, self.high, rotation, translation,
-                     clipped)
+        rigid_frames(L, self.rigid_line_table, self.rigid_ids, self.rot_low, self.rot_high,
+                     self.low, self.high, rotation, translation, clipped)
         carried, carries = self._carries(rotation, translation)
         own = np.zeros((F, 3 * n))
         resolve_waves(L, carries, 1, self.request0, self.moves, self.move_base, self.deepens,

@@ -184,6 +184,19 @@ def _affine(rx, ry, rz, tx, ty, tz, pivot, glide, lo, hi, m, o):
             o[a] += turn * glide[g, 2 + a]
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _moves(r, t):
+    """Whether a rotation and translation (3,) each move a figure at all."""
+    return (r[0] != 0.0) | (r[1] != 0.0) | (r[2] != 0.0) | (t[0] != 0.0) | (t[1] != 0.0) | \
+        (t[2] != 0.0)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _offset(m, o, p, a):
+    """Axis a of how far point p (3,) goes under the motion m @ p + o."""
+    return m[a, 0] * p[0] + m[a, 1] * p[1] + m[a, 2] * p[2] + o[a] - p[a]
+
+
 @njit(cache=True, nogil=True)
 def figure_motions(rotation, translation, ids, shares, pivots, glide_start, glide):
     """(F, G, 3, 3) matrices, (F, G, 3) offsets and (F, G) moving flags of the rigid figures
@@ -198,8 +211,7 @@ def figure_motions(rotation, translation, ids, shares, pivots, glide_start, glid
             r, t = rotation[f, i], translation[f, i]
             _affine(r[0] * k, r[1] * k, r[2] * k, t[0] * k, t[1] * k, t[2] * k, pivots[i],
                     glide, glide_start[i], glide_start[i + 1], matrices[f, g], offsets[f, g])
-            moving[f, g] = (r[0] != 0.0) | (r[1] != 0.0) | (r[2] != 0.0) | (t[0] != 0.0) | \
-                (t[1] != 0.0) | (t[2] != 0.0)
+            moving[f, g] = _moves(r, t)
     return matrices, offsets, moving
 
 
@@ -224,12 +236,11 @@ def frame_scalars(L, groups, clipped, values, angles):
 
 
 @njit(cache=True, nogil=True)
-def rigid_frames(L, lines, turns, rigid, rot_low, rot_high, low, high, rotation, translation,
-                 clipped):
+def rigid_frames(L, lines, rigid, rot_low, rot_high, low, high, rotation, translation, clipped):
     """Each rigid figure's rotation and translation per frame (into (F, regions, 3) zeros):
     its lines' amounts times their vectors (``lines``: line, region, is-rotation, vector),
     clipped at its limits, flagged in ``clipped`` where they clip."""
-    line_ids, regions, vectors = lines
+    line_ids, regions, turns, vectors = lines
     for f in range(L.shape[0]):
         for k in range(len(line_ids)):
             a = L[f, line_ids[k]]
@@ -261,15 +272,13 @@ def carry_frames(rotation, translation, groups, homes, pivots, glide_start, glid
         i = figure[g]
         for f in range(rotation.shape[0]):
             r, t = rotation[f, i], translation[f, i]
-            if not ((r[0] != 0.0) | (r[1] != 0.0) | (r[2] != 0.0) | (t[0] != 0.0)
-                    | (t[1] != 0.0) | (t[2] != 0.0)):
+            if not _moves(r, t):
                 continue
             _affine(r[0], r[1], r[2], t[0], t[1], t[2], pivots[i], glide, glide_start[i],
                     glide_start[i + 1], m, o)
             for e in range(start[g], start[g + 1]):
-                home = homes[targets[e]]
                 for a in range(3):
-                    d = m[a, 0] * home[0] + m[a, 1] * home[1] + m[a, 2] * home[2] + o[a] - home[a]
+                    d = _offset(m, o, homes[targets[e]], a)
                     passed = d * positive[e, a] if d > 0.0 else d * negative[e, a]
                     out[f, 3 * slots[e] + a] = passed
                     carried[f, targets[e], a] += passed
@@ -294,12 +303,11 @@ def finish_frames(own, carried, rotation, translation, furrow, clipped, furrows,
                 clipped[f, ids[k]] = True
             furrow[f, ids[k]] = limited
         for i in rigid:
-            r, t, home = rotation[f, i], translation[f, i], homes[i]
+            r, t = rotation[f, i], translation[f, i]
             _affine(r[0], r[1], r[2], t[0], t[1], t[2], pivots[i], glide, glide_start[i],
                     glide_start[i + 1], m, o)
             for a in range(3):
-                displacement[f, i, a] = m[a, 0] * home[0] + m[a, 1] * home[1] \
-                    + m[a, 2] * home[2] + o[a] - home[a]
+                displacement[f, i, a] = _offset(m, o, homes[i], a)
         for k in range(len(targets)):
             count = start[k + 1] - start[k]
             for a in range(3):

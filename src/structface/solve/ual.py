@@ -234,11 +234,19 @@ def rigid_glide(region, rotation: np.ndarray) -> np.ndarray:
     """The translation a rigid figure's type couples to its rotation ((3,) or (F, 3) angles):
     each coupled direction glides in proportion to the rotation toward it, never away."""
     glide = np.zeros(np.shape(rotation))
-    for direction, per_degree in region.rigid.glide_per_degree.items():
-        axis, sign = rotation_axis(direction, region.side)
-        vec = mirror(per_degree) if region.side < 0 else np.asarray(per_degree, dtype=float)
+    for axis, sign, vec in _glide_terms(region):
         glide += np.maximum(rotation[..., axis] * sign, 0.0)[..., None] * vec
     return glide
+
+
+def _glide_terms(region):
+    """(rotation axis, sign toward the coupled direction, glide per degree (3,)) for each
+    direction a rigid figure's type couples to its rotation; none for other regions."""
+    for direction, per_degree in (region.rigid.glide_per_degree.items()
+                                  if region.rigid is not None else ()):
+        axis, sign = rotation_axis(direction, region.side)
+        yield axis, sign, mirror(per_degree) if region.side < 0 else \
+            np.asarray(per_degree, dtype=float)
 
 
 def glide_table(regions, names) -> tuple[np.ndarray, np.ndarray]:
@@ -247,12 +255,7 @@ def glide_table(regions, names) -> tuple[np.ndarray, np.ndarray]:
     ``rows[start[i]:start[i + 1]]``."""
     rows, start = [], [0]
     for name in names:
-        region = regions.regions[name]
-        for direction, per_degree in (region.rigid.glide_per_degree.items()
-                                      if region.rigid is not None else ()):
-            axis, sign = rotation_axis(direction, region.side)
-            vec = mirror(per_degree) if region.side < 0 else np.asarray(per_degree, dtype=float)
-            rows.append([axis, sign, *vec])
+        rows += [[axis, sign, *vec] for axis, sign, vec in _glide_terms(regions.regions[name])]
         start.append(len(rows))
     return np.array(start, dtype=np.int64), np.array(rows, dtype=float).reshape(-1, 5)
 
