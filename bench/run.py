@@ -249,7 +249,10 @@ def bench_animate(model, faces, repeats):
     rows = []
     for name in faces:
         face, _ = get_face(name, model)
-        t = timed(lambda: animate(script, model=model, face=face, fps=30), max(1, repeats // 3))
+        # the keyframes solved, then every frame made (block by block, as a video streams them)
+        t = timed(lambda: sum(len(b) for b in animate(script, model=model, face=face,
+                                                      fps=30).blocks()),
+                  max(1, repeats // 3))
         frames = int(round(script.duration * 30))
         anim = animate(script, model=model, face=face, fps=30)
         settings = RenderSettings(width=512, height=512)

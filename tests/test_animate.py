@@ -189,6 +189,46 @@ def test_an_animation_has_duration_times_fps_frames(model, small_face):
     assert len(keys) > 20
 
 
+@settings(max_examples=12, deadline=None)
+@given(block=st.integers(1, 40), first=st.integers(0, 71), length=st.integers(1, 72))
+def test_frames_made_in_blocks_equal_the_whole_sequence(model, small_face, block, first, length):
+    """Streamed frames (a block reads only the keyframes it depends on) are the whole
+    sequence's, bit for bit, whatever the block size or span."""
+    script = parse_script(json.dumps(SCRIPT), model.aus, source="s")
+    anim = _streamed(model, small_face, script)
+    whole = anim.vertices
+    blocks = list(anim.blocks(block))
+    assert [b.first for b in blocks] == list(range(0, anim.frames, block))
+    for name in ("vertices", "wrinkle", "wrinkle_angle", "shade"):
+        assert np.array_equal(np.concatenate([getattr(b, name) for b in blocks]),
+                              getattr(anim, name)), name
+    last = min(first + length, anim.frames)
+    assert np.array_equal(anim.span(first, last).vertices, whole[first:last])
+
+
+_ANIMATIONS = {}
+
+
+def _streamed(model, face, script):
+    if face.mesh.name not in _ANIMATIONS:
+        _ANIMATIONS[face.mesh.name] = animate(script, model=model, face=face, fps=24)
+    return _ANIMATIONS[face.mesh.name]
+
+
+def test_video_frames_are_streamed_not_made_whole(model, small_face):
+    """Rendering an animation's frames never holds the whole sequence's points (a long
+    narration's would not fit in memory)."""
+    from structface.animate.animation import rendered_frames
+    from structface.render.base import RenderSettings
+    script = parse_script(json.dumps(SCRIPT), model.aus, source="s")
+    anim = animate(script, model=model, face=small_face, fps=10)
+    images = list(rendered_frames(anim, RenderSettings(width=32, height=32)))
+    assert len(images) == anim.frames
+    assert "_whole" not in vars(anim)
+    with pytest.raises(IndexError):
+        anim.span(0, anim.frames + 1)
+
+
 def _run(capsys, *args):
     code = main(list(args))
     out, err = capsys.readouterr()

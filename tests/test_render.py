@@ -109,7 +109,7 @@ def test_frame_parallel_rendering_gives_the_serial_frames_in_order(model, face12
     scenes = [Scene(p.deformed.vertices, face1200.mesh.triangles, face1200.mesh.colors,
                     face1200.mesh.material, p.deformed.wrinkle, p.deformed.wrinkle_angle,
                     p.deformed.shade, face1200.mesh.cull_mask()) for p in poses]
-    together = list(render_sequence(lambda i: scenes[i], len(scenes), settings))
+    together = list(render_sequence(scenes, len(scenes), settings))
     one_by_one = [get_renderer().render(scene, settings) for scene in scenes]
     assert len(together) == len(scenes)
     for a, b in zip(together, one_by_one):

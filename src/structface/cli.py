@@ -363,12 +363,14 @@ def _write_frames(animation, output: Path, fmt: str, settings, frame, quiet: boo
                 write_png(temp / f"frame_{i:05d}.png", image)
         else:
             mesh = animation.face.mesh
-            for i in range(animation.frames):
-                vertices = animation.vertices[i]
-                if frame is not None:
-                    vertices = frame.to_mesh(vertices)
-                write_mesh(temp / f"frame_{i:05d}.{fmt}", vertices, mesh.triangles, mesh.colors,
-                           comment=f"structface frame {i} t={animation.times[i]:.3f}s")
+            for block in animation.blocks():
+                for row, vertices in enumerate(block.vertices):
+                    i = block.first + row
+                    if frame is not None:
+                        vertices = frame.to_mesh(vertices)
+                    write_mesh(temp / f"frame_{i:05d}.{fmt}", vertices, mesh.triangles,
+                               mesh.colors,
+                               comment=f"structface frame {i} t={animation.times[i]:.3f}s")
         if output.exists():
             output.rmdir()
         temp.rename(output)

@@ -107,25 +107,28 @@ def _new_renderer(name: str) -> Renderer:
     return RasterRenderer()
 
 
-def render_sequence(scene_at, count: int, settings: RenderSettings, *, name: str = "raster"):
-    """Images of ``scene_at(i)`` for i in 0..count-1, in order, rendered frame-parallel: each of
-    up to ``numba.get_num_threads()`` worker threads has its own renderer and runs its kernels
-    on one core. Whole frames in parallel beat parallel bands within each frame when an encoder
-    shares the cores: no frame waits at a band barrier for a core the encoder holds (9 s of
-    `say` video here: 3.5 s instead of 4.4-4.8 s)."""
+def render_sequence(scenes, count: int, settings: RenderSettings, *, name: str = "raster"):
+    """Images of ``count`` scenes (an iterable, taken in order in the calling thread), in order,
+    rendered frame-parallel: each of up to ``numba.get_num_threads()`` worker threads has its
+    own renderer and runs its kernels on one core. Whole frames in parallel beat parallel
+    bands within each frame when an encoder shares the cores: no frame waits at a band barrier
+    for a core the encoder holds (9 s of `say` video here: 3.5 s instead of 4.4-4.8 s)."""
+    import itertools
     import threading
     from collections import deque
     from concurrent.futures import ThreadPoolExecutor
 
     import numba
 
-    if count <= 0:
+    scenes = itertools.islice(iter(scenes), count)
+    first = next(scenes, None)
+    if first is None:
         return
-    yield get_renderer(name).render(scene_at(0), settings)
+    yield get_renderer(name).render(first, settings)
     workers = min(numba.get_num_threads(), count - 1)
     if workers < 2 or numba.threading_layer() == "workqueue":   # not safe from two threads
-        for i in range(1, count):
-            yield get_renderer(name).render(scene_at(i), settings)
+        for scene in scenes:
+            yield get_renderer(name).render(scene, settings)
         return
     local = threading.local()
 
@@ -133,14 +136,14 @@ def render_sequence(scene_at, count: int, settings: RenderSettings, *, name: str
         numba.set_num_threads(1)                    # per thread
         local.renderer = _new_renderer(name)
 
-    def frame(i):
-        return local.renderer.render(scene_at(i), settings)
+    def frame(scene):
+        return local.renderer.render(scene, settings)
 
     pool = ThreadPoolExecutor(workers, initializer=start, thread_name_prefix="render")
     try:
         pending = deque()
-        for i in range(1, count):
-            pending.append(pool.submit(frame, i))
+        for scene in scenes:
+            pending.append(pool.submit(frame, scene))
             if len(pending) > 2 * workers:
                 yield pending.popleft().result()
         while pending:
