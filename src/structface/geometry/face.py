@@ -334,12 +334,28 @@ def deform_sequence(face: Face, arrays: dict, model: Model) -> Deformed:
     deform_batch(face, arrays, model, out=buffer, pose=False)
     wrinkles, angles, groove, shade = _surface_sequence(face, arrays, model)
     flat = buffer.reshape(face.mesh.points, -1)
-    cut_grooves(flat, np.ascontiguousarray(face.mesh.triangles, dtype=np.int64), groove, 0.6)
+    cut_grooves(flat, *_groove_patch(face, model), groove, 0.6)
     head = _head(face, arrays, model, _batch_plan(face, model))
     if head[3].any():
         pose_points(flat, *head)
     # (K, n, 3) as a view of the point-major buffer: smoothing reads it in that order
     return Deformed(buffer.transpose(1, 0, 2), wrinkles, angles, shade)
+
+
+def _groove_patch(face: Face, model: Model) -> tuple:
+    """What ``cut_grooves`` reads of the mesh: the triangles with a corner that can have a
+    groove (one on a furrow's strip), their corners, and those points."""
+    return _per_face(_PATCHES, face, model, _make_groove_patch)
+
+
+def _make_groove_patch(face: Face, model: Model) -> tuple:
+    triangles = np.asarray(face.mesh.triangles, dtype=np.int64)
+    grooved = face.binding.furrow_region >= 0
+    patch = np.ascontiguousarray(triangles[grooved[triangles].any(axis=1)])
+    return patch, np.unique(patch), np.flatnonzero(grooved)
+
+
+_PATCHES: dict = {}
 
 
 # the region state arrays the surface attributes come from

@@ -122,28 +122,42 @@ def surface_attributes(indptr, indices, weights, labels, wrinkle, line, wrinkle_
 
 
 @njit(cache=True, parallel=True, nogil=True)
-def cut_grooves(out, triangles, groove, scale):
+def cut_grooves(out, triangles, touched, grooved, groove, scale):
     """Sink each point of point-major frames ``out`` (n, 3F) along its area-weighted unit
-    normal by ``scale`` x ``groove`` (F, n) mm, in the frames that have a groove. Frames go in
-    parallel, a run of them per task."""
+    normal by ``scale`` x ``groove`` (F, n) mm, in the frames that have a groove. Only the
+    points ``grooved`` may have one, so only their normals are made: from ``triangles``, the
+    triangles with a corner among them (in mesh order, so each normal is summed as
+    ``accumulate_normals`` sums it), whose corners are ``touched``. Frames go in parallel, a
+    run of them per task."""
     points, frames = out.shape[0], groove.shape[0]
     tasks = 8
     for task in prange(tasks):
-        frame = np.empty((points, 3))
         normal = np.empty((points, 3))
         for f in range(task * frames // tasks, (task + 1) * frames // tasks):
             if not np.any(groove[f] != 0.0):
                 continue
             j = 3 * f
-            for i in range(points):
-                frame[i, 0], frame[i, 1], frame[i, 2] = out[i, j], out[i, j + 1], out[i, j + 2]
-            normal[:] = 0.0
-            accumulate_normals(frame, triangles, normal)
-            for i in range(points):
+            for i in touched:
+                normal[i, 0] = normal[i, 1] = normal[i, 2] = 0.0
+            for k in range(triangles.shape[0]):
+                a, b, c = triangles[k, 0], triangles[k, 1], triangles[k, 2]
+                ux, uy, uz = out[b, j] - out[a, j], out[b, j + 1] - out[a, j + 1], \
+                    out[b, j + 2] - out[a, j + 2]
+                wx, wy, wz = out[c, j] - out[a, j], out[c, j + 1] - out[a, j + 1], \
+                    out[c, j + 2] - out[a, j + 2]
+                nx, ny, nz = uy * wz - uz * wy, uz * wx - ux * wz, ux * wy - uy * wx
+                for i in (a, b, c):
+                    normal[i, 0] += nx
+                    normal[i, 1] += ny
+                    normal[i, 2] += nz
+            for i in grooved:
                 depth = scale * groove[f, i]
-                if depth != 0.0:
+                if depth == 0.0:
+                    continue
+                length = np.sqrt(normal[i, 0] ** 2 + normal[i, 1] ** 2 + normal[i, 2] ** 2)
+                if length > 0:
                     for a in range(3):
-                        out[i, j + a] -= normal[i, a] * depth
+                        out[i, j + a] -= normal[i, a] / length * depth
 
 
 @njit(cache=True, nogil=True)
