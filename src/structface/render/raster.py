@@ -33,7 +33,14 @@ _SURFACES = np.array([
     [0.00, 0.02, 8.0, 0.00],     # mouth interior
 ], dtype=np.float64)
 # as the shading pass reads them: wrap, 1 / (1 + wrap), specular strength and exponent, rim
-MATERIALS = np.column_stack([_SURFACES[:, 0], 1.0 / (1.0 + _SURFACES[:, 0]), _SURFACES[:, 1:]])
+MATERIALS = np.column_stack([_SURFACES[:, 0], 1.0 / (1.0 + _SURFACES[:, 0]),
+                             _SURFACES[:, 1:]]).astype(np.float32)
+# the shading pass works in single precision (eight lanes to a vector instead of four); its
+# constants are float32 too, or every expression they enter is widened to double
+F0, F1 = np.float32(0.0), np.float32(1.0)
+AMBIENT, KEY_GAIN, FILL_GAIN = np.float32(0.22), np.float32(0.95), np.float32(0.32)
+FILL_SPECULAR, RIM_OFFSET, OCCLUSION = np.float32(0.35), np.float32(0.3), np.float32(0.6)
+TINY = np.float32(1e-30)
 # neighbouring samples whose inverse depths differ by less than this fraction (about 1.4 mm at
 # the standard camera distance) and that share a material belong to one smooth surface
 MERGE_DEPTH = 0.002
@@ -118,13 +125,18 @@ def _rasterise_band(planes, edges, bounds, wbuf, tid, spans, row0, height, trian
     for t in triangles:
         ymin, ymax = max(bounds[t, 0], row0), min(bounds[t, 1], last_row)
         aw, bw, cw = planes[t, 6], planes[t, 7], planes[t, 8]
+        # in locals: the stores below could alias the tables as far as LLVM knows, so it would
+        # load them again for every row
+        left, right = float(bounds[t, 2]), float(bounds[t, 3])
+        l0, l1, l2, l3, l4, l5 = edges[t, 0], edges[t, 1], edges[t, 2], edges[t, 3], \
+            edges[t, 4], edges[t, 5]
+        h0, h1, h2, h3, h4, h5 = edges[t, 6], edges[t, 7], edges[t, 8], edges[t, 9], \
+            edges[t, 10], edges[t, 11]
         for py in range(ymin, ymax + 1):
             cy = py + 0.5
             # the span is the inside test itself; the depth test settles the overlap
-            lo = max(max(float(bounds[t, 2]), edges[t, 0] + edges[t, 1] * cy),
-                     max(edges[t, 2] + edges[t, 3] * cy, edges[t, 4] + edges[t, 5] * cy))
-            hi = min(min(float(bounds[t, 3]), edges[t, 6] + edges[t, 7] * cy),
-                     min(edges[t, 8] + edges[t, 9] * cy, edges[t, 10] + edges[t, 11] * cy))
+            lo = max(max(left, l0 + l1 * cy), max(l2 + l3 * cy, l4 + l5 * cy))
+            hi = min(min(right, h0 + h1 * cy), min(h2 + h3 * cy, h4 + h5 * cy))
             if hi < lo:
                 continue
             first, last = int(np.ceil(lo)), int(np.floor(hi))
@@ -165,7 +177,8 @@ def _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, mater
         z = 1.0 / (planes[t, 6] * cx + planes[t, 7] * cy + planes[t, 8])
         a = (planes[t, 0] * cx + planes[t, 1] * cy + planes[t, 2]) * z
         b = (planes[t, 3] * cx + planes[t, 4] * cy + planes[t, 5]) * z
-        c = 1.0 - a - b
+        a, b = np.float32(a), np.float32(b)
+        c = F1 - a - b
         for k in range(3):
             normal[k, j] = a * att[i0, NORMAL + k] + b * att[i1, NORMAL + k] + c * att[i2, NORMAL + k]
             base[k, j] = a * att[i0, COLOUR + k] + b * att[i1, COLOUR + k] + c * att[i2, COLOUR + k]
@@ -177,12 +190,12 @@ def _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, mater
         vx = rays[0, 0] + rays[1, 0] * cx + rays[2, 0] * cy
         vy = rays[0, 1] + rays[1, 1] * cx + rays[2, 1] * cy
         vz = rays[0, 2] + rays[1, 2] * cx + rays[2, 2] * cy
-        q = 1.0 / np.sqrt(vx * vx + vy * vy + vz * vz)
+        q = F1 / np.sqrt(vx * vx + vy * vy + vz * vz)
         view[0, j], view[1, j], view[2, j] = vx * q, vy * q, vz * q
     for j in range(n):              # unit normals, turned toward the viewer
         nx, ny, nz = normal[0, j], normal[1, j], normal[2, j]
-        q = 1.0 / np.sqrt(max(nx * nx + ny * ny + nz * nz, 1e-30))
-        if nx * view[0, j] + ny * view[1, j] + nz * view[2, j] < 0.0:
+        q = F1 / np.sqrt(max(nx * nx + ny * ny + nz * nz, TINY))
+        if nx * view[0, j] + ny * view[1, j] + nz * view[2, j] < F0:
             q = -q
         normal[0, j], normal[1, j], normal[2, j] = nx * q, ny * q, nz * q
     for j in range(n):              # wrinkles ripple the normal across their direction
@@ -217,19 +230,19 @@ def _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, mater
         rim_k = surface[4, j]
         nx, ny, nz = normal[0, j], normal[1, j], normal[2, j]
         vx, vy, vz = view[0, j], view[1, j], view[2, j]
-        dk = max(0.0, (nx * key[0] + ny * key[1] + nz * key[2] + wrap) * unwrap)
-        df = max(0.0, (nx * fill[0] + ny * fill[1] + nz * fill[2] + wrap) * unwrap)
+        dk = max(F0, (nx * key[0] + ny * key[1] + nz * key[2] + wrap) * unwrap)
+        df = max(F0, (nx * fill[0] + ny * fill[1] + nz * fill[2] + wrap) * unwrap)
         hx, hy, hz = key[0] + vx, key[1] + vy, key[2] + vz
-        x = max(0.0, (nx * hx + ny * hy + nz * hz) / np.sqrt(hx * hx + hy * hy + hz * hz))
+        x = max(F0, (nx * hx + ny * hy + nz * hz) / np.sqrt(hx * hx + hy * hy + hz * hz))
         sp = spec * x / (expo - expo * x + x)          # Schlick's cheap stand-in for x ** expo
         hx, hy, hz = fill[0] + vx, fill[1] + vy, fill[2] + vz
-        x = max(0.0, (nx * hx + ny * hy + nz * hz) / np.sqrt(hx * hx + hy * hy + hz * hz))
-        sp += 0.35 * spec * x / (expo - expo * x + x)
-        grazing = 1.0 - max(0.0, nx * vx + ny * vy + nz * vz)
+        x = max(F0, (nx * hx + ny * hy + nz * hz) / np.sqrt(hx * hx + hy * hy + hz * hz))
+        sp += FILL_SPECULAR * spec * x / (expo - expo * x + x)
+        grazing = F1 - max(F0, nx * vx + ny * vy + nz * vz)
         rim_light = rim_k * grazing * grazing * grazing * \
-            max(0.0, nx * rim[0] + ny * rim[1] + nz * rim[2] + 0.3)
-        light = 0.22 + 0.95 * dk + 0.32 * df
-        occlusion = max(0.0, 1.0 - 0.6 * min(extra[1, j], 1.0))
+            max(F0, nx * rim[0] + ny * rim[1] + nz * rim[2] + RIM_OFFSET)
+        light = AMBIENT + KEY_GAIN * dk + FILL_GAIN * df
+        occlusion = max(F0, F1 - OCCLUSION * min(extra[1, j], F1))
         for k in range(3):
             rgb[k, j] = (base[k, j] * light + sp + rim_light) * occlusion
 
@@ -309,10 +322,12 @@ def _draw(planes, edges, bounds, s, tris, att, tri_material, materials, key, fil
     first, order = _bin_by_band(bounds, band * s, bands)
     for task in prange(tasks):
         job_tri = np.empty(cap, dtype=np.int32)
-        job_x, job_y, job_w = np.empty(cap), np.empty(cap), np.empty(cap)
+        job_x, job_y = np.empty(cap, np.float32), np.empty(cap, np.float32)
+        job_w = np.empty(cap)
         job_pixel = np.empty(cap, dtype=np.int32)
-        rgb, normal, view = np.empty((3, cap)), np.empty((3, cap)), np.empty((3, cap))
-        base, extra, surface = np.empty((3, cap)), np.empty((4, cap)), np.empty((5, cap))
+        rgb, normal = np.empty((3, cap), np.float32), np.empty((3, cap), np.float32)
+        view, base = np.empty((3, cap), np.float32), np.empty((3, cap), np.float32)
+        extra, surface = np.empty((4, cap), np.float32), np.empty((5, cap), np.float32)
         uncovered = np.empty(width)     # per pixel: the share of its samples that see nothing
         band_w, band_t, band_spans = wbuf[task], tid[task], spans[task]
         for b in range(task, bands, tasks):
@@ -402,7 +417,8 @@ SRGB = _srgb_table()
 def _view(view: str):
     """The view's camera and the key, fill and rim lights' unit directions in world space."""
     camera = view_camera(view)
-    return camera, tuple(camera.rotation.T @ (l / np.linalg.norm(l)) for l in (KEY, FILL, RIM))
+    return camera, tuple((camera.rotation.T @ (l / np.linalg.norm(l))).astype(np.float32)
+                         for l in (KEY, FILL, RIM))
 
 
 @njit(cache=True, nogil=True)
@@ -445,7 +461,7 @@ class RasterRenderer(Renderer):
                planes, edges, bounds)
         image = self._backdrop(settings).copy()
         material = np.asarray(scene.material, dtype=np.int32)
-        att = work("attributes", (len(verts), ATTRIBUTES))
+        att = work("attributes", (len(verts), ATTRIBUTES), np.float32)
         _attributes(scene, verts, tris, att)
         # on one thread, one task: each task makes its own job lists and band buffers
         tasks = 1 if numba.get_num_threads() == 1 else TASKS
@@ -496,7 +512,7 @@ def _rays(camera, focal: float, width: int, height: int) -> np.ndarray:
     surface seen there back to the camera (in world space, not unit length)."""
     right, up, back = camera.rotation
     return np.stack([back + right * width / (2 * focal) - up * height / (2 * focal),
-                     -right / focal, up / focal])
+                     -right / focal, up / focal]).astype(np.float32)
 
 
 def _attributes(scene: Scene, verts: np.ndarray, tris: np.ndarray, att: np.ndarray) -> None:
