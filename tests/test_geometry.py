@@ -308,6 +308,43 @@ def test_the_default_head_has_vertices_inside_its_brows():
             assert np.any(dark & (x >= start) & (x < start + 5)), (side, start)
 
 
+def _upper_lip_border(mesh, xs):
+    """The height (mm) where the upper vermilion border is, at each x: going down from the
+    skin above, where the lip's share of the colour, interpolated over the triangles as the
+    renderer interpolates it, first passes a half."""
+    from structface.geometry.head import LIP, SKIN, STOMION_Y
+    v, t = mesh.vertices, mesh.triangles
+    lipness = (mesh.colors - SKIN) @ (LIP - SKIN) / np.dot(LIP - SKIN, LIP - SKIN)
+    near = mesh.part_mask("skin")[t].all(1) & (v[t, 2].min(1) > 0) & \
+        (np.abs(v[t, 0]).max(1) < 26) & (v[t, 1].min(1) > STOMION_Y + 0.5) & \
+        (v[t, 1].max(1) < STOMION_Y + 16)
+    ys = np.arange(STOMION_Y + 15, STOMION_Y + 1, -0.05)
+    x, y = np.meshgrid(xs, ys)
+    field = np.zeros(x.shape)
+    for a, b, c in t[near]:
+        (x0, y0), (x1, y1), (x2, y2) = v[a, :2], v[b, :2], v[c, :2]
+        det = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
+        if abs(det) < 1e-12:
+            continue
+        s = ((x - x0) * (y2 - y0) - (x2 - x0) * (y - y0)) / det
+        r = ((x1 - x0) * (y - y0) - (x - x0) * (y1 - y0)) / det
+        inside = (s >= 0) & (r >= 0) & (s + r <= 1)
+        field[inside] = ((1 - s - r) * lipness[a] + s * lipness[b] + r * lipness[c])[inside]
+    return ys[np.argmax(field > 0.5, axis=0)]
+
+
+@pytest.mark.parametrize("name,roughness", [("head-5000", 0.3), ("head-30000", 0.15)])
+def test_the_upper_lip_border_has_no_saw_teeth(name, roughness):
+    """The vermilion border is a smooth curve (the Cupid's bow included), not a saw-tooth with
+    the columns' period: its height's RMS departure from a smooth fit across the mouth's
+    middle 30 mm stays small (colours sampled at the vertices alone: 0.53 and 0.22 mm)."""
+    xs = np.arange(-15, 15.01, 0.25)
+    heights = _upper_lip_border(build_head(name), xs)
+    smooth = np.polyval(np.polyfit(xs, heights, 8), xs)
+    assert np.ptp(heights) > 1.0          # the border was found, bow and all
+    assert np.sqrt(np.mean((heights - smooth) ** 2)) < roughness
+
+
 def test_eyes_rotate_with_gaze(model):
     face, _ = get_face("head-1200", model)
     p = api.pose("61E", model=model, face=face)

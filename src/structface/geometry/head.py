@@ -34,14 +34,19 @@ class Resolution:
     lips: float = 1.0   # rows this many times closer in the lips' band (LIP_BAND)
     brows: float = 1.0  # and in the brows' band (BROW_BAND)
     slit: bool = False  # open the mouth along a row (_split_mouth), not by a cut lens (_cut)
+    # colours averaged over each vertex's triangles (_prefiltered_colours), not taken at the
+    # vertex: where the rows are close enough to draw a lip's or a brow's border, that draws
+    # it without a saw-tooth; on the coarsest heads it would wash the lips and brows out
+    prefilter: bool = False
 
 
 RESOLUTIONS = {
     "head-400": Resolution(18, 11, (3, 6), 4, 1),
     "head-1200": Resolution(34, 19, (5, 10), 8, 1),
-    "head-5000": Resolution(80, 42, (10, 16), 16, 2, lips=2.4, brows=2.0, slit=True),
-    "head-30000": Resolution(224, 118, (20, 32), 40, 2, slit=True),
-    "head-100000": Resolution(412, 218, (28, 44), 64, 2, slit=True),
+    "head-5000": Resolution(80, 42, (10, 16), 16, 2, lips=2.4, brows=2.0, slit=True,
+                            prefilter=True),
+    "head-30000": Resolution(224, 118, (20, 32), 40, 2, slit=True, prefilter=True),
+    "head-100000": Resolution(412, 218, (28, 44), 64, 2, slit=True, prefilter=True),
 }
 DEFAULT_FACE = "head-5000"
 
@@ -337,6 +342,50 @@ def _turn_inward(builder_vertices, edges, offsets_fn, rings: int):
     return np.concatenate(verts), np.array(tris, dtype=np.int64).reshape(-1, 3), previous
 
 
+# the prefilter weighs a point by the square of the vertex's barycentric share there: a
+# footprint narrower than the share itself, whose wider one faded head-5000's narrow brow
+# tails to under half their colour on every vertex
+SHARPNESS = 2
+
+
+def _prefiltered_colours(vertices: np.ndarray, tris: np.ndarray, colour_at) -> np.ndarray:
+    """Each vertex's colour as the mean of ``colour_at`` over the triangles around it, weighted
+    by area and by the vertex's share of each point (its barycentric coordinate, the weight
+    its colour has there when the renderer interpolates, to the power SHARPNESS). Sampling
+    the colour at the vertex alone aliases: a border that crosses triangles a few millimetres
+    wide, such as the vermilion border's, became a saw-tooth with the columns' period.
+    Prefiltered, a border is about as sharp as the mesh can draw, without the teeth."""
+    samples = _triangle_samples(4)
+    corners = vertices[tris]                                           # (T, 3, 3)
+    area = 0.5 * np.linalg.norm(np.cross(corners[:, 1] - corners[:, 0],
+                                         corners[:, 2] - corners[:, 0]), axis=1)
+    values = colour_at(np.einsum("sk,tkd->tsd", samples, corners).reshape(-1, 3))
+    values = values.reshape(len(tris), len(samples), 3)
+    total = np.zeros((len(vertices), 3))
+    weight = np.zeros(len(vertices))
+    for k in range(3):
+        share = area[:, None] * samples[None, :, k] ** SHARPNESS           # (T, S)
+        np.add.at(total, tris[:, k], np.einsum("ts,tsc->tc", share, values))
+        np.add.at(weight, tris[:, k], share.sum(axis=1))
+    point = colour_at(vertices)           # a vertex no triangle uses keeps its own colour
+    found = weight > 0
+    point[found] = total[found] / weight[found, None]
+    return point
+
+
+def _triangle_samples(m: int) -> np.ndarray:
+    """(m^2, 3) barycentric points spread evenly over a triangle: the centroids of its m x m
+    subdivision into similar triangles."""
+    points = []
+    for i in range(m):
+        for j in range(m - i):
+            points.append(((i + 1 / 3) / m, (j + 1 / 3) / m))           # upright sub-triangles
+            if j < m - i - 1:
+                points.append(((i + 2 / 3) / m, (j + 2 / 3) / m))       # inverted ones
+    a = np.array(points)
+    return np.column_stack([a, 1.0 - a.sum(axis=1)])
+
+
 def _skin_colours(v: np.ndarray) -> np.ndarray:
     x, y, z = v[:, 0], v[:, 1], v[:, 2]
     ax = np.abs(x)
@@ -480,7 +529,8 @@ def _generate(name: str) -> Mesh:
         x = vertices[closing, 0]
         target = np.column_stack([x, mouth_line(x)])
         vertices[closing] = shape.surface_point(target, vertices[closing, 2])
-    skin_colour = _skin_colours(vertices)
+    skin_colour = _prefiltered_colours(vertices, tris, _skin_colours) if res.prefilter \
+        else _skin_colours(vertices)
     n_skin = len(vertices)
     # turn the lid and lip edges inward
     extra_tris = [tris]
