@@ -126,19 +126,21 @@ def _follow(times, targets, rise, fall, fine):
 
 def smoothing_weights(times: np.ndarray, centroids: np.ndarray, region_class: np.ndarray
                       ) -> np.ndarray:
-    """(K, 3) weights per keyframe and movement class (0 high, 1 regular, 2 low), paper 7.5."""
+    """(K, 3) weights per keyframe and movement class (0 high, 1 regular, 2 low), paper 7.5:
+    at each inner keyframe, the change of each region's centroid speed between the intervals
+    before and after it, per unit time, mapped to 0-1 and averaged over the class."""
     k = len(times)
     weights = np.zeros((k, 3))
+    if k < 3:
+        return weights
     strengths = np.array([CLASS_STRENGTH[c] for c in ("high", "regular", "low")])
-    for i in range(1, k - 1):
-        before = np.linalg.norm(centroids[i] - centroids[i - 1], axis=1) / (times[i] - times[i - 1])
-        after = np.linalg.norm(centroids[i + 1] - centroids[i], axis=1) / (times[i + 1] - times[i])
-        rate = np.abs(after - before) / (0.5 * (times[i + 1] - times[i - 1]))
-        level = rate / (rate + RATE_REFERENCE)
-        for c in range(3):
-            members = region_class == c
-            if members.any():
-                weights[i, c] = strengths[c] * level[members].mean()
+    speed = np.linalg.norm(np.diff(centroids, axis=0), axis=2) / np.diff(times)[:, None]
+    rate = np.abs(speed[1:] - speed[:-1]) / (0.5 * (times[2:] - times[:-2]))[:, None]
+    level = rate / (rate + RATE_REFERENCE)
+    for c in range(3):
+        members = region_class == c
+        if members.any():
+            weights[1:-1, c] = strengths[c] * level[:, members].mean(axis=1)
     return weights
 
 
