@@ -139,17 +139,7 @@ def cut_grooves(out, triangles, touched, grooved, groove, scale):
             j = 3 * f
             for i in touched:
                 normal[i, 0] = normal[i, 1] = normal[i, 2] = 0.0
-            for k in range(triangles.shape[0]):
-                a, b, c = triangles[k, 0], triangles[k, 1], triangles[k, 2]
-                ux, uy, uz = out[b, j] - out[a, j], out[b, j + 1] - out[a, j + 1], \
-                    out[b, j + 2] - out[a, j + 2]
-                wx, wy, wz = out[c, j] - out[a, j], out[c, j + 1] - out[a, j + 1], \
-                    out[c, j + 2] - out[a, j + 2]
-                nx, ny, nz = uy * wz - uz * wy, uz * wx - ux * wz, ux * wy - uy * wx
-                for i in (a, b, c):
-                    normal[i, 0] += nx
-                    normal[i, 1] += ny
-                    normal[i, 2] += nz
+            _sum_area_normals(out[:, j:j + 3], triangles, normal)
             for i in grooved:
                 depth = scale * groove[f, i]
                 if depth == 0.0:
@@ -164,6 +154,18 @@ def cut_grooves(out, triangles, touched, grooved, groove, scale):
 def accumulate_normals(v, t, out):
     """Adds each triangle's area-weighted normal to its corners' rows of ``out`` (n, 3), then
     makes the rows unit length."""
+    _sum_area_normals(v, t, out)
+    for i in range(out.shape[0]):
+        length = np.sqrt(out[i, 0] ** 2 + out[i, 1] ** 2 + out[i, 2] ** 2)
+        if length > 0:
+            out[i, 0] /= length
+            out[i, 1] /= length
+            out[i, 2] /= length
+
+
+@njit(cache=True, inline="always")
+def _sum_area_normals(v, t, out):
+    """Adds each triangle's normal, twice its area long, to its corners' rows of ``out``."""
     for k in range(t.shape[0]):
         a, b, c = t[k, 0], t[k, 1], t[k, 2]
         ux, uy, uz = v[b, 0] - v[a, 0], v[b, 1] - v[a, 1], v[b, 2] - v[a, 2]
@@ -173,12 +175,6 @@ def accumulate_normals(v, t, out):
             out[i, 0] += nx
             out[i, 1] += ny
             out[i, 2] += nz
-    for i in range(out.shape[0]):
-        length = np.sqrt(out[i, 0] ** 2 + out[i, 1] ** 2 + out[i, 2] ** 2)
-        if length > 0:
-            out[i, 0] /= length
-            out[i, 1] /= length
-            out[i, 2] /= length
 
 
 def vertex_normals(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
