@@ -37,6 +37,13 @@ class Frames:
         return len(self.vertices)
 
 
+def _whole_sequence(name: str, doc: str) -> property:
+    """A property of an Animation: ``Frames.<name>`` of every frame (None without a face)."""
+    def whole(self):
+        return getattr(self._whole, name) if self._whole is not None else None
+    return property(whole, doc=doc + " (None without a face).")
+
+
 @dataclass(frozen=True)
 class Animation:
     script: AUScript
@@ -85,22 +92,10 @@ class Animation:
     def _whole(self) -> Frames | None:
         return self.span(0, self.frames) if self.face is not None else None
 
-    @property
-    def vertices(self) -> np.ndarray | None:
-        """(F, n, 3): every frame's points (None without a face)."""
-        return self._whole.vertices if self._whole is not None else None
-
-    @property
-    def wrinkle(self) -> np.ndarray | None:
-        return self._whole.wrinkle if self._whole is not None else None
-
-    @property
-    def wrinkle_angle(self) -> np.ndarray | None:
-        return self._whole.wrinkle_angle if self._whole is not None else None
-
-    @property
-    def shade(self) -> np.ndarray | None:
-        return self._whole.shade if self._whole is not None else None
+    vertices = _whole_sequence("vertices", "(F, n, 3): every frame's points")
+    wrinkle = _whole_sequence("wrinkle", "(F, n): every frame's wrinkle strength")
+    wrinkle_angle = _whole_sequence("wrinkle_angle", "(F, n): every frame's wrinkle angle")
+    shade = _whole_sequence("shade", "(F, n): every frame's darkening")
 
     @cached_property
     def keyed_vertices(self) -> np.ndarray | None:
