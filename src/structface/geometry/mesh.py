@@ -58,6 +58,7 @@ class Mesh:
                 centre = self.vertices[self.part == self.part_names.index("skin")].mean(axis=0)
                 away = ((v.mean(axis=1) - centre) * normal).sum(axis=1) > 0
                 cached = skin & away     # the rims turned inward stay two-sided
+            cached.setflags(write=False)
             object.__setattr__(self, "_cull", cached)
         return cached
 

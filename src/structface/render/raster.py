@@ -414,11 +414,21 @@ SRGB = _srgb_table()
 
 
 @functools.lru_cache(maxsize=None)
-def _view(view: str):
-    """The view's camera and the key, fill and rim lights' unit directions in world space."""
+def _view(view: str, width: int, height: int):
+    """The view's camera; the key, fill and rim lights' unit directions in world space; the
+    focal length in samples (a Python float: numba's first look at a NumPy scalar type walks
+    the ABCs' subclass registries, 0.2 s in a fresh `say` process); and the rays
+    (``_rays``) over a sample grid of that size."""
     camera = view_camera(view)
-    return camera, tuple((camera.rotation.T @ (l / np.linalg.norm(l))).astype(np.float32)
-                         for l in (KEY, FILL, RIM))
+    lights = tuple((camera.rotation.T @ (l / np.linalg.norm(l))).astype(np.float32)
+                   for l in (KEY, FILL, RIM))
+    focal = float(0.5 * height / np.tan(np.radians(camera.fov_deg) / 2))
+    return camera, lights, focal, _rays(camera, focal, width, height)
+
+
+@functools.lru_cache(maxsize=64)
+def _linear_background(srgb: tuple) -> np.ndarray:
+    return _linear(np.array(srgb, dtype=np.float64))
 
 
 @njit(cache=True, nogil=True)
@@ -445,32 +455,42 @@ class RasterRenderer(Renderer):
         settings = settings.checked()
         s = settings.supersample
         width, height = settings.width * s, settings.height * s
-        camera, lights = _view(settings.view)
+        camera, lights, focal, rays = _view(settings.view, width, height)
         verts = np.ascontiguousarray(scene.vertices, dtype=np.float64)
-        tris = np.ascontiguousarray(scene.triangles, dtype=np.int32)
+        tris, cull, tri_material = self._topology(scene)
         work = self._work
         sx, sy, depth = (work(name, (len(verts),)) for name in ("sx", "sy", "depth"))
-        # a Python float: numba's first look at a NumPy scalar type walks the ABCs' subclass
-        # registries, 0.2 s in a fresh `say` process
-        focal = float(0.5 * height / np.tan(np.radians(camera.fov_deg) / 2))
         _project(verts, camera.rotation, camera.position, focal, width, height, sx, sy, depth)
-        cull = scene.cull if scene.cull is not None else np.zeros(len(tris), dtype=np.bool_)
         planes, edges = work("planes", (len(tris), 9)), work("edges", (len(tris), 12))
         bounds = work("bounds", (len(tris), 4), np.int32)
-        _setup(sx, sy, depth, tris, np.ascontiguousarray(cull, dtype=np.bool_), width, height,
-               planes, edges, bounds)
+        _setup(sx, sy, depth, tris, cull, width, height, planes, edges, bounds)
         image = self._backdrop(settings).copy()
-        material = np.asarray(scene.material, dtype=np.int32)
         att = work("attributes", (len(verts), ATTRIBUTES), np.float32)
         _attributes(scene, verts, tris, att)
         # on one thread, one task: each task makes its own job lists and band buffers
         tasks = 1 if numba.get_num_threads() == 1 else TASKS
-        _draw(planes, edges, bounds, s, tris, att, np.ascontiguousarray(material[tris[:, 0]]),
-              MATERIALS, *lights, _rays(camera, focal, width, height),
-              _linear(np.array(settings.background, dtype=np.float64)),
+        _draw(planes, edges, bounds, s, tris, att, tri_material, MATERIALS, *lights, rays,
+              _linear_background(tuple(settings.background)),
               float(settings.wrinkle_wavelength_mm), MERGE_DEPTH, SRGB, image,
               *self._buffers(tasks, BAND * s, width))
         return image
+
+    def _topology(self, scene: Scene) -> tuple:
+        """The triangles (int32), their cull flags and each triangle's material, kept between
+        frames while the scene's arrays are the same read-only ones (a mesh's)."""
+        sources = (scene.triangles, scene.material, scene.cull)
+        cached = getattr(self._local, "topology", None)
+        if cached is not None and all(a is b for a, b in zip(cached[0], sources)):
+            return cached[1]
+        tris = np.ascontiguousarray(scene.triangles, dtype=np.int32)
+        cull = np.zeros(len(tris), dtype=np.bool_) if scene.cull is None else \
+            np.ascontiguousarray(scene.cull, dtype=np.bool_)
+        material = np.ascontiguousarray(np.asarray(scene.material, dtype=np.int32)[tris[:, 0]])
+        topology = (tris, cull, material)
+        if all(a is None or (isinstance(a, np.ndarray) and not a.flags.writeable)
+               for a in sources):
+            self._local.topology = (sources, topology)
+        return topology
 
     def _work(self, name: str, shape: tuple, dtype=np.float64) -> np.ndarray:
         """A work array kept between frames (fresh memory each frame cost page faults: 1.4 ms
