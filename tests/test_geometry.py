@@ -246,11 +246,12 @@ def test_the_mouth_opens_along_one_row_doubled_between_its_corners(model, name):
 @pytest.mark.parametrize("name", ["head-5000", "head-30000"])
 def test_the_open_mouth_tapers_to_its_corners_without_steps(model, name):
     """Opened (26E), the slit stays open to near the corners: at every pair of twins within
-    85% of the half-width, the gap is at least a quarter of the middle's; and the upper lip's
-    edge drops toward the corners without a step (at most 1.2 mm per mm between neighbours).
+    85% of the half-width, the gap is at least a quarter of the middle's; and each lip's edge
+    moves less toward the corners without a step (at most 1.2 mm per mm between neighbours).
     The lateral lips' inner edges belonged to the lip corner, which the jaw carries: the upper
     edge stepped down 4.5 mm within 1.8 mm on head-30000, and head-5000's slit did not open at
-    x = +-20.4 mm."""
+    x = +-20.4 mm; and while each vertex blended with its nearest neighbouring region alone,
+    head-30000's lower edge stepped 2.6 mm within 1.8 mm where that neighbour changed."""
     face, _ = get_face(name, model)
     mesh = face.mesh
     v = mesh.vertices
@@ -263,12 +264,14 @@ def test_the_open_mouth_tapers_to_its_corners_without_steps(model, name):
     rows = []
     for a, b in _slit_twins(mesh):
         up, low = (a, b) if height[a] > height[b] else (b, a)
-        rows.append((v[up, 0], opened[up, 1] - v[up, 1], opened[up, 1] - opened[low, 1]))
+        rows.append((v[up, 0], opened[up, 1] - v[up, 1], opened[low, 1] - v[low, 1],
+                     opened[up, 1] - opened[low, 1]))
     rows.sort()
-    x, drop, gap = (np.array(c) for c in zip(*rows))
+    x, upper, lower, gap = (np.array(c) for c in zip(*rows))
     middle = gap[np.argmin(np.abs(x))]
     assert np.all(gap[np.abs(x) <= 0.85 * 25.0] >= 0.25 * middle)
-    assert np.all(np.abs(np.diff(drop)) <= 1.2 * np.diff(x) + 1e-9)
+    for edge in (upper, lower):
+        assert np.all(np.abs(np.diff(edge)) <= 1.2 * np.diff(x) + 1e-9)
 
 
 def _slit_twins(mesh) -> list:

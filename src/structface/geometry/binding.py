@@ -173,13 +173,13 @@ def bind_mesh(mesh: Mesh, regions: RegionDB, landmark_positions, homes, *,
             vals.append(np.ones(len(members)))
             continue
         d_other = np.linalg.norm(v[members][:, None, :] - centroids[candidates][None], axis=2)
-        nearest = candidates[d_other.argmin(axis=1)]
         d_j = d_other.min(axis=1)
         d_k = np.linalg.norm(v[members] - centroids[r], axis=1)
         w = np.where(d_k + d_j > 0, d_j / np.maximum(d_k + d_j, 1e-12), 1.0)
-        rows += [members, members]
-        cols += [np.full(len(members), r), nearest]
-        vals += [w, 1.0 - w]
+        share = _partner_shares(d_other, d_j)
+        rows += [members] * (1 + len(candidates))
+        cols += [np.full(len(members), r)] + [np.full(len(members), c) for c in candidates]
+        vals += [w] + [(1.0 - w) * share[:, k] for k in range(len(candidates))]
     weights = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
                             shape=(mesh.points, n_regions))
     own = sp.csr_matrix((np.ones(mesh.points), (np.arange(mesh.points), labels)),
@@ -200,6 +200,23 @@ def bind_mesh(mesh: Mesh, regions: RegionDB, landmark_positions, homes, *,
     groove_region, groove_profile = furrow_grooves(mesh, regions, landmark_positions, labels)
     return MeshBinding(labels, groove_region, groove_profile, soft.tocsr(), tuple(rigid),
                        centroids, crease.tocsr())
+
+
+# a neighbouring region shares a vertex's blend while its centroid is nearer than this many
+# times the nearest one's
+PARTNER_REACH = 1.5
+
+
+def _partner_shares(distances: np.ndarray, nearest: np.ndarray) -> np.ndarray:
+    """(m, C): how a region's members split the blend they take from its neighbours, from
+    their distances to the neighbours' centroids: the nearest neighbour's share is largest,
+    and one a little farther has a share that fades to nothing at PARTNER_REACH times the
+    nearest distance. Handing the whole blend to the nearest alone made a step where the
+    nearest changed (the open lower lip dropped 2.6 mm within 1.8 mm where its partner turned
+    from the medial lip, which the jaw drops 16 mm, to the corner, which it drops 7)."""
+    ratio = distances / np.maximum(nearest, 1e-12)[:, None]
+    fade = np.clip((PARTNER_REACH - ratio) / (PARTNER_REACH - 1.0), 0.0, 1.0) ** 2
+    return fade / fade.sum(axis=1, keepdims=True)
 
 
 def _smooth(matrices: tuple, mesh: Mesh, labels, regions: RegionDB, rigid_region) -> tuple:
