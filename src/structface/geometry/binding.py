@@ -182,6 +182,7 @@ def bind_mesh(mesh: Mesh, regions: RegionDB, landmark_positions, homes, *,
         vals += [w] + [(1.0 - w) * share[:, k] for k in range(len(candidates))]
     weights = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
                             shape=(mesh.points, n_regions))
+    weights.eliminate_zeros()           # the neighbours too far to share a vertex's blend
     own = sp.csr_matrix((np.ones(mesh.points), (np.arange(mesh.points), labels)),
                         shape=(mesh.points, n_regions))
     crease = own
