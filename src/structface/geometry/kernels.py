@@ -7,6 +7,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
+from structface.solve.kernels import motion_offset
+
 
 @njit(cache=True, nogil=True)
 def deform_frames(rest, soft, displacement, figures, figure_moves, eyes, head, out):
@@ -49,8 +51,7 @@ def deform_frames(rest, soft, displacement, figures, figure_moves, eyes, head, o
             for e in range(fig_start[g], fig_start[g + 1]):
                 v = fig_vertices[e]
                 for a in range(3):
-                    delta = m[a, 0] * rest[v, 0] + m[a, 1] * rest[v, 1] + m[a, 2] * rest[v, 2] \
-                        + o[a] - rest[v, a]
+                    delta = motion_offset(m, o, rest[v], a)
                     out[v, 3 * f + a] += delta * (fig_up[e, a] if delta > 0.0 else fig_down[e, a])
     for k in range(len(eye_start) - 1):
         for e in range(eye_start[k], eye_start[k + 1]):

@@ -192,7 +192,7 @@ def _moves(r, t):
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _offset(m, o, p, a):
+def motion_offset(m, o, p, a):
     """Axis a of how far point p (3,) goes under the motion m @ p + o."""
     return m[a, 0] * p[0] + m[a, 1] * p[1] + m[a, 2] * p[2] + o[a] - p[a]
 
@@ -278,7 +278,7 @@ def carry_frames(rotation, translation, groups, homes, pivots, glide_start, glid
                     glide_start[i + 1], m, o)
             for e in range(start[g], start[g + 1]):
                 for a in range(3):
-                    d = _offset(m, o, homes[targets[e]], a)
+                    d = motion_offset(m, o, homes[targets[e]], a)
                     passed = d * positive[e, a] if d > 0.0 else d * negative[e, a]
                     out[f, 3 * slots[e] + a] = passed
                     carried[f, targets[e], a] += passed
@@ -307,7 +307,7 @@ def finish_frames(own, carried, rotation, translation, furrow, clipped, furrows,
             _affine(r[0], r[1], r[2], t[0], t[1], t[2], pivots[i], glide, glide_start[i],
                     glide_start[i + 1], m, o)
             for a in range(3):
-                displacement[f, i, a] = _offset(m, o, homes[i], a)
+                displacement[f, i, a] = motion_offset(m, o, homes[i], a)
         for k in range(len(targets)):
             count = start[k + 1] - start[k]
             for a in range(3):
