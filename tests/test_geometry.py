@@ -149,6 +149,19 @@ def test_forehead_wrinkles_stay_off_the_scalp(model):
     assert v[midline_forehead, 1].max() < 76.0        # trichion, the hairline, is at y = 72
 
 
+def test_skin_showing_a_neighbours_wrinkles_runs_them_at_its_angle(model):
+    """AU4's frown lines are vertical (90 degrees) on the glabella; the glabellar furrows'
+    strips beside it show them in part (their own regions have none) and run them at the
+    glabella's angle, not at their own 0 (which crossed the lines within the triangles there)."""
+    face, _ = get_face("head-30000", model)
+    names, labels = model.regions.names, face.binding.labels
+    deformed = api.pose("4E", model=model, face=face).deformed
+    strip = np.isin(labels, [names.index(n) for n in names if n.endswith("glabellar-furrow")])
+    showing = strip & (deformed.wrinkle > 0.1)
+    assert showing.sum() >= 4
+    assert np.all(deformed.wrinkle_angle[showing] == 90.0)
+
+
 def test_what_the_jaw_carries_turns_with_it_vertex_by_vertex(model):
     """Skin the jaw carries moves as the jaw moves each of its vertices, in a share: under a
     jaw turn alone each such vertex's motion is parallel to the jaw's own motion there; not

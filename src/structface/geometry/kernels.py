@@ -100,18 +100,24 @@ def surface_attributes(indptr, indices, weights, labels, wrinkle, line, wrinkle_
     """Per frame and point, (F, n) from the regions' (F, R) states: wrinkle strength (the
     crease weights' blend, ``MeshBinding.crease`` as the rows ``indptr``/``indices``/``weights``
     of a CSR matrix, of the regions' wrinkles plus 0.6 of their lines, summed as two products,
-    at most 1); the angle of its own
-    region's (``labels``) wrinkle or line, whichever is stronger; the depth of its furrow's
-    groove (``furrow_region``, -1 for none, times ``furrow_profile``); and the darkening that
-    groove gives, 0.8 at its region's ``max_depth``. Frames go in parallel."""
+    at most 1); the angle of the wrinkle or line (whichever is stronger) of the region that
+    gives the most of it (its own, ``labels``, where none does: a furrow strip beside the
+    glabella shows the glabella's frown lines, and ran them across at its own angle); the
+    depth of its furrow's groove (``furrow_region``, -1 for none, times ``furrow_profile``);
+    and the darkening that groove gives, 0.8 at its region's ``max_depth``. Frames go in
+    parallel."""
     for f in prange(wrinkle.shape[0]):
         for v in range(labels.shape[0]):
             wrinkles = lines = 0.0
+            strongest, r = 0.0, labels[v]
             for j in range(indptr[v], indptr[v + 1]):
-                wrinkles += weights[j] * wrinkle[f, indices[j]]
-                lines += weights[j] * (0.6 * line[f, indices[j]])
+                k = indices[j]
+                wrinkles += weights[j] * wrinkle[f, k]
+                lines += weights[j] * (0.6 * line[f, k])
+                share = weights[j] * max(wrinkle[f, k], 0.6 * line[f, k])
+                if share > strongest:
+                    strongest, r = share, k
             out_wrinkle[f, v] = min(max(wrinkles + lines, 0.0), 1.0)
-            r = labels[v]
             out_angle[f, v] = line_angle[f, r] if line[f, r] > wrinkle[f, r] else \
                 wrinkle_angle[f, r]
             groove = 0.0
