@@ -154,13 +154,13 @@ LOAD_CLIENTS = 200
 
 
 def _pose_many(url: str, count: int, clients: int) -> list:
-    import httpx
+    import httpx2
     from concurrent.futures import ThreadPoolExecutor
 
     bodies = [{"facs": expr, "face": "head-400"} for expr in
               ("1+2+5B+26", "6+12+25", "R12A+L14", "4+5+7+23", "1+4+15B+54+64", "9+10+17")]
-    limits = httpx.Limits(max_connections=clients, max_keepalive_connections=clients)
-    with httpx.Client(base_url=url, timeout=120, limits=limits) as client:
+    limits = httpx2.Limits(max_connections=clients, max_keepalive_connections=clients)
+    with httpx2.Client(base_url=url, timeout=120, limits=limits) as client:
         def one(i):
             answer = client.post("/api/pose", json=bodies[i % len(bodies)])
             return answer.status_code, answer.json().get("facs") if answer.is_success else answer.text
@@ -172,7 +172,7 @@ def _pose_many(url: str, count: int, clients: int) -> list:
 def test_the_studio_under_a_few_hundred_concurrent_poses(tmp_path):
     """The real server (`structface serve`) answers every request of a bounded load, and its
     memory does not grow with the number of requests."""
-    pytest.importorskip("httpx")
+    pytest.importorskip("httpx2")
     import socket
     with socket.socket() as probe:
         probe.bind(("127.0.0.1", 0))
