@@ -413,7 +413,7 @@ def _srgb_table(size: int = 4096) -> np.ndarray:
 SRGB = _srgb_table()
 
 
-@functools.lru_cache(maxsize=None)
+@functools.lru_cache(maxsize=64)     # per view and sample-grid size: a studio sees many sizes
 def _view(view: str, width: int, height: int):
     """The view's camera; the key, fill and rim lights' unit directions in world space; the
     focal length in samples (a Python float: numba's first look at a NumPy scalar type walks
