@@ -152,12 +152,14 @@ def test_forehead_wrinkles_stay_off_the_scalp(model):
 def test_skin_showing_a_neighbours_wrinkles_runs_them_at_its_angle(model):
     """AU4's frown lines are vertical (90 degrees) on the glabella; the glabellar furrows'
     strips beside it show them in part (their own regions have none) and run them at the
-    glabella's angle, not at their own 0 (which crossed the lines within the triangles there)."""
+    glabella's angle, not at their own 0 (which crossed the lines within the triangles there).
+    Their lower ends, beside the nose root, show its horizontal lines more (at 0 degrees)."""
     face, _ = get_face("head-30000", model)
     names, labels = model.regions.names, face.binding.labels
     deformed = api.pose("4E", model=model, face=face).deformed
     strip = np.isin(labels, [names.index(n) for n in names if n.endswith("glabellar-furrow")])
-    showing = strip & (deformed.wrinkle > 0.1)
+    above_the_nose_root = face.mesh.vertices[:, 1] > 17.0
+    showing = strip & above_the_nose_root & (deformed.wrinkle > 0.1)
     assert showing.sum() >= 4
     assert np.all(deformed.wrinkle_angle[showing] == 90.0)
 
@@ -285,6 +287,29 @@ def test_the_open_mouth_tapers_to_its_corners_without_steps(model, name):
     assert np.all(gap[np.abs(x) <= 0.85 * 25.0] >= 0.25 * middle)
     for edge in (upper, lower):
         assert np.all(np.abs(np.diff(edge)) <= 1.2 * np.diff(x) + 1e-9)
+
+
+@pytest.mark.parametrize("name", ["head-5000", "head-30000"])
+def test_the_lowered_brows_stretch_the_skin_between_them_without_cliffs(model, name):
+    """At 4E (brows lowered and drawn together) no skin edge between the brows and the inner
+    eye corners, the furrows' strips aside, steps by more than 1.2 mm per mm. While the skin
+    weights were blurred only between regions the region graph connects, nothing blended
+    across the border of two that merely touch: the medial brow (4.4 mm down) met the nose
+    root (1.1 mm) in a cliff 2.1 mm per mm steep on head-30000, following the triangles'
+    edges in a staircase."""
+    from structface.geometry.binding import mesh_edges
+    face, _ = get_face(name, model)
+    v = face.mesh.vertices
+    moved = api.pose("4E", model=model, face=face).deformed.vertices - \
+        api.pose("0", model=model, face=face).deformed.vertices
+    furrow = np.array([model.regions.regions[n].is_furrow for n in model.regions.names])
+    plain = face.mesh.part_mask("skin") & ~furrow[face.binding.labels]
+    a, b = mesh_edges(face.mesh.triangles).T
+    between = plain[a] & plain[b] & (np.abs(v[a, 0]) < 22) & (v[a, 1] > 5) & \
+        (v[a, 1] < 35) & (v[a, 2] > 0)
+    a, b = a[between], b[between]
+    steps = np.linalg.norm(moved[a] - moved[b], axis=1) / np.linalg.norm(v[a] - v[b], axis=1)
+    assert steps.max() <= 1.2
 
 
 def _slit_twins(mesh) -> list:

@@ -222,21 +222,19 @@ def _partner_shares(distances: np.ndarray, nearest: np.ndarray) -> np.ndarray:
 
 def _smooth(matrices: tuple, mesh: Mesh, labels, regions: RegionDB, rigid_region) -> tuple:
     """Each of ``matrices`` (n x R weights) with every vertex's row averaged with its
-    neighbours', a few times, never across a furrow (an ordinary vertex listens only to
-    ordinary vertices of its own or a neighbouring region), and normalised per row."""
+    neighbours' on the mesh, a few times, never across a furrow (an ordinary vertex listens
+    only to ordinary vertices), and normalised per row. Any two regions that share a mesh edge
+    are one continuous skin there, whether or not the region graph connects them (it says
+    where motion goes): limited to skin neighbours, the blur left a cliff wherever regions
+    that move apart touch (the medial brow and the nose root at 4E, the lip corner and the
+    cheek at 13E, the chin and the jaw's skin at 27E); the mesh parts the lips and lids, which
+    must not blend, with twin vertices."""
     names = regions.names
-    neighbours = skin_neighbours(regions)
-    index = {n: i for i, n in enumerate(names)}
-    allowed = np.zeros((len(names), len(names)), dtype=bool)
-    np.fill_diagonal(allowed, True)
-    for name, others in neighbours.items():
-        for other in others:
-            allowed[index[name], index[other]] = True
     furrow = np.array([regions.regions[n].is_furrow for n in names])
     edges = mesh_edges(mesh.triangles)
     a, b = edges[:, 0], edges[:, 1]
     la, lb = labels[a], labels[b]
-    ok = allowed[la, lb] & ~rigid_region[la] & ~rigid_region[lb]
+    ok = ~rigid_region[la] & ~rigid_region[lb]
     a_listens = ok & (~furrow[lb] | furrow[la])
     b_listens = ok & (~furrow[la] | furrow[lb])
     src = np.concatenate([a[a_listens], b[b_listens]])
@@ -246,16 +244,15 @@ def _smooth(matrices: tuple, mesh: Mesh, labels, regions: RegionDB, rigid_region
     adjacency = adjacency + sp.identity(n, format="csr")
     degree = np.asarray(adjacency.sum(axis=1)).ravel()
     averaging = sp.diags(1.0 / degree) @ adjacency
-    spacing = max(float(np.median(np.linalg.norm(mesh.vertices[a] - mesh.vertices[b], axis=1))),
-                  1e-6)
+    spacing = _local_spacing(mesh.vertices, src, dst)
     reach = np.array([regions.regions[n].smoothing for n in names])[labels]
-    steps = int(np.clip(round((reach.max() / spacing) ** 2), 0, 60))
+    steps = int(np.clip(round(np.max(reach / spacing, initial=0.0) ** 2), 0, 60))
     identity = sp.identity(n, format="csr")
     widths = [m.shape[1] for m in matrices]
     weights = sp.hstack(matrices, format="csr")     # one pass of the same blur for them all
     for step in range(1, steps + 1):
-        # a vertex keeps blending while the blur radius (~ spacing * sqrt(step)) is within its
-        # region's smoothing distance
+        # a vertex keeps blending while the blur radius (~ its edges' length * sqrt(step)) is
+        # within its region's smoothing distance
         listening = (spacing * np.sqrt(step) <= reach).astype(float)
         mix = sp.diags(listening) @ averaging + sp.diags(1.0 - listening) @ identity
         weights = (mix @ weights).tocsr()
@@ -263,6 +260,17 @@ def _smooth(matrices: tuple, mesh: Mesh, labels, regions: RegionDB, rigid_region
         weights.eliminate_zeros()
     ends = np.cumsum(widths)
     return tuple(_normalised(weights[:, end - width:end]) for width, end in zip(widths, ends))
+
+
+def _local_spacing(vertices: np.ndarray, src: np.ndarray, dst: np.ndarray) -> np.ndarray:
+    """Per vertex, the mean length of the edges it listens along (infinite where none): the
+    step of its blur. One figure for the whole mesh (the median edge) said that head-5000,
+    5.3 mm, was too coarse to blur at all within the 5-mm smoothing distance, though its face
+    is finer around the mouth and eyes, where its region borders showed as cracks."""
+    lengths = np.linalg.norm(vertices[src] - vertices[dst], axis=1)
+    count = np.bincount(src, minlength=len(vertices))
+    total = np.bincount(src, weights=lengths, minlength=len(vertices))
+    return np.where(count > 0, total / np.maximum(count, 1), np.inf)
 
 
 def _normalised(weights) -> sp.csr_matrix:
