@@ -16,8 +16,8 @@ from structface.geometry import meshcache
 from structface.geometry.binding import MeshBinding, bind_mesh, mesh_edges
 from structface.geometry.mesh import Mesh
 from structface.model.bundle import Model
-from structface.geometry.kernels import (cut_grooves, deform_frames, pose_points,
-                                         surface_attributes, vertex_normals)
+from structface.geometry.kernels import (LID_SLIDE_ONSET, cut_grooves, deform_frames,
+                                         pose_points, surface_attributes, vertex_normals)
 from structface.solve.kernels import figure_motions
 from structface.solve.ual import FaceState, rigid_transform
 
@@ -188,14 +188,15 @@ _SHARES: dict = {}
 
 def keep_lids_outside(face: Face, vertices: np.ndarray) -> np.ndarray:
     """Lids slide over the eyeballs: skin near an eye that has moved stays outside it (the
-    cornea included). ``vertices`` (..., n, 3) are in the head frame, before any head turn."""
+    cornea included), in proportion to how far it moved up to ``LID_SLIDE_ONSET``.
+    ``vertices`` (..., n, 3) are in the head frame, before any head turn."""
     out = np.array(vertices, dtype=float)
     rest = face.mesh.vertices
     for centre, _, lids, reach in face.eyes:
         lid = out[..., lids, :]
-        moved = np.abs(lid - rest[lids]).max(axis=-1) > 0.05
-        out[..., lids, :] = np.where(moved[..., None],
-                                     _outside_sphere(lid, centre, reach[:, None]), lid)
+        share = np.minimum(np.abs(lid - rest[lids]).max(axis=-1) / LID_SLIDE_ONSET, 1.0)
+        outside = _outside_sphere(lid, centre, reach[:, None])
+        out[..., lids, :] = lid + share[..., None] * (outside - lid)
     return out
 
 

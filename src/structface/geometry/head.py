@@ -161,7 +161,14 @@ def _skin_grid(res: Resolution):
     poles = np.array([[0.0, -1.0, 0.0], [0.0, 1.0, 0.0]])
     skin = shape.sample_skin(directions, rows, res.columns)
     vertices = np.concatenate([skin, shape.CENTRE + shape.raycast(poles)[:, None] * poles])
-    tris = grid_triangles(rows, res.columns, wrap=True)
+    # columns run from the back (-pi) round to the front midline (column columns / 2) and on;
+    # one diagonal everywhere made the halves' triangles differ, so that region borders and
+    # furrow strips ran smooth on the right (x < 0) and zig-zagged on the left. The right's
+    # diagonals run along its nasolabial furrow (down and out); the left's now mirror them.
+    # Not on the coarse heads whose mouth is a cut lens: mirrored, head-1200's lens took the
+    # triangles of a small V and head-400's lower lip kept no vertex between its corners.
+    mirror = res.columns // 2 if res.slit else None
+    tris = grid_triangles(rows, res.columns, wrap=True, mirror_from=mirror)
     bottom, top = rows * res.columns, rows * res.columns + 1
     ring = np.arange(res.columns)
     fan_bottom = np.stack([np.full(res.columns, bottom), (ring + 1) % res.columns, ring], -1)
@@ -335,9 +342,13 @@ def _turn_inward(builder_vertices, edges, offsets_fn, rings: int):
             count += 1
         for a, b in edges:
             pa, pb, ca, cb = previous[a], previous[b], current[a], current[b]
-            # the hole's edge a->b runs with the kept surface on its left; the new strip goes inward
-            tris.append([pa, cb, pb])
-            tris.append([pa, ca, cb])
+            # the hole's edge a->b runs with the kept surface on its left; the new strip goes
+            # inward. Mirroring reverses the edges' direction, so the strip's quads are split
+            # along the other diagonal where x < 0: each half is the other's mirror image
+            if builder_vertices[a, 0] + builder_vertices[b, 0] < 0.0:
+                tris += [[pa, ca, pb], [ca, cb, pb]]
+            else:
+                tris += [[pa, cb, pb], [pa, ca, cb]]
         previous = current
     return np.concatenate(verts), np.array(tris, dtype=np.int64).reshape(-1, 3), previous
 

@@ -9,6 +9,11 @@ from numba import njit, prange
 
 from structface.solve.kernels import motion_offset
 
+# a lid point that has moved is kept outside the eyeball in proportion to how far it moved,
+# fully from this far (mm): all or nothing at 0.05 mm, neighbours on a lid's inner ring that
+# barely moved were pushed 2 mm out or not at all, by the noise of their skin weights
+LID_SLIDE_ONSET = 0.05
+
 
 @njit(cache=True, nogil=True)
 def deform_frames(rest, soft, displacement, figures, figure_moves, eyes, head, out):
@@ -21,7 +26,7 @@ def deform_frames(rest, soft, displacement, figures, figure_moves, eyes, head, o
     takes, per axis, the share ``up`` (m, 3) of its figure's motion from rest where that
     motion is positive, ``down`` where it is negative. ``eyes`` (start, vertices, centres,
     reach): lid points that moved and came nearer an eyeball's centre than their ``reach``
-    go out to it. ``head`` (class per point, matrices (F, K, 3, 3), offsets (F, K, 3), moving (F,)):
+    go out toward it (``LID_SLIDE_ONSET``). ``head`` (class per point, matrices (F, K, 3, 3), offsets (F, K, 3), moving (F,)):
     the head's pose, a share of it per point class."""
     indptr, indices, weights = soft
     fig_start, fig_vertices, fig_up, fig_down = figures
@@ -59,13 +64,14 @@ def deform_frames(rest, soft, displacement, figures, figure_moves, eyes, head, o
             for j in range(0, 3 * frames, 3):
                 far = max(abs(out[v, j] - rest[v, 0]), abs(out[v, j + 1] - rest[v, 1]),
                           abs(out[v, j + 2] - rest[v, 2]))
-                if far <= 0.05:
+                if far <= 0.0:
                     continue
                 dx, dy, dz = (out[v, j] - centres[k, 0], out[v, j + 1] - centres[k, 1],
                               out[v, j + 2] - centres[k, 2])
                 dist = np.sqrt(dx * dx + dy * dy + dz * dz)
                 if dist < reach[e]:
-                    scale = reach[e] / max(dist, 1e-9)
+                    share = min(far / LID_SLIDE_ONSET, 1.0)
+                    scale = 1.0 + share * (reach[e] / max(dist, 1e-9) - 1.0)
                     out[v, j] = centres[k, 0] + dx * scale
                     out[v, j + 1] = centres[k, 1] + dy * scale
                     out[v, j + 2] = centres[k, 2] + dz * scale

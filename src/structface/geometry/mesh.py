@@ -97,16 +97,25 @@ class MeshBuilder:
                     np.concatenate(self.part), tuple(self.part_names), landmarks)
 
 
-def grid_triangles(rows: int, cols: int, *, wrap: bool = False, offset: int = 0) -> np.ndarray:
+def grid_triangles(rows: int, cols: int, *, wrap: bool = False, offset: int = 0,
+                   mirror_from: int | None = None) -> np.ndarray:
     """Two triangles per cell of a rows x cols vertex grid (row-major), counter-clockwise when
-    rows go up and columns go right as seen from outside."""
+    rows go up and columns go right as seen from outside. Cells are split along the diagonal
+    from their first corner to the opposite one, except those from column ``mirror_from`` on
+    (but a wrapping grid's last, which closes the ring), split along the other: the mirror
+    image of the cells before that column (a face's midline), so that a grid whose columns are
+    symmetric about it is triangulated symmetrically too."""
     r, c = np.meshgrid(np.arange(rows - 1), np.arange(cols if wrap else cols - 1), indexing="ij")
     a = r * cols + c
     b = r * cols + (c + 1) % cols
     d = (r + 1) * cols + c
     e = (r + 1) * cols + (c + 1) % cols
-    tris = np.concatenate([np.stack([a, b, e], -1).reshape(-1, 3),
-                           np.stack([a, e, d], -1).reshape(-1, 3)])
+    mirrored = np.zeros(c.shape, dtype=bool) if mirror_from is None else \
+        (c >= mirror_from) & (c < cols - 1)
+    mirrored = mirrored[..., None]
+    first = np.where(mirrored, np.stack([a, b, d], -1), np.stack([a, b, e], -1))
+    second = np.where(mirrored, np.stack([b, e, d], -1), np.stack([a, e, d], -1))
+    tris = np.concatenate([first.reshape(-1, 3), second.reshape(-1, 3)])
     return tris + offset
 
 
