@@ -103,16 +103,25 @@ def test_regions_cover_each_resolution(model):
             assert region in covered, (name, region)
 
 
-def test_skin_never_blends_across_a_furrow(model):
-    face, _ = get_face("head-5000", model)
-    names = model.regions.names
-    soft = face.binding.soft.tocsr()
-    cheek = [names.index(n) for n in ("left-infraorbital", "left-malar")]
-    lip = [names.index(n) for n in ("left-upper-lip-lateral", "left-upper-lip-medial")]
-    for r in cheek:
-        rows = np.flatnonzero(face.binding.labels == r)
-        assert rows.size
-        assert soft[rows][:, lip].sum() == 0.0
+@pytest.mark.parametrize("name", ["head-5000", "head-30000"])
+def test_regions_never_grow_across_a_furrow(model, name):
+    """No lip region reaches the cheek's side of the nasolabial furrow, nor a cheek region
+    the lip's: an edge that crosses a furrow's path is no path for a region's growth (nor for
+    the skin weights' blur). On head-5000 the 3-mm strip alone let the lip corner's edges
+    step over it (5-mm columns) onto the cheek."""
+    face, _ = get_face(name, model)
+    names, v, labels = model.regions.names, face.mesh.vertices, face.binding.labels
+    path = np.array([face.landmark_positions[f"left-{n}"] for n in
+                     ("alare", "nasolabial-top", "nasolabial-mid", "nasolabial-end")])
+    along = (v[:, 1] > path[-1, 1]) & (v[:, 1] < path[0, 1]) & (v[:, 2] > 0)
+    furrow_x = np.interp(v[:, 1], path[::-1, 1], path[::-1, 0])
+    cheek_side = along & (v[:, 0] > furrow_x + 1.5)
+    lip_side = along & (v[:, 0] < furrow_x - 1.5) & (v[:, 0] > 0)
+    of = lambda *regions: np.isin(labels, [names.index(f"left-{r}") for r in regions])
+    assert cheek_side.sum() > 20 and lip_side.sum() > 20
+    assert not np.any(cheek_side & of("upper-lip-lateral", "upper-lip-medial", "lip-corner",
+                                      "upper-lip-red-lateral"))
+    assert not np.any(lip_side & of("infraorbital", "malar", "buccal", "lateral-cheek"))
 
 
 def test_weights_are_a_partition_of_unity(model):

@@ -67,6 +67,34 @@ def _segment_distance(points: np.ndarray, path: np.ndarray) -> np.ndarray:
     return best
 
 
+def furrow_crossings(vertices: np.ndarray, edges: np.ndarray, regions: RegionDB,
+                     landmark_positions) -> np.ndarray:
+    """(E,): the edges that cross a furrow's path, seen from the front (the furrows lie on
+    the face). A furrow's strip alone is no barrier where the mesh's edges are longer than
+    the strip is wide: on head-5000 (5-mm columns, a 3-mm nasolabial strip) the lip corner
+    grew past the furrow onto the cheek, and the cheek blended with the lip there."""
+    p, q = vertices[edges[:, 0]], vertices[edges[:, 1]]
+    length = np.linalg.norm(p - q, axis=1)
+    crossing = np.zeros(len(edges), dtype=bool)
+    for region in regions.regions.values():
+        if region.furrow is None or not region.path:
+            continue
+        path = np.array([landmark_positions[n] for n in region.path])
+        near = _segment_distance((p + q) / 2, path) < length + region.furrow.width
+        for a, b in zip(path[:-1], path[1:]):
+            crossing[near] |= _cross_in_front(p[near, :2], q[near, :2], a[:2], b[:2])
+    return crossing
+
+
+def _cross_in_front(p: np.ndarray, q: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Whether each segment p-q properly crosses the segment a-b, in the plane."""
+    def side(o, d, x):
+        return d[..., 0] * (x[..., 1] - o[..., 1]) - d[..., 1] * (x[..., 0] - o[..., 0])
+    ab = b - a
+    pq = q - p
+    return (side(a, ab, p) * side(a, ab, q) < 0) & (side(p, pq, a) * side(p, pq, b) < 0)
+
+
 def furrow_grooves(mesh: Mesh, regions: RegionDB, landmark_positions, labels):
     """Per vertex: the nearest furrow path within its width (skin only) and a smooth profile."""
     names = regions.names
@@ -86,7 +114,9 @@ def furrow_grooves(mesh: Mesh, regions: RegionDB, landmark_positions, labels):
     return region, profile
 
 
-def region_labels(mesh: Mesh, regions: RegionDB, landmark_positions, homes) -> np.ndarray:
+def region_labels(mesh: Mesh, regions: RegionDB, landmark_positions, homes,
+                  edges: np.ndarray | None = None, crossing: np.ndarray | None = None
+                  ) -> np.ndarray:
     names = regions.names
     index = {n: i for i, n in enumerate(names)}
     labels = np.full(mesh.points, -1, dtype=np.int64)
@@ -129,8 +159,11 @@ def region_labels(mesh: Mesh, regions: RegionDB, landmark_positions, homes) -> n
         for vertex in dict.fromkeys(own):
             seeds.append(int(vertex))
             seed_regions.append(index[name])
-    edges = mesh_edges(mesh.triangles)
-    keep = free[edges[:, 0]] & free[edges[:, 1]]
+    if edges is None:
+        edges = mesh_edges(mesh.triangles)
+    if crossing is None:
+        crossing = furrow_crossings(v, edges, regions, landmark_positions)
+    keep = free[edges[:, 0]] & free[edges[:, 1]] & ~crossing
     e = edges[keep]
     length = np.linalg.norm(v[e[:, 0]] - v[e[:, 1]], axis=1) + 1e-9
     from scipy.sparse.csgraph import dijkstra    # only when a face is bound, not when it loads
@@ -152,7 +185,9 @@ def bind_mesh(mesh: Mesh, regions: RegionDB, landmark_positions, homes, *,
               smooth: bool = True) -> MeshBinding:
     names = regions.names
     n_regions = len(names)
-    labels = region_labels(mesh, regions, landmark_positions, homes)
+    edges = mesh_edges(mesh.triangles)
+    crossing = furrow_crossings(mesh.vertices, edges, regions, landmark_positions)
+    labels = region_labels(mesh, regions, landmark_positions, homes, edges, crossing)
     v = mesh.vertices
     centroids = np.full((n_regions, 3), np.nan)
     for r in range(n_regions):
@@ -187,7 +222,8 @@ def bind_mesh(mesh: Mesh, regions: RegionDB, landmark_positions, homes, *,
                         shape=(mesh.points, n_regions))
     crease = own
     if smooth:
-        weights, crease = _smooth((weights, own), mesh, labels, regions, rigid_region)
+        weights, crease = _smooth((weights, own), mesh, labels, regions, rigid_region,
+                                  crossing)
     rigid = []
     weights = weights.tocsc()
     for r in np.flatnonzero(rigid_region):
@@ -220,21 +256,23 @@ def _partner_shares(distances: np.ndarray, nearest: np.ndarray) -> np.ndarray:
     return fade / fade.sum(axis=1, keepdims=True)
 
 
-def _smooth(matrices: tuple, mesh: Mesh, labels, regions: RegionDB, rigid_region) -> tuple:
+def _smooth(matrices: tuple, mesh: Mesh, labels, regions: RegionDB, rigid_region,
+            crossing: np.ndarray) -> tuple:
     """Each of ``matrices`` (n x R weights) with every vertex's row averaged with its
-    neighbours' on the mesh, a few times, never across a furrow (an ordinary vertex listens
-    only to ordinary vertices), and normalised per row. Any two regions that share a mesh edge
-    are one continuous skin there, whether or not the region graph connects them (it says
-    where motion goes): limited to skin neighbours, the blur left a cliff wherever regions
-    that move apart touch (the medial brow and the nose root at 4E, the lip corner and the
-    cheek at 13E, the chin and the jaw's skin at 27E); the mesh parts the lips and lids, which
-    must not blend, with twin vertices."""
+    neighbours' on the mesh, a few times, never across a furrow, and normalised per row.
+    Any two regions that share a mesh edge are one continuous skin there, whether or not the
+    region graph connects them (it says where motion goes): limited to skin neighbours, the
+    blur left a cliff wherever regions that move apart touch (the medial brow and the nose
+    root at 4E, the lip corner and the cheek at 13E, the chin and the jaw's skin at 27E); the
+    mesh parts the lips and lids, which must not blend, with twin vertices. An ordinary
+    vertex never listens to a furrow's strip, nor along an edge that crosses a furrow's path
+    (``crossing``, one flag per edge of ``mesh_edges``)."""
     names = regions.names
     furrow = np.array([regions.regions[n].is_furrow for n in names])
     edges = mesh_edges(mesh.triangles)
     a, b = edges[:, 0], edges[:, 1]
     la, lb = labels[a], labels[b]
-    ok = ~rigid_region[la] & ~rigid_region[lb]
+    ok = ~rigid_region[la] & ~rigid_region[lb] & (~crossing | furrow[la] | furrow[lb])
     a_listens = ok & (~furrow[lb] | furrow[la])
     b_listens = ok & (~furrow[la] | furrow[lb])
     src = np.concatenate([a[a_listens], b[b_listens]])
@@ -246,20 +284,27 @@ def _smooth(matrices: tuple, mesh: Mesh, labels, regions: RegionDB, rigid_region
     averaging = sp.diags(1.0 / degree) @ adjacency
     spacing = _local_spacing(mesh.vertices, src, dst)
     reach = np.array([regions.regions[n].smoothing for n in names])[labels]
-    steps = int(np.clip(round(np.max(reach / spacing, initial=0.0) ** 2), 0, 60))
+    # one averaging step is the least blur a mesh can show: a vertex takes it while its edges
+    # are within FIRST_STEP_REACH times its smoothing distance, or regions meet in a cliff
+    # one edge wide (head-5000's 5.3-mm edges across the brows, at 4E a 2.5-mm ledge)
+    first = spacing <= FIRST_STEP_REACH * reach
+    steps = int(np.clip(round(np.max(reach / spacing, initial=0.0) ** 2), int(first.any()), 60))
     identity = sp.identity(n, format="csr")
     widths = [m.shape[1] for m in matrices]
     weights = sp.hstack(matrices, format="csr")     # one pass of the same blur for them all
     for step in range(1, steps + 1):
         # a vertex keeps blending while the blur radius (~ its edges' length * sqrt(step)) is
         # within its region's smoothing distance
-        listening = (spacing * np.sqrt(step) <= reach).astype(float)
+        listening = ((spacing * np.sqrt(step) <= reach) | (first & (step == 1))).astype(float)
         mix = sp.diags(listening) @ averaging + sp.diags(1.0 - listening) @ identity
         weights = (mix @ weights).tocsr()
         weights.data[weights.data < 1e-4] = 0.0
         weights.eliminate_zeros()
     ends = np.cumsum(widths)
     return tuple(_normalised(weights[:, end - width:end]) for width, end in zip(widths, ends))
+
+
+FIRST_STEP_REACH = 1.5
 
 
 def _local_spacing(vertices: np.ndarray, src: np.ndarray, dst: np.ndarray) -> np.ndarray:
