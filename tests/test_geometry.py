@@ -324,11 +324,10 @@ def test_the_lowered_brows_stretch_the_skin_between_them_without_cliffs(model, n
 @pytest.mark.parametrize("name", ["head-5000", "head-30000"])
 def test_symmetric_expressions_deform_the_default_heads_symmetrically(model, name):
     """The skin grid is triangulated as its own mirror image, so a bilateral expression moves
-    each skin vertex as its mirror twin moves, mirrored (within 0.6 mm for 99 in 100: region
-    borders where two seeds are equally far still fall to one side or the other). With one
-    diagonal in every cell, region borders and furrow strips running one way were smooth on
-    the right and zig-zagged on the left: at 6+12E one vertex in a hundred moved 1.9 mm
-    (head-5000) and 2.5 mm (head-30000) unlike its twin, and the smile was lopsided."""
+    each skin vertex as its mirror twin moves, mirrored (within 0.01 mm). With one diagonal in
+    every cell, region borders and furrow strips running one way were smooth on the right and
+    zig-zagged on the left: at 6+12E one vertex in a hundred moved 1.9 mm (head-5000) and
+    2.5 mm (head-30000) unlike its twin, and the smile was lopsided."""
     from scipy.spatial import cKDTree
     face, _ = get_face(name, model)
     v = face.mesh.vertices
@@ -343,7 +342,7 @@ def test_symmetric_expressions_deform_the_default_heads_symmetrically(model, nam
     for expression in ("6+12E", "4E"):
         moved = api.pose(expression, model=model, face=face).deformed.vertices - v
         asymmetry = np.linalg.norm(moved[paired] - moved[twin[paired]] * [-1.0, 1.0, 1.0], axis=1)
-        assert np.percentile(asymmetry, 99) < 0.6, expression
+        assert asymmetry.max() < 0.01, expression
 
 
 def _slit_twins(mesh) -> list:
