@@ -71,6 +71,25 @@ def test_the_mouth_interior_shows_when_it_opens(model, face5000):
     assert np.abs(a - b).mean() > 30
 
 
+
+@pytest.mark.parametrize("view", ["front", "three-quarter"])
+def test_the_lips_sucked_in_do_not_show_the_teeth_through_the_skin(model, face30000, view):
+    """At 28E (lips sucked in, mouth closed) no pixel sees the teeth. The lower gum stood
+    upright 3.5 mm behind the lower lip's border, and the lip drawn back 6 mm let two patches
+    of it show through the skin below the lip."""
+    from structface.render.base import Scene, get_renderer
+    mesh = face30000.mesh
+    teeth = mesh.part_mask("upper-teeth") | mesh.part_mask("lower-teeth")
+    colours = np.where(teeth[:, None], [[0.0, 1.0, 0.0]], [[1.0, 1.0, 1.0]])
+    lipsuck = api.pose("28E", model=model, face=face30000).deformed
+    n = mesh.points
+    scene = Scene(lipsuck.vertices, mesh.triangles, colours, mesh.material, np.zeros(n),
+                  np.zeros(n), np.zeros(n), mesh.cull_mask())
+    image = get_renderer("raster").render(scene, RenderSettings(width=512, height=512,
+                                                                 view=view)).astype(int)
+    green = (image[..., 1] - np.maximum(image[..., 0], image[..., 2])) > 40
+    assert not green.any()
+
 def _detectors():
     cv2 = pytest.importorskip("cv2")
     root = Path(cv2.data.haarcascades)

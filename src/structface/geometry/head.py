@@ -461,14 +461,16 @@ def _caruncle(builder: MeshBuilder, side: int, res: Resolution) -> np.ndarray:
     return builder.add(name, verts, tris, np.tile(CARUNCLE, (len(verts), 1)), MATERIAL_TEETH)
 
 
-def _arch(y_top, y_bottom, half_width, depth, front_z, n, thickness=6.0):
-    """A band of teeth along an elliptic arch: outer face, edge and inner face."""
+def _arch(y_top, y_bottom, half_width, depth, front_z, n, thickness=6.0, recline=0.0):
+    """A band of teeth along an elliptic arch: outer face, edge and inner face; the outer face's
+    bottom edge set ``recline`` mm back (inward)."""
     t = np.linspace(-1.25, 1.25, n)
     outer = np.column_stack([half_width * np.sin(t), front_z - depth * (1 - np.cos(t))])
     normal = np.column_stack([np.sin(t) * depth, np.cos(t) * half_width])
     normal /= np.linalg.norm(normal, axis=1, keepdims=True)
     inner = outer - thickness * normal
-    rings = [(outer, y_top), (outer, y_bottom), (inner, y_bottom), (inner, y_top)]
+    rings = [(outer, y_top), (outer - recline * normal, y_bottom), (inner, y_bottom),
+             (inner, y_top)]
     verts = np.concatenate([np.column_stack([xz[:, 0], np.full(n, y), xz[:, 1]]) for xz, y in rings])
     tris = grid_triangles(4, n)
     return verts, tris, t
@@ -477,7 +479,10 @@ def _arch(y_top, y_bottom, half_width, depth, front_z, n, thickness=6.0):
 def _teeth(builder: MeshBuilder, res: Resolution):
     n = max(res.teeth, 4)
     up, up_tris, t = _arch(-55.5, -65.6, 23.0, 20.0, 6.5, n)
-    lo, lo_tris, _ = _arch(-66.2, -76.5, 21.0, 18.5, 4.5, n)
+    # the lower gum slopes back under the lip, as the alveolar bone does: upright, it stood
+    # 3.5 mm behind the lower lip's border and showed through the skin when AU28 sucked the
+    # lip in
+    lo, lo_tris, _ = _arch(-66.2, -76.5, 21.0, 18.5, 4.5, n, recline=4.0)
     lo_tris = lo_tris[:, ::-1]
 
     def colours(verts, gum_y, sign):
