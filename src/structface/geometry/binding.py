@@ -239,6 +239,9 @@ def bind_mesh(mesh: Mesh, regions: RegionDB, landmark_positions, homes, *,
                        centroids, crease.tocsr())
 
 
+# a vertex whose edges are within this many times its smoothing distance takes one blur step
+# (``_smooth``), however many its distance allows
+FIRST_STEP_REACH = 1.5
 # a neighbouring region shares a vertex's blend while its centroid is nearer than this many
 # times the nearest one's
 PARTNER_REACH = 1.5
@@ -302,9 +305,6 @@ def _smooth(matrices: tuple, mesh: Mesh, labels, regions: RegionDB, rigid_region
         weights.eliminate_zeros()
     ends = np.cumsum(widths)
     return tuple(_normalised(weights[:, end - width:end]) for width, end in zip(widths, ends))
-
-
-FIRST_STEP_REACH = 1.5
 
 
 def _local_spacing(vertices: np.ndarray, src: np.ndarray, dst: np.ndarray) -> np.ndarray:

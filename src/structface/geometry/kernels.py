@@ -26,8 +26,8 @@ def deform_frames(rest, soft, displacement, figures, figure_moves, eyes, head, o
     takes, per axis, the share ``up`` (m, 3) of its figure's motion from rest where that
     motion is positive, ``down`` where it is negative. ``eyes`` (start, vertices, centres,
     reach): lid points that moved and came nearer an eyeball's centre than their ``reach``
-    go out toward it (``LID_SLIDE_ONSET``). ``head`` (class per point, matrices (F, K, 3, 3), offsets (F, K, 3), moving (F,)):
-    the head's pose, a share of it per point class."""
+    go out toward it (``LID_SLIDE_ONSET``). ``head`` (class per point, matrices (F, K, 3, 3),
+    offsets (F, K, 3), moving (F,)): the head's pose, a share of it per point class."""
     indptr, indices, weights = soft
     fig_start, fig_vertices, fig_up, fig_down = figures
     fig_matrix, fig_offset, fig_moving = figure_moves
