@@ -345,6 +345,40 @@ def test_symmetric_expressions_deform_the_default_heads_symmetrically(model, nam
         assert asymmetry.max() < 0.01, expression
 
 
+def test_parted_regions_never_blend_where_a_mesh_joins_them(model):
+    """A scan with closed eyes joins the lids with edges; `upper-lid // lower-lid` keeps the
+    weights' blur from crossing there (without it the upper lids of a 40,962-point sphere head
+    took up to a third of the lower lids' motion). On a small strip of two regions joined by
+    edges, the blur mixes them unless they are parted."""
+    import dataclasses
+
+    import scipy.sparse as sp
+
+    from structface.geometry.binding import _smooth, mesh_edges
+    from structface.geometry.mesh import Mesh
+    names = model.regions.names
+    upper, lower = names.index("left-upper-lid"), names.index("left-lower-lid")
+    columns = 8
+    grid = np.array([[x, y, 0.0] for y in range(4) for x in range(columns)], dtype=float)
+    triangles = np.array([t for y in range(3) for x in range(columns - 1) for t in (
+        (y * columns + x, y * columns + x + 1, (y + 1) * columns + x + 1),
+        (y * columns + x, (y + 1) * columns + x + 1, (y + 1) * columns + x))])
+    mesh = Mesh("strip", grid * 0.5, triangles, np.ones((len(grid), 3)),
+                np.zeros(len(grid), dtype=np.int64), np.zeros(len(grid), dtype=np.int64),
+                ("skin",), {})
+    labels = np.where(grid[:, 1] >= 2, upper, lower)
+    own = sp.csr_matrix((np.ones(len(grid)), (np.arange(len(grid)), labels)),
+                        shape=(len(grid), len(names)))
+    rigid = np.array([model.regions.regions[n].is_rigid for n in names])
+    crossing = np.zeros(len(mesh_edges(triangles)), dtype=bool)
+    unparted = dataclasses.replace(model.regions, connections=tuple(
+        c for c in model.regions.connections if c.kind != "part"))
+    (mixed,) = _smooth((own,), mesh, labels, unparted, rigid, crossing)
+    (kept,) = _smooth((own,), mesh, labels, model.regions, rigid, crossing)
+    assert mixed[labels == upper][:, lower].sum() > 0
+    assert kept[labels == upper][:, lower].sum() == 0.0
+
+
 def _slit_twins(mesh) -> list:
     """The pairs of twin vertices along the lips' meeting line (closed, at one position)."""
     from structface.geometry.head import mouth_line

@@ -157,3 +157,17 @@ def test_negative_maximal_motion_is_refused(data_copy):
     path = _broken(data_copy, "max_motion: {up: 9, down: 7, med: 4}", "max_motion: {up: -9}")
     with pytest.raises(StructfaceError, match="at least 0"):
         load_model(regions=path)
+
+
+def test_a_parting_passes_no_motion_and_takes_no_factor(model, data_copy):
+    """`A // B`: the lids part; no motion passes between them, either way, and the solver and
+    the region graph's neighbours ignore it."""
+    from structface.geometry.skin import skin_neighbours
+    parted = {(c.source, c.target) for c in model.regions.connections if c.kind == "part"}
+    assert ("left-upper-lid", "left-lower-lid") in parted
+    assert ("right-upper-lid", "right-lower-lid") in parted
+    assert "left-lower-lid" not in skin_neighbours(model.regions)["left-upper-lid"]
+    path = _broken(data_copy, "upper-lid          // lower-lid", "upper-lid // lower-lid 0.5")
+    with pytest.raises(StructfaceError, match="parting") as info:
+        load_model(regions=path)
+    assert info.value.line == _line_of(path, "upper-lid // lower-lid 0.5")

@@ -409,7 +409,10 @@ hierarchy:
 # mm of motion toward each direction adds (negative flattens). From a rigid figure, `carry` connections
 # make the region ride along with the bone (FACTOR of the bone's motion at the region's home).
 # `A ~~ B` passes no motion: it only lets the skin of A stretch across to B on a mesh (the lids
-# slide over the eyeball under the fold above them).
+# slide over the eyeball under the fold above them). `A // B` passes no motion either, and the
+# skin parts there: it never blends across, even where a mesh joins A and B (skin stretching
+# otherwise blends across every border where two regions' skin meets, connected or not; the
+# default heads part the lips and lids themselves, but a scan with closed eyes or mouth does not).
 connections: |
   # forehead and scalp
   forehead-central   -- forehead-medial       0.4
@@ -459,6 +462,7 @@ connections: |
   upper-lid          ~~ eye-cover-fold-medial
   upper-lid          ~~ eye-cover-fold-lateral
   lower-lid          ~~ infraorbital
+  upper-lid          // lower-lid
   eyeball            -> upper-lid              carry up:0.7,down:1.0,med:0.2,lat:0.2,fwd:0.3,back:0.3
   eyeball            -> lower-lid              carry up:0.2,down:0.3,med:0.2,lat:0.2,fwd:0.1,back:0.1
   # cheeks
@@ -502,6 +506,14 @@ connections: |
   lower-lip-red-lateral -- lower-lip-red-medial 0.5
   lower-lip-red-medial  -- lower-lip-red-central 0.5
   lower-lip-red-central -- lower-lip-skin-central 0.5
+  # the lips part where they meet
+  upper-lip-red-central // lower-lip-red-central
+  upper-lip-red-central // lower-lip-red-medial
+  upper-lip-red-medial  // lower-lip-red-central
+  upper-lip-red-medial  // lower-lip-red-medial
+  upper-lip-red-medial  // lower-lip-red-lateral
+  upper-lip-red-lateral // lower-lip-red-medial
+  upper-lip-red-lateral // lower-lip-red-lateral
   lower-lip-red-lateral -- lower-lip-skin-lateral 0.5
   lower-lip-red-medial  -- lower-lip-skin-lateral 0.4
   lower-lip-skin-central -- lower-lip-skin-lateral 0.5

@@ -267,15 +267,17 @@ def _smooth(matrices: tuple, mesh: Mesh, labels, regions: RegionDB, rigid_region
     region graph connects them (it says where motion goes): limited to skin neighbours, the
     blur left a cliff wherever regions that move apart touch (the medial brow and the nose
     root at 4E, the lip corner and the cheek at 13E, the chin and the jaw's skin at 27E); the
-    mesh parts the lips and lids, which must not blend, with twin vertices. An ordinary
-    vertex never listens to a furrow's strip, nor along an edge that crosses a furrow's path
-    (``crossing``, one flag per edge of ``mesh_edges``)."""
+    default heads part the lips and lids with twin vertices, and the region file's `//`
+    connections part them where a mesh joins them (``_parted``). An ordinary vertex never
+    listens to a furrow's strip, nor along an edge that crosses a furrow's path (``crossing``,
+    one flag per edge of ``mesh_edges``)."""
     names = regions.names
     furrow = np.array([regions.regions[n].is_furrow for n in names])
     edges = mesh_edges(mesh.triangles)
     a, b = edges[:, 0], edges[:, 1]
     la, lb = labels[a], labels[b]
-    ok = ~rigid_region[la] & ~rigid_region[lb] & (~crossing | furrow[la] | furrow[lb])
+    ok = ~rigid_region[la] & ~rigid_region[lb] & (~crossing | furrow[la] | furrow[lb]) & \
+        ~_parted(regions)[la, lb]
     a_listens = ok & (~furrow[lb] | furrow[la])
     b_listens = ok & (~furrow[la] | furrow[lb])
     src = np.concatenate([a[a_listens], b[b_listens]])
@@ -305,6 +307,17 @@ def _smooth(matrices: tuple, mesh: Mesh, labels, regions: RegionDB, rigid_region
         weights.eliminate_zeros()
     ends = np.cumsum(widths)
     return tuple(_normalised(weights[:, end - width:end]) for width, end in zip(widths, ends))
+
+
+def _parted(regions: RegionDB) -> np.ndarray:
+    """(R, R): the pairs of regions whose skin parts (`//` connections, both ways)."""
+    index = {n: i for i, n in enumerate(regions.names)}
+    parted = np.zeros((len(index), len(index)), dtype=bool)
+    for conn in regions.connections:
+        if conn.kind == "part":
+            parted[index[conn.source], index[conn.target]] = True
+            parted[index[conn.target], index[conn.source]] = True
+    return parted
 
 
 def _local_spacing(vertices: np.ndarray, src: np.ndarray, dst: np.ndarray) -> np.ndarray:

@@ -84,7 +84,7 @@ class Connection:
 
     source: str
     target: str
-    kind: str                                     # "skin", "carry", "furrow" or "blend"
+    kind: str                                     # "skin", "carry", "furrow", "blend", "part"
     factors: Mapping[str, float]                  # per direction (all six for a plain number)
     deepen: Mapping[str, float]                   # furrow only: mm of depth per mm toward a direction
     side: int                                     # frame for med/lat in factors and deepen
@@ -465,7 +465,8 @@ def _landmark_list(text, key, full, side, landmarks, source, line) -> list[str]:
     return names
 
 
-_CONNECTION = re.compile(r"^(?P<a>\S+)\s+(?P<arrow>--|->|~~)\s+(?P<b>\S+)(?P<rest>(\s+\S+)*)\s*$")
+_CONNECTION = re.compile(r"^(?P<a>\S+)\s+(?P<arrow>--|->|~~|//)\s+(?P<b>\S+)"
+                         r"(?P<rest>(\s+\S+)*)\s*$")
 ALL_SIX = ("up", "down", "med", "lat", "fwd", "back")
 
 
@@ -494,6 +495,11 @@ def _to_float(text: str, source: str, line: int):
         raise StructfaceError("expected a number", source=source, line=line, value=text) from None
 
 
+# connections that pass no motion: the skin stretches across (`~~`), or parts and never blends
+# (`//`: the lips and the lids, where a scan with closed mouth or eyes joins them)
+_SKIN_ONLY = {"~~": "skin only", "//": "parting"}
+
+
 def _parse_connections(text, first_line: int, regions: dict[str, Region], source: str):
     if not isinstance(text, str):
         raise StructfaceError("`connections` must be a block of lines (connections: |)",
@@ -507,21 +513,24 @@ def _parse_connections(text, first_line: int, regions: dict[str, Region], source
             continue
         match = _CONNECTION.match(body)
         if not match:
-            raise StructfaceError("expected `REGION -- REGION FACTOR`, `REGION -> REGION FACTOR` "
-                                  "or `REGION ~~ REGION`", source=source, line=line, value=body)
-        if match["arrow"] == "~~":
+            raise StructfaceError("expected `REGION -- REGION FACTOR`, `REGION -> REGION FACTOR`, "
+                                  "`REGION ~~ REGION` or `REGION // REGION`", source=source,
+                                  line=line, value=body)
+        arrow = match["arrow"]
+        if arrow in _SKIN_ONLY:
             if match["rest"].strip():
-                raise StructfaceError("a `~~` (skin only) connection takes no factor",
-                                      source=source, line=line, value=match["rest"].strip())
+                raise StructfaceError(f"a `{arrow}` ({_SKIN_ONLY[arrow]}) connection takes no "
+                                      "factor", source=source, line=line,
+                                      value=match["rest"].strip())
             for side, src, dst in _instances(match["a"].lower(), match["b"].lower(), regions,
                                              source, line):
                 key = (src, dst)
                 if key in seen:
-                    raise StructfaceError(f"connection {src} ~~ {dst} is already given on line "
-                                          f"{seen[key]}", source=source, line=line)
+                    raise StructfaceError(f"connection {src} {arrow} {dst} is already given on "
+                                          f"line {seen[key]}", source=source, line=line)
                 seen[key] = line
-                out.append(Connection(src, dst, "blend", MappingProxyType({}),
-                                      MappingProxyType({}), side, line))
+                out.append(Connection(src, dst, "blend" if arrow == "~~" else "part",
+                                      MappingProxyType({}), MappingProxyType({}), side, line))
             continue
         factors, deepen, carry = None, None, False
         for token in match["rest"].split():

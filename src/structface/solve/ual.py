@@ -216,7 +216,7 @@ class _Graph:
                 self.pivots[i] = np.asarray(pivots[name], dtype=float)
         self.out = {i: [] for i in range(n)}
         for conn in regions.connections:
-            if conn.kind == "blend":
+            if conn.kind in ("blend", "part"):
                 continue                 # skin stretching only: no motion passes
             s, t = self.index[conn.source], self.index[conn.target]
             if conn.kind == "furrow":

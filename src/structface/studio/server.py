@@ -114,7 +114,8 @@ def create_app(*, output: Path | None = None):
             "regions": [{"name": n, "type": r.type, "side": r.side,
                          "max_motion": dict(r.max_motion), "furrow": r.is_furrow,
                          "rigid": r.is_rigid,
-                         "connections": sorted({c.target for c in regions.outgoing(n)})}
+                         "connections": sorted({c.target for c in regions.outgoing(n)
+                                                if c.kind != "part"})}
                         for n, r in regions.regions.items()],
             "tree": tree,
         }
