@@ -67,6 +67,14 @@ def _segment_distance(points: np.ndarray, path: np.ndarray) -> np.ndarray:
     return best
 
 
+def _furrow_paths(regions: RegionDB, landmark_positions):
+    """(name, furrow properties, path (k, 3)) of each furrow with a landmark path, in the
+    database's order."""
+    for name, region in regions.regions.items():
+        if region.furrow is not None and region.path:
+            yield name, region.furrow, np.array([landmark_positions[n] for n in region.path])
+
+
 def furrow_crossings(vertices: np.ndarray, edges: np.ndarray, regions: RegionDB,
                      landmark_positions) -> np.ndarray:
     """(E,): the edges that cross a furrow's path, seen from the front (the furrows lie on
@@ -76,11 +84,8 @@ def furrow_crossings(vertices: np.ndarray, edges: np.ndarray, regions: RegionDB,
     p, q = vertices[edges[:, 0]], vertices[edges[:, 1]]
     length = np.linalg.norm(p - q, axis=1)
     crossing = np.zeros(len(edges), dtype=bool)
-    for region in regions.regions.values():
-        if region.furrow is None or not region.path:
-            continue
-        path = np.array([landmark_positions[n] for n in region.path])
-        near = _segment_distance((p + q) / 2, path) < length + region.furrow.width
+    for _, furrow, path in _furrow_paths(regions, landmark_positions):
+        near = _segment_distance((p + q) / 2, path) < length + furrow.width
         for a, b in zip(path[:-1], path[1:]):
             crossing[near] |= _cross_in_front(p[near, :2], q[near, :2], a[:2], b[:2])
     return crossing
@@ -101,11 +106,8 @@ def furrow_grooves(mesh: Mesh, regions: RegionDB, landmark_positions, labels):
     region = np.full(mesh.points, -1, dtype=np.int64)
     profile = np.zeros(mesh.points)
     skin = mesh.part_mask("skin") if "skin" in mesh.part_names else np.ones(mesh.points, bool)
-    for i, name in enumerate(names):
-        spec = regions.regions[name].furrow
-        if spec is None or not regions.regions[name].path:
-            continue
-        path = np.array([landmark_positions[p] for p in regions.regions[name].path])
+    for name, spec, path in _furrow_paths(regions, landmark_positions):
+        i = names.index(name)
         dist = _segment_distance(mesh.vertices, path)
         value = np.clip(1.0 - (dist / spec.width) ** 2, 0.0, 1.0) * skin
         better = value > profile
@@ -132,12 +134,9 @@ def region_labels(mesh: Mesh, regions: RegionDB, landmark_positions, homes,
     skin = labels < 0
     # furrow strips
     furrow_distance = np.full(mesh.points, np.inf)
-    for name, region in regions.regions.items():
-        if region.furrow is None or not region.path:
-            continue
-        path = np.array([landmark_positions[p] for p in region.path])
+    for name, furrow, path in _furrow_paths(regions, landmark_positions):
         dist = _segment_distance(v, path)
-        strip = skin & (dist <= region.furrow.width / 2) & (dist < furrow_distance)
+        strip = skin & (dist <= furrow.width / 2) & (dist < furrow_distance)
         labels[strip] = index[name]
         furrow_distance = np.where(strip, dist, furrow_distance)
     # grow the other regions over the skin, from their homes, around the furrows
