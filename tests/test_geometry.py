@@ -370,11 +370,12 @@ def test_parted_regions_never_blend_where_a_mesh_joins_them(model):
     own = sp.csr_matrix((np.ones(len(grid)), (np.arange(len(grid)), labels)),
                         shape=(len(grid), len(names)))
     rigid = np.array([model.regions.regions[n].is_rigid for n in names])
-    crossing = np.zeros(len(mesh_edges(triangles)), dtype=bool)
+    edges = mesh_edges(triangles)
+    crossing = np.zeros(len(edges), dtype=bool)
     unparted = dataclasses.replace(model.regions, connections=tuple(
         c for c in model.regions.connections if c.kind != "part"))
-    (mixed,) = _smooth((own,), mesh, labels, unparted, rigid, crossing)
-    (kept,) = _smooth((own,), mesh, labels, model.regions, rigid, crossing)
+    (mixed,) = _smooth((own,), mesh, labels, unparted, rigid, edges, crossing)
+    (kept,) = _smooth((own,), mesh, labels, model.regions, rigid, edges, crossing)
     assert mixed[labels == upper][:, lower].sum() > 0
     assert kept[labels == upper][:, lower].sum() == 0.0
 

@@ -117,8 +117,9 @@ def furrow_grooves(mesh: Mesh, regions: RegionDB, landmark_positions, labels):
 
 
 def region_labels(mesh: Mesh, regions: RegionDB, landmark_positions, homes,
-                  edges: np.ndarray | None = None, crossing: np.ndarray | None = None
-                  ) -> np.ndarray:
+                  edges: np.ndarray, crossing: np.ndarray) -> np.ndarray:
+    """Each vertex's region: rigid parts by mesh part, furrow strips along their paths, and
+    the rest grown over ``edges`` (``mesh_edges``) but those ``crossing`` a furrow's path."""
     names = regions.names
     index = {n: i for i, n in enumerate(names)}
     labels = np.full(mesh.points, -1, dtype=np.int64)
@@ -158,10 +159,6 @@ def region_labels(mesh: Mesh, regions: RegionDB, landmark_positions, homes,
         for vertex in dict.fromkeys(own):
             seeds.append(int(vertex))
             seed_regions.append(index[name])
-    if edges is None:
-        edges = mesh_edges(mesh.triangles)
-    if crossing is None:
-        crossing = furrow_crossings(v, edges, regions, landmark_positions)
     keep = free[edges[:, 0]] & free[edges[:, 1]] & ~crossing
     e = edges[keep]
     length = np.linalg.norm(v[e[:, 0]] - v[e[:, 1]], axis=1) + 1e-9
@@ -222,7 +219,7 @@ def bind_mesh(mesh: Mesh, regions: RegionDB, landmark_positions, homes, *,
     crease = own
     if smooth:
         weights, crease = _smooth((weights, own), mesh, labels, regions, rigid_region,
-                                  crossing)
+                                  edges, crossing)
     rigid = []
     weights = weights.tocsc()
     for r in np.flatnonzero(rigid_region):
@@ -259,7 +256,7 @@ def _partner_shares(distances: np.ndarray, nearest: np.ndarray) -> np.ndarray:
 
 
 def _smooth(matrices: tuple, mesh: Mesh, labels, regions: RegionDB, rigid_region,
-            crossing: np.ndarray) -> tuple:
+            edges: np.ndarray, crossing: np.ndarray) -> tuple:
     """Each of ``matrices`` (n x R weights) with every vertex's row averaged with its
     neighbours' on the mesh, a few times, never across a furrow, and normalised per row.
     Any two regions that share a mesh edge are one continuous skin there, whether or not the
@@ -269,10 +266,9 @@ def _smooth(matrices: tuple, mesh: Mesh, labels, regions: RegionDB, rigid_region
     default heads part the lips and lids with twin vertices, and the region file's `//`
     connections part them where a mesh joins them (``_parted``). An ordinary vertex never
     listens to a furrow's strip, nor along an edge that crosses a furrow's path (``crossing``,
-    one flag per edge of ``mesh_edges``)."""
+    one flag per edge of ``edges``, the mesh's ``mesh_edges``)."""
     names = regions.names
     furrow = np.array([regions.regions[n].is_furrow for n in names])
-    edges = mesh_edges(mesh.triangles)
     a, b = edges[:, 0], edges[:, 1]
     la, lb = labels[a], labels[b]
     ok = ~rigid_region[la] & ~rigid_region[lb] & (~crossing | furrow[la] | furrow[lb]) & \
