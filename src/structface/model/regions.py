@@ -90,6 +90,11 @@ class Connection:
     side: int                                     # frame for med/lat in factors and deepen
     line: int
 
+    @property
+    def passes_motion(self) -> bool:
+        """Whether the solver passes motion along it (`~~` and `//` are for the skin only)."""
+        return self.kind not in ("blend", "part")
+
 
 @dataclass(frozen=True)
 class RegionDB:

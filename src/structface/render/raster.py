@@ -508,7 +508,7 @@ class RasterRenderer(Renderer):
         key = (settings.height, settings.width, tuple(settings.background))
         cached = getattr(self._local, "backdrop", None)
         if cached is None or cached[0] != key:
-            linear = np.clip(_linear(np.array(settings.background, dtype=float)), 0.0, 1.0)
+            linear = np.clip(_linear_background(key[2]), 0.0, 1.0)
             colour = SRGB[np.floor(linear * (len(SRGB) - 1) + 0.5).astype(int)]
             cached = (key, np.broadcast_to(colour, key[:2] + (3,)).copy())
             self._local.backdrop = cached

@@ -135,7 +135,7 @@ class BatchSolver:
     def _build_graph(self):
         self.out = defaultdict(list)
         for conn in self.db.connections:
-            if conn.kind in ("blend", "part"):
+            if not conn.passes_motion:
                 continue
             s, t = self.index[conn.source], self.index[conn.target]
             spec = conn.deepen if conn.kind == "furrow" else conn.factors

@@ -216,8 +216,8 @@ class _Graph:
                 self.pivots[i] = np.asarray(pivots[name], dtype=float)
         self.out = {i: [] for i in range(n)}
         for conn in regions.connections:
-            if conn.kind in ("blend", "part"):
-                continue                 # skin stretching only: no motion passes
+            if not conn.passes_motion:
+                continue
             s, t = self.index[conn.source], self.index[conn.target]
             if conn.kind == "furrow":
                 pos, neg = signed_factors(conn.deepen, conn.side, 0.0)
