@@ -51,13 +51,13 @@ bilateral:
   forehead-outer:      {at: [  46.0,   46.0,   -7.8], region: forehead-lateral}
   temple:              {at: [  66.0,   17.7,  -32.6], region: temple}
   nose-side:           {at: [  11.0,  -14.0,   10.0], region: nose-bridge-side}
-  alare:               {at: [  17.0,  -37.0,   10.0], region: nose-wing}
-  nostril-outer:       {at: [  13.0,  -42.0,   11.2], region: nose-wing}
-  nostril-inner:       {at: [   6.0,  -44.0,   10.5], region: nose-wing}
+  alare:               {at: [  17.0,  -40.0,   11.5], region: nose-wing}
+  nostril-outer:       {at: [  13.0,  -42.0,   14.2], region: nose-wing}
+  nostril-inner:       {at: [   6.0,  -44.0,    8.3], region: nose-wing}
   infraorbital:        {at: [  28.0,  -17.0,    5.9], region: infraorbital}
   cheekbone:           {at: [  44.0,  -20.0,    3.1], region: malar}
   zygion:              {at: [  63.9,  -10.4,  -27.5], region: lateral-cheek}
-  nasolabial-top:      {at: [  20.0,  -42.0,    7.7], region: nasolabial-furrow-upper}
+  nasolabial-top:      {at: [  20.0,  -42.0,    7.2], region: nasolabial-furrow-upper}
   nasolabial-mid:      {at: [  26.0,  -54.0,    6.1], region: nasolabial-furrow-middle}
   nasolabial-end:      {at: [  31.0,  -67.0,    0.5], region: nasolabial-furrow-lower}
   philtrum-side:       {at: [   8.0,  -52.0,   10.7], region: upper-lip-medial}
@@ -68,8 +68,8 @@ bilateral:
   inner-mouth-corner:  {at: [  22.0,  -66.6,    5.8], region: lip-corner}
   inner-upper-lip:     {at: [   9.0,  -66.1,   10.9], region: upper-lip-red-medial}
   inner-lower-lip:     {at: [   9.0,  -66.1,   10.9], region: lower-lip-red-medial}
-  inner-upper-lip-lateral: {at: [  18.0,  -66.4,    7.4], region: upper-lip-red-lateral}
-  inner-lower-lip-lateral: {at: [  18.0,  -66.4,    7.4], region: lower-lip-red-lateral}
+  inner-upper-lip-lateral: {at: [  18.0,  -66.4,    7.9], region: upper-lip-red-lateral}
+  inner-lower-lip-lateral: {at: [  18.0,  -66.4,    7.9], region: lower-lip-red-lateral}
   lower-lip-lateral:   {at: [  15.0,  -72.0,    9.4], region: lower-lip-red-lateral}
   lower-lip-medial:    {at: [   6.0,  -75.0,   10.4], region: lower-lip-red-medial}
   lower-lip-skin-outer: {at: [  14.0,  -82.0,    1.5], region: lower-lip-skin-lateral}
@@ -77,8 +77,8 @@ bilateral:
   below-corner:        {at: [  26.0,  -82.0,   -6.8], region: below-corner}
   masseter:            {at: [  57.2,  -54.9,  -38.1], region: masseter}
   gonion:              {at: [  59.0,  -79.0,  -51.6], region: masseter}
-  tragion:             {at: [  76.3,  -12.2,  -82.6], region: ear}
-  ear-top:             {at: [  77.6,   14.7,  -87.7], region: ear}
+  tragion:             {at: [  75.4,  -12.0,  -82.5], region: ear}
+  ear-top:             {at: [  78.6,   16.4,  -87.1], region: ear}
   ear-lobe:            {at: [  72.0,  -40.4,  -84.0], region: ear}
   eurion:              {at: [  73.2,   34.7,  -91.9], region: scalp}
   neck-side:           {at: [  41.6, -128.0,  -45.3], region: neck-side}
@@ -92,17 +92,17 @@ bilateral:
   contour-8:           {at: [  19.0, -106.0,   -0.5], region: chin-boss}
   # the scalp about as far behind the hairline as the forehead's sites are below it, so that
   # the forehead (which wrinkles) ends at the hairline and the scalp (which does not) begins
-  scalp-front-side:    {at: [  37.0,   81.0,  -30.0], region: scalp}
+  scalp-front-side:    {at: [  36.9,   80.8,  -30.1], region: scalp}
 
 midline:
   trichion:            {at: [   0.0,   72.0,   -3.7], region: forehead-central}
   forehead-mid:        {at: [   0.0,   48.0,    8.5], region: forehead-central}
   glabella:            {at: [   0.0,   19.0,   12.4], region: between-brow}
   nasion:              {at: [   0.0,   10.0,   12.3], region: nose-root}
-  nose-bridge-upper:   {at: [   0.0,   -4.0,   16.0], region: nose-bridge}
-  nose-bridge-lower:   {at: [   0.0,  -18.0,   23.2], region: nose-bridge}
-  nose-tip:            {at: [   0.0,  -34.0,   29.3], region: nose-tip}
-  subnasale:           {at: [   0.0,  -46.0,   15.3], region: nose-tip}
+  nose-bridge-upper:   {at: [   0.0,   -4.0,   16.3], region: nose-bridge}
+  nose-bridge-lower:   {at: [   0.0,  -18.0,   23.6], region: nose-bridge}
+  nose-tip:            {at: [   0.0,  -34.0,   29.9], region: nose-tip}
+  subnasale:           {at: [   0.0,  -46.0,   15.8], region: nose-tip}
   philtrum:            {at: [   0.0,  -51.0,   11.5], region: upper-lip-central}
   upper-lip-top:       {at: [   0.0,  -58.0,   13.3], region: upper-lip-red-central}
   inner-upper-lip-mid: {at: [   0.0,  -66.0,   11.8], region: upper-lip-red-central}

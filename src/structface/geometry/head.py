@@ -636,7 +636,7 @@ def _skin_colours(v: np.ndarray) -> np.ndarray:
     hair = np.clip(np.maximum(front, side), 0, 1)
     colour += (hair ** 0.8)[:, None] * (HAIR - colour)
     # nostrils: two dark openings under the nose
-    nostril = np.exp(-(((ax - 7.2) / 3.6) ** 2 + ((y + 43.5) / 2.0) ** 2 + ((z - 10.5) / 4.5) ** 2))
+    nostril = np.exp(-(((ax - 6.9) / 3.2) ** 2 + ((y + 44.5) / 2.0) ** 2 + ((z - 11.5) / 4.5) ** 2))
     colour += np.clip(1.6 * nostril, 0, 1)[:, None] * (NOSTRIL - colour)
     return colour
 
@@ -983,7 +983,8 @@ def _landmark_vertices(mesh: Mesh, n_skin: int, margins: dict, eyes: dict) -> di
             candidates = np.array(margins[LIP_LANDMARKS[base]])
             if base.endswith("-lateral"):       # inside the corners, which are the lip corner's
                 reach = np.abs(mesh.vertices[candidates, 0])
-                candidates = candidates[reach < reach.max() - 1e-6]
+                inside = candidates[reach < reach.max() - 1e-6]
+                candidates = inside if len(inside) else candidates   # head-400: corners only
         elif base in ("eye-inner-corner", "eye-outer-corner"):
             candidates = np.array(margins[f"{prefix}-upper-lid"] + margins[f"{prefix}-lower-lid"])
         elif base in ("mouth-corner", "inner-mouth-corner"):

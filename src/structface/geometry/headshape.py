@@ -17,6 +17,8 @@ EYE_CENTRES = np.array([[31.5, 0.0, -12.0], [-31.5, 0.0, -12.0]])
 EYE_RADIUS = 12.0
 LID_THICKNESS = 1.1
 NECK_BOTTOM = -175.0
+ALAR_GROOVE = 1.2                 # mm deep
+ALAR_GROOVE_WIDTH = 1.0
 
 
 def skin_sdf(p: np.ndarray) -> np.ndarray:
@@ -52,10 +54,22 @@ def skin_sdf(p: np.ndarray) -> np.ndarray:
     # nose: bridge, tip, alae, columella
     bridge = capsule(p, (0.0, 9.0, 2.5), (0.0, -29.0, 20.5), 6.0, 7.5)
     tip = ellipsoid(p, (0.0, -33.5, 20.5), (8.5, 8.0, 8.5))
-    alae = ellipsoid(q, (12.0, -38.5, 4.5), (7.0, 6.5, 7.5))
     columella = capsule(p, (0.0, -38.0, 20.0), (0.0, -45.0, 11.0), 3.2, 3.5)
-    nose = smin(smin(bridge, tip, 5.0), smin(alae, columella, 4.0), 5.0)
-    d = smin(d, nose, 4.5)
+    # the nose widens from the bridge to its base: side walls sloping down to the wings, and a
+    # tip of two domes rather than one ball
+    walls = ellipsoid(p, (0.0, -30.0, 7.0), (11.5, 11.5, 10.5))
+    domes = ellipsoid(q, (3.2, -33.5, 20.0), (6.5, 7.5, 8.5))
+    lobule = smin(smin(smin(bridge, walls, 6.0), smin(tip, domes, 3.0), 5.0), columella, 4.0)
+    cheeks = d
+    d = smin(d, lobule, 4.5)
+    # the wings flow into the tip but meet the cheek in a sharp blend with a groove along it
+    # (the alar crease); the nostrils open under them, between the wing and the columella
+    alae = ellipsoid(q, (12.0, -40.0, 6.5), (6.2, 5.2, 8.5))
+    groove = ALAR_GROOVE * np.exp(-((alae - cheeks) / ALAR_GROOVE_WIDTH) ** 2
+                                  - (np.minimum(alae, cheeks) / 2.0) ** 2)
+    d = smin(d, smin(alae, lobule, 3.5), 1.2) + groove
+    nostrils = ellipsoid(q, (6.8, -45.3, 12.0), (2.4, 2.6, 4.6))
+    d = smax(d, -nostrils, 1.0)
     # lips
     upper = ellipsoid(p, (0.0, -61.0, 2.5), (24.0, 5.8, 11.5))
     lower = ellipsoid(p, (0.0, -71.5, 1.5), (21.0, 6.2, 11.0))
@@ -65,13 +79,35 @@ def skin_sdf(p: np.ndarray) -> np.ndarray:
     tilt = np.radians(14.0)
     ear_local = np.stack([ear_p[..., 0], np.cos(tilt) * ear_p[..., 1] - np.sin(tilt) * ear_p[..., 2],
                           np.sin(tilt) * ear_p[..., 1] + np.cos(tilt) * ear_p[..., 2]], axis=-1)
-    ear = ellipsoid(ear_local, (0.0, 0.0, 0.0), (10.0, 31.0, 17.0))
-    concha = ellipsoid(ear_local, (9.0, -4.0, 2.0), (5.0, 11.0, 8.0))
-    d = smin(d, smax(ear, -concha, 2.5), 5.0)
+    ear = ellipsoid(ear_local, (0.0, 0.0, 0.0), (10.0, 31.0, 17.0)) - _ear_relief(ear_local)
+    concha = ellipsoid(ear_local, (10.0, -6.0, 3.0), (7.0, 12.5, 8.0))
+    d = smin(d, smax(ear, -concha, 1.5), 5.0)
     # neck
     neck = capped_cylinder_y(p, (0.0, -80.0), (53.0, 56.0), NECK_BOTTOM, 0.0)
     d = smin(d, neck, 22.0)
     return d
+
+
+EAR_FOLDS = (          # (mm raised, radius, half-width, from angle, to angle) on the ear's face
+    (3.0, 0.86, 0.10, -1.3, 2.5),      # the helix: the rim, from the lobule round to the crus
+    (-2.2, 0.69, 0.09, -0.9, 2.1),     # the scapha: the groove inside it
+    (2.0, 0.52, 0.10, -0.8, 1.9),      # the antihelix: the ridge about the concha
+)
+
+
+def _ear_relief(e: np.ndarray) -> np.ndarray:
+    """How far the ear's outer face stands out of its ellipsoid (mm): rings about the concha
+    by the ellipse's radius r and the angle a (0 at the back, up positive), faded on the
+    ear's inner face. The ear's frame: x out of the head, y up it, z toward the face."""
+    u, v = e[..., 1] / 31.0, e[..., 2] / 17.0
+    r = np.sqrt(u * u + v * v)
+    a = np.arctan2(u, -v)
+    relief = np.zeros_like(r)
+    for height, radius, width, start, end in EAR_FOLDS:
+        along = np.clip(np.minimum(a - start, end - a) / 0.35, 0.0, 1.0)
+        relief += height * along * np.exp(-((r - radius) / width) ** 2)
+    tragus = 1.6 * np.exp(-((u + 0.12) / 0.10) ** 2 - ((v - 0.66) / 0.10) ** 2)
+    return (relief + tragus) * np.clip(e[..., 0] / 6.0, 0.0, 1.0)
 
 
 def raycast(directions: np.ndarray, *, offset: float = 0.0, r_max: float = 260.0,
