@@ -66,3 +66,59 @@ def test_a_crease_with_two_layouts_is_refused(tmp_path, data_copy):
     with pytest.raises(StructfaceError) as err:
         load_regions(path, landmarks=load_landmarks(None))
     assert "one of along, around, meridians, rings, angle" in str(err.value) and err.value.line is not None
+
+
+def _mean_pores(face, model, name):
+    return float(creases(face, model)[_region_points(face, model, name), 8].mean())
+
+
+def test_pores_are_deepest_on_the_nose_and_absent_under_the_hair(model):
+    face = get_face("head-5000", model)[0]
+    nose, lips = _mean_pores(face, model, "nose-tip"), _mean_pores(face, model, "lower-lip-red-central")
+    assert nose > 0.9 and lips < 0.2
+    assert _mean_pores(face, model, "scalp") < 0.05
+
+
+def _nose_close_up(face, model, field, size=384):
+    """The nose seen from 200 mm off the face's centre: a pixel is about 0.14 mm at its tip, a
+    pore's cell 6 pixels."""
+    from structface.render import get_renderer
+    from structface.render.base import Scene
+    mesh = face.mesh
+    n = mesh.points
+    scene = Scene(mesh.vertices, mesh.triangles, mesh.colors, mesh.material, np.zeros(n),
+                  np.zeros(n), np.zeros(n), mesh.cull_mask(), field)
+    settings = RenderSettings(width=size, height=size, view="front", distance_mm=200.0)
+    image = get_renderer().render(scene, settings).astype(float)
+    return image[size // 3: 2 * size // 3, size // 3: 2 * size // 3]
+
+
+def test_pores_show_close_up_and_fade_where_a_pixel_is_coarser(model):
+    """Close up, the pores roughen the nose's skin (its brightness varies more from pixel to
+    pixel); at the standard 512-pixel view they are not drawn, rather than aliasing."""
+    face = get_face("head-30000", model)[0]
+    field = creases(face, model)
+    smooth = field.copy()
+    smooth[:, 8] = 0.0
+    rough = lambda image: float(np.abs(np.diff(image.mean(axis=-1), axis=1)).mean())
+    assert rough(_nose_close_up(face, model, field)) > 1.5 * rough(_nose_close_up(face, model, smooth))
+    pose = api.pose("0", model=model, face=face)
+    standard = api.render(pose, RenderSettings(width=512, height=512))
+    from structface.render import get_renderer
+    from structface.render.base import Scene
+    d = pose.deformed
+    plain = get_renderer().render(Scene(d.vertices, face.mesh.triangles, face.mesh.colors,
+                                        face.mesh.material, d.wrinkle, d.wrinkle_angle, d.shade,
+                                        face.mesh.cull_mask(), smooth),
+                                  RenderSettings(width=512, height=512))
+    assert np.array_equal(standard, plain)
+
+
+def test_pores_out_of_range_are_refused(data_copy):
+    path = data_copy / "regions.yaml"
+    text = path.read_text()
+    assert "    pores: 1.0\n" in text
+    path.write_text(text.replace("    pores: 1.0\n", "    pores: 1.5\n", 1))
+    with pytest.raises(StructfaceError) as err:
+        load_regions(path, landmarks=load_landmarks(None))
+    assert "pores must be at most 1" in str(err.value) and err.value.line is not None

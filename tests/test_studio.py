@@ -1,6 +1,7 @@
 """The studio: its API, and the page in headless Chromium (Debian's chromium with Playwright)."""
 
 import base64
+import io
 import json
 import os
 import shutil
@@ -231,6 +232,24 @@ def test_half_open_connections_do_not_shut_the_studio_out(live):
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 
 
+def _assert_drawn_as_rendered(page, png, texture=False):
+    """The canvas as drawn against the renderer's PNG of the same view: within 6 levels a
+    channel over the face (the page's own simple shading once differed by 19); with
+    ``texture``, as rough from pixel to pixel within 15% (the pores)."""
+    from PIL import Image
+    drawn = page.evaluate("() => document.getElementById('view').toDataURL()")
+    drawn = np.asarray(Image.open(io.BytesIO(base64.b64decode(drawn.split(",")[1])))
+                       .convert("RGB"), dtype=float)
+    rendered = np.asarray(png.convert("RGB"), dtype=float)
+    face = np.abs(rendered - rendered[0, 0]).sum(axis=2) > 10
+    assert face.mean() > 0.2
+    assert np.abs(drawn - rendered)[face].mean() < 6.0
+    if texture:
+        inside = face[:, 1:] & face[:, :-1]
+        rough = lambda image: np.abs(np.diff(image.mean(axis=2), axis=1))[inside].mean()
+        assert abs(rough(drawn) / rough(rendered) - 1.0) < 0.15
+
+
 def _status(page, prefix, timeout=60000):
     page.wait_for_function(
         f"document.getElementById('status').textContent.startsWith({json.dumps(prefix)})",
@@ -315,13 +334,16 @@ def test_the_studio_in_a_browser(live, tmp_path):
         assert png.size == (640, 640)
         # ... and the page shades as the renderer does: lights, materials, creases, furrows
         # (its own simple shading differed by 19 levels a channel over the face)
-        drawn = page.evaluate("() => document.getElementById('view').toDataURL()")
-        drawn = np.asarray(Image.open(io.BytesIO(base64.b64decode(drawn.split(",")[1])))
-                           .convert("RGB"), dtype=float)
-        rendered = np.asarray(png.convert("RGB"), dtype=float)
-        face = np.abs(rendered - rendered[0, 0]).sum(axis=2) > 10
-        assert face.mean() > 0.2
-        assert np.abs(drawn - rendered)[face].mean() < 6.0
+        _assert_drawn_as_rendered(page, png)
+        # ... close up too, where the skin's pores show (the same pits in the same places)
+        page.evaluate("() => { state.distance = 250; draw(); }")
+        page.click("#dl-png")
+        page.wait_for_function("document.querySelectorAll('#downloads a').length === 2",
+                               timeout=60000)
+        url = page.eval_on_selector_all("#downloads a", "links => links[1].href")
+        _assert_drawn_as_rendered(page, Image.open(io.BytesIO(urllib.request.urlopen(url).read())),
+                                  texture=True)
+        page.evaluate("() => { state.distance = 720; draw(); }")
         # a script through the file chooser plays: the face changes over time
         page.set_input_files("#script-file", str(EXAMPLE))
         _status(page, "loaded smile-and-blink.json")

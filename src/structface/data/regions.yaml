@@ -47,6 +47,9 @@
 #                     judged on renders:
 #                     forehead lines about 9 mm apart, one glabellar line each side, crow's feet
 #                     3.5 mm apart fanning from the outer corner.
+#   pores             how deep the renderer draws the skin's pores, 0-1 (default 0.5): deepest on
+#                     the nose and cheeks, shallow on the lids and lips, none under the hair
+#                     [design, judged on renders]
 #   rigid             a rigid figure (skull, jaw, eyeballs): it rotates about `pivot` (a landmark
 #                     site) within max_rotation (degrees per direction), translates within
 #                     max_motion, and carries the regions connected to it with `carry`.
@@ -87,6 +90,7 @@ types:
   # --- upper face -------------------------------------------------------------------------------
   forehead:
     parent: region
+    pores: 0.6
     max_motion: {up: 5, down: 3, med: 2, lat: 2, fwd: 2, back: 1}
     wrinkle_capacity: 1.0
     line_capacity: 1.0
@@ -97,6 +101,7 @@ types:
   forehead-lateral: {parent: forehead, max_motion: {up: 4}}
   scalp:
     parent: region
+    pores: 0.0
     movement_class: low
     max_motion: {up: 2, down: 1, lat: 1, fwd: 0.5, back: 0.5}
     # the hair's strands, falling from the crown [design]
@@ -104,15 +109,15 @@ types:
   temple: {parent: region, movement_class: low, max_motion: {up: 2, down: 2, med: 2, lat: 1, fwd: 1, back: 1}, line_capacity: 0.5}
   ear:
     parent: region
+    pores: 0.3
     movement_class: low
     flexibility: 0.3
     max_motion: {up: 1, down: 1, med: 1, lat: 1, fwd: 1, back: 1}
-    # the helix's rim and the antihelix inside it, as two folds about the concha [design]
-    crease: {spacing: 5, rings: tragion+ear-top+ear-lobe, plane: side, aspect: 2.2, offset: 1.3,
-             count: 2, texture: 0.7}
+    # its helix, antihelix and concha are the head's shape (headshape.EAR_FOLDS)
 
   brow:
     parent: region
+    pores: 0.3
     description: the eyebrow and the tissue under it
     movement_class: high
     max_motion: {up: 12, down: 6, med: 3, lat: 2, fwd: 2, back: 2}
@@ -144,6 +149,7 @@ types:
 
   eye-part:
     parent: region
+    pores: 0.15
     movement_class: high
     max_motion: {up: 3, down: 3, med: 2, lat: 2, fwd: 1.5, back: 1}
   eye-cover-fold:
@@ -179,6 +185,7 @@ types:
   # --- mid face ---------------------------------------------------------------------------------
   cheek:
     parent: region
+    pores: 0.8
     max_motion: {up: 5, down: 2, med: 2, lat: 3, fwd: 4, back: 3}
     dynamics: {contract_ms: 80, relax_ms: 140}
   infraorbital:
@@ -193,6 +200,7 @@ types:
     max_motion: {up: 4, med: 2, lat: 6, fwd: 6, back: 5}
   nose:
     parent: region
+    pores: 1.0
     max_motion: {up: 2, down: 2, med: 1, lat: 1, fwd: 1, back: 1}
     wrinkle_capacity: 1.0
   nose-bridge: {parent: nose, crease: {spacing: 3.5, angle: 0}, primitives: {narrow: none, widen: none, tighten: none, stretch: none, puff: none}}
@@ -235,6 +243,7 @@ types:
   upper-lip-lateral: {parent: lip-skin, max_motion: {up: 7, med: 4, lat: 5}}
   lip-red:
     parent: lip
+    pores: 0.1
     description: the red part of a lip
     max_motion: {up: 8, down: 6, med: 5, lat: 6, fwd: 8, back: 6}
     smoothing: 1.5
@@ -264,6 +273,7 @@ types:
                  crease: {spacing: 4, angle: 60}}
   chin-boss:
     parent: region
+    pores: 0.8
     max_motion: {up: 6, down: 3, lat: 2, fwd: 3, back: 2}
     wrinkle_capacity: 1.0
     crease: {spacing: 3.5, angle: 0}
@@ -277,6 +287,7 @@ types:
     primitives: {narrow: none, widen: none, tighten: none, stretch: none, puff: none}
   neck:
     parent: region
+    pores: 0.3
     movement_class: low
     max_motion: {up: 3, down: 3, med: 2, lat: 2, fwd: 2, back: 2}
     line_capacity: 1.0

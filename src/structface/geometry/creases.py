@@ -1,9 +1,10 @@
-"""Where a face's wrinkles and lines lie: per vertex, a crease coordinate whose whole numbers
-plus a half are the creases, the direction across them, and a gain that limits how many show,
-from each region's `crease` (regions.yaml) and the rest mesh. The renderer draws a narrow
-groove at each crease, so that a wrinkled region shows a few curved lines where FACS puts them
-(forehead lines parallel to the brows, crow's feet fanning from the eye's corner) rather than
-evenly spaced stripes; the creases stay on the skin as it moves."""
+"""Where a face's wrinkles, lines and pores lie: per vertex, a crease coordinate whose whole
+numbers plus a half are the creases, the direction across them, and a gain that limits how many
+show, from each region's `crease` (regions.yaml) and the rest mesh; and the rest position and
+pore depth (each region's `pores`) that fix the renderer's pores to the skin. The renderer draws
+a narrow groove at each crease, so that a wrinkled region shows a few curved lines where FACS
+puts them (forehead lines parallel to the brows, crow's feet fanning from the eye's corner)
+rather than evenly spaced stripes; creases and pores stay on the skin as it moves."""
 
 from __future__ import annotations
 
@@ -13,6 +14,7 @@ import scipy.sparse as sp
 from structface.model.regions import CreaseSpec
 
 NO_FIELD = -1.0
+COLUMNS = 9      # crease coordinate, direction (2), gain, texture, rest position (3), pores
 # a texture (hair's strands) shows where the colour is darker than this linear luminance,
 # fully from the second
 DARK = (0.12, 0.06)
@@ -26,26 +28,41 @@ def dark(colours: np.ndarray) -> np.ndarray:
 
 def crease_field(points: np.ndarray, weights, regions, landmarks,
                  colours: np.ndarray | None = None) -> np.ndarray:
-    """(n, 5) per point: crease coordinate (in spacings), direction across the creases (x, y
-    in the head frame), gain (0-1; ``NO_FIELD`` where no region gives the point a crease, and
-    the renderer falls back on the solve's wrinkle angle), and the strength the creases always
-    have there (the region's ``texture``; a hair texture only where ``colours`` are dark).
+    """(n, COLUMNS) per point: crease coordinate (in spacings), direction across the creases
+    (x, y in the head frame), gain (0-1; ``NO_FIELD`` where no region gives the point a crease,
+    and the renderer falls back on the solve's wrinkle angle), the strength the creases always
+    have there (the region's ``texture``; a hair texture only where ``colours`` are dark); the
+    point's rest position, and its pores' depth (its regions' ``pores``, blended as their
+    wrinkles are; none where the colour is hair's).
     Each point takes the creases of the region that shows the most of its wrinkles there
     (``weights``, the binding's (n, R) crease weights): a furrow's strip beside the glabella
     shows the glabella's lines."""
     specs = [region.crease for region in regions.values()]
     has = np.array([spec is not None for spec in specs], dtype=float)
-    masked = sp.csr_matrix(weights) @ sp.diags(has)
+    weights = sp.csr_matrix(weights)
+    masked = weights @ sp.diags(has)
     owner = np.asarray(masked.argmax(axis=1)).ravel()
     shown = np.asarray(masked.max(axis=1).todense()).ravel() > 0
-    out = np.zeros((len(points), 5))
+    out = np.zeros((len(points), COLUMNS))
     out[:, 3] = NO_FIELD
     for index in np.unique(owner[shown]):
         mine = shown & (owner == index)
-        out[mine] = _field(points[mine], specs[index], landmarks)
+        out[mine, :5] = _field(points[mine], specs[index], landmarks)
         if specs[index].hair:
             out[mine, 4] *= 0.0 if colours is None else dark(colours[mine])
+    out[:, 5:8] = points
+    out[:, 8] = _pores(weights, regions, colours)
     return out
+
+
+def _pores(weights: sp.csr_matrix, regions, colours: np.ndarray | None) -> np.ndarray:
+    """Each point's pore depth: its regions' ``pores`` weighted as their wrinkles blend there."""
+    depth = np.array([region.pores for region in regions.values()])
+    total = np.asarray(weights.sum(axis=1)).ravel()
+    pores = (weights @ depth) / np.maximum(total, 1e-12)
+    if colours is not None:
+        pores *= 1.0 - dark(colours)
+    return np.where(total > 0, pores, 0.0)
 
 
 def _field(points: np.ndarray, spec: CreaseSpec, landmarks) -> np.ndarray:

@@ -29,7 +29,7 @@ PRIMITIVES = ("bulge", "bag", "pouch", "elongate", "de-elongate", "protrude", "f
               "stretch", "narrow", "widen", "puff", "furrow")
 TYPE_KEYS = {"parent", "description", "max_motion", "flexibility", "movement_class", "dynamics",
              "smoothing", "wrinkle_capacity", "line_capacity", "primitives", "furrow", "rigid",
-             "crease"}
+             "crease", "pores"}
 CREASE_KEYS = {"spacing", "along", "around", "meridians", "rings", "angle", "count", "offset",
                "radius", "texture", "plane", "aspect", "hair"}
 CREASE_MODES = ("along", "around", "meridians", "rings", "angle")
@@ -99,6 +99,7 @@ class Region:
     rigid: RigidSpec | None
     line: int
     crease: CreaseSpec | None = None
+    pores: float = 0.5                            # how deep the skin's pores are drawn, 0-1
 
     @property
     def is_furrow(self) -> bool:
@@ -312,6 +313,8 @@ def _check_type(name: str, props: dict, body: LineDict, source: str) -> None:
                             line=line("furrow"), low=0, high=50)
     if props.get("crease") is not None:
         _check_crease(name, props["crease"], source, line("crease"))
+    validate.number(props.get("pores", 0.5), what=f"type {name} pores", source=source,
+                    line=line("pores"), low=0, high=1)
     if "rigid" in props and props["rigid"] is not None:
         rigid = validate.mapping(props["rigid"], what=f"type {name} rigid", source=source,
                                  line=line("rigid"))
@@ -532,6 +535,7 @@ def _make_region(full, base, side, body, enclosing, types, landmarks, source, li
         rigid=rigid_spec,
         line=line,
         crease=_crease_spec(props.get("crease"), full, side, landmarks, source, line),
+        pores=float(props.get("pores", 0.5)),
     )
     regions[full] = region
     return full

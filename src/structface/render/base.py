@@ -96,7 +96,8 @@ class Scene:
     wrinkle_angle: np.ndarray  # (n,) degrees from horizontal
     shade: np.ndarray        # (n,) 0-1 darkening (furrow depth, creases)
     cull: np.ndarray | None = None   # (m,) int8 geometry.mesh CULL_* (None: all two-sided)
-    creases: np.ndarray | None = None  # (n, 5) geometry.creases field (None: straight, by angle)
+    creases: np.ndarray | None = None  # (n, 9) geometry.creases field (None: straight, by angle,
+    #                                    and no pores)
 
 
 class Renderer(abc.ABC):

@@ -178,19 +178,39 @@ def _rasterise_band(planes, edges, bounds, wbuf, tid, spans, row0, height, trian
 
 
 # per-vertex attribute columns of the shading pass
-NORMAL, COLOUR, WRINKLE, SHADE, DIRECTION, POSITION, PHASE = 0, 3, 6, 7, 8, 10, 13
-ATTRIBUTES = 14
+def _turned(axis, degrees: float) -> np.ndarray:
+    """The rotation matrix of ``degrees`` about ``axis`` (Rodrigues)."""
+    k = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+    a = np.radians(degrees)
+    cross = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    return np.cos(a) * np.eye(3) + np.sin(a) * cross + (1 - np.cos(a)) * np.outer(k, k)
+
+
+NORMAL, COLOUR, WRINKLE, SHADE, DIRECTION, POSITION, PHASE, REST, PORES = \
+    0, 3, 6, 7, 8, 10, 13, 14, 17
+ATTRIBUTES = 18
 # a crease's groove: half its width at half depth, as a fraction of the spacing; how far it
 # tilts the normal and how much it darkens, at full strength
 CREASE_WIDTH, CREASE_TILT, CREASE_DARK = np.float32(0.16), np.float32(1.4), np.float32(0.4)
+# pores: a pit in most cells of a lattice over the rest skin, PORE_CELL mm a cell (about 70 a
+# square centimetre), whose slope tilts the normal by up to PORE_TILT and whose centre darkens
+# by PORE_DARK, at a region's full `pores`. Drawn only where a cell spans more than
+# PORE_PIXELS pixels, fully from twice that: finer, they would alias into speckle that
+# changes from frame to frame [design, judged on renders at 1024 and 2048 pixels]
+PORE_CELL, PORE_RADIUS = np.float32(0.9), np.float32(0.3)
+PORE_TILT, PORE_DARK, PORE_PIXELS = np.float32(0.35), np.float32(0.15), np.float32(3.0)
+# the lattice's axes: turned 37 degrees about (1, 2, 3), so that its rows line up with no view
+PORE_AXES = _turned((1.0, 2.0, 3.0), 37.0).astype(np.float32)
 
 
 @njit(cache=True, fastmath=True, inline="always")
 def _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, materials, key, fill,
-                rim, rays, rgb, normal, view, base, extra, surface):
+                rim, rays, pixel, rgb, normal, view, base, extra, surface):
     """Linear RGB into ``rgb`` (3, n) for n samples (triangle, sample-grid position): two-sided
-    wrapped diffuse, Blinn-Phong specular, rim light, creases (a narrow groove at each whole
-    number and a half of the crease coordinate, each crease its own depth), furrow darkening.
+    wrapped diffuse, Blinn-Phong specular, rim light, pores (on skin, where a pore spans a few
+    pixels: ``pixel`` is a pixel's width in mm at unit depth), creases (a narrow groove at each
+    whole number and a half of the crease coordinate, each crease its own depth), furrow
+    darkening.
     The direction to the viewer is exact: back along the ray through the sample, which is
     rays[0] + rays[1] * x + rays[2] * y, normalised.
     Structure of arrays, loop by loop, so that the loops vectorise: everything the lighting
@@ -214,6 +234,7 @@ def _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, mater
         for k in range(2):          # wrinkle, shade
             extra[k, j] = a * att[i0, WRINKLE + k] + b * att[i1, WRINKLE + k] + c * att[i2, WRINKLE + k]
         extra[2, j], extra[3, j] = a, b     # for the wrinkles' angle and position, if any
+        extra[4, j] = z
     for j in range(n):              # unit directions to the viewer
         cx, cy = job_x[j], job_y[j]
         vx = rays[0, 0] + rays[1, 0] * cx + rays[2, 0] * cy
@@ -227,6 +248,38 @@ def _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, mater
         if nx * view[0, j] + ny * view[1, j] + nz * view[2, j] < F0:
             q = -q
         normal[0, j], normal[1, j], normal[2, j] = nx * q, ny * q, nz * q
+    for j in range(n):              # pores: their pits' slopes tilt the normal
+        t = job_tri[j]
+        if tri_material[t] != 0:
+            continue
+        i0, i1, i2 = tris[t, 0], tris[t, 1], tris[t, 2]
+        a, b = extra[2, j], extra[3, j]
+        c = F1 - a - b
+        depth = a * att[i0, PORES] + b * att[i1, PORES] + c * att[i2, PORES]
+        fade = min(max(PORE_CELL / (extra[4, j] * pixel * PORE_PIXELS) - F1, F0), F1)
+        depth *= fade
+        if depth <= 1e-3:
+            continue
+        rx = a * att[i0, REST] + b * att[i1, REST] + c * att[i2, REST]
+        ry = a * att[i0, REST + 1] + b * att[i1, REST + 1] + c * att[i2, REST + 1]
+        rz = a * att[i0, REST + 2] + b * att[i1, REST + 2] + c * att[i2, REST + 2]
+        # in a turned lattice, whose rows line up with no view's
+        px = (PORE_AXES[0, 0] * rx + PORE_AXES[0, 1] * ry + PORE_AXES[0, 2] * rz) / PORE_CELL
+        py = (PORE_AXES[1, 0] * rx + PORE_AXES[1, 1] * ry + PORE_AXES[1, 2] * rz) / PORE_CELL
+        pz = (PORE_AXES[2, 0] * rx + PORE_AXES[2, 1] * ry + PORE_AXES[2, 2] * rz) / PORE_CELL
+        pit, ux, uy, uz = _pore(px, py, pz)
+        if pit <= F0:
+            continue
+        gx = PORE_AXES[0, 0] * ux + PORE_AXES[1, 0] * uy + PORE_AXES[2, 0] * uz
+        gy = PORE_AXES[0, 1] * ux + PORE_AXES[1, 1] * uy + PORE_AXES[2, 1] * uz
+        gz = PORE_AXES[0, 2] * ux + PORE_AXES[1, 2] * uy + PORE_AXES[2, 2] * uz
+        nx, ny, nz = normal[0, j], normal[1, j], normal[2, j]
+        d = gx * nx + gy * ny + gz * nz
+        k = PORE_TILT * depth
+        nx, ny, nz = nx - k * (gx - d * nx), ny - k * (gy - d * ny), nz - k * (gz - d * nz)
+        nl = np.sqrt(nx * nx + ny * ny + nz * nz)
+        normal[0, j], normal[1, j], normal[2, j] = nx / nl, ny / nl, nz / nl
+        extra[1, j] += PORE_DARK * depth * pit
     for j in range(n):              # creases groove the normal across their direction
         strength = extra[0, j]
         if strength <= 1e-3:
@@ -285,6 +338,35 @@ def _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, mater
         for k in range(3):
             rgb[k, j] = (base[k, j] * albedo * (light + band * SCATTER_TINT[k]) + sp +
                          rim_light) * occlusion
+
+
+@njit(cache=True, inline="always")
+def _cell_hash(x, y, z):
+    """A value in [0, 1) for the lattice cell (x, y, z) (whole numbers): sums and products
+    of fractions, no sine, so that the studio's shader computes the same in single precision."""
+    hx, hy, hz = x * 0.1031, y * 0.1030, z * 0.0973
+    hx, hy, hz = hx - np.floor(hx), hy - np.floor(hy), hz - np.floor(hz)
+    d = hx * (hy + 33.33) + hy * (hz + 33.33) + hz * (hx + 33.33)
+    hx, hy, hz = hx + d, hy + d, hz + d
+    h = (hx + hy) * hz
+    return h - np.floor(h)
+
+
+@njit(cache=True, inline="always")
+def _pore(x, y, z):
+    """The pore of the lattice cell holding (x, y, z) (in cells): a ball of radius PORE_RADIUS
+    about a point jittered in the cell, so that it never leaves it and one cell is all a
+    sample needs; where the skin passes through a ball it is a pit, deepest (1) at the centre.
+    Its depth there, and the slope of the pit's height (minus the depth squared), scaled so
+    that the steepest is 1 (at a third of the ball's radius squared from the centre)."""
+    cx, cy, cz = np.floor(x), np.floor(y), np.floor(z)
+    jitter = 0.5 - PORE_RADIUS
+    dx = x - cx - 0.5 - jitter * (2 * _cell_hash(cx, cy, cz) - 1)
+    dy = y - cy - 0.5 - jitter * (2 * _cell_hash(cx + 71, cy, cz) - 1)
+    dz = z - cz - 0.5 - jitter * (2 * _cell_hash(cx, cy + 71, cz) - 1)
+    pit = max(0.0, 1.0 - (dx * dx + dy * dy + dz * dz) / (PORE_RADIUS * PORE_RADIUS))
+    k = 2.598076 * pit / PORE_RADIUS              # 4 pit / R^2, over its peak 8 / (3^1.5 R)
+    return pit, k * dx, k * dy, k * dz
 
 
 @njit(cache=True, inline="always")
@@ -354,6 +436,7 @@ def _draw(planes, edges, bounds, s, tris, att, tri_material, materials, key, fil
     knows that they alias nothing (passed in, the shading loops no longer vectorise: 16 ms a
     frame instead of 11)."""
     height, width = image.shape[0], image.shape[1]
+    pixel = np.float32(s * np.sqrt(rays[1, 0] ** 2 + rays[1, 1] ** 2 + rays[1, 2] ** 2))
     tasks, band = wbuf.shape[0], wbuf.shape[1] // s
     bands = (height + band - 1) // band
     weight = 1.0 / (s * s)
@@ -367,7 +450,7 @@ def _draw(planes, edges, bounds, s, tris, att, tri_material, materials, key, fil
         job_pixel = np.empty(cap, dtype=np.int32)
         rgb, normal = np.empty((3, cap), np.float32), np.empty((3, cap), np.float32)
         view, base = np.empty((3, cap), np.float32), np.empty((3, cap), np.float32)
-        extra = np.empty((4, cap), np.float32)
+        extra = np.empty((5, cap), np.float32)
         surface = np.empty((SURFACE_TERMS, cap), np.float32)
         uncovered = np.empty(width)     # per pixel: the share of its samples that see nothing
         band_w, band_t, band_spans = wbuf[task], tid[task], spans[task]
@@ -401,7 +484,7 @@ def _draw(planes, edges, bounds, s, tris, att, tri_material, materials, key, fil
                                 job_y[n], job_w[n], job_pixel[n] = y * s + dy + 0.5, weight, x
                                 n += 1
                 _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material,
-                            materials, key, fill, rim, rays, rgb, normal, view, base,
+                            materials, key, fill, rim, rays, pixel, rgb, normal, view, base,
                             extra, surface)
                 _write_pixels(n, job_pixel, job_w, rgb, uncovered, background, lut, steps,
                               image, y)
@@ -593,7 +676,7 @@ def _attributes(scene: Scene, verts: np.ndarray, tris: np.ndarray, att: np.ndarr
                      wavelength, att)
 
 
-_NO_CREASES = np.zeros((0, 5))
+_NO_CREASES = np.zeros((0, 9))
 
 
 @njit(cache=True, nogil=True)
@@ -606,6 +689,10 @@ def _fill_attributes(verts, tris, colors, wrinkle, shade, angle, creases, wavele
             att[i, COLOUR + k] = colors[i, k]
             att[i, POSITION + k] = verts[i, k]
         att[i, WRINKLE], att[i, SHADE] = wrinkle[i], shade[i]
+        if field:
+            for k in range(3):
+                att[i, REST + k] = creases[i, 5 + k]
+            att[i, PORES] = creases[i, 8]
         if field and creases[i, 3] >= 0.0:
             att[i, WRINKLE] = min((wrinkle[i] + creases[i, 4]) * creases[i, 3], 1.0)
             att[i, DIRECTION], att[i, DIRECTION + 1] = creases[i, 1], creases[i, 2]
@@ -641,6 +728,9 @@ def shading_constants() -> dict:
             "materials": [[float(x) for x in row] for row in MATERIALS], "inside": INSIDE,
             "scatter": [float(SCATTER_WRAP)] + [float(t) for t in SCATTER_TINT],
             "crease": [float(CREASE_WIDTH), float(CREASE_TILT), float(CREASE_DARK)],
+            "pores": [float(PORE_CELL), float(PORE_RADIUS), float(PORE_TILT), float(PORE_DARK),
+                      float(PORE_PIXELS)],
+            "pore_axes": [[float(x) for x in row] for row in PORE_AXES],
             "wavelength": RenderSettings.wrinkle_wavelength_mm}
 
 

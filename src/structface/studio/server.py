@@ -220,12 +220,13 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1"):
         mesh = face.mesh
         closed = np.zeros(mesh.points, dtype=np.uint8)     # on the closed skin: its inside shows
         closed[mesh.triangles[mesh.cull_mask() == CULL_SKIN].ravel()] = 1
+        field = creases(face, model)
         return {"name": name, "points": mesh.points, "triangles": int(len(mesh.triangles)),
                 "vertices": _b64(mesh.vertices, "<f4"), "indices": _b64(mesh.triangles, "<u4"),
                 "colors": _b64(mesh.colors, "<f4"), "labels": _b64(face.binding.labels, "<u2"),
                 "material": _b64(mesh.material, "<u1"), "cull": _b64(mesh.cull_mask(), "<i1"),
-                "closed": _b64(closed, "<u1"), "creases": _b64(creases(face, model), "<f4"),
-                "shading": shading_constants()}
+                "closed": _b64(closed, "<u1"), "creases": _b64(field, "<f4"),
+                "crease_columns": int(field.shape[1]), "shading": shading_constants()}
 
     @app.post("/api/pose")
     def pose(request: PoseRequest):

@@ -31,20 +31,23 @@ gl.getExtension("OES_element_index_uint");
 // diffuse with the skin's scattered light, Blinn-Phong specular, rim light, per material; creases grooved across their
 // direction; furrows and creases darkening; the closed skin's inside dark; sRGB out.
 const VS = `attribute vec3 p; attribute vec3 n; attribute vec3 c; attribute vec4 q; attribute vec2 s;
-attribute vec2 t; attribute vec2 m; uniform mat4 mvp; uniform mat4 mv; uniform mat3 rot; uniform float wavelength;
+attribute vec2 t; attribute vec2 m; attribute vec4 r; uniform mat4 mvp; uniform mat4 mv; uniform mat3 rot; uniform float wavelength;
 varying vec3 vn; varying vec3 vc; varying vec3 vp; varying vec3 vq; varying float vphase;
-varying vec2 vs; varying float vm; varying float vclosed;
-void main(){ gl_Position = mvp*vec4(p,1.0); vn = rot*n; vc = c; vp = (mv*vec4(p,1.0)).xyz;
+varying vec2 vs; varying float vm; varying float vclosed; varying vec4 vr;
+void main(){ gl_Position = mvp*vec4(p,1.0); vn = rot*n; vc = c; vp = (mv*vec4(p,1.0)).xyz; vr = r;
  float strength = s.x; vec2 dir; float phase;
  if (q.w >= 0.0) { strength = min((s.x + t.x)*q.w, 1.0); dir = q.yz; phase = q.x; }
  else { float r = radians(m.y); dir = vec2(-sin(r), cos(r)); phase = dot(p.xy, dir)/wavelength; }
  vq = rot*vec3(dir, 0.0); vphase = phase; vs = vec2(strength, s.y); vm = m.x; vclosed = t.y; }`;
 const FS = `precision highp float;
 varying vec3 vn; varying vec3 vc; varying vec3 vp; varying vec3 vq; varying float vphase;
-varying vec2 vs; varying float vm; varying float vclosed;
+varying vec2 vs; varying float vm; varying float vclosed; varying vec4 vr;
+uniform mat3 rot; uniform vec4 pore; uniform vec2 poreView; uniform mat3 poreAxes;
 uniform vec3 key; uniform vec3 fill; uniform vec3 rimLight; uniform vec4 lighting; uniform vec2 rimOcc;
 uniform vec4 matA[5]; uniform vec3 matB[5]; uniform vec3 crease; uniform float inside;
 uniform vec4 scatter;
+float cellHash(vec3 c){ vec3 h = fract(c*vec3(0.1031, 0.1030, 0.0973)); h += dot(h, h.yzx + 33.33);
+ return fract((h.x + h.y)*h.z); }
 void main(){
  vec3 v = normalize(-vp); vec3 nrm = normalize(vn);
  float mi = floor(vm + 0.5);
@@ -53,6 +56,17 @@ void main(){
  vec4 A = matA[0]; vec3 B = matB[0];
  for (int k = 1; k < 5; k++) { if (float(k) == mi) { A = matA[k]; B = matB[k]; } }
  float shade = vs.y;
+ float depth = vr.w*clamp(pore.x/(-vp.z/poreView.y*poreView.x) - 1.0, 0.0, 1.0);
+ if (mi == 0.0 && depth > 1e-3) {      // pores: a pit in most cells of a turned lattice
+  vec3 q = poreAxes*vr.xyz/pore.x; vec3 cell = floor(q);
+  vec3 jitter = vec3(cellHash(cell), cellHash(cell + vec3(71.0, 0.0, 0.0)), cellHash(cell + vec3(0.0, 71.0, 0.0)));
+  vec3 d = q - cell - 0.5 - (0.5 - pore.y)*(2.0*jitter - 1.0);
+  float pit = max(0.0, 1.0 - dot(d, d)/(pore.y*pore.y));
+  if (pit > 0.0) {
+   vec3 g = rot*((2.598076*pit/pore.y)*(d*poreAxes));
+   nrm = normalize(nrm - pore.z*depth*(g - dot(g, nrm)*nrm)); shade += pore.w*depth*pit;
+  }
+ }
  if (vs.x > 1e-3) {
   vec3 qd = normalize(vq); float cell = floor(vphase);
   float depth = vs.x*(0.6 + 0.4*sin(6.2831853*cell*0.618034));
@@ -77,7 +91,7 @@ const prog = gl.createProgram();
 gl.attachShader(prog, shader(gl.VERTEX_SHADER, VS)); gl.attachShader(prog, shader(gl.FRAGMENT_SHADER, FS));
 gl.linkProgram(prog); gl.useProgram(prog);
 const buffers = { p: gl.createBuffer(), n: gl.createBuffer(), c: gl.createBuffer(), q: gl.createBuffer(),
-  s: gl.createBuffer(), t: gl.createBuffer(), m: gl.createBuffer(), i: gl.createBuffer() };
+  s: gl.createBuffer(), t: gl.createBuffer(), m: gl.createBuffer(), r: gl.createBuffer(), i: gl.createBuffer() };
 function attribute(name, buffer, size = 3) {
   const loc = gl.getAttribLocation(prog, name); gl.bindBuffer(gl.ARRAY_BUFFER, buffer);
   gl.enableVertexAttribArray(loc); gl.vertexAttribPointer(loc, size, gl.FLOAT, false, 0, 0);
@@ -91,6 +105,9 @@ function shading(sh) {      // the renderer's lights and materials
   gl.uniform3fv(u("matB"), sh.materials.flatMap((r) => r.slice(4, 7)));
   gl.uniform4fv(u("scatter"), sh.scatter);
   gl.uniform3fv(u("crease"), sh.crease); gl.uniform1f(u("inside"), sh.inside);
+  gl.uniform4fv(u("pore"), sh.pores.slice(0, 4)); state.porePixels = sh.pores[4];
+  // the lattice's axes as rows (raster.PORE_AXES): GLSL's matrices are filled column by column
+  gl.uniformMatrix3fv(u("poreAxes"), false, new Float32Array([0, 1, 2].flatMap((j) => sh.pore_axes.map((row) => row[j]))));
   gl.uniform1f(u("wavelength"), sh.wavelength);
 }
 // per vertex: the pose's wrinkle and shade, interleaved (a frame's come so, as bytes)
@@ -169,7 +186,10 @@ function draw() {
   gl.uniformMatrix3fv(gl.getUniformLocation(prog, "rot"), false, rot);
   attribute("p", buffers.p); attribute("n", buffers.n); attribute("c", buffers.c);
   attribute("q", buffers.q, 4); attribute("s", buffers.s, 2); attribute("t", buffers.t, 2);
-  attribute("m", buffers.m, 2);
+  attribute("m", buffers.m, 2); attribute("r", buffers.r, 4);
+  // a pixel's width in mm is depth / focal (in pixels), as the renderer's pores need it
+  gl.uniform2f(gl.getUniformLocation(prog, "poreView"), state.porePixels,
+    gl.canvas.height / (2 * Math.tan((21 * Math.PI / 180) / 2)));
   gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, buffers.i);
   // as the renderer: two-sided surfaces, then the linings seen only from within (the mouth's
   // cavity, whose near wall would hide the teeth)
@@ -394,13 +414,16 @@ async function loadFace(name) {
   state.labels = decode(data.labels, Uint16Array);
   state.material = decode(data.material, Uint8Array); state.closed = decode(data.closed, Uint8Array);
   state.creases = decode(data.creases, Float32Array);
-  // per vertex, fixed: the crease field; its texture and whether it is closed skin
+  // per vertex, fixed: the crease field; its texture and whether it is closed skin; the rest
+  // position and pore depth
   const q = new Float32Array(4 * data.points), t = new Float32Array(2 * data.points);
+  const r = new Float32Array(4 * data.points), columns = data.crease_columns;
   for (let i = 0; i < data.points; i++) {
-    for (let k = 0; k < 4; k++) q[4 * i + k] = state.creases[5 * i + k];
-    t[2 * i] = state.creases[5 * i + 4]; t[2 * i + 1] = state.closed[i];
+    for (let k = 0; k < 4; k++) { q[4 * i + k] = state.creases[columns * i + k]; r[4 * i + k] = state.creases[columns * i + 5 + k]; }
+    t[2 * i] = state.creases[columns * i + 4]; t[2 * i + 1] = state.closed[i];
   }
   gl.bindBuffer(gl.ARRAY_BUFFER, buffers.q); gl.bufferData(gl.ARRAY_BUFFER, q, gl.STATIC_DRAW);
+  gl.bindBuffer(gl.ARRAY_BUFFER, buffers.r); gl.bufferData(gl.ARRAY_BUFFER, r, gl.STATIC_DRAW);
   gl.bindBuffer(gl.ARRAY_BUFFER, buffers.t); gl.bufferData(gl.ARRAY_BUFFER, t, gl.STATIC_DRAW);
   shading(data.shading); materials(null);
   gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, buffers.i); gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, state.mesh.indices, gl.STATIC_DRAW);
