@@ -208,7 +208,7 @@ def _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, mater
                 rim, rays, pixel, rgb, normal, view, base, extra, surface):
     """Linear RGB into ``rgb`` (3, n) for n samples (triangle, sample-grid position): two-sided
     wrapped diffuse, Blinn-Phong specular, rim light, pores (on skin, where a pore spans a few
-    pixels: ``pixel`` is a pixel's width in mm at unit depth), creases (a narrow groove at each
+    pixels: ``pixel`` is a pixel's width in mm at unit depth, 0 where none can), creases (a narrow groove at each
     whole number and a half of the crease coordinate, each crease its own depth), furrow
     darkening.
     The direction to the viewer is exact: back along the ray through the sample, which is
@@ -248,7 +248,7 @@ def _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, mater
         if nx * view[0, j] + ny * view[1, j] + nz * view[2, j] < F0:
             q = -q
         normal[0, j], normal[1, j], normal[2, j] = nx * q, ny * q, nz * q
-    for j in range(n):              # pores: their pits' slopes tilt the normal
+    for j in range(n if pixel > F0 else 0):     # pores: their pits' slopes tilt the normal
         t = job_tri[j]
         if tri_material[t] != 0:
             continue
@@ -424,7 +424,7 @@ def _pixel_kind(tid, wbuf, tri_material, s, y, x, merge):
 
 @njit(cache=True, parallel=True, fastmath=True, nogil=True)
 def _draw(planes, edges, bounds, s, tris, att, tri_material, materials, key, fill, rim, rays,
-          background, merge, lut, image, wbuf, tid, spans):
+          pixel, background, merge, lut, image, wbuf, tid, spans):
     """The image, band by band of pixel rows: a band's samples rasterised into the task's band
     buffers (``wbuf``, ``tid``, ``spans``: tasks x band rows x sample columns), then resolved
     while they are still in cache (whole-frame buffers, 8 MB at 512 x 512 pixels, went out to
@@ -436,7 +436,6 @@ def _draw(planes, edges, bounds, s, tris, att, tri_material, materials, key, fil
     knows that they alias nothing (passed in, the shading loops no longer vectorise: 16 ms a
     frame instead of 11)."""
     height, width = image.shape[0], image.shape[1]
-    pixel = np.float32(s * np.sqrt(rays[1, 0] ** 2 + rays[1, 1] ** 2 + rays[1, 2] ** 2))
     tasks, band = wbuf.shape[0], wbuf.shape[1] // s
     bands = (height + band - 1) // band
     weight = 1.0 / (s * s)
@@ -598,7 +597,8 @@ class RasterRenderer(Renderer):
         # on one thread, one task: each task makes its own job lists and band buffers
         tasks = 1 if numba.get_num_threads() == 1 else TASKS
         _draw(planes, edges, bounds, s, tris, att, frame_material, MATERIALS, *lights, rays,
-              _linear_background(tuple(settings.background)), MERGE_DEPTH, SRGB, image,
+              _pixel_for_pores(depth, s / focal), _linear_background(tuple(settings.background)),
+              MERGE_DEPTH, SRGB, image,
               *self._buffers(tasks, BAND * s, width))
         return image
 
@@ -652,6 +652,15 @@ class RasterRenderer(Renderer):
                       np.empty((tasks, rows, width), dtype=np.int32), spans)
             self._local.buffers = cached
         return cached
+
+
+def _pixel_for_pores(depth: np.ndarray, pixel: float) -> np.float32:
+    """A pixel's width in mm at unit depth, or 0 where even the nearest vertex is too far for a
+    pore to span PORE_PIXELS (the shading pass then skips the pores)."""
+    near = depth[depth > 1.0]
+    if not len(near) or PORE_CELL / (float(near.min()) * pixel) <= PORE_PIXELS:
+        return np.float32(0.0)
+    return np.float32(pixel)
 
 
 def _rays(camera, focal: float, width: int, height: int) -> np.ndarray:
