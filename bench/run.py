@@ -240,12 +240,13 @@ def bench_render(model, faces, sizes, repeats):
 def bench_animate(model, faces, repeats):
     import tempfile
 
-    from structface.animate.animation import animate, rendered_frames
-    from structface.animate.script import load_script
+    from structface.animate.animation import animate
+    from structface.render.frames import rendered_frames
+    from structface import exchange
     from structface.exchange.video import write_mp4
 
-    script = load_script(Path(__file__).resolve().parents[1] / "examples" / "smile-and-blink.json",
-                         model.aus)
+    script = exchange.read(Path(__file__).resolve().parents[1] / "examples" /
+                           "smile-and-blink.json", "script", catalog=model.aus)
     rows = []
     for name in faces:
         face, _ = get_face(name, model)

@@ -9,7 +9,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from structface.animate.animation import animate
-from structface.animate.script import AUEvent, AUScript, load_script, parse_script
+from structface import exchange
+from structface.animate.script import AUEvent, AUScript, parse_script
 from structface.animate.timeline import (frame_times, inbetween, smooth_points, smoothing_weights,
                                          solve_keyframes)
 from structface.cli import EXIT_INPUT, main
@@ -95,7 +96,7 @@ def test_openface_csv_round_trip(tmp_path, model):
     header = (tmp_path / "au.csv").read_text().splitlines()[0].split(",")
     assert header[:5] == ["frame", "face_id", "timestamp", "confidence", "success"]
     assert "AU12_r" in header and "AU45_c" in header
-    back = load_script(tmp_path / "au.csv", model.aus)
+    back = exchange.read(tmp_path / "au.csv", "script", catalog=model.aus)
     curves = back.values(times)
     assert np.allclose(curves[(12, None)], script.values(times)[(12, None)], atol=0.01)
 
@@ -120,7 +121,7 @@ def test_openface_round_trip_keeps_head_pose_and_gaze_and_every_frame(tmp_path, 
     header = rows[0].split(",")
     assert {"pose_Rx", "pose_Ry", "pose_Rz", "pose_Tz", "gaze_angle_x",
             "gaze_angle_y"} <= set(header)
-    back = load_script(tmp_path / "au.csv", model.aus)
+    back = exchange.read(tmp_path / "au.csv", "script", catalog=model.aus)
     times = frame_times(back.duration, 30)
     assert len(times) == 90
     original = parse_script(source.read_text(), model.aus, source="s").values(times)
@@ -138,7 +139,7 @@ def test_openface_pose_columns_follow_openfaces_camera_frame(tmp_path, model):
     for i in range(10):
         lines.append(f"{i + 1},0,{i / 10:.1f},0.98,1,0.349,0,0,0,500,0.349,0.4363,0,1.0")
     (tmp_path / "p.csv").write_text("\n".join(lines) + "\n")
-    script = load_script(tmp_path / "p.csv", model.aus)
+    script = exchange.read(tmp_path / "p.csv", "script", catalog=model.aus)
     peaks = {e.au: max(v for _, v in e.keyframes) for e in script.events}
     assert set(peaks) == {12, 52, 54, 61}
     assert peaks[54] == pytest.approx(0.5, abs=0.01)          # 20 deg: 54C
@@ -152,12 +153,12 @@ def test_bml_face_facs(tmp_path, model):
         '<bml id="b1" xmlns="http://www.bml-initiative.org/bml/bml-1.0">'
         '<faceFacs id="f1" au="12" side="LEFT" amount="0.6" start="0.2" attackPeak="0.6" '
         'relax="1.8" end="2.4"/><faceFacs id="f2" au="1" start="0" end="1"/></bml>')
-    script = load_script(tmp_path / "b.xml", model.aus)
+    script = exchange.read(tmp_path / "b.xml", "script", catalog=model.aus)
     assert [(e.au, e.side, e.intensity) for e in script.events] == [(12, "L", 0.6), (1, None, 1.0)]
     assert script.events[0].apex == 0.6 and script.events[0].source == "bml:f1"
     (tmp_path / "bad.xml").write_text("<bml><faceFacs au='12' end='x'/></bml>")
     with pytest.raises(StructfaceError, match="must be a number"):
-        load_script(tmp_path / "bad.xml", model.aus)
+        exchange.read(tmp_path / "bad.xml", "script", catalog=model.aus)
 
 
 def test_muscles_do_not_jump(model):
@@ -265,7 +266,7 @@ def _streamed(model, face, script):
 def test_video_frames_are_streamed_not_made_whole(model, small_face):
     """Rendering an animation's frames never holds the whole sequence's points (a long
     narration's would not fit in memory)."""
-    from structface.animate.animation import rendered_frames
+    from structface.render.frames import rendered_frames
     from structface.render.base import RenderSettings
     script = parse_script(json.dumps(SCRIPT), model.aus, source="s")
     anim = animate(script, model=model, face=small_face, fps=10)
@@ -340,8 +341,8 @@ def test_animate_csv_and_json(tmp_path, capsys, script_file, model):
     code, _, _ = _run(capsys, "animate", str(script_file), "-o", str(tmp_path / "c.csv"), "-q")
     assert code == 0 and len((tmp_path / "c.csv").read_text().splitlines()) == 91
     code, _, _ = _run(capsys, "animate", str(script_file), "-o", str(tmp_path / "s.json"), "-q")
-    again = load_script(tmp_path / "s.json", model.aus)
-    assert again == load_script(script_file, model.aus)
+    again = exchange.read(tmp_path / "s.json", "script", catalog=model.aus)
+    assert again == exchange.read(script_file, "script", catalog=model.aus)
 
 
 @pytest.mark.parametrize("args,fragment", [
@@ -421,11 +422,12 @@ def test_video_colours_survive_encoding(tmp_path):
     and decode back within a few levels; a rendered face decodes at high PSNR."""
     import imageio_ffmpeg
 
-    from structface.exchange.video import _yuv420, write_mp4
+    from structface.exchange._yuv import yuv420
+    from structface.exchange.video import write_mp4
     planes = np.empty(4 * 4 * 3 // 2, dtype=np.uint8)
     for rgb, yuv in (((255, 255, 255), (235, 128, 128)), ((0, 0, 0), (16, 128, 128)),
                      ((255, 0, 0), (81, 90, 240))):
-        _yuv420(np.full((4, 4, 3), rgb, dtype=np.uint8), planes)
+        yuv420(np.full((4, 4, 3), rgb, dtype=np.uint8), planes)
         assert (planes[0], planes[16], planes[20]) == yuv
     frames = np.zeros((6, 64, 96, 3), dtype=np.uint8)
     frames[:, :, :, 0] = np.linspace(20, 230, 96).astype(np.uint8)

@@ -39,11 +39,11 @@ BML = (b'<bml id="b1" xmlns="http://www.bml-initiative.org/bml/bml-1.0">\n'
 
 
 def _openface_bytes(tmp: Path) -> bytes:
-    from structface.animate.script import load_script
+    from structface import exchange
     from structface.animate.timeline import frame_times
     from structface.exchange.openface import write_openface
-    script = load_script(Path(__file__).parents[1] / "examples" / "smile-and-blink.json",
-                         MODEL.aus)
+    script = exchange.read(Path(__file__).parents[1] / "examples" / "smile-and-blink.json",
+                           "script", catalog=MODEL.aus)
     times = frame_times(1.0, 10)
     write_openface(tmp / "a.csv", times, script.values(times), MODEL.aus)
     return (tmp / "a.csv").read_bytes()
@@ -71,7 +71,7 @@ def _targets():
 def _targets_made_in(tmp: Path):
     face = _small_face()
     regions, catalog = MODEL.regions, MODEL.aus
-    from structface.animate.script import load_script
+    from structface import exchange
     from structface.exchange.landmarkfile import read_landmark_file
     from structface.exchange.meshio import read_mesh
     from structface.model.aus import load_aus
@@ -79,7 +79,8 @@ def _targets_made_in(tmp: Path):
     from structface.model.landmarks import load_landmarks
     from structface.model.macros import load_macros
     from structface.model.regions import load_regions
-    from structface.speech.textgrid import read_textgrid, read_wav
+    from structface.exchange.wav import read_wav
+    from structface.speech.textgrid import read_textgrid
     data = lambda name: default_path(name).read_bytes()  # noqa: E731
     return [
         ("regions", ".yaml", data("regions.yaml"),
@@ -92,9 +93,10 @@ def _targets_made_in(tmp: Path):
         ("landmarks", ".yaml", data("landmarks.yaml"), load_landmarks, True),
         ("au-script", ".json",
          (Path(__file__).parents[1] / "examples" / "smile-and-blink.json").read_bytes(),
-         lambda p: load_script(p, catalog), True),
-        ("openface-csv", ".csv", _openface_bytes(tmp), lambda p: load_script(p, catalog), True),
-        ("bml", ".bml", BML, lambda p: load_script(p, catalog), True),
+         lambda p: exchange.read(p, "script", catalog=catalog), True),
+        ("openface-csv", ".csv", _openface_bytes(tmp),
+         lambda p: exchange.read(p, "script", catalog=catalog), True),
+        ("bml", ".bml", BML, lambda p: exchange.read(p, "script", catalog=catalog), True),
         ("textgrid", ".TextGrid", (NASTY / "speech.TextGrid").read_bytes(),
          lambda p: read_textgrid(p, 1.0), False),
         ("wav", ".wav", (NASTY / "speech.wav").read_bytes(), read_wav, False),

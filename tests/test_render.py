@@ -304,7 +304,8 @@ def test_the_teeth_show_when_the_lips_part(model, name):
 
 
 def test_the_teeth_show_in_a_say_frame_of_an_open_vowel(model):
-    from structface.animate.animation import animate, frame_scene
+    from structface.animate.animation import animate
+    from structface.render.frames import frame_scene
     from structface.render import get_renderer
     from structface.speech.say import say
     face, _ = get_face("head-5000", model)

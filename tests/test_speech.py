@@ -9,7 +9,8 @@ import pytest
 from structface.behaviour.rules import script_for
 from structface.cli import EXIT_INPUT, main
 from structface.errors import StructfaceError
-from structface.speech.front import from_recording, from_text, write_wav
+from structface.exchange.wav import write_wav
+from structface.speech.front import from_recording, from_text
 from structface.speech.say import EMOTIONS, say
 
 JULIA = "Julia prefers popcorn."
@@ -284,9 +285,9 @@ def _said(tmp_path, capsys, grid, seconds, *extra):
     code = main(["say", "--audio", str(wav), "--textgrid", str(grid), "-o", str(out), *extra])
     err = capsys.readouterr().err
     assert code == 0, err
-    from structface.animate.script import load_script
+    from structface import exchange
     from structface.model.bundle import load_model
-    return load_script(out, load_model().aus), err
+    return exchange.read(out, "script", catalog=load_model().aus), err
 
 
 def _phones_of(grid):
@@ -402,14 +403,14 @@ def test_a_say_video_starts_and_ends_at_rest(tmp_path, capsys, model, emotion):
     """The first frame once had the lips apart (AU25 at 0.4) and the phrase-end blink fell
     after the clip's end; now a lead-in and a tail (--pad, 0.8 s) frame the utterance."""
     from structface.animate.animation import animate
-    from structface.animate.script import load_script
+    from structface import exchange
     from structface.exchange.video import probe
     from structface.geometry.faces import get_face
     out = tmp_path / "j.mp4"
     code = main(["say", JULIA, "--emotion", emotion, "-o", str(out), "--script-out",
                  str(tmp_path / "j.json"), "--face", "head-1200", "--size", "64x64", "-q"])
     assert code == 0, capsys.readouterr().err
-    script = load_script(tmp_path / "j.json", model.aus)
+    script = exchange.read(tmp_path / "j.json", "script", catalog=model.aus)
     frames = probe(out)["frames"]
     ends = np.array([0.0, (frames - 1) / 30.0])
     for channel, curve in script.values(ends).items():

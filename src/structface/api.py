@@ -8,6 +8,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 from types import MappingProxyType
 from typing import Mapping, Sequence
 
@@ -16,7 +17,7 @@ import numpy as np
 from structface import __version__
 from structface.errors import StructfaceError
 from structface.geometry.skin import bind_points, skin
-from structface.model.bundle import Model, load_model
+from structface.model.bundle import Model, face_frame, load_model
 from structface.model.descriptions import Check, check_au
 from structface.model.facs import AUTerm, format_facs, parse_facs, validate_terms
 from structface.model.regions import landmark_region
@@ -61,13 +62,6 @@ def _terms(expression, model: Model) -> tuple[AUTerm, ...]:
         raise StructfaceError("an expression is a FACS string or a sequence of AUTerm values",
                               value=expression) from None
     return validate_terms(terms, model.aus)
-
-
-def face_frame(model: Model, landmark_positions: Mapping[str, np.ndarray] | None = None):
-    """Region homes and rigid pivots on a face (the canonical head by default)."""
-    if landmark_positions is None:
-        landmark_positions = {n: np.array(lm.position) for n, lm in model.landmarks.landmarks.items()}
-    return model.regions.homes(landmark_positions), model.regions.pivots(landmark_positions)
 
 
 def solve(expression, *, model: Model | None = None) -> tuple[FaceState, tuple, tuple, tuple]:
@@ -131,6 +125,86 @@ def render(p: Pose, settings=None):
     scene = Scene(d.vertices, mesh.triangles, mesh.colors, mesh.material, d.wrinkle,
                   d.wrinkle_angle, d.shade, mesh.cull_mask(), creases(p.face, p.model))
     return get_renderer().render(scene, settings or RenderSettings())
+
+
+def surface(p: Pose, frame=None, *, materials: bool = True):
+    """The posed mesh as a file holds it (``exchange.Surface``): in the face's own frame
+    (``frame``, the Similarity ``get_face`` gives a user's mesh; None for a built-in head)."""
+    from structface.exchange import Surface
+
+    if p.deformed is None:
+        raise StructfaceError("a mesh needs a face: pose(..., face=get_face(...))")
+    mesh = p.face.mesh
+    vertices = p.deformed.vertices if frame is None else frame.to_mesh(p.deformed.vertices)
+    return Surface(vertices, mesh.triangles, mesh.colors,
+                   mesh.material if materials else None,
+                   f"structface {p.facs} on {mesh.name}")
+
+
+def write(path, result, *, settings=None, frame=None, **options) -> None:
+    """Write ``result`` to ``path`` in the format its suffix names (``structface formats``):
+    a Pose as an image (rendered with ``settings``) or a mesh (in ``frame``, a user's mesh's
+    own frame); an Animation as a video (``settings``), glTF, or as its script's formats; an
+    AUScript as a script format; an Utterance as audio. ``options`` go to the format (``fps``
+    and ``catalog`` for AU curves, ``audio`` and ``frames`` for video)."""
+    from structface import exchange
+    from structface.animate.animation import Animation
+    from structface.animate.script import AUScript
+
+    if isinstance(result, Pose):
+        chosen = exchange.find(path, ("still", "mesh"))
+        value = render(result, settings) if chosen.kind == "still" else surface(result, frame)
+        chosen.write(Path(path), value, **options)
+    elif isinstance(result, Animation):
+        chosen = exchange.find(path, ("animation", "script"))
+        if chosen.kind == "script":
+            chosen.write(Path(path), result.script, **{"catalog": result.model.aus,
+                                                       "fps": result.fps, **options})
+        else:
+            chosen.write(Path(path), result, settings=settings, frame=frame, **options)
+    elif isinstance(result, AUScript):
+        exchange.write(path, result, "script", **options)
+    else:
+        exchange.write(path, result, "audio", **options)
+
+
+def write_frames(folder, animation, suffix: str = ".obj", *, settings=None, frame=None,
+                 frames=None) -> None:
+    """Each frame of ``animation`` a file in the new folder ``folder`` (made whole in a
+    temporary sibling, then renamed): images (``suffix`` .png, rendered with ``settings``, or
+    ``frames`` already rendered) or meshes (.obj, sharing one materials.mtl, or .ply; in
+    ``frame``, a user's mesh's own frame)."""
+    import shutil
+
+    from structface import exchange
+    from structface.exchange.atomic import temporary_path
+
+    chosen = exchange.find(f"frame{suffix}", ("still", "mesh"))
+    folder = Path(folder)
+    temp = temporary_path(folder, folder=True)
+    try:
+        if chosen.kind == "still":
+            from structface.render.frames import rendered_frames
+            images = frames if frames is not None else rendered_frames(animation, settings)
+            for i, image in enumerate(images):
+                chosen.write(temp / f"frame_{i:05d}{suffix}", image)
+        else:
+            from structface.exchange import Surface
+            mesh = animation.face.mesh
+            for block in animation.blocks():
+                for row, vertices in enumerate(block.vertices):
+                    i = block.first + row
+                    own = vertices if frame is None else frame.to_mesh(vertices)
+                    chosen.write(temp / f"frame_{i:05d}{suffix}", Surface(
+                        own, mesh.triangles, mesh.colors, mesh.material,
+                        f"structface frame {i} t={animation.times[i]:.3f}s"),
+                        library="materials.mtl")
+        if folder.exists():
+            folder.rmdir()
+        temp.rename(folder)
+    except BaseException:
+        shutil.rmtree(temp, ignore_errors=True)
+        raise
 
 
 def _describe_failure(check: Check) -> str:

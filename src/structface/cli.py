@@ -85,9 +85,17 @@ def _size(text: str) -> tuple[int, int]:
     return width, height
 
 
-def _check_video_size(settings) -> None:
-    from structface.exchange.video import check_size
-    check_size(settings.width, settings.height)
+def _settings(size: str, view: str, background: str, chosen=None):
+    """Render settings from the options, checked (and by the output's format, if it has a
+    check: an MP4's size must be even)."""
+    from structface.render import RenderSettings
+
+    width, height = _size(size)
+    settings = RenderSettings(width=width, height=height, view=view,
+                              background=_background(background)).checked()
+    if chosen is not None and chosen.check is not None:
+        chosen.check(settings)
+    return settings
 
 
 def _background(text: str) -> tuple[float, float, float]:
@@ -122,12 +130,37 @@ def faces(as_json: bool = typer.Option(False, "--json", help="Print a JSON list.
 
 
 @app.command()
+def formats(as_json: bool = typer.Option(False, "--json", help="Print a JSON list.")):
+    """List the file formats structface reads and writes, by suffix (an output's suffix picks
+    its format).
+
+    Example:
+
+      structface formats
+    """
+    from structface import exchange
+
+    listing = [{"name": f.name, "suffixes": list(f.suffixes), "kind": f.kind,
+                "read": f.read is not None, "write": f.write is not None,
+                "description": f.description}
+               for f in sorted(exchange.formats(), key=lambda f: exchange.KINDS.index(f.kind))]
+    if as_json:
+        typer.echo(json.dumps(listing, indent=1))
+        return
+    for f in listing:
+        modes = "/".join(m for m in ("read", "write") if f[m])
+        typer.echo(f"{' '.join(f['suffixes']):<16} {f['kind']:<10} {modes:<11} "
+                   f"{f['description']}")
+
+
+@app.command()
 def pose(
     expression: str = typer.Argument(..., help="A FACS event, e.g. 1+2+5B+26, R12A+L14, 12@0.4, "
                                      "or 0 for neutral."),
     as_json: bool = typer.Option(False, "--json", help="Print the full result as JSON."),
     output: Optional[Path] = typer.Option(None, "-o", "--output", help="Write the posed face: "
-                                          ".obj or .ply (mesh) or .png (image).", dir_okay=False),
+                                          "an image (.png) or a mesh (.obj, .ply); see "
+                                          "`structface formats`.", dir_okay=False),
     face: Optional[str] = FaceOpt,
     face_landmarks: Optional[Path] = FaceLandmarksOpt,
     view: str = ViewOpt,
@@ -151,23 +184,20 @@ def pose(
       structface pose 6+12+25 --json | jq '.regions["left-lip-corner"]'
     """
     from structface import api
-    from structface.render import RenderSettings
 
-    settings = None
+    settings = chosen = None
     if output is not None:
-        from structface.exchange.atomic import check_writable
-        check_writable(output, (".obj", ".ply", ".png"))
-        if output.suffix.lower() == ".png":
-            width, height = _size(size)
-            settings = RenderSettings(width=width, height=height, view=view,
-                                      background=_background(background)).checked()
+        from structface import exchange
+        chosen = exchange.output(output, ("still", "mesh"))
+        if chosen.renders:
+            settings = _settings(size, view, background, chosen)
     model = _model(regions, actions, descriptions, aus, landmarks)
     from structface import firstrun
     from structface.geometry.faces import STILL_FACE, get_face
     from structface.model.facs import parse_facs
 
     terms = parse_facs(expression, model.aus)     # mistakes first, before anything is prepared
-    if face is None and output is not None and output.suffix.lower() == ".png":
+    if face is None and settings is not None:
         face = STILL_FACE                        # stills get the fine head; meshes the default
     meshed = face is not None or output is not None
     the_face, frame = _user_face(face, model, face_landmarks) if meshed else (None, None)
@@ -178,7 +208,7 @@ def pose(
             the_face, frame = get_face(face, model, face_landmarks)
         result = api.pose(terms, model=model, face=the_face)
         if output is not None:
-            _write_pose(result, output, settings, frame)
+            api.write(output, result, settings=settings, frame=frame)
     failed = [c for c in result.checks if not c.ok]
     if as_json:
         typer.echo(json.dumps(result.to_json(), indent=1))
@@ -195,22 +225,6 @@ def pose(
             typer.echo(f"warning: {api._describe_failure(check)}", err=True)
     if strict and failed:
         raise typer.Exit(EXIT_STRICT)
-
-
-def _write_pose(result, output: Path, settings, frame) -> None:
-    from structface import api
-    from structface.exchange.meshio import write_mesh
-
-    if output.suffix.lower() == ".png":
-        from structface.exchange.images import write_png
-        write_png(output, api.render(result, settings))
-        return
-    mesh = result.face.mesh
-    vertices = result.deformed.vertices
-    if frame is not None:
-        vertices = frame.to_mesh(vertices)
-    write_mesh(output, vertices, mesh.triangles, mesh.colors,
-               comment=f"structface {result.facs} on {mesh.name}", materials=mesh.material)
 
 
 def _print_summary(result) -> None:
@@ -242,16 +256,14 @@ def _print_summary(result) -> None:
         console.print("neutral face: no region moves")
 
 
-ANIMATE_SUFFIXES = (".mp4", ".glb", ".csv", ".json")
-
-
 @app.command()
 def animate(
-    script: Path = typer.Argument(..., help="AU script (.json), OpenFace CSV (.csv) or BML "
+    script: Path = typer.Argument(..., help="An AU script (.json), OpenFace CSV (.csv) or BML "
                                   "(.xml, .bml).", dir_okay=False),
-    output: Path = typer.Option(..., "-o", "--output", help="out.mp4, out.glb, out.csv (AU "
-                                "curves, OpenFace layout), out.json (the script), or a folder "
-                                "(a name without a suffix) for frames (see --frames)."),
+    output: Path = typer.Option(..., "-o", "--output", help="out.mp4, out.glb, or a script "
+                                "format (.json, .csv AU curves, .tsv and .rhubarb.json mouth "
+                                "cues; `structface formats`), or a folder (a name without a "
+                                "suffix) for frames (see --frames)."),
     fps: float = typer.Option(30.0, "--fps", help="Frames per second."),
     face: Optional[str] = FaceOpt,
     face_landmarks: Optional[Path] = FaceLandmarksOpt,
@@ -279,65 +291,38 @@ def animate(
 
       structface animate openface.csv -o frames/ --frames png
     """
-    from structface.animate.script import load_script
-    from structface.render import RenderSettings
-
+    from structface import api, exchange
     from structface.exchange.video import check_fps
+
     check_fps(fps)
     folder = not output.suffix
-    if output.suffix and output.suffix.lower() not in ANIMATE_SUFFIXES:
-        raise StructfaceError(f"output must end in {', '.join(ANIMATE_SUFFIXES)}, or be a folder "
-                              f"(a name without a suffix) for frames", source=str(output),
-                              value=output.suffix)
     if folder:
-        if frames_format not in ("obj", "ply", "png"):
-            raise StructfaceError("--frames is obj, ply or png", value=frames_format)
+        chosen = exchange.find(f"frame.{frames_format}", ("still", "mesh"))
         if output.exists() and (not output.is_dir() or any(output.iterdir())):
             raise StructfaceError("the output folder must be new or empty", source=str(output))
         if not output.parent.is_dir():
             raise StructfaceError("the output's parent folder does not exist",
                                   source=str(output.parent))
     else:
-        from structface.exchange.atomic import check_writable
-        check_writable(output, ANIMATE_SUFFIXES)
-    settings = None
-    if output.suffix.lower() == ".mp4" or (folder and frames_format == "png"):
-        width, height = _size(size)
-        settings = RenderSettings(width=width, height=height, view=view,
-                                  background=_background(background)).checked()
-        if output.suffix.lower() == ".mp4":
-            _check_video_size(settings)
+        chosen = exchange.output(output, ("animation", "script"))
+    settings = _settings(size, view, background, chosen) if chosen.renders else None
     model = _model(regions, actions, descriptions, aus, landmarks)
-    the_script = load_script(script, model.aus)
-    suffix = output.suffix.lower()
-    if suffix == ".json":
-        from structface.exchange.atomic import atomic_output
-        with atomic_output(output, "w") as handle:
-            handle.write(json.dumps(the_script.to_json(), indent=1) + "\n")
+    the_script = exchange.read(script, "script", catalog=model.aus)
+    if chosen.kind == "script":
+        api.write(output, the_script, catalog=model.aus, fps=fps)
         _done(output, quiet)
         return
-    if suffix == ".csv":
-        from structface.animate.timeline import frame_times
-        from structface.exchange.openface import write_openface
-        times = frame_times(the_script.duration, fps)
-        write_openface(output, times, the_script.values(times), model.aus)
-        _done(output, quiet)
-        return
-    if audio is None and the_script.audio and suffix == ".mp4":
+    if audio is None and the_script.audio and chosen.name == "mp4":
         audio = (script.parent / the_script.audio)
     animation, frame = _animated(the_script, face, face_landmarks, model, fps,
-                                 rendering=settings is not None, video=suffix == ".mp4",
+                                 rendering=settings is not None, video=chosen.name == "mp4",
                                  quiet=quiet)
-    if suffix == ".glb":
-        from structface.exchange.gltf import write_animation
-        write_animation(output, animation, frame)
-    elif suffix == ".mp4":
-        from structface.exchange.video import write_mp4
-        write_mp4(output, _rendered(animation, settings, quiet), (settings.width, settings.height),
-                  fps, audio=audio, frame_count=animation.frames,
-                  audio_offset=the_script.audio_offset)
+    if folder:
+        _write_frames(animation, output, chosen, settings, frame, quiet)
     else:
-        _write_frames(animation, output, frames_format, settings, frame, quiet)
+        frames = _rendered(animation, settings, quiet) if settings is not None else None
+        api.write(output, animation, settings=settings, frame=frame, frames=frames, audio=audio,
+                  audio_offset=the_script.audio_offset)
     _done(output, quiet)
 
 
@@ -397,7 +382,7 @@ def _done(output: Path, quiet: bool) -> None:
 
 
 def _rendered(animation, settings, quiet: bool):
-    from structface.animate.animation import rendered_frames
+    from structface.render.frames import rendered_frames
 
     frames = rendered_frames(animation, settings)
     if quiet or not sys.stderr.isatty():          # nor rich's import (0.05 s)
@@ -415,44 +400,19 @@ def _rendered(animation, settings, quiet: bool):
             progress.update(task, advance=1, description="rendering")
 
 
-def _write_frames(animation, output: Path, fmt: str, settings, frame, quiet: bool) -> None:
-    """Frame files into a new folder, made whole in a temporary sibling, then renamed."""
-    from structface.exchange.atomic import temporary_path
-    from structface.exchange.meshio import write_mesh
-
-    temp = temporary_path(output, folder=True)
-    try:
-        if fmt == "png":
-            from structface.exchange.images import write_png
-            for i, image in enumerate(_rendered(animation, settings, quiet)):
-                write_png(temp / f"frame_{i:05d}.png", image)
-        else:
-            mesh = animation.face.mesh
-            for block in animation.blocks():
-                for row, vertices in enumerate(block.vertices):
-                    i = block.first + row
-                    if frame is not None:
-                        vertices = frame.to_mesh(vertices)
-                    write_mesh(temp / f"frame_{i:05d}.{fmt}", vertices, mesh.triangles,
-                               mesh.colors,
-                               comment=f"structface frame {i} t={animation.times[i]:.3f}s",
-                               materials=mesh.material, library="materials.mtl")
-        if output.exists():
-            output.rmdir()
-        temp.rename(output)
-    except BaseException:
-        shutil.rmtree(temp, ignore_errors=True)
-        raise
-
-
-SAY_SUFFIXES = (".mp4", ".glb", ".json", ".wav")
+def _write_frames(animation, output: Path, chosen, settings, frame, quiet: bool) -> None:
+    from structface import api
+    frames = _rendered(animation, settings, quiet) if chosen.renders else None
+    api.write_frames(output, animation, chosen.suffixes[0], settings=settings, frame=frame,
+                     frames=frames)
 
 
 @app.command()
 def say(
     text: Optional[str] = typer.Argument(None, help="What to say (or use --audio)."),
     output: Path = typer.Option(..., "-o", "--output", help="out.mp4 (video with the speech), "
-                                "out.glb, out.json (the AU script) or out.wav (the speech)."),
+                                "out.glb, out.wav (the speech), or a script format (.json the "
+                                "AU script, .csv, .tsv, .rhubarb.json; `structface formats`)."),
     emotion: str = typer.Option("neutral", "--emotion", help="neutral, happiness, sadness, fear, "
                                 "anger, surprise or disgust; or a blend such as "
                                 "happiness:0.6+surprise:0.4 (weights 0-1)."),
@@ -466,7 +426,8 @@ def say(
                                          "arpabet, ipa, xsampa or espeak (default: detected "
                                          "from its labels)."),
     script_out: Optional[Path] = typer.Option(None, "--script-out", help="Also write the AU "
-                                              "script (JSON).", dir_okay=False),
+                                              "script (.json, or another script format).",
+                                              dir_okay=False),
     seed: int = typer.Option(0, "--seed", help="Seed for blinks and head motion."),
     pad: Optional[float] = typer.Option(None, "--pad", help="Seconds of stillness before and "
                                         "after the speech, so the clip starts and ends at "
@@ -493,57 +454,46 @@ def say(
     """
     import tempfile
 
-    from structface.exchange.atomic import atomic_output, check_writable
-    from structface.render import RenderSettings
-    from structface.speech.front import write_wav
+    from structface import api, exchange
+    from structface.exchange.video import check_fps
     from structface.speech.say import say as run_say
 
-    check_writable(output, SAY_SUFFIXES)
+    chosen = exchange.output(output, ("animation", "script", "audio"))
     if script_out is not None:
-        check_writable(script_out, (".json",))
-    from structface.exchange.video import check_fps
+        exchange.output(script_out, "script")
     check_fps(fps)
-    settings = None
-    if output.suffix.lower() == ".mp4":
-        width, height = _size(size)
-        settings = RenderSettings(width=width, height=height, view=view,
-                                  background=_background(background)).checked()
-        _check_video_size(settings)
+    settings = _settings(size, view, background, chosen) if chosen.renders else None
     model = _model(None, None, None, None, None)
     utterance, script = run_say(text=text, audio=audio, textgrid=textgrid, transcript=transcript,
                                 phones=phones, emotion=emotion, rate=rate, seed=seed,
                                 **({} if pad is None else {"pad": pad}),
                                 audio_name=str(audio) if audio else None)
-    suffix = output.suffix.lower()
     if script_out is not None:
-        with atomic_output(script_out, "w") as handle:
-            handle.write(json.dumps(script.to_json(), indent=1) + "\n")
-    if suffix == ".json":
-        with atomic_output(output, "w") as handle:
-            handle.write(json.dumps(script.to_json(), indent=1) + "\n")
-    elif suffix == ".wav":
-        write_wav(output, utterance)
+        api.write(script_out, script, catalog=model.aus, fps=fps)
+    if chosen.kind != "animation":
+        api.write(output, script if chosen.kind == "script" else utterance, catalog=model.aus,
+                  fps=fps)
+        _done(output, quiet)
+        return
+    animation, frame = _animated(script, face, face_landmarks, model, fps,
+                                 rendering=settings is not None, video=chosen.sound,
+                                 quiet=quiet)
+    if chosen.sound:
+        with tempfile.TemporaryDirectory() as folder:
+            sound = Path(folder) / "speech.wav"          # the speech with its lead-in and tail
+            api.write(sound, utterance)
+            frames = _rendered(animation, settings, quiet) if settings is not None else None
+            api.write(output, animation, settings=settings, frame=frame, frames=frames,
+                      audio=sound)
     else:
-        animation, frame = _animated(script, face, face_landmarks, model, fps,
-                                     rendering=suffix == ".mp4", video=suffix == ".mp4",
-                                     quiet=quiet)
-        if suffix == ".glb":
-            from structface.exchange.gltf import write_animation
-            write_animation(output, animation, frame)
-            sound = output.with_suffix(".wav")
-            if audio is not None and sound.resolve() == Path(audio).resolve():
-                sound = output.with_suffix(".speech.wav")       # never over the recording
-            write_wav(sound, utterance)
-            if not quiet:
-                typer.echo(f"wrote {sound} (glTF has no audio track: play it beside {output.name})")
-        else:
-            from structface.exchange.video import write_mp4
-            with tempfile.TemporaryDirectory() as folder:
-                sound = Path(folder) / "speech.wav"      # the speech with its lead-in and tail
-                write_wav(sound, utterance)
-                write_mp4(output, _rendered(animation, settings, quiet),
-                          (settings.width, settings.height), fps, audio=sound,
-                          frame_count=animation.frames)
+        api.write(output, animation, settings=settings, frame=frame)
+        sound = output.with_suffix(".wav")
+        if audio is not None and sound.resolve() == Path(audio).resolve():
+            sound = output.with_suffix(".speech.wav")       # never over the recording
+        api.write(sound, utterance)
+        if not quiet:
+            typer.echo(f"wrote {sound} ({output.suffix} has no audio track: play it beside "
+                       f"{output.name})")
     _done(output, quiet)
 
 

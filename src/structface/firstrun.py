@@ -15,7 +15,7 @@ POSE = ("structface.geometry.kernels",)
 ANIMATE = ("structface.solve.kernels", "structface.animate.timeline",
            "structface.animate.spline")
 RENDER = ("structface.render.raster",)
-VIDEO = ("structface.exchange.video",)
+VIDEO = ("structface.exchange._yuv",)
 # seconds to compile each group the first time on the 2-core development machine (a fresh numba
 # cache, head-5000 already built): `pose -o x.obj` 5.3 s against 1.8 warm; then `animate -o
 # x.glb` 29.4 s; then `animate -o x.mp4` 23.9 s against 2.4 warm

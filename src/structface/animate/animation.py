@@ -157,37 +157,8 @@ def animate(script: AUScript, *, model: Model, face=None, fps: float = 30.0,
             smoothing: bool = True) -> Animation:
     """Resolve every keyframe; the face's frames (deformed, smoothed across the sequence and
     in-betweened at fps) are made when they are asked for."""
-    from structface.api import face_frame
+    from structface.model.bundle import face_frame
 
     homes, pivots = (dict(face.homes), dict(face.pivots)) if face is not None else face_frame(model)
     keys = solve_keyframes(script, model, homes, pivots, step=ANIMATION_KEY_STEP)
     return Animation(script, fps, frame_times(script.duration, fps), keys, face, model, smoothing)
-
-
-def frame_scene(animation: Animation, index: int):
-    """The scene of one frame."""
-    return _scene(animation, animation.span(index, index + 1), 0)
-
-
-def _scene(animation: Animation, block: Frames, row: int):
-    from structface.geometry.face import creases
-    from structface.render.base import Scene
-
-    mesh = animation.face.mesh
-    return Scene(block.vertices[row], mesh.triangles, mesh.colors, mesh.material,
-                 block.wrinkle[row], block.wrinkle_angle[row], block.shade[row], mesh.cull_mask(),
-                 creases(animation.face, animation.model))
-
-
-def frame_scenes(animation: Animation):
-    """Every frame's scene in order, made block by block."""
-    for block in animation.blocks():
-        for row in range(len(block)):
-            yield _scene(animation, block, row)
-
-
-def rendered_frames(animation: Animation, settings):
-    """The animation's frames as sRGB images, in order (``render.base.render_sequence``)."""
-    from structface.render.base import render_sequence
-
-    return render_sequence(frame_scenes(animation), animation.frames, settings)

@@ -26,14 +26,12 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
 from structface.errors import StructfaceError
 from structface.model.aus import AUCatalog
 from structface.model.facs import AUTerm, _parse_term
-from structface.yamlio import read_text
 
 FORMAT = "structface-script/1"
 EVENT_KEYS = {"au", "side", "intensity", "start", "apex", "release", "end", "keyframes", "source"}
@@ -265,16 +263,3 @@ def parse_script(text: str, catalog: AUCatalog, *, source: str) -> AUScript:
     meta = {k: v for k, v in data.items()
             if k not in ("format", "duration", "seed", "audio", "audio_offset", "events")}
     return AUScript(events, duration, seed, audio, meta, offset)
-
-
-def load_script(path: Path, catalog: AUCatalog) -> AUScript:
-    path = Path(path)
-    suffix = path.suffix.lower()
-    text = read_text(path)
-    if suffix == ".csv":
-        from structface.exchange.openface import parse_openface
-        return parse_openface(text, catalog, source=str(path))
-    if suffix in (".xml", ".bml"):
-        from structface.exchange.bml import parse_bml
-        return parse_bml(text, catalog, source=str(path))
-    return parse_script(text, catalog, source=str(path))

@@ -12,15 +12,18 @@ expressions:
 intensities: [0.5, 1.0]                  # or {from: 0.25, to: 1.0, steps: 4}
 views: [front, three-quarter]
 sizes: [256x256]
-formats: [png, obj]                      # stills: png obj ply json; scripts and say: mp4 glb json
+formats: [png, obj]                      # a format by its suffix (structface formats)
 combine: factorial                       # or: list, with `items`
 ```
 
-A factorial spec pairs each expression with the formats that suit it (a still is not an MP4).
+A factorial spec pairs each expression with the formats that suit it (a still is not an MP4):
+a still is written as an image or a mesh (png, obj, ply), or as `json`, the pose's report; a
+script or utterance as an animation (mp4, glb) or in a script format (json, csv, tsv,
+rhubarb.json).
 
 An intensity scales every AU of an expression (clipped at 1); for `say` it is the emotion's
-weight. Views and sizes multiply only the image formats (png, mp4); a mesh or JSON file is made
-once per face, expression and intensity.
+weight. Views and sizes multiply only the formats that render (png, mp4); a mesh or JSON file
+is made once per face, expression and intensity.
 """
 
 from __future__ import annotations
@@ -36,9 +39,7 @@ from structface.errors import StructfaceError
 from structface.yamlio import load_yaml, read_text
 
 FORMAT = "structface-batch/1"
-STILL_FORMATS = ("png", "obj", "ply", "json")
-MOTION_FORMATS = ("mp4", "glb", "json")
-IMAGE_FORMATS = ("png", "mp4")
+POSE_REPORT = "json"          # a still's JSON: the pose's report, as `structface pose --json`
 KINDS = ("facs", "emotion", "script", "say")
 MAX_ITEMS = 100_000
 
@@ -76,7 +77,7 @@ class Item:
     @property
     def file(self) -> str:
         parts = [self.face, self.expression.name, f"i{self.intensity:g}"]
-        if self.format in IMAGE_FORMATS:
+        if _renders(self.format):
             parts += [self.view, self.size]
         stem = "_".join(re.sub(r"[^A-Za-z0-9.+-]+", "-", p) for p in parts)
         return f"{stem}_{self.key[:6]}.{self.format}"
@@ -150,7 +151,7 @@ def load_spec(path: Path) -> BatchSpec:
 def _check_expressions(expressions, where: _Where) -> None:
     """Refuse what would fail on every item before any work starts: FACS strings, emotion
     names, unreadable scripts."""
-    from structface.animate.script import load_script
+    from structface import exchange
     from structface.behaviour.tables import tables
     from structface.model.bundle import load_model
     from structface.model.facs import parse_facs
@@ -163,7 +164,7 @@ def _check_expressions(expressions, where: _Where) -> None:
             elif e.kind == "emotion" or e.kind == "say":
                 tables().emotion(e.value if e.kind == "emotion" else e.emotion)
             elif e.kind == "script":
-                load_script(Path(e.value), catalog)
+                exchange.read(Path(e.value), "script", catalog=catalog)
         except StructfaceError as exc:
             if e.kind == "script":
                 raise
@@ -252,7 +253,7 @@ def _items(combos, seed: int, where: _Where) -> list[Item]:
     """Items of the combinations; image-only dimensions collapse for other formats."""
     seen, out = set(), []
     for face, expression, intensity, view, size, fmt in combos:
-        if fmt not in IMAGE_FORMATS:
+        if not _renders(fmt):
             view, size = "front", "-"
         if expression.kind == "facs" and expression.value.strip() == "0":
             intensity = 1.0                    # neutral has nothing to scale
@@ -292,7 +293,24 @@ def _listed(raw, expressions: dict, seed: int, where: _Where) -> list[Item]:
 
 
 def _formats_for(expression: Expression) -> tuple[str, ...]:
-    return MOTION_FORMATS if expression.moving else STILL_FORMATS
+    """The formats (suffixes without the dot) an expression can be written in."""
+    from structface import exchange
+    if expression.moving:
+        return tuple(s[1:] for s in exchange.suffixes(("animation", "script")))
+    return tuple(s[1:] for s in exchange.suffixes(("still", "mesh"))) + (POSE_REPORT,)
+
+
+def _format(fmt: str):
+    """The registry's format of a batch format name (a still's report: the script format, which
+    neither renders nor checks anything)."""
+    from structface import exchange
+    return exchange.find(f"item.{fmt}")
+
+
+def _renders(fmt: str) -> bool:
+    """Whether the format renders (its items multiply by views and sizes)."""
+    from structface import exchange
+    return any(f.renders for f in exchange.supported() if f".{fmt}" in f.suffixes)
 
 
 def _check_item(item: Item, where: _Where) -> None:
@@ -307,14 +325,16 @@ def _check_item(item: Item, where: _Where) -> None:
     if item.face not in face_names() and not Path(item.face).suffix:
         raise where.error(f"unknown face; faces: {', '.join(face_names())} or a mesh file",
                           "faces", value=item.face)
-    if item.format in IMAGE_FORMATS:
+    if _renders(item.format):
         if item.view not in VIEWS:
             raise where.error(f"views are {', '.join(VIEWS)}", "views", value=item.view)
         if not re.fullmatch(r"\d{2,4}x\d{2,4}", item.size):
             raise where.error("a size is WIDTHxHEIGHT, e.g. 256x256", "sizes", value=item.size)
-        if item.format == "mp4":
-            from structface.exchange.video import check_size
+        check = _format(item.format).check
+        if check is not None:
+            from structface.render import RenderSettings
+            width, height = (int(n) for n in item.size.split("x"))
             try:
-                check_size(*(int(n) for n in item.size.split("x")))
+                check(RenderSettings(width=width, height=height))
             except StructfaceError as exc:
                 raise where.error(exc.reason, "sizes", value=item.size) from None

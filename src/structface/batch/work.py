@@ -42,13 +42,6 @@ def _face(name: str):
     return _face_and_frame(name)[0]
 
 
-def _own_frame(name: str, vertices):
-    """Vertices in the face's own units and frame (a user's mesh; built-in heads are the head
-    frame already)."""
-    frame = _face_and_frame(name)[1]
-    return vertices if frame is None else frame.to_mesh(vertices)
-
-
 def make(item: Item) -> dict:
     """The item's result: ``data`` (its file's bytes), ``thumb`` (PNG bytes) and its manifest
     fields; or ``error`` (a message) when it cannot be made."""
@@ -103,14 +96,17 @@ def _still(item: Item):
         return fields, _png(image), _png(_shrink(image))
     if item.format == "json":
         data = (json.dumps(shown, indent=1) + "\n").encode()
-    else:
-        data = _mesh_bytes(face, _own_frame(item.face, posed.deformed.vertices), item.format,
-                           posed.facs)
+    else:                    # one file: a mesh without its MTL
+        from structface import exchange
+        surface = api.surface(posed, _face_and_frame(item.face)[1], materials=False)
+        data = _written(f"item.{item.format}",
+                        lambda path: exchange.write(path, surface, "mesh"))
     return fields, data, _png(api.render(posed, _settings(item, thumb=True)))
 
 
 def _motion(item: Item):
-    from structface.animate.animation import animate, frame_scene
+    from structface.animate.animation import animate
+    from structface.render.frames import frame_scene
     from structface.render import get_renderer
 
     script, utterance = _script(item)
@@ -118,22 +114,20 @@ def _motion(item: Item):
     face = _face(item.face)
     fields["points"] = face.mesh.points
     fields["duration_s"] = script.duration
-    if item.format == "json":
-        data = (json.dumps(script.to_json(), indent=1) + "\n").encode()
-        animation = animate(script, model=_model(), face=face, fps=10)
-    else:
-        animation = animate(script, model=_model(), face=face, fps=30)
-        data = _glb(item.face, animation) if item.format == "glb" else \
-            _mp4(item, animation, utterance)
+    from structface import exchange
+    kind = exchange.find(f"item.{item.format}", ("animation", "script")).kind
+    # a script's own formats need no frames: its animation is only the thumbnail's
+    animation = animate(script, model=_model(), face=face, fps=10 if kind == "script" else 30)
+    data = _motion_bytes(item, kind, animation, script, utterance)
     middle = frame_scene(animation, animation.frames // 2)
     return fields, data, _png(get_renderer().render(middle, _settings(item, thumb=True)))
 
 
 def _script(item: Item):
-    from structface.animate.script import load_script
+    from structface import exchange
 
     if item.expression.kind == "script":
-        script = load_script(Path(item.expression.value), _model().aus)
+        script = exchange.read(Path(item.expression.value), "script", catalog=_model().aus)
         scaled = tuple(_scaled(e, item.intensity) for e in script.events)
         return dataclasses.replace(script, events=scaled, audio=None), None
     from structface.speech.say import say
@@ -189,36 +183,33 @@ def _shrink(image: np.ndarray) -> np.ndarray:
     return np.asarray(ImageOps.pad(picture, (THUMB, THUMB), color=tuple(int(c) for c in image[0, 0])))
 
 
-def _mesh_bytes(face, vertices, fmt: str, facs: str) -> bytes:
-    from structface.exchange.meshio import write_mesh
+def _written(name: str, write) -> bytes:
+    """The bytes of a file ``write(path)`` makes, named ``name`` (its suffix picks the
+    format) in a temporary folder."""
     with tempfile.TemporaryDirectory() as folder:
-        path = Path(folder) / f"item.{fmt}"
-        write_mesh(path, vertices, face.mesh.triangles, face.mesh.colors,
-                   comment=f"structface {facs} on {face.mesh.name}")
+        path = Path(folder) / name
+        write(path)
         return path.read_bytes()
 
 
-def _glb(name: str, animation) -> bytes:
-    from structface.exchange.gltf import write_animation
-    with tempfile.TemporaryDirectory() as folder:
-        path = Path(folder) / "item.glb"
-        write_animation(path, animation, _face_and_frame(name)[1])
-        return path.read_bytes()
+def _motion_bytes(item: Item, kind: str, animation, script, utterance) -> bytes:
+    """The item's file: a video of its animation (with the speech, if any) or a glTF; or its
+    script in a script format (AU curves sampled at 30 fps)."""
+    from structface import api
 
-
-def _mp4(item: Item, animation, utterance) -> bytes:
-    from structface.animate.animation import rendered_frames
-    from structface.exchange.video import write_mp4
-    from structface.speech.front import write_wav
-
-    settings = _settings(item)
-    with tempfile.TemporaryDirectory() as folder:
+    def write(path: Path) -> None:
+        if kind == "script":
+            api.write(path, script, catalog=_model().aus, fps=30.0)
+            return
         sound = None
         if utterance is not None:
-            sound = Path(folder) / "speech.wav"
-            write_wav(sound, utterance)
-        path = Path(folder) / "item.mp4"
-        write_mp4(path, rendered_frames(animation, settings),
-                  (settings.width, settings.height), animation.fps, audio=sound,
-                  frame_count=animation.frames)
-        return path.read_bytes()
+            sound = path.parent / "speech.wav"
+            api.write(sound, utterance)
+        api.write(path, animation, settings=_settings(item) if _renders(item.format) else None,
+                  frame=_face_and_frame(item.face)[1], audio=sound)
+    return _written(f"item.{item.format}", write)
+
+
+def _renders(fmt: str) -> bool:
+    from structface import exchange
+    return exchange.find(f"item.{fmt}").renders

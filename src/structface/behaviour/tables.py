@@ -6,6 +6,7 @@ import re
 import unicodedata
 from dataclasses import dataclass
 from functools import lru_cache
+from pathlib import Path
 from types import MappingProxyType
 from typing import Mapping
 
@@ -18,7 +19,7 @@ from structface.yamlio import load_data_file
 class Cluster:
     name: str
     rank: int
-    aus: Mapping[str, float]        # FACS terms ("28B", "24") -> intensity
+    aus: Mapping[str, float]        # FACS terms ("B28", "24") -> intensity
     closure: bool
 
 
@@ -130,20 +131,40 @@ class Tables:
         return blend
 
 
+def _check_terms(aus, what: str, source: str) -> None:
+    """A table's AU keys are terms without an intensity (their values are the intensities):
+    a one-sided lip AU is ``B28``; ``28B`` would read as AU28 at intensity B, both lips."""
+    from structface.model.facs import _TERM
+    for key in aus:
+        match = _TERM.match(str(key))
+        if match is None or match["letter"] or match["value"]:
+            line = aus.line_of(key) if hasattr(aus, "line_of") else None
+            raise StructfaceError(f"{what}: an AU key is [side]AU without an intensity (T28, "
+                                  f"B28, L12, 25), its value the intensity", source=source,
+                                  line=line, value=key)
+
+
 @lru_cache(maxsize=1)
 def tables() -> Tables:
-    _, visemes = load_data_file(None, default_path("visemes.yaml"),
+    """The built-in viseme and behaviour tables."""
+    return load_tables()
+
+
+def load_tables(visemes_path: Path | None = None, behaviour_path: Path | None = None) -> Tables:
+    """The viseme and behaviour tables from these files (the built-in ones by default)."""
+    viseme_source, visemes = load_data_file(visemes_path, default_path("visemes.yaml"),
                                 format_tag="structface-visemes/1",
                                 keys={"rate", "visual_lead_s", "closure_search_s",
                                       "deformable_rank", "silences", "clusters"},
                                 what="the viseme table")
-    _, behaviour = load_data_file(None, default_path("behaviour.yaml"),
+    _, behaviour = load_data_file(behaviour_path, default_path("behaviour.yaml"),
                                   format_tag="structface-behaviour/1",
                                   keys={"blink", "accent_brows", "question_brows", "head",
                                         "gaze_away", "emotions"}, what="the behaviour table")
     clusters = {}
     symbols: dict[str, dict[str, str]] = {phoneset: {} for phoneset in PHONE_SETS}
     for name, body in visemes["clusters"].items():
+        _check_terms(body["aus"], f"cluster {name}", viseme_source)
         clusters[name] = Cluster(name, int(body["rank"]),
                                  MappingProxyType({str(k): float(v) for k, v in body["aus"].items()}),
                                  bool(body.get("closure", False)))

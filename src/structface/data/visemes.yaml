@@ -32,7 +32,7 @@ clusters:
     espeak: ["_", "_:", "_!", "||", "|", "_^_"]
   labiodental:
     rank: 1
-    aus: {28B: 0.45, 10: 0.15, 26: 0.1}
+    aus: {B28: 0.45, 10: 0.15, 26: 0.1}
     espeak: [f, v]
     arpabet: [F, V]
     ipa: ["f", "v", "ɱ"]

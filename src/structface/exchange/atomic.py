@@ -12,12 +12,10 @@ from pathlib import Path
 from structface.errors import StructfaceError
 
 
-def check_writable(path: Path, suffixes: tuple[str, ...]) -> Path:
-    """Refuse an output path before any work starts: unknown suffix or a folder that is missing."""
+def check_writable(path: Path) -> Path:
+    """Refuse an output path before any work starts: a folder that is missing or not writable,
+    or a folder where the file should be."""
     path = Path(path)
-    if path.suffix.lower() not in suffixes:
-        raise StructfaceError(f"output must end in {', '.join(suffixes)}", source=str(path),
-                              value=path.suffix or path.name)
     folder = path.parent if str(path.parent) else Path(".")
     if not folder.is_dir():
         raise StructfaceError("the output folder does not exist", source=str(folder))

@@ -8,8 +8,10 @@ to other behaviours are not resolved).
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 from structface.errors import StructfaceError
+from structface.exchange import Format
 
 SIDES = {"BOTH": None, "LEFT": "L", "RIGHT": "R"}
 
@@ -69,3 +71,12 @@ def parse_bml(text: str, catalog, *, source: str):
     if not events:
         raise StructfaceError("no faceFacs elements", source=source)
     return AUScript(tuple(events), max(e.end for e in events), 0)
+
+
+def _read(path: Path, *, catalog):
+    from structface.yamlio import read_text
+    return parse_bml(read_text(path), catalog, source=str(path))
+
+
+FORMATS = (Format("bml", (".xml", ".bml"), "script", "BML 1.0 faceFacs behaviours",
+                  read=_read),)

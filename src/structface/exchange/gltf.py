@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from structface.exchange import Format
 from structface.exchange.atomic import atomic_output
 from structface.geometry.mesh import MATERIAL_NAMES, triangle_materials
 
@@ -176,3 +177,12 @@ def write_animation(path: Path, animation, frame=None) -> None:
     write_glb(path, own(mesh.vertices), mesh.triangles, mesh.colors,
               (own(block.vertices) for block in animation.blocks()), animation.times,
               scale=MM if frame is None else 1.0, materials=mesh.material)
+
+
+def _write(path: Path, animation, *, frame=None, **_options) -> None:
+    write_animation(path, animation, frame)
+
+
+FORMATS = (Format("glb", (".glb",), "animation",
+                  "a binary glTF: the mesh with a morph target per frame (Blender, three.js)",
+                  write=_write),)

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from structface.exchange import Format
 from structface.exchange.atomic import atomic_output
 
 
@@ -15,3 +16,11 @@ def write_png(path: Path, image: np.ndarray) -> None:
     with atomic_output(Path(path)) as handle:
         Image.fromarray(np.ascontiguousarray(image, dtype=np.uint8)).save(handle, format="PNG",
                                                                           optimize=False)
+
+
+def _write_still(path: Path, image: np.ndarray, **_options) -> None:
+    write_png(path, image)
+
+
+FORMATS = (Format("png", (".png",), "still", "a PNG image", write=_write_still,
+                  renders=True),)

@@ -8,10 +8,10 @@ from pathlib import Path
 import numpy as np
 
 from structface.errors import StructfaceError
+from structface.exchange import Format, Surface
 from structface.exchange.atomic import atomic_output
 from structface.geometry.mesh import MATERIAL_NAMES, triangle_materials
 
-MESH_SUFFIXES = (".obj", ".ply")
 READ_SUFFIXES = (".obj", ".ply", ".glb", ".gltf")
 
 
@@ -140,3 +140,22 @@ def read_mesh(path: Path) -> tuple[np.ndarray, np.ndarray]:
         raise StructfaceError("the mesh has vertices that are not finite numbers",
                               source=str(path))
     return vertices, faces
+
+
+def _write_surface(path: Path, surface: Surface, *, library: str | None = None,
+                   **_options) -> None:
+    write_mesh(path, surface.vertices, surface.triangles, surface.colors, surface.comment,
+               surface.materials, library)
+
+
+def _read(path: Path) -> tuple[np.ndarray, np.ndarray]:
+    return read_mesh(path)
+
+
+FORMATS = (
+    Format("obj", (".obj",), "mesh", "a Wavefront OBJ mesh, with its MTL beside it",
+           read=_read, write=_write_surface),
+    Format("ply", (".ply",), "mesh", "a PLY mesh with vertex colours", read=_read,
+           write=_write_surface),
+    Format("gltf", (".glb", ".gltf"), "mesh", "a glTF mesh", read=_read),
+)

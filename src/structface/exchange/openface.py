@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from structface.errors import StructfaceError
+from structface.exchange import Format
 from structface.exchange.atomic import atomic_output
 
 # the intensity and presence columns OpenFace 2 writes, in its order
@@ -172,3 +173,20 @@ def write_openface(path: Path, times: np.ndarray, values: dict, catalog) -> None
         writer.writerow([i + 1, 0, f"{t:.4f}", "0.98", 1, *pose, *r, *c])
     with atomic_output(Path(path), "w") as handle:
         handle.write(out.getvalue())
+
+
+def _read(path: Path, *, catalog):
+    from structface.yamlio import read_text
+    return parse_openface(read_text(path), catalog, source=str(path))
+
+
+def _write(path: Path, script, *, catalog, fps: float, **_options) -> None:
+    """A script's AU curves sampled at ``fps``."""
+    from structface.animate.timeline import frame_times
+    times = frame_times(script.duration, fps)
+    write_openface(path, times, script.values(times), catalog)
+
+
+FORMATS = (Format("openface", (".csv",), "script",
+                  "OpenFace 2 AU curves (intensities, head pose, gaze)", read=_read,
+                  write=_write),)

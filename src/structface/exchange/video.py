@@ -5,9 +5,9 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-from numba import njit
 
 from structface.errors import StructfaceError
+from structface.exchange import Format
 from structface.exchange.atomic import atomic_path
 
 # x264's constant rate factor and speed preset. On a 9-s, 512x512 `say` sequence (2-core
@@ -102,6 +102,8 @@ def write_mp4(path: Path, frames, size: tuple[int, int], fps: float, *,
     import subprocess
     import tempfile
 
+    from structface.exchange._yuv import yuv420
+
     path = Path(path)
     width, height = size
     check_size(width, height)
@@ -120,7 +122,7 @@ def write_mp4(path: Path, frames, size: tuple[int, int], fps: float, *,
                 if frame.shape != (height, width, 3) or frame.dtype != np.uint8:
                     raise ValueError(f"frame {count} is {frame.shape} {frame.dtype}, "
                                      f"not ({height}, {width}, 3) uint8")
-                _yuv420(frame, planes)
+                yuv420(frame, planes)
                 try:
                     process.stdin.write(planes.data)
                 except BrokenPipeError:     # ffmpeg stopped: its log says why
@@ -175,45 +177,6 @@ def _verify(temp: Path, frames: int, audio: bool, exact: bool, path: Path) -> No
                               source=str(path))
 
 
-# BT.601, limited range, in 16.16 fixed point over 0-255 inputs: luma, then Cb and Cr (whose
-# inputs are the sums of four pixels, hence the further division by 4)
-_Y = tuple(np.int32(round(c / 255 * 65536)) for c in (65.481, 128.553, 24.966))
-_CB = tuple(np.int32(round(c / 255 * 16384)) for c in (-37.797, -74.203, 112.0))
-_CR = tuple(np.int32(round(c / 255 * 16384)) for c in (112.0, -93.786, -18.214))
-_LUMA_OFFSET, _CHROMA_OFFSET = np.int32((16 << 16) + (1 << 15)), np.int32((128 << 16) + (1 << 15))
-
-
-@njit(cache=True, nogil=True)
-def _yuv420(image, out):
-    """sRGB (h, w, 3) uint8 to planar Y'CbCr 4:2:0 in ``out`` (Y, then Cb, then Cr): ITU-R
-    BT.601 coefficients, limited range (16-235 luma, 16-240 chroma), each chroma sample from
-    the mean of its 2x2 pixels. Doing it here rather than in ffmpeg is cheaper and closer
-    (0.3 dB PSNR) than swscale's default conversion."""
-    height, width = image.shape[0], image.shape[1]
-    half = width // 2
-    pixels = image.reshape(-1)
-    cb_at = height * width
-    cr_at = cb_at + (height // 2) * half
-    for i in range(height * width):
-        r, g, b = np.int32(pixels[3 * i]), np.int32(pixels[3 * i + 1]), np.int32(pixels[3 * i + 2])
-        out[i] = np.uint8((_LUMA_OFFSET + _Y[0] * r + _Y[1] * g + _Y[2] * b) >> 16)
-    for cy in range(height // 2):
-        for cx in range(half):
-            i = 6 * (cy * width + cx)              # pixel (2cx, 2cy) and the one below it
-            j = i + 3 * width
-            r = np.int32(pixels[i]) + np.int32(pixels[i + 3]) + np.int32(pixels[j]) + \
-                np.int32(pixels[j + 3])
-            g = np.int32(pixels[i + 1]) + np.int32(pixels[i + 4]) + np.int32(pixels[j + 1]) + \
-                np.int32(pixels[j + 4])
-            b = np.int32(pixels[i + 2]) + np.int32(pixels[i + 5]) + np.int32(pixels[j + 2]) + \
-                np.int32(pixels[j + 5])
-            c = cy * half + cx
-            out[cb_at + c] = np.uint8((_CHROMA_OFFSET + _CB[0] * r + _CB[1] * g + _CB[2] * b)
-                                      >> 16)
-            out[cr_at + c] = np.uint8((_CHROMA_OFFSET + _CR[0] * r + _CR[1] * g + _CR[2] * b)
-                                      >> 16)
-
-
 def probe(path: Path) -> dict:
     """Frame count, frame rate, size and whether there is audio, as ffmpeg reads them."""
     import imageio_ffmpeg
@@ -223,3 +186,23 @@ def probe(path: Path) -> dict:
     frames = sum(1 for _ in reader)
     return {"frames": frames, "fps": meta.get("fps"), "size": meta.get("size"),
             "audio": bool(meta.get("audio_codec"))}
+
+
+def _write_animation(path: Path, animation, *, settings, frames=None, audio: Path | None = None,
+                     audio_offset: float = 0.0, **_options) -> None:
+    """An Animation rendered with ``settings`` (or its ``frames``, already rendered, where the
+    caller shows progress) at the animation's own rate, with ``audio`` if given."""
+    if frames is None:
+        from structface.render.frames import rendered_frames
+        frames = rendered_frames(animation, settings)
+    write_mp4(path, frames, (settings.width, settings.height), animation.fps, audio=audio,
+              frame_count=animation.frames, audio_offset=audio_offset)
+
+
+def _check(settings) -> None:
+    check_size(settings.width, settings.height)
+
+
+FORMATS = (Format("mp4", (".mp4",), "animation", "an H.264 video, with sound if there is any",
+                  write=_write_animation, renders=True, check=_check,
+                  sound=True),)

@@ -5,6 +5,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
+from typing import Mapping
+
+import numpy as np
 
 from structface.model.aus import AUCatalog, load_aus
 from structface.model.descriptions import DescriptionSet, load_descriptions
@@ -51,3 +54,10 @@ def _load(regions, actions, descriptions, aus, landmarks) -> Model:
     macros = load_macros(actions, regions=region_db)
     described = load_descriptions(descriptions, regions=region_db, catalog=catalog)
     return Model(region_db, macros, described, catalog, landmark_set)
+
+
+def face_frame(model: Model, landmark_positions: Mapping | None = None):
+    """Region homes and rigid pivots on a face (the canonical head by default)."""
+    if landmark_positions is None:
+        landmark_positions = {n: np.array(lm.position) for n, lm in model.landmarks.landmarks.items()}
+    return model.regions.homes(landmark_positions), model.regions.pivots(landmark_positions)

@@ -5,8 +5,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
-
 from structface.speech import intonation
 from structface.speech.utterance import Utterance, Word
 
@@ -56,29 +54,18 @@ def from_recording(wav: Path, textgrid: Path, *, rate: str = "normal",
                    phones: str | None = None) -> Utterance:
     """A recording and its TextGrid; ``phones`` names the TextGrid's phone set (arpabet, ipa,
     xsampa, espeak), or None to detect it."""
-    from structface.speech.textgrid import read_textgrid, read_wav
+    from structface.exchange.wav import read_wav
+    from structface.speech.textgrid import read_textgrid
 
     audio, sample_rate = read_wav(wav)
     phones, words = read_textgrid(textgrid, len(audio) / sample_rate, phones=phones)
     return _finish(phones, words, audio, sample_rate, rate)
 
 
-def write_wav(path: Path, utterance: Utterance) -> None:
-    import wave
-
-    from structface.exchange.atomic import atomic_output
-    with atomic_output(Path(path)) as handle:
-        with wave.open(handle, "wb") as out:
-            out.setnchannels(1)
-            out.setsampwidth(2)
-            out.setframerate(utterance.rate)
-            out.writeframes(np.asarray(utterance.audio, dtype="<i2").tobytes())
-
-
 def from_transcript(wav: Path, transcript: str, *, rate: str = "normal") -> Utterance:
     """A recording and its transcript, aligned offline (``speech.align``)."""
     from structface.speech.align import align
-    from structface.speech.textgrid import read_wav
+    from structface.exchange.wav import read_wav
 
     audio, sample_rate = read_wav(wav)
     phones, words = align(transcript, audio, sample_rate)

@@ -6,43 +6,13 @@ pauses with the lips at rest."""
 
 from __future__ import annotations
 
-import struct
 import warnings
-import wave
 from pathlib import Path
-
-import numpy as np
 
 from structface.errors import StructfaceError, StructfaceWarning
 from structface.speech.utterance import Phone, Word
 
 TOLERANCE_S = 0.05
-
-
-def read_wav(path: Path) -> tuple[np.ndarray, int]:
-    """16-bit PCM WAV (mono, or the mean of its channels)."""
-    path = Path(path)
-    if not path.is_file():
-        raise StructfaceError("audio file not found", source=str(path))
-    try:
-        with wave.open(str(path), "rb") as handle:
-            channels, width, rate = handle.getnchannels(), handle.getsampwidth(), handle.getframerate()
-            frames = handle.readframes(handle.getnframes())
-    except (wave.Error, EOFError, RuntimeError, ValueError, struct.error) as exc:
-        # the wave module raises RuntimeError and struct.error on broken chunk headers
-        raise StructfaceError(f"unsupported audio (a PCM WAV is needed, or the file is broken): "
-                              f"{exc or type(exc).__name__}", source=str(path)) from None
-    if width != 2:
-        raise StructfaceError(f"unsupported audio: {8 * width}-bit samples (16-bit PCM needed)",
-                              source=str(path))
-    if channels < 1 or rate < 1:
-        raise StructfaceError("the WAV header is broken (no channels or no sample rate)",
-                              source=str(path), value=(channels, rate))
-    whole = len(frames) // (2 * channels) * 2 * channels          # a cut-off last frame is dropped
-    audio = np.frombuffer(frames[:whole], dtype="<i2").reshape(-1, channels).mean(axis=1)
-    if len(audio) < rate * 0.1:
-        raise StructfaceError("the audio is shorter than 0.1 s", source=str(path))
-    return audio.astype(np.int16), rate
 
 
 def read_textgrid(path: Path, duration: float, *, phones: str | None = None

@@ -26,7 +26,7 @@ from fastapi.staticfiles import StaticFiles
 from pydantic import BaseModel, Field
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
-from structface import __version__, api
+from structface import __version__, api, exchange
 from structface.errors import StructfaceError
 from structface.render.base import DISTANCE_RANGE, PITCH_RANGE, YAW_RANGE
 from structface.studio.guard import Guard
@@ -261,7 +261,6 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1"):
     @app.post("/api/say")
     def speak(request: SayRequest):
         known(request.face)
-        from structface.speech.front import write_wav
         from structface.speech.say import DEFAULT_PAD_S
         floor = len(request.text) / SPEECH_CHARS_PER_S + 2 * DEFAULT_PAD_S
         nbytes = check_size(request.face, floor, request.fps, "utterances")
@@ -274,8 +273,8 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1"):
                 animation = animate(script, model=model, face=face_of(request.face),
                                     fps=request.fps)
                 name = f"say-{uuid.uuid4().hex[:12]}"
-                write_wav(out_dir / f"{name}.wav", utterance)
-                (out_dir / f"{name}.json").write_text(json.dumps(script.to_json(), indent=1))
+                api.write(out_dir / f"{name}.wav", utterance)
+                api.write(out_dir / f"{name}.json", script)
                 sweep_outputs(out_dir)
                 body = _frames(animation, f"/files/{name}.wav")
         body["files"] = {"json": f"/files/{name}.json", "wav": f"/files/{name}.wav"}
@@ -302,55 +301,49 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1"):
         settings = RenderSettings(width=request.size, height=request.size, view=request.view,
                                   yaw_deg=request.yaw, pitch_deg=request.pitch,
                                   distance_mm=request.distance).checked()
-        from structface.exchange.images import write_png
-        image = api.render(api.pose(request.facs, model=model, face=face), settings)
         name = f"pose-{uuid.uuid4().hex[:12]}.png"
-        write_png(out_dir / name, image)
+        api.write(out_dir / name, api.pose(request.facs, model=model, face=face),
+                  settings=settings)
         return written(name)
 
     @app.post("/api/export")
     def export(request: PoseRequest, kind: str = "obj"):
-        if kind not in ("obj", "ply"):
-            raise HTTPException(422, "kind is obj or ply")
+        kinds = _names(("mesh",))
+        if kind not in kinds:
+            raise HTTPException(422, f"kind is {' or '.join(kinds)}")
         face = face_of(request.face)
-        from structface.exchange.meshio import write_mesh
         posed = api.pose(request.facs, model=model, face=face)
         name = f"pose-{uuid.uuid4().hex[:12]}.{kind}"
-        write_mesh(out_dir / name, posed.deformed.vertices, face.mesh.triangles, face.mesh.colors,
-                   comment=f"structface {posed.facs} on {face.name}")
+        # one download: a mesh without its MTL
+        exchange.write(out_dir / name, api.surface(posed, materials=False), "mesh")
         return written(name)
 
     @app.post("/api/export-animation")
     def export_animation(kind: str = "mp4", body: dict = Body(...)):
-        if kind not in ("mp4", "glb", "json"):
-            raise HTTPException(422, "kind is mp4, glb or json")
+        kinds = _names(("animation", "script"))
+        if kind not in kinds:
+            raise HTTPException(422, f"kind is {', '.join(kinds)}")
+        chosen = exchange.find(f"anim.{kind}", ("animation", "script"))
         raw = json.dumps(body.get("script", {}))
         face_name = known(body.get("face", "head-5000"))
         script = parse_script(raw, model.aus, source="studio script")
         nbytes = check_size(face_name, script.duration, 30.0, "animations")
         name = f"anim-{uuid.uuid4().hex[:12]}.{kind}"
         target = out_dir / name
-        if kind == "json":
-            target.write_text(json.dumps(script.to_json(), indent=1))
+        if chosen.kind == "script":
+            api.write(target, script, catalog=model.aus, fps=30.0)
             return written(name)
-        # an MP4 streams its frames: it holds a block of them, not all
-        nbytes = nbytes if kind == "glb" else min(nbytes, 64 * BYTES_PER_FRAME_POINT
-                                                  * points_of.get(face_name, 0))
+        # a video streams its frames: it holds a block of them, not all
+        nbytes = min(nbytes, 64 * BYTES_PER_FRAME_POINT * points_of.get(face_name, 0)) \
+            if chosen.renders else nbytes
+        audio = body.get("audio")
+        audio_path = None
+        if chosen.sound and isinstance(audio, str) and audio.startswith("/files/"):
+            audio_path = _inside(out_dir, audio[len("/files/"):])
         with budget.reserve(nbytes):
             animation = animate(script, model=model, face=face_of(face_name), fps=30.0)
-            if kind == "glb":
-                from structface.exchange.gltf import write_animation
-                write_animation(target, animation)
-            else:
-                from structface.animate.animation import rendered_frames
-                from structface.exchange.video import write_mp4
-                settings = RenderSettings(width=512, height=512)
-                audio = body.get("audio")
-                audio_path = None
-                if isinstance(audio, str) and audio.startswith("/files/"):
-                    audio_path = _inside(out_dir, audio[len("/files/"):])
-                write_mp4(target, rendered_frames(animation, settings), (512, 512), 30.0,
-                          audio=audio_path, frame_count=animation.frames)
+            api.write(target, animation, settings=RenderSettings(width=512, height=512),
+                      audio=audio_path)
         return written(name)
 
     @app.get("/files/{name}")
@@ -363,6 +356,11 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1"):
     app.state.output = out_dir
     app.state.budget = budget
     return app
+
+
+def _names(kinds) -> tuple[str, ...]:
+    """The download kinds (suffixes without the dot) of the registry's formats of ``kinds``."""
+    return tuple(suffix[1:] for suffix in exchange.suffixes(kinds))
 
 
 def _inside(folder: Path, name: str) -> Path | None:
