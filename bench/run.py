@@ -98,7 +98,7 @@ def bench_solve(model, faces, repeats, batch=1000):
     rng = np.random.default_rng(0)
     rows = []
     for name in faces:
-        face, _ = get_face(name, model)
+        face = get_face(name, model)
         solver = solver_for(model, face.homes, face.pivots)
         many = _random_intensities(solver, batch, rng)
         one = many[:1]
@@ -149,7 +149,7 @@ def bench_solve(model, faces, repeats, batch=1000):
 def bench_skin(model, faces, repeats):
     rows = []
     for name in faces:
-        face, _ = get_face(name, model)
+        face = get_face(name, model)
         state = api.solve(EXPRESSION, model=model)[0]
         solve = timed(lambda: api.solve(EXPRESSION, model=model), repeats)
         skin = timed(lambda: deform(face, state, model), repeats)
@@ -225,7 +225,7 @@ def run_measured(args: list, env: dict) -> tuple[float, int, float, bytes]:
 def bench_render(model, faces, sizes, repeats):
     rows = []
     for name in faces:
-        face, _ = get_face(name, model)
+        face = get_face(name, model)
         posed = api.pose(EXPRESSION, model=model, face=face)
         for size in sizes:
             settings = RenderSettings(width=size, height=size)
@@ -249,7 +249,7 @@ def bench_animate(model, faces, repeats):
                            "smile-and-blink.json", "script", catalog=model.aus)
     rows = []
     for name in faces:
-        face, _ = get_face(name, model)
+        face = get_face(name, model)
         # the keyframes solved, then every frame made (block by block, as a video streams them)
         t = timed(lambda: sum(len(b) for b in animate(script, model=model, face=face,
                                                       fps=30).blocks()),

@@ -42,7 +42,7 @@ def script_file(tmp_path):
 
 @pytest.fixture(scope="module")
 def small_face(model):
-    return get_face("head-1200", model)[0]
+    return get_face("head-1200", model)
 
 
 def test_envelopes_and_channels(model):
@@ -320,7 +320,7 @@ def test_animate_to_glb_with_its_animation(tmp_path, capsys, script_file, model)
     assert times.count == 24 and times.max[0] == pytest.approx(23 / 8)
     import trimesh
     scene = trimesh.load(str(out))
-    assert len(next(iter(scene.geometry.values())).vertices) == get_face("head-400", model)[0].mesh.points
+    assert len(next(iter(scene.geometry.values())).vertices) == get_face("head-400", model).mesh.points
 
 
 def test_animate_to_an_obj_sequence(tmp_path, capsys, script_file):

@@ -49,7 +49,7 @@ def test_many_frames_at_once(solver):
 def test_batch_skinning_equals_deform_without_grooves(solver):
     from structface.geometry.face import deform, deform_batch
     from structface.geometry.faces import get_face
-    face, _ = get_face("head-1200", MODEL)
+    face = get_face("head-1200", MODEL)
     frames = [api._terms(text, MODEL) for text in ("0", "6+12E", "26E+61C", "1+2+4", "54C")]
     arrays = solver.solve(solver.intensities(frames, MODEL.aus))
     batch = deform_batch(face, arrays, MODEL)
@@ -62,7 +62,7 @@ def test_batch_skinning_equals_deform_without_grooves(solver):
 def test_batch_skinning_into_a_reused_buffer(solver):
     from structface.geometry.face import deform_batch
     from structface.geometry.faces import get_face
-    face, _ = get_face("head-1200", MODEL)
+    face = get_face("head-1200", MODEL)
     frames = [api._terms(text, MODEL) for text in ("51C+12", "26E+61C", "0")]
     arrays = solver.solve(solver.intensities(frames, MODEL.aus))
     buffer = np.full((face.mesh.points, 3, 3), np.nan)
@@ -77,7 +77,7 @@ def test_deform_sequence_equals_deform_frame_by_frame(solver):
     states at once, within rounding."""
     from structface.geometry.face import deform, deform_sequence
     from structface.geometry.faces import get_face
-    face, _ = get_face("head-1200", MODEL)
+    face = get_face("head-1200", MODEL)
     frames = [api._terms(text, MODEL) for text in ("0", "6+12E", "51C+61B+12C", "1+2+4",
                                                      "9+10+17+54C", "26E+43E")]
     arrays = solver.solve(solver.intensities(frames, MODEL.aus))
@@ -94,7 +94,7 @@ def test_deform_sequence_equals_deform_frame_by_frame(solver):
 def test_lids_are_kept_outside_the_eyes_in_many_frames_at_once():
     from structface.geometry.face import keep_lids_outside
     from structface.geometry.faces import get_face
-    face, _ = get_face("head-1200", MODEL)
+    face = get_face("head-1200", MODEL)
     rng = np.random.default_rng(4)
     frames = face.mesh.vertices + rng.normal(scale=1.5, size=(4, face.mesh.points, 3))
     together = keep_lids_outside(face, frames)

@@ -23,7 +23,7 @@ def _region_points(face, model, name):
 def test_forehead_creases_arch_with_the_brows(model):
     """Along one height the crease coordinate changes (the lines follow the brows' arch): a
     straight field at angle 0 would keep it constant."""
-    face, _ = get_face("head-30000", model)
+    face = get_face("head-30000", model)
     field = creases(face, model)
     v = face.mesh.vertices
     band = (np.abs(v[:, 1] - 45.0) < 1.0) & (v[:, 2] > -20) & (field[:, 3] > 0)
@@ -37,7 +37,7 @@ def test_forehead_creases_arch_with_the_brows(model):
 
 
 def test_crows_feet_fan_out_from_the_eye_corner(model):
-    face, _ = get_face("head-30000", model)
+    face = get_face("head-30000", model)
     field = creases(face, model)
     mine = _region_points(face, model, "left-eye-outer-canthus")
     directions = np.degrees(np.arctan2(field[mine, 2], field[mine, 1]))
@@ -47,7 +47,7 @@ def test_crows_feet_fan_out_from_the_eye_corner(model):
 def test_a_few_forehead_lines_show_at_1_and_2(model):
     """Down the forehead's middle, raised brows darken a few separate lines, not stripes every
     few millimetres (the old ripple drew one every 3.2 mm: 12 across the forehead)."""
-    face, _ = get_face("head-30000", model)
+    face = get_face("head-30000", model)
     settings = RenderSettings(width=512, height=512)
     lum = lambda expr: api.render(api.pose(expr, model=model, face=face), settings).mean(axis=2)
     raised, rest = lum("1E+2E"), lum("1B+2B")
@@ -73,7 +73,7 @@ def _mean_pores(face, model, name):
 
 
 def test_pores_are_deepest_on_the_nose_and_absent_under_the_hair(model):
-    face = get_face("head-5000", model)[0]
+    face = get_face("head-5000", model)
     nose, lips = _mean_pores(face, model, "nose-tip"), _mean_pores(face, model, "lower-lip-red-central")
     assert nose > 0.9 and lips < 0.2
     assert _mean_pores(face, model, "scalp") < 0.05
@@ -96,7 +96,7 @@ def _nose_close_up(face, model, field, size=384):
 def test_pores_show_close_up_and_fade_where_a_pixel_is_coarser(model):
     """Close up, the pores roughen the nose's skin (its brightness varies more from pixel to
     pixel); at the standard 512-pixel view they are not drawn, rather than aliasing."""
-    face = get_face("head-30000", model)[0]
+    face = get_face("head-30000", model)
     field = creases(face, model)
     smooth = field.copy()
     smooth[:, 8] = 0.0

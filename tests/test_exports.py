@@ -114,7 +114,7 @@ def test_a_built_in_head_as_gltf_is_in_metres(tmp_path, model):
     assert main(["animate", str(EXAMPLE), "--face", "head-400", "-o", str(out), "--fps", "4",
                  "-q"]) == 0
     base, _ = _glb_positions(out)
-    head = get_face("head-400", model)[0].mesh.vertices
+    head = get_face("head-400", model).mesh.vertices
     assert np.allclose(base, head / 1000.0, atol=1e-6)
 
 

@@ -30,7 +30,7 @@ ERRORS: Counter = Counter()
 
 def _small_face():
     from structface.geometry.faces import get_face
-    return get_face("head-400", MODEL)[0]
+    return get_face("head-400", MODEL)
 
 
 BML = (b'<bml id="b1" xmlns="http://www.bml-initiative.org/bml/bml-1.0">\n'

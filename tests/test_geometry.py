@@ -81,7 +81,7 @@ def test_landmark_file_lies_on_the_generated_surface():
 def test_region_displacements_agree_across_resolutions(model):
     reference = None
     for name in SMALL:
-        face, _ = get_face(name, model)
+        face = get_face(name, model)
         p = api.pose("1+2+5B+12+26", model=model, face=face)
         if reference is None:
             reference = p.state.displacement
@@ -90,7 +90,7 @@ def test_region_displacements_agree_across_resolutions(model):
 
 def test_regions_cover_each_resolution(model):
     for name in SMALL:
-        face, _ = get_face(name, model)
+        face = get_face(name, model)
         labels = face.binding.labels
         assert (labels >= 0).all()
         covered = {model.regions.names[i] for i in np.unique(labels)}
@@ -109,7 +109,7 @@ def test_regions_never_grow_across_a_furrow(model, name):
     the lip's: an edge that crosses a furrow's path is no path for a region's growth (nor for
     the skin weights' blur). On head-5000 the 3-mm strip alone let the lip corner's edges
     step over it (5-mm columns) onto the cheek."""
-    face, _ = get_face(name, model)
+    face = get_face(name, model)
     names, v, labels = model.regions.names, face.mesh.vertices, face.binding.labels
     path = np.array([face.landmark_positions[f"left-{n}"] for n in
                      ("alare", "nasolabial-top", "nasolabial-mid", "nasolabial-end")])
@@ -125,7 +125,7 @@ def test_regions_never_grow_across_a_furrow(model, name):
 
 
 def test_weights_are_a_partition_of_unity(model):
-    face, _ = get_face("head-1200", model)
+    face = get_face("head-1200", model)
     soft = face.binding.soft
     rigid = np.zeros(face.mesh.points)
     for _, verts, w in face.binding.rigid:
@@ -135,7 +135,7 @@ def test_weights_are_a_partition_of_unity(model):
 
 
 def test_crease_weights_are_each_vertex_own_region_blurred_within_its_smoothing(model):
-    face, _ = get_face("head-1200", model)
+    face = get_face("head-1200", model)
     crease, labels = face.binding.crease.tocsr(), face.binding.labels
     assert np.allclose(np.asarray(crease.sum(axis=1)).ravel(), 1.0)
     own = np.asarray(crease[np.arange(face.mesh.points), labels]).ravel()
@@ -145,7 +145,7 @@ def test_crease_weights_are_each_vertex_own_region_blurred_within_its_smoothing(
 def test_forehead_wrinkles_stay_off_the_scalp(model):
     """AU1+2 wrinkle the forehead up to the hairline; the scalp (wrinkle capacity 0) does not
     wear them, although its front follows the forehead's motion in part."""
-    face, _ = get_face("head-5000", model)
+    face = get_face("head-5000", model)
     v, names = face.mesh.vertices, model.regions.names
     wrinkle = api.pose("1+2", model=model, face=face).deformed.wrinkle
     forehead = np.isin(face.binding.labels, [names.index(n) for n in names
@@ -163,7 +163,7 @@ def test_skin_showing_a_neighbours_wrinkles_runs_them_at_its_angle(model):
     strips beside it show them in part (their own regions have none) and run them at the
     glabella's angle, not at their own 0 (which crossed the lines within the triangles there).
     Their lower ends, beside the nose root, show its horizontal lines more (at 0 degrees)."""
-    face, _ = get_face("head-30000", model)
+    face = get_face("head-30000", model)
     names, labels = model.regions.names, face.binding.labels
     deformed = api.pose("4E", model=model, face=face).deformed
     strip = np.isin(labels, [names.index(n) for n in names if n.endswith("glabellar-furrow")])
@@ -178,7 +178,7 @@ def test_what_the_jaw_carries_turns_with_it_vertex_by_vertex(model):
     jaw turn alone each such vertex's motion is parallel to the jaw's own motion there; not
     its regions' homes' translations blended, which beside the turning jaw creased the chin."""
     from structface.solve.ual import rigid_transform
-    face, _ = get_face("head-5000", model)
+    face = get_face("head-5000", model)
     names = model.regions.names
     p = api.pose("26E", model=model, face=face)
     jaw = names.index("jaw")
@@ -199,7 +199,7 @@ def test_what_the_jaw_carries_turns_with_it_vertex_by_vertex(model):
 
 
 def test_neutral_pose_leaves_the_mesh_unchanged(model):
-    face, _ = get_face("head-1200", model)
+    face = get_face("head-1200", model)
     p = api.pose("0", model=model, face=face)
     assert np.allclose(p.deformed.vertices, face.mesh.vertices, atol=1e-9)
 
@@ -209,7 +209,7 @@ def test_an_au_that_barely_moves_the_lids_leaves_them_in_place(model, name):
     """Lids are kept outside the eyes by a reach that grows as they move: all at once, 2A or
     61A pushed lower-lid points that had moved 0.05 mm up to 2.9 mm out."""
     from structface.geometry.face import keep_lids_outside
-    face, _ = get_face(name, model)
+    face = get_face(name, model)
     lower = [face.mesh.landmarks[f"{side}-lower-lid-{where}"] for side in ("left", "right")
              for where in ("inner", "mid", "outer")]
     for expression in ("2A", "61A", "12B", "1B+2B"):
@@ -223,7 +223,7 @@ def test_an_au_that_barely_moves_the_lids_leaves_them_in_place(model, name):
 
 
 def test_lids_close_fully_over_the_eyeball(model):
-    face, _ = get_face("head-5000", model)
+    face = get_face("head-5000", model)
     p = api.pose("43E", model=model, face=face)
     for side in ("left", "right"):
         upper = p.landmarks[f"{side}-upper-lid-mid"]
@@ -240,7 +240,7 @@ def test_lids_close_fully_over_the_eyeball(model):
 def test_closed_lids_cover_the_cornea_between_their_vertices_too(model):
     """A closed lid's triangles, not only its vertices, stay outside the eyeball: on the coarse
     default head their long edges dipped 1.6 mm into it and the cornea showed through."""
-    face, _ = get_face("head-5000", model)
+    face = get_face("head-5000", model)
     for expression in ("43E", "45"):
         v = api.pose(expression, model=model, face=face).deformed.vertices
         for centre, radius, lids, _ in face.eyes:
@@ -253,7 +253,7 @@ def test_closed_lids_cover_the_cornea_between_their_vertices_too(model):
 
 
 def test_mouth_opens_and_shows_the_interior(model):
-    face, _ = get_face("head-1200", model)
+    face = get_face("head-1200", model)
     closed = api.pose("0", model=model, face=face)
     opened = api.pose("26E", model=model, face=face)
     gap = lambda p: p.landmarks["inner-upper-lip-mid"][1] - p.landmarks["inner-lower-lip-mid"][1]
@@ -271,7 +271,7 @@ def test_the_tongue_shows_between_the_lips(model, name):
     inner edges (resting at most 2 mm onto the lower lip's), not through the skin: pushed
     straight forward from behind the lower lip, it came out 6 mm below the lip's inner edge,
     through the lower lip."""
-    face, _ = get_face(name, model)
+    face = get_face(name, model)
     pose = api.pose("19", model=model, face=face)
     v = pose.deformed.vertices[face.mesh.part_mask("tongue")]
     tip = v[np.argmax(v[:, 2])]
@@ -302,7 +302,7 @@ def test_the_mouth_opens_along_one_row_doubled_between_its_corners(model, name):
     """The lips' meeting line is one skin row whose vertices are doubled between the corners:
     closed, each upper-lip vertex lies on its lower twin, the corners at +-25 mm; no triangle
     joins the two lips; and the slit opens for 26 along its whole length."""
-    face, _ = get_face(name, model)
+    face = get_face(name, model)
     mesh = face.mesh
     v = mesh.vertices
     corners = mesh.landmarks["left-mouth-corner"], mesh.landmarks["right-mouth-corner"]
@@ -327,7 +327,7 @@ def test_the_open_mouth_tapers_to_its_corners_without_steps(model, name):
     edge stepped down 4.5 mm within 1.8 mm on head-30000, and head-5000's slit did not open at
     x = +-20.4 mm; and while each vertex blended with its nearest neighbouring region alone,
     head-30000's lower edge stepped 2.6 mm within 1.8 mm where that neighbour changed."""
-    face, _ = get_face(name, model)
+    face = get_face(name, model)
     mesh = face.mesh
     v = mesh.vertices
     opened = api.pose("26E", model=model, face=face).deformed.vertices
@@ -357,7 +357,7 @@ def test_a_smile_lifts_the_corners_obliquely_and_curves_the_lips(model, name):
     than its middle, so that the lips curve up toward the corners. With AU12 moving only the
     lip corner up, the lateral lips stayed level (0.1 mm) and the mouth read as stretched
     rather than smiling."""
-    face, _ = get_face(name, model)
+    face = get_face(name, model)
     marks = face.mesh.landmarks
     rest = face.mesh.vertices
     moved = api.pose("6+12E", model=model, face=face).deformed.vertices - rest
@@ -378,7 +378,7 @@ def test_the_lowered_brows_stretch_the_skin_between_them_without_cliffs(model, n
     root (1.1 mm) in a cliff 2.1 mm per mm steep on head-30000, following the triangles'
     edges in a staircase."""
     from structface.geometry.binding import mesh_edges
-    face, _ = get_face(name, model)
+    face = get_face(name, model)
     v = face.mesh.vertices
     moved = api.pose("4E", model=model, face=face).deformed.vertices - \
         api.pose("0", model=model, face=face).deformed.vertices
@@ -400,7 +400,7 @@ def test_symmetric_expressions_deform_the_default_heads_symmetrically(model, nam
     zig-zagged on the left: at 6+12E one vertex in a hundred moved 1.9 mm (head-5000) and
     2.5 mm (head-30000) unlike its twin, and the smile was lopsided."""
     from scipy.spatial import cKDTree
-    face, _ = get_face(name, model)
+    face = get_face(name, model)
     v = face.mesh.vertices
     tree = cKDTree(v)
     apart, twin = tree.query(v * [-1.0, 1.0, 1.0])
@@ -497,7 +497,7 @@ def test_lashes_close_with_their_lids(model):
     root, within a millimetre, and the upper lashes end below where they began (bound as
     islands of their own, a lash's tip, 8 mm out from the lid, followed other skin)."""
     from structface.geometry.binding import _roots
-    face, _ = get_face("head-5000", model)
+    face = get_face("head-5000", model)
     lashes = np.flatnonzero(face.mesh.part_mask("lashes"))
     roots = _roots(face.mesh, lashes)
     closed = api.pose("43E", model=model, face=face).deformed.vertices
@@ -545,7 +545,7 @@ def test_the_upper_lip_border_has_no_saw_teeth(name, roughness):
 
 
 def test_eyes_rotate_with_gaze(model):
-    face, _ = get_face("head-1200", model)
+    face = get_face("head-1200", model)
     p = api.pose("61E", model=model, face=face)
     assert p.landmarks["left-pupil"][0] - face.mesh.vertices[face.mesh.landmarks["left-pupil"]][0] > 5
 
@@ -562,9 +562,9 @@ def test_obj_and_ply_round_trip(tmp_path):
 
 def test_an_imported_mesh_of_another_topology_is_animated(model, imported):
     path, to_scan = imported
-    face, frame = get_face(str(path), model)
-    assert frame.scale == pytest.approx(1000.0, rel=0.02)
-    default, _ = get_face("head-5000", model)
+    face = get_face(str(path), model)
+    assert face.frame.scale == pytest.approx(1000.0, rel=0.02)
+    default = get_face("head-5000", model)
     p = api.pose("12E", model=model, face=face)
     q = api.pose("12E", model=model, face=default)
     # the same region and action files drive it: region motion matches the default head's
@@ -639,7 +639,7 @@ def test_a_cached_binding_is_the_binding_and_follows_the_regions(tmp_path, monke
 
 @pytest.mark.parametrize("name", ["head-5000", "head-30000"])
 def test_au4_draws_the_brow_heads_together_and_down(model, name):
-    face, _ = get_face(name, model)
+    face = get_face(name, model)
     rest = api.pose("0", model=model, face=face).landmarks
     gap = lambda lm: np.linalg.norm(lm["left-brow-head"] - lm["right-brow-head"])
     for expr, closer in (("4C", 2.0), ("4E", 4.0)):
@@ -650,7 +650,7 @@ def test_au4_draws_the_brow_heads_together_and_down(model, name):
 
 @pytest.mark.parametrize("name", ["head-5000", "head-30000"])
 def test_the_duchenne_smile_raises_the_cheeks_and_lower_lids_and_parts_the_lips(model, name):
-    face, _ = get_face(name, model)
+    face = get_face(name, model)
     rest = api.pose("0", model=model, face=face).landmarks
     for expr, cheek, lid in (("6C+12C", 2.0, 0.8), ("6E+12E", 4.0, 2.0)):
         smile = api.pose(expr, model=model, face=face).landmarks

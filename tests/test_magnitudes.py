@@ -20,7 +20,7 @@ HEADS = ("head-5000", "head-30000")
 @functools.lru_cache(maxsize=None)
 def _vertices(name: str, expression: str):
     model = load_model()
-    face, _ = get_face(name, model)
+    face = get_face(name, model)
     return face, api.pose(expression, model=model, face=face).deformed.vertices
 
 

@@ -16,17 +16,17 @@ GOLDEN = Path(__file__).parent / "golden"
 
 @pytest.fixture(scope="module")
 def face1200(model):
-    return get_face("head-1200", model)[0]
+    return get_face("head-1200", model)
 
 
 @pytest.fixture(scope="module")
 def face5000(model):
-    return get_face("head-5000", model)[0]
+    return get_face("head-5000", model)
 
 
 @pytest.fixture(scope="module")
 def face30000(model):
-    return get_face("head-30000", model)[0]
+    return get_face("head-30000", model)
 
 
 @pytest.mark.parametrize("name,expr,view", [
@@ -142,7 +142,7 @@ def test_no_background_shows_through_the_open_mouth(model, name):
     surface (5 mm deep) and the cavity (29 mm to each side) left a gap of 20-110 pixels in
     three-quarter views at 512 x 512; and the tongue pushed out (19) came through the skin
     below the lower lip."""
-    face, _ = get_face(name, model)
+    face = get_face(name, model)
     marks = ("left-mouth-corner", "right-mouth-corner", "upper-lip-top", "lower-lip-bottom")
     for expr in ("26E", "27E", "12+25+26", "19", "20C+26"):
         pose = api.pose(expr, model=model, face=face)
@@ -161,7 +161,7 @@ def test_no_background_shows_through_the_eye_corners(model, name):
     with nothing behind them (the skin's inside is never drawn) they showed it, 3-10 pixels
     an eye in front views and 21-35 round the near eye's caruncle in three-quarter, at
     512 x 512."""
-    face, _ = get_face(name, model)
+    face = get_face(name, model)
     cases = [(e, "front") for e in ("0", "26E", "1+2+5B", "6+12E", "4+7E")] + \
         [("0", "three-quarter")]
     for expr, view in cases:
@@ -272,7 +272,7 @@ def test_no_background_is_enclosed_by_the_head_in_any_pose_or_view(model, name):
     512 x 512), past the eyes' inner corners with the head down (40 at 54E), through the floor
     of the mouth at 10E+16E+25E+26C (132) and at the jaw-neck junction of a head tilt; now it
     is drawn dark, as the inside of a cavity."""
-    face, _ = get_face(name, model)
+    face = get_face(name, model)
     cases = [(e, view) for e in _every_au_at_e(model) + [p for pair in PROTOTYPES.values()
                                                           for p in pair] + ["10E+16E+25E+26C"]
              for view in ("front", "three-quarter")]
@@ -296,7 +296,7 @@ def test_the_teeth_show_when_the_lips_part(model, name):
     """At 10E, 12E+25, 26 and 6D+12D+25 the teeth show between the lips (the mouth cavity's
     near wall, drawn two-sided, once hid them: 0 pixels at 12E+25 and 26); at rest they do
     not."""
-    face, _ = get_face(name, model)
+    face = get_face(name, model)
     settings = RenderSettings(width=512, height=512)
     assert _tooth_pixels(api.pose("0", model=model, face=face), settings) == 0
     for expr in ("10E", "12E+25", "26", "6D+12D+25"):
@@ -308,7 +308,7 @@ def test_the_teeth_show_in_a_say_frame_of_an_open_vowel(model):
     from structface.render.frames import frame_scene
     from structface.render import get_renderer
     from structface.speech.say import say
-    face, _ = get_face("head-5000", model)
+    face = get_face("head-5000", model)
     utterance, script = say(text="Father calls.", seed=1)
     animation = animate(script, model=model, face=face, fps=30)
     vowel = next(p for p in utterance.phones if p.symbol == "A:")        # the a of father

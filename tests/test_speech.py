@@ -419,7 +419,7 @@ def test_a_say_video_starts_and_ends_at_rest(tmp_path, capsys, model, emotion):
     assert words[0]["start"] >= 0.75 and script.duration - words[-1]["end"] >= 0.75
     blink = [e for e in script.events if e.source == "rule:blink:phrase-end"]
     assert blink and blink[0].end < script.duration
-    face = get_face("head-1200", model)[0]
+    face = get_face("head-1200", model)
     animation = animate(script, model=model, face=face, fps=30)
     rest = face.mesh.vertices
     landmarks = face.mesh.landmarks

@@ -22,7 +22,7 @@ def main(argv=None) -> int:
     parser.add_argument("--face", default="head-5000")
     args = parser.parse_args(argv)
     model = load_model()
-    face, _ = get_face(args.face, model)
+    face = get_face(args.face, model)
     rest = api.pose("0", model=model, face=face).deformed.vertices
     failed = 0
     for t in load_targets():

@@ -79,7 +79,7 @@ def main(argv=None) -> None:
                         help="the before/after sheet's file name in --out")
     args = parser.parse_args(argv)
     model = load_model()
-    face, _ = get_face(args.face, model)
+    face = get_face(args.face, model)
     for view in ("front", "three-quarter"):
         tiles = [tile(api.pose("0", model=model, face=face), view, "neutral")]
         for term in au_terms(model):

@@ -18,7 +18,7 @@ CASES = [("neutral-front", "0", "front"), ("26E-front", "26E", "front"),
 
 def main():
     model = load_model()
-    face, _ = get_face("head-1200", model)
+    face = get_face("head-1200", model)
     GOLDEN.mkdir(exist_ok=True)
     for name, expr, view in CASES:
         image = api.render(api.pose(expr, model=model, face=face),

@@ -26,7 +26,7 @@ SIZE = 300
 
 def main() -> None:
     model = load_model()
-    face, _ = get_face("head-30000", model)
+    face = get_face("head-30000", model)
     sheet = Image.new("RGB", (3 * SIZE, 2 * SIZE))
     for i, (expr, view) in enumerate(TILES):
         image = api.render(api.pose(expr, model=model, face=face),

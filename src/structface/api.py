@@ -127,24 +127,24 @@ def render(p: Pose, settings=None):
     return get_renderer().render(scene, settings or RenderSettings())
 
 
-def surface(p: Pose, frame=None, *, materials: bool = True):
-    """The posed mesh as a file holds it (``exchange.Surface``): in the face's own frame
-    (``frame``, the Similarity ``get_face`` gives a user's mesh; None for a built-in head)."""
+def surface(p: Pose, *, materials: bool = True):
+    """The posed mesh as a file holds it (``exchange.Surface``): in the face's own frame and
+    units (a user's mesh's; a built-in head's is the head frame, in mm)."""
     from structface.exchange import Surface
 
     if p.deformed is None:
         raise StructfaceError("a mesh needs a face: pose(..., face=get_face(...))")
     mesh = p.face.mesh
-    vertices = p.deformed.vertices if frame is None else frame.to_mesh(p.deformed.vertices)
+    vertices = p.face.own(p.deformed.vertices)
     return Surface(vertices, mesh.triangles, mesh.colors,
                    mesh.material if materials else None,
                    f"structface {p.facs} on {mesh.name}")
 
 
-def write(path, result, *, settings=None, frame=None, **options) -> None:
+def write(path, result, *, settings=None, **options) -> None:
     """Write ``result`` to ``path`` in the format its suffix names (``structface formats``):
-    a Pose as an image (rendered with ``settings``) or a mesh (in ``frame``, a user's mesh's
-    own frame); an Animation as a video (``settings``), glTF, or as its script's formats; an
+    a Pose as an image (rendered with ``settings``) or a mesh (in its face's own frame and
+    units); an Animation as a video (``settings``), glTF, or as its script's formats; an
     AUScript as a script format; an Utterance as audio. ``options`` go to the format (``fps``
     and ``catalog`` for AU curves, ``audio`` and ``frames`` for video)."""
     from structface import exchange
@@ -153,7 +153,7 @@ def write(path, result, *, settings=None, frame=None, **options) -> None:
 
     if isinstance(result, Pose):
         chosen = exchange.find(path, ("still", "mesh"))
-        value = render(result, settings) if chosen.kind == "still" else surface(result, frame)
+        value = render(result, settings) if chosen.kind == "still" else surface(result)
         chosen.write(Path(path), value, **options)
     elif isinstance(result, Animation):
         chosen = exchange.find(path, ("animation", "script"))
@@ -161,19 +161,19 @@ def write(path, result, *, settings=None, frame=None, **options) -> None:
             chosen.write(Path(path), result.script, **{"catalog": result.model.aus,
                                                        "fps": result.fps, **options})
         else:
-            chosen.write(Path(path), result, settings=settings, frame=frame, **options)
+            chosen.write(Path(path), result, settings=settings, **options)
     elif isinstance(result, AUScript):
         exchange.write(path, result, "script", **options)
     else:
         exchange.write(path, result, "audio", **options)
 
 
-def write_frames(folder, animation, suffix: str = ".obj", *, settings=None, frame=None,
+def write_frames(folder, animation, suffix: str = ".obj", *, settings=None,
                  frames=None) -> None:
     """Each frame of ``animation`` a file in the new folder ``folder`` (made whole in a
     temporary sibling, then renamed): images (``suffix`` .png, rendered with ``settings``, or
-    ``frames`` already rendered) or meshes (.obj, sharing one materials.mtl, or .ply; in
-    ``frame``, a user's mesh's own frame)."""
+    ``frames`` already rendered) or meshes (.obj, sharing one materials.mtl, or .ply; in the
+    face's own frame and units)."""
     import shutil
 
     from structface import exchange
@@ -194,7 +194,7 @@ def write_frames(folder, animation, suffix: str = ".obj", *, settings=None, fram
             for block in animation.blocks():
                 for row, vertices in enumerate(block.vertices):
                     i = block.first + row
-                    own = vertices if frame is None else frame.to_mesh(vertices)
+                    own = animation.face.own(vertices)
                     chosen.write(temp / f"frame_{i:05d}{suffix}", Surface(
                         own, mesh.triangles, mesh.colors, mesh.material,
                         f"structface frame {i} t={animation.times[i]:.3f}s"),

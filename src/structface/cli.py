@@ -200,15 +200,15 @@ def pose(
     if face is None and settings is not None:
         face = STILL_FACE                        # stills get the fine head; meshes the default
     meshed = face is not None or output is not None
-    the_face, frame = _user_face(face, model, face_landmarks) if meshed else (None, None)
+    the_face = _user_face(face, model, face_landmarks) if meshed else None
     groups = ((firstrun.POSE,) if meshed else ()) + \
         ((firstrun.RENDER,) if settings is not None else ())
     with _preparing(face, *groups, quiet=quiet, head=meshed and the_face is None):
         if meshed and the_face is None:
-            the_face, frame = get_face(face, model, face_landmarks)
+            the_face = get_face(face, model, face_landmarks)
         result = api.pose(terms, model=model, face=the_face)
         if output is not None:
-            api.write(output, result, settings=settings, frame=frame)
+            api.write(output, result, settings=settings)
     failed = [c for c in result.checks if not c.ok]
     if as_json:
         typer.echo(json.dumps(result.to_json(), indent=1))
@@ -312,46 +312,46 @@ def animate(
         api.write(output, the_script, catalog=model.aus, fps=fps)
         _done(output, quiet)
         return
-    if audio is None and the_script.audio and chosen.name == "mp4":
+    if audio is None and the_script.audio and chosen.sound:
         audio = (script.parent / the_script.audio)
-    animation, frame = _animated(the_script, face, face_landmarks, model, fps,
-                                 rendering=settings is not None, video=chosen.name == "mp4",
+    animation = _animated(the_script, face, face_landmarks, model, fps,
+                                 rendering=settings is not None, video=chosen.sound,
                                  quiet=quiet)
     if folder:
-        _write_frames(animation, output, chosen, settings, frame, quiet)
+        _write_frames(animation, output, chosen, settings, quiet)
     else:
         frames = _rendered(animation, settings, quiet) if settings is not None else None
-        api.write(output, animation, settings=settings, frame=frame, frames=frames, audio=audio,
+        api.write(output, animation, settings=settings, frames=frames, audio=audio,
                   audio_offset=the_script.audio_offset)
     _done(output, quiet)
 
 
 def _animated(script, face, landmarks, model, fps: float, *, rendering: bool, video: bool,
               quiet: bool):
-    """The animation of ``script`` on ``face`` and the face's frame, a first run announced."""
+    """The animation of ``script`` on ``face``, a first run announced."""
     from structface import firstrun
     from structface.animate.animation import animate
     from structface.geometry.faces import get_face
 
-    the_face, frame = _user_face(face, model, landmarks)
+    the_face = _user_face(face, model, landmarks)
     groups = (firstrun.POSE, firstrun.ANIMATE) + ((firstrun.RENDER,) if rendering else ()) + \
         ((firstrun.VIDEO,) if video else ())
     with _preparing(face, *groups, quiet=quiet, head=the_face is None):
         if the_face is None:
-            the_face, frame = get_face(face, model, landmarks)
+            the_face = get_face(face, model, landmarks)
         animation = animate(script, model=model, face=the_face, fps=fps)
         animation.span(0, 1)                 # the solve and skinning kernels, before the bar
-    return animation, frame
+    return animation
 
 
 def _user_face(face, model, landmarks):
-    """A user's mesh and its frame, loaded (and checked) before anything is prepared; (None,
-    None) for a built-in head, which ``_preparing`` announces."""
+    """A user's mesh, loaded (and checked) before anything is prepared; None for a built-in
+    head, which ``_preparing`` announces."""
     from structface.geometry.faces import face_names, get_face
     if face is None or face in face_names():
         if landmarks is not None:
             get_face(face, model, landmarks)          # refuses --face-landmarks for a head
-        return None, None
+        return None
     return get_face(face, model, landmarks)
 
 
@@ -400,11 +400,10 @@ def _rendered(animation, settings, quiet: bool):
             progress.update(task, advance=1, description="rendering")
 
 
-def _write_frames(animation, output: Path, chosen, settings, frame, quiet: bool) -> None:
+def _write_frames(animation, output: Path, chosen, settings, quiet: bool) -> None:
     from structface import api
     frames = _rendered(animation, settings, quiet) if chosen.renders else None
-    api.write_frames(output, animation, chosen.suffixes[0], settings=settings, frame=frame,
-                     frames=frames)
+    api.write_frames(output, animation, chosen.suffixes[0], settings=settings, frames=frames)
 
 
 @app.command()
@@ -475,7 +474,7 @@ def say(
                   fps=fps)
         _done(output, quiet)
         return
-    animation, frame = _animated(script, face, face_landmarks, model, fps,
+    animation = _animated(script, face, face_landmarks, model, fps,
                                  rendering=settings is not None, video=chosen.sound,
                                  quiet=quiet)
     if chosen.sound:
@@ -483,10 +482,10 @@ def say(
             sound = Path(folder) / "speech.wav"          # the speech with its lead-in and tail
             api.write(sound, utterance)
             frames = _rendered(animation, settings, quiet) if settings is not None else None
-            api.write(output, animation, settings=settings, frame=frame, frames=frames,
+            api.write(output, animation, settings=settings, frames=frames,
                       audio=sound)
     else:
-        api.write(output, animation, settings=settings, frame=frame)
+        api.write(output, animation, settings=settings)
         sound = output.with_suffix(".wav")
         if audio is not None and sound.resolve() == Path(audio).resolve():
             sound = output.with_suffix(".speech.wav")       # never over the recording

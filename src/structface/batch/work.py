@@ -33,13 +33,10 @@ def _model():
 
 
 @lru_cache(maxsize=8)
-def _face_and_frame(name: str):
+def _face(name: str):
+    """A built-in head or a user's mesh (which keeps its own frame for exports)."""
     from structface.geometry.faces import get_face
     return get_face(name, _model())
-
-
-def _face(name: str):
-    return _face_and_frame(name)[0]
 
 
 def make(item: Item) -> dict:
@@ -98,7 +95,7 @@ def _still(item: Item):
         data = (json.dumps(shown, indent=1) + "\n").encode()
     else:                    # one file: a mesh without its MTL
         from structface import exchange
-        surface = api.surface(posed, _face_and_frame(item.face)[1], materials=False)
+        surface = api.surface(posed, materials=False)
         data = _written(f"item.{item.format}",
                         lambda path: exchange.write(path, surface, "mesh"))
     return fields, data, _png(api.render(posed, _settings(item, thumb=True)))
@@ -206,7 +203,7 @@ def _motion_bytes(item: Item, kind: str, animation, script, utterance) -> bytes:
             sound = path.parent / "speech.wav"
             api.write(sound, utterance)
         api.write(path, animation, settings=_settings(item) if _renders(item.format) else None,
-                  frame=_face_and_frame(item.face)[1], audio=sound)
+                  audio=sound)
     return _written(f"item.{item.format}", write)
 
 

@@ -168,19 +168,18 @@ def _material(material: int) -> dict:
         "roughnessFactor": round(finish["roughness"], 3)}}
 
 
-def write_animation(path: Path, animation, frame=None) -> None:
+def write_animation(path: Path, animation) -> None:
     """An Animation as glTF, streamed block by block: a built-in head in metres, a user's mesh
-    in its own units and frame (``frame``, the Similarity from ``get_face``, maps the head
-    frame back to it)."""
-    mesh = animation.face.mesh
-    own = (lambda v: v) if frame is None else frame.to_mesh
-    write_glb(path, own(mesh.vertices), mesh.triangles, mesh.colors,
-              (own(block.vertices) for block in animation.blocks()), animation.times,
-              scale=MM if frame is None else 1.0, materials=mesh.material)
+    in its own units and frame (the face's)."""
+    face = animation.face
+    mesh = face.mesh
+    write_glb(path, face.own(mesh.vertices), mesh.triangles, mesh.colors,
+              (face.own(block.vertices) for block in animation.blocks()), animation.times,
+              scale=MM if face.frame is None else 1.0, materials=mesh.material)
 
 
-def _write(path: Path, animation, *, frame=None, **_options) -> None:
-    write_animation(path, animation, frame)
+def _write(path: Path, animation, **_options) -> None:
+    write_animation(path, animation)
 
 
 FORMATS = (Format("glb", (".glb",), "animation",

@@ -46,10 +46,17 @@ class Face:
     pivots: Mapping[str, np.ndarray]
     binding: MeshBinding
     eyes: tuple                      # ((centre, radius, lid vertex indices, their reach), ...)
+    # a user's mesh's own frame and units (userface.Similarity: to_mesh maps the head frame
+    # back to it), which its exports are written in; None for a built-in head
+    frame: object = None
 
     @property
     def name(self) -> str:
         return self.mesh.name
+
+    def own(self, vertices: np.ndarray) -> np.ndarray:
+        """Head-frame vertices in the face's own frame and units."""
+        return vertices if self.frame is None else self.frame.to_mesh(vertices)
 
 
 @dataclass(frozen=True)

@@ -52,14 +52,15 @@ def describe_faces(*, point_sets: bool = False) -> list[dict]:
 
 
 def get_face(spec: str | None, model, landmarks: Path | None = None):
-    """A face and the similarity back to its own frame (None for built-in heads)."""
+    """A built-in head by name, or a user's mesh file with its landmark file (the face keeps
+    its own frame and units, ``Face.frame``, for exports)."""
     spec = spec or DEFAULT_FACE
     if spec in RESOLUTIONS:
         from structface.geometry.face import default_face
         if landmarks is not None:
-            raise StructfaceError("--face-landmarks is for a mesh file, not a built-in face",
+            raise StructfaceError("face landmarks are for a mesh file, not a built-in face",
                                   value=spec)
-        return default_face(spec, model), None
+        return default_face(spec, model)
     path = Path(spec)
     if path.suffix.lower() in (".obj", ".ply", ".glb", ".gltf"):
         from structface.geometry.userface import load_user_face  # SciPy's RBF: only here

@@ -8,6 +8,7 @@ to the mesh's own frame on export.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -76,8 +77,8 @@ def default_landmark_path(mesh_path: Path) -> Path:
     return Path(mesh_path).with_suffix(".landmarks.json")
 
 
-def load_user_face(mesh_path: Path, model: Model, landmark_path: Path | None = None
-                   ) -> tuple[Face, Similarity]:
+def load_user_face(mesh_path: Path, model: Model, landmark_path: Path | None = None) -> Face:
+    """A user's mesh bound to the regions, in the head frame; ``Face.frame`` maps it back."""
     mesh_path = Path(mesh_path)
     vertices, triangles = read_mesh(mesh_path)
     landmark_path = Path(landmark_path) if landmark_path else default_landmark_path(mesh_path)
@@ -117,4 +118,4 @@ def load_user_face(mesh_path: Path, model: Model, landmark_path: Path | None = N
     n = len(head_vertices)
     mesh = Mesh(mesh_path.stem, head_vertices, triangles, np.tile(SKIN, (n, 1)),
                 np.full(n, MATERIAL_SKIN), np.zeros(n, dtype=np.int64), ("skin",), indices)
-    return make_face(mesh, model, positions), frame
+    return dataclasses.replace(make_face(mesh, model, positions), frame=frame)

@@ -159,7 +159,7 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1"):
         return name
 
     def face_of(name: str):
-        return get_face(known(name), model)[0]
+        return get_face(known(name), model)
 
     def check_size(name: str, seconds: float, fps: float, what: str) -> int:
         """Refuse work of more frames x points than a request may make (before doing any);
