@@ -195,11 +195,11 @@ def _eight_bit(path):
 @pytest.mark.parametrize("case,fragment", [
     ("empty", "no text"),
     ("emotion", "unknown emotion"),
-    ("rate", "--rate"),
+    ("rate", "the rate is slow"),
     ("long-grid", "the audio lasts"),
     ("eight-bit", "16-bit"),
     ("garbage", "unsupported audio"),
-    ("no-grid", "--textgrid"),
+    ("no-grid", "needs its textgrid"),
 ])
 def test_say_refuses_bad_input(tmp_path, capsys, case, fragment):
     out = tmp_path / "o.mp4"
@@ -394,7 +394,7 @@ def test_the_phone_set_can_be_named_and_a_wrong_name_is_refused(tmp_path, capsys
     code = main(["say", "--audio", str(wav), "--textgrid", str(MFA / "mfa_michael.TextGrid"),
                  "--phones", "klingon", "-o", str(tmp_path / "x.json")])
     err = capsys.readouterr().err
-    assert code == EXIT_INPUT and "--phones is arpabet, ipa, xsampa, espeak" in err
+    assert code == EXIT_INPUT and "the phone set is arpabet, ipa, xsampa, espeak" in err
     assert not (tmp_path / "x.json").exists()
 
 
@@ -445,4 +445,4 @@ def test_a_recording_is_padded_in_sync_and_the_pad_is_checked(tmp_path, capsys):
     for bad in ("-1", "nan", "60"):
         code = main(["say", "--audio", str(wav), "--textgrid", str(grid), "--pad", bad,
                      "-o", str(tmp_path / "p.json")])
-        assert code == EXIT_INPUT and "--pad is seconds from 0 to 10" in capsys.readouterr().err
+        assert code == EXIT_INPUT and "the pad is seconds from 0 to 10" in capsys.readouterr().err

@@ -1,8 +1,14 @@
-"""The library entry point: pose a face from a FACS event.
+"""The library: what the command line, the studio and batch are built on.
 
 >>> from structface import api
->>> p = api.pose("1+2+5B+26")
->>> p.displacement("left-brow-medial")        # mm, head frame
+>>> p = api.pose("1+2+5B+26")                    # the region solve and the landmarks
+>>> p.displacement("left-brow-medial")           # mm, head frame
+>>> smile = api.pose("6+12+25", face="head-5000")  # ... and a face's mesh
+>>> api.write("smile.png", smile)                # or .obj, .ply (see `structface formats`)
+>>> anim = api.animate("examples/smile-and-blink.json", face="head-5000")
+>>> api.write("smile.mp4", anim)
+>>> speech, script = api.say("Julia prefers popcorn.", emotion="happiness")
+>>> api.write("julia.mp4", api.animate(script, face="head-5000"), audio=speech)
 """
 
 from __future__ import annotations
@@ -22,6 +28,9 @@ from structface.model.descriptions import Check, check_au
 from structface.model.facs import AUTerm, format_facs, parse_facs, validate_terms
 from structface.model.regions import landmark_region
 from structface.solve.ual import Action, FaceState, Rejection, initialise, resolve
+
+__all__ = ["Pose", "face", "pose", "solve", "render", "animate", "say", "surface", "write",
+           "write_frames", "face_frame", "load_model", "FRAME"]
 
 FRAME = ("right-handed, millimetres; origin midway between the pupils on the corneal plane; "
          "+x toward the subject's left, +y up, +z out of the face")
@@ -52,6 +61,28 @@ class Pose:
     def to_json(self) -> dict:
         return pose_to_json(self)
 
+    def __repr__(self) -> str:
+        moved = int(np.count_nonzero(np.linalg.norm(self.state.displacement, axis=1) >= 0.05))
+        on = f" on {self.face.name}" if self.face is not None else ""
+        failed = sum(not c.ok for c in self.checks)
+        return (f"<Pose {self.facs}{on}: {moved} regions moved"
+                + (f", {failed} AU checks failed" if failed else "") + ">")
+
+
+def face(spec=None, *, landmarks=None, model: Model | None = None):
+    """A built-in face by name (``structface faces``; default head-5000) or a user's mesh file
+    (.obj, .ply, .glb) with its landmark file (``landmarks``, default MESH.landmarks.json
+    beside it), bound to the model's regions. A Face passes through."""
+    from structface.geometry.face import Face
+    from structface.geometry.faces import get_face
+
+    if isinstance(spec, Face):
+        return spec
+    return get_face(None if spec is None else str(spec), model or load_model(), landmarks)
+
+
+_as_face = face          # for functions whose ``face`` parameter hides the function
+
 
 def _terms(expression, model: Model) -> tuple[AUTerm, ...]:
     if isinstance(expression, str):
@@ -79,12 +110,15 @@ def pose(expression: str | Sequence[AUTerm], *, model: Model | None = None,
          strict: bool = False, face=None) -> Pose:
     """Pose a face for a FACS event (``"0"`` is neutral).
 
-    Without ``face`` only the region solve and the landmarks are computed; with a Face (see
-    ``structface.geometry.faces.get_face``) its mesh is deformed too, and the landmarks are its
-    vertices. With ``strict=True`` an AU whose description predicates or mandatory clause fail on
-    the result raises StructfaceError instead of being reported in ``checks``.
+    Without ``face`` only the region solve and the landmarks are computed; with a face (a
+    built-in face's name, a mesh file or a Face, see ``face``) its mesh is deformed too, and
+    the landmarks are its vertices. With ``strict=True`` an AU whose description predicates or
+    mandatory clause fail on the result raises StructfaceError instead of being reported in
+    ``checks``.
     """
     model = model or load_model()
+    if face is not None:
+        face = _as_face(face, model=model)
     state, actions, rejected, terms = solve(expression, model=model)
     checks = _check(terms, state, model)
     if strict:
@@ -110,6 +144,38 @@ def pose(expression: str | Sequence[AUTerm], *, model: Model | None = None,
     ibug = np.array([named[n] for n in model.landmarks.ibug68])
     return Pose(model, terms, actions, rejected, state, tuple(checks), named, ibug, face,
                 deformed)
+
+
+def animate(script, *, face="head-5000", fps: float = 30.0, model: Model | None = None):
+    """An Animation of an AU script (an AUScript, or a script file: .json, OpenFace .csv, BML)
+    on a face (a name, a mesh file or a Face; None for the region states alone) at ``fps``:
+    keyframes resolved by the region solve; frames made, smoothed and in-betweened as they
+    are asked for."""
+    from structface import exchange
+    from structface.animate.animation import animate as make
+    from structface.animate.script import AUScript
+
+    model = model or load_model()
+    if not isinstance(script, AUScript):
+        script = exchange.read(script, "script", catalog=model.aus)
+    return make(script, model=model, face=None if face is None else _as_face(face, model=model),
+                fps=fps)
+
+
+def say(text: str | None = None, *, emotion: str = "neutral", rate: str = "normal",
+        audio=None, textgrid=None, transcript: str | None = None, phones: str | None = None,
+        seed: int = 0, pad: float | None = None):
+    """(speech, script): ``text`` spoken by espeak-ng, or a recording (``audio``, a WAV) with
+    its ``textgrid`` or ``transcript``, with an emotion (a name or a blend such as
+    ``happiness:0.6+surprise:0.4``) and a rate (slow, normal, fast); the speech (an
+    Utterance: its phones, words, samples) and the timed AU script the behaviour rules make
+    of it, ``pad`` seconds of rest before and after (default 0.8)."""
+    from structface.speech.say import say as recipe
+
+    return recipe(text=text, audio=audio, textgrid=textgrid, transcript=transcript,
+                  phones=phones, emotion=emotion, rate=rate, seed=seed,
+                  **({} if pad is None else {"pad": pad}),
+                  audio_name=str(audio) if audio else None)
 
 
 def render(p: Pose, settings=None):

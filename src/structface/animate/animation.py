@@ -58,6 +58,11 @@ class Animation:
     def frames(self) -> int:
         return len(self.times)
 
+    def __repr__(self) -> str:
+        on = f" on {self.face.name}" if self.face is not None else " (region states)"
+        return (f"<Animation {self.script.duration:.2f} s: {self.frames} frames at "
+                f"{self.fps:g} fps{on}>")
+
     def span(self, first: int, last: int) -> Frames:
         """Frames first..last-1, made from the keyframes they depend on (the same values as
         the whole sequence's: each step below reads only a keyframe's neighbours)."""

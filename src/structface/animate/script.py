@@ -111,6 +111,12 @@ class AUScript:
     meta: dict = field(default_factory=dict)
     audio_offset: float = 0.0          # seconds into the script where ``audio`` begins
 
+    def __repr__(self) -> str:
+        aus = sorted({e.au for e in self.events})
+        return (f"<AUScript {self.duration:.2f} s: {len(self.events)} events on AU"
+                f"{'s ' if len(aus) != 1 else ' '}{', '.join(map(str, aus[:12]))}"
+                f"{', ...' if len(aus) > 12 else ''}>")
+
     def channels(self) -> list[tuple[int, str | None]]:
         return sorted({e.channel for e in self.events}, key=lambda c: (c[0], c[1] or ""))
 

@@ -6,25 +6,25 @@ faces:
   head-400:
     points: 482
     triangles: 838
-    source_key: ec9c51fcc9ed6899c996
+    source_key: 32bcef1458aed5767b8c
     prepare_s: 1
   head-1200:
     points: 1194
     triangles: 2211
-    source_key: 63ec03aac1a920fea7d7
-    prepare_s: 2
+    source_key: 900376c8cc0d253e5f27
+    prepare_s: 3
   head-5000:
     points: 10475
     triangles: 15708
-    source_key: 63731113959bea7be565
-    prepare_s: 7
+    source_key: 1b1832cc97e0fdd493ef
+    prepare_s: 8
   head-30000:
     points: 40331
     triangles: 75004
-    source_key: 7da86a28067ca5024c8e
-    prepare_s: 22
+    source_key: c6008de70072e79af473
+    prepare_s: 26
   head-100000:
     points: 116967
     triangles: 227876
-    source_key: e88bdacb6962cad9221b
-    prepare_s: 57
+    source_key: 19d3d5c3920c709bd9ab
+    prepare_s: 64

@@ -47,7 +47,7 @@ def read_landmark_file(path: Path, vertices: np.ndarray, catalogue) -> dict[str,
     path = Path(path)
     source = str(path)
     if not path.is_file():
-        raise StructfaceError("landmark file not found (give --face-landmarks, or put "
+        raise StructfaceError("landmark file not found (name the face's landmark file, or put "
                               f"{path.name} beside the mesh)", source=source)
     try:
         data = json.loads(read_text(path))

@@ -188,15 +188,27 @@ def probe(path: Path) -> dict:
             "audio": bool(meta.get("audio_codec"))}
 
 
-def _write_animation(path: Path, animation, *, settings, frames=None, audio: Path | None = None,
+def _write_animation(path: Path, animation, *, settings=None, frames=None, audio=None,
                      audio_offset: float = 0.0, **_options) -> None:
-    """An Animation rendered with ``settings`` (or its ``frames``, already rendered, where the
-    caller shows progress) at the animation's own rate, with ``audio`` if given."""
+    """An Animation rendered with ``settings`` (default: 512 x 512, front; or its ``frames``,
+    already rendered, where the caller shows progress) at the animation's own rate, with
+    ``audio`` if given: a WAV's path, or sound itself (an Utterance: ``audio`` samples at
+    ``rate``)."""
+    import tempfile
+
+    from structface.render import RenderSettings
+
+    settings = settings or RenderSettings()
     if frames is None:
         from structface.render.frames import rendered_frames
         frames = rendered_frames(animation, settings)
-    write_mp4(path, frames, (settings.width, settings.height), animation.fps, audio=audio,
-              frame_count=animation.frames, audio_offset=audio_offset)
+    with tempfile.TemporaryDirectory() as folder:
+        if audio is not None and hasattr(audio, "rate"):
+            from structface.exchange.wav import write_wav
+            write_wav(Path(folder) / "sound.wav", audio)
+            audio = Path(folder) / "sound.wav"
+        write_mp4(path, frames, (settings.width, settings.height), animation.fps, audio=audio,
+                  frame_count=animation.frames, audio_offset=audio_offset)
 
 
 def _check(settings) -> None:

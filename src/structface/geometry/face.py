@@ -54,6 +54,10 @@ class Face:
     def name(self) -> str:
         return self.mesh.name
 
+    def __repr__(self) -> str:
+        return (f"<Face {self.name}: {self.mesh.points} points, {len(self.mesh.triangles)} "
+                f"triangles{', its own frame' if self.frame is not None else ''}>")
+
     def own(self, vertices: np.ndarray) -> np.ndarray:
         """Head-frame vertices in the face's own frame and units."""
         return vertices if self.frame is None else self.frame.to_mesh(vertices)

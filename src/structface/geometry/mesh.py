@@ -55,6 +55,9 @@ class Mesh:
     def points(self) -> int:
         return len(self.vertices)
 
+    def __repr__(self) -> str:
+        return f"<Mesh {self.name}: {self.points} points, {len(self.triangles)} triangles>"
+
     def cull_mask(self) -> np.ndarray:
         """Per triangle, how its back face is drawn (CULL_*): the default
         head's closed, outward skin shows its inside, dark, where an opening lets one see it

@@ -28,12 +28,12 @@ def utterance_for(*, text: str | None = None, audio: Path | None = None,
 
     voice = tables().emotion(emotion)["voice"]
     if rate not in RATES:
-        raise StructfaceError(f"--rate is {', '.join(RATES)}", value=rate)
+        raise StructfaceError(f"the rate is {', '.join(RATES)}", value=rate)
     if audio is None:
         if textgrid is not None or transcript is not None:
-            raise StructfaceError("--textgrid and --transcript go with --audio")
+            raise StructfaceError("a textgrid or transcript goes with a recording (audio)")
         if phones is not None:
-            raise StructfaceError("--phones goes with --textgrid")
+            raise StructfaceError("a phone set (phones) goes with a textgrid")
         if text is None or not text.strip():
             raise StructfaceError("there is no text to say", value=text)
         words_per_minute = int(round(RATES[rate] * voice["rate"]))
@@ -41,15 +41,16 @@ def utterance_for(*, text: str | None = None, audio: Path | None = None,
                                  pitch_range=int(voice["range"]))
         return _with_rate(spoken, rate)
     if text:
-        raise StructfaceError("give text or --audio, not both")
+        raise StructfaceError("give text or a recording (audio), not both")
     if textgrid is not None and transcript is not None:
-        raise StructfaceError("give --textgrid or --transcript, not both")
+        raise StructfaceError("give a textgrid or a transcript, not both")
     if transcript is not None:
         if phones is not None:
-            raise StructfaceError("--phones goes with --textgrid")
+            raise StructfaceError("a phone set (phones) goes with a textgrid")
         return front.from_transcript(Path(audio), transcript, rate=rate)
     if textgrid is None:
-        raise StructfaceError("a recording needs --textgrid (words and phones) or --transcript")
+        raise StructfaceError("a recording (audio) needs its textgrid (words and phones) or its "
+                              "transcript")
     return front.from_recording(Path(audio), Path(textgrid), rate=rate, phones=phones)
 
 
@@ -68,7 +69,7 @@ def say(*, emotion: str = "neutral", seed: int = 0, audio_name: str | None = Non
     tables().emotion(emotion)            # refuses unknown emotions and bad blends first
     if isinstance(pad, bool) or not isinstance(pad, (int, float)) or not math.isfinite(pad) \
             or not 0.0 <= pad <= MAX_PAD_S:
-        raise StructfaceError(f"--pad is seconds from 0 to {MAX_PAD_S:g}", value=pad)
+        raise StructfaceError(f"the pad is seconds from 0 to {MAX_PAD_S:g}", value=pad)
     utterance = padded(utterance_for(emotion=emotion, **kwargs), pad, pad)
     script = script_for(utterance, emotion=emotion, seed=seed, audio=audio_name)
     if audio_name:

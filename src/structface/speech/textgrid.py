@@ -26,7 +26,7 @@ def read_textgrid(path: Path, duration: float, *, phones: str | None = None
 
     path = Path(path)
     if phones is not None and phones not in PHONE_SETS:
-        raise StructfaceError(f"--phones is {', '.join(PHONE_SETS)}", value=phones)
+        raise StructfaceError(f"the phone set is {', '.join(PHONE_SETS)}", value=phones)
     if not path.is_file():
         raise StructfaceError("TextGrid not found", source=str(path))
     try:

@@ -39,6 +39,10 @@ class Utterance:
     boundary: str = "L%"                              # the final boundary tone: L% falls, H% rises
     speech_rate: str = "normal"
 
+    def __repr__(self) -> str:
+        return (f"<Utterance {self.duration:.2f} s: {len(self.words)} words, "
+                f"{len(self.phones)} phones, {len(self.audio)} samples at {self.rate} Hz>")
+
 
 def padded(utterance: Utterance, lead: float, tail: float) -> Utterance:
     """The utterance with ``lead`` seconds of silence before it and ``tail`` after: every time
