@@ -378,6 +378,8 @@ def main(argv=None):
     parser.add_argument("--json", action="store_true", help="print the report as JSON")
     parser.add_argument("--repeats", type=int, default=7)
     parser.add_argument("--quick", action="store_true", help="smaller faces and fewer runs")
+    parser.add_argument("--markdown", action="store_true",
+                        help="print the report as Markdown (docs/benchmarks.md)")
     args = parser.parse_args(argv)
     model = load_model()
     faces = [f for f in RESOLUTIONS if not (args.quick and f == "head-100000")]
@@ -402,6 +404,9 @@ def main(argv=None):
     report["peak_memory_mb"] = max(peaks(report))
     if args.json:
         print(json.dumps(report, indent=1))
+        return
+    if args.markdown:
+        print(markdown(report, repeats))
         return
     print(f"{'face':<13}{'points':>8}{'fps single':>12}{'fps batch':>11}{'blendshape':>12}"
           f"{'ratio':>7}{'all cores':>11}{'peak MB':>9}{'blend MB':>10}")
@@ -435,6 +440,89 @@ def main(argv=None):
               f"({r['wall_s']:.1f} s)")
     print(f"peak memory: {report['peak_memory_mb']:.0f} MB (the largest of the peaks above: "
           f"each the whole process's, with what it held before)")
+
+
+def _machine() -> str:
+    """The CPU's model name, its cores and the memory, as Linux reports them."""
+    import os
+    model = platform.processor() or platform.machine()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+        memory = next(int(line.split()[1]) for line in
+                      Path("/proc/meminfo").read_text().splitlines()
+                      if line.startswith("MemTotal"))
+        memory = f", {memory / 2 ** 20:.0f} GiB"
+    except (OSError, StopIteration, ValueError):
+        memory = ""
+    return f"{model}, {os.cpu_count()} cores{memory}; {platform.system()} {platform.release()}"
+
+
+def _commit() -> str:
+    import subprocess
+    try:
+        return subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
+                              text=True, check=True, cwd=Path(__file__).parent).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def _table(title: str, columns: str, rows) -> list[str]:
+    """A Markdown section: its heading and a table whose first column is left-aligned and the
+    others right-aligned (``columns``: the header cells joined by " | ")."""
+    count = len(columns.split(" | "))
+    return ["", f"## {title}", "", f"| {columns} |", "|---|" + "---:|" * (count - 1)] + \
+        [f"| {' | '.join(row)} |" for row in rows]
+
+
+def markdown(report: dict, repeats: int) -> str:
+    """The report as the Markdown page docs/benchmarks.md holds."""
+    import datetime
+
+    spoken = report["say"]
+    lines = [
+        "# Benchmarks", "",
+        f"Made by `python bench/run.py --markdown` on {datetime.date.today().isoformat()} at "
+        f"commit {_commit()}, on {_machine()}. Medians of {repeats} runs unless said, with "
+        "min and max where measured; timings on a shared machine vary by 10-40% between runs, "
+        "so compare only runs made by turns on one machine. `python bench/run.py` prints the "
+        "same as text, `--json` as a report (its keys are described in `bench/run.py`)."]
+    lines += _table("AU vector to deformed points (1,000 frames, 64 at a time, one core)",
+                    "face | points | fps, one frame | fps, batch | blendshape fps | ratio | "
+                    "ratio, BLAS on all cores | peak MB",
+                    [[r["face"], f"{r['points']:,}", f"{r['fps_single']:,.0f}",
+                      f"{r['fps_batch']:,.0f}", f"{r['blendshape_fps_batch']:,.0f}",
+                      f"{r['ratio_to_blendshape']:.2f}", f"{r['ratio_to_blendshape_all_cores']:.2f}",
+                      f"{r['peak_memory_mb']:.0f}"] for r in report["solve"]])
+    lines += ["", f"Cost per point, ratio per doubling of points above 5,000: "
+              f"{report['scaling_slope']:.2f} (1.00 is linear). The ratio is our cost per frame "
+              "over a dense float32 blendshape rig's (one basis per AU channel)."]
+    lines += _table("One pose (the reference resolver, then skin stretching)",
+                    "face | points | solve ms | skin ms",
+                    [[r["face"], f"{r['points']:,}", f"{r['solve']['median_ms']:.2f}",
+                      f"{r['skin']['median_ms']:.2f}"] for r in report["skin"]])
+    lines += _table("Rendering (2 x 2 samples a pixel)", "face | points | size | fps | ms (min-max)",
+                    [[r["face"], f"{r['points']:,}", f"{r['size']} x {r['size']}",
+                      f"{r['fps']:.1f}", f"{r['min_ms']:.1f}-{r['max_ms']:.1f}"]
+                     for r in report["render"]])
+    lines += ["", "## Speech to video", "",
+              f"`say` of {spoken['audio_s']:.2f} s of speech to a 512 x 512, 30 fps MP4 on "
+              f"{spoken['face']}: {spoken['wall_s']:.2f} s as a command "
+              f"({spoken['wall_s_min']:.2f}-{spoken['wall_s_max']:.2f}; "
+              f"{spoken['realtime_factor']:.2f}x real time), {spoken['wall_s_in_process']:.2f} s "
+              f"in a warm process ({spoken['realtime_factor_in_process']:.2f}x)."]
+    lines += _table("Animation", "face | frames | frames/s without rendering | "
+                    "frames/s to MP4 512 x 512",
+                    [[r["face"], str(r["frames"]), f"{r['frames_fps']:.1f}",
+                      f"{r['mp4_512_fps']:.1f}"] for r in report["animate"]])
+    lines += _table("Stimulus sets (`structface batch`)", "items | workers | items/s | wall s",
+                    [[str(r["items"]), str(r["workers"]), f"{r['items_per_s']:.1f}",
+                      f"{r['wall_s']:.1f}"] for r in report["batch"]])
+    lines += ["", f"Peak memory: {report['peak_memory_mb']:.0f} MB (the largest of the "
+              "measurements' peaks, each the whole process's)."]
+    return "\n".join(lines) + "\n"
 
 
 if __name__ == "__main__":

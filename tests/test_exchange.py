@@ -128,7 +128,7 @@ def test_rhubarb_json_of_an_animated_script_is_contiguous(tmp_path, capsys):
 
 def test_a_viseme_key_with_an_intensity_letter_is_refused(data_copy):
     """`28B` in a table reads as AU28 at intensity B (both lips); the lower lip is B28."""
-    from structface.behaviour.tables import load_tables
+    from structface.model.tables import load_tables
     from structface.model.landmarks import default_path
 
     path = data_copy / "visemes.yaml"

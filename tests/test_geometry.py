@@ -562,7 +562,7 @@ def test_obj_and_ply_round_trip(tmp_path):
 
 def test_an_imported_mesh_of_another_topology_is_animated(model, imported):
     path, to_scan = imported
-    face = get_face(str(path), model)
+    face = api.face(path, model=model)
     assert face.frame.scale == pytest.approx(1000.0, rel=0.02)
     default = get_face("head-5000", model)
     p = api.pose("12E", model=model, face=face)
@@ -590,7 +590,7 @@ def test_landmark_file_mistakes_are_clear(tmp_path, model):
         if text is not None:
             landmarks.write_text(text)
         with pytest.raises(StructfaceError) as info:
-            get_face(str(tmp_path / "m.obj"), model, landmarks)
+            api.face(tmp_path / "m.obj", landmarks=landmarks, model=model)
         assert str(landmarks) in str(info.value) or name == "missing"
 
 

@@ -2,10 +2,10 @@
 counts; one only for type checking does not), so that the library stands without its command
 line, studio and batch, and each stage without the stages after it.
 
-    model <- solve <- geometry <- animate <- render <- exchange <- behaviour, speech <- api
+    model <- solve <- geometry <- animate <- render <- exchange <- speech <- behaviour <- api
         <- cli, studio, batch
 
-(``errors`` and ``yamlio`` are below them all.) ``KNOWN`` lists the imports that still cross a
+(``errors``, ``validate``, ``yamlio`` and ``atomic`` are below them all.) ``KNOWN`` lists the imports that still cross a
 layer, each with why; the test fails on a new one, and on a listed one that is gone (strike it).
 """
 
@@ -15,15 +15,11 @@ import ast
 from pathlib import Path
 
 SOURCE = Path(__file__).resolve().parents[1] / "src" / "structface"
-LAYERS = (("errors", "yamlio", "structface"), ("model",), ("solve",), ("geometry",), ("animate",),
-          ("render",), ("exchange",), ("behaviour", "speech"), ("api",),
+LAYERS = (("errors", "validate", "yamlio", "atomic", "structface"), ("model",), ("solve",), ("geometry",), ("animate",),
+          ("render",), ("exchange",), ("speech",), ("behaviour",), ("api",),
           ("cli", "studio", "batch", "firstrun", "__main__"))
 RANK = {name: rank for rank, names in enumerate(LAYERS) for name in names}
-KNOWN = {
-    ("yamlio", "model"): "load_data_file validates with model.validate",
-    ("geometry", "exchange"): "meshcache writes atomically; userface reads a user's mesh and "
-                              "landmark file (a Face that owns its loading moves them up)",
-}
+KNOWN: dict[tuple[str, str], str] = {}
 
 
 def _layer(module: str) -> str:
@@ -93,10 +89,8 @@ def test_no_module_imports_a_layer_above_its_own():
 
 
 def test_no_two_packages_import_each_other():
-    """No circles: within a layer too (behaviour and speech still do: `say`'s recipe and the
-    phone tables, to move to the API and the model data)."""
+    """No circles, within a layer too, but the two that ``KNOWN`` crossings make."""
     edges = {(_layer(module), _layer(target)) for module, imports in _modules()
              for target in imports if _layer(target) not in (_layer(module), "__version__")}
     circles = {tuple(sorted(e)) for e in edges if (e[1], e[0]) in edges}
-    assert circles <= {("behaviour", "speech"), ("model", "yamlio"), ("exchange", "geometry")}, \
-        circles
+    assert circles == {tuple(sorted(pair)) for pair in KNOWN}, circles

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from structface.exchange.atomic import atomic_output, sweep_leftovers
+from structface.atomic import atomic_output, sweep_leftovers
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "examples" / "smile-and-blink.json"

@@ -307,7 +307,7 @@ def test_the_teeth_show_in_a_say_frame_of_an_open_vowel(model):
     from structface.animate.animation import animate
     from structface.render.frames import frame_scene
     from structface.render import get_renderer
-    from structface.speech.say import say
+    from structface.api import say
     face = get_face("head-5000", model)
     utterance, script = say(text="Father calls.", seed=1)
     animation = animate(script, model=model, face=face, fps=30)

@@ -11,7 +11,8 @@ from structface.cli import EXIT_INPUT, main
 from structface.errors import StructfaceError
 from structface.exchange.wav import write_wav
 from structface.speech.front import from_recording, from_text
-from structface.speech.say import EMOTIONS, say
+from structface.api import say
+from structface.model.tables import tables
 
 JULIA = "Julia prefers popcorn."
 
@@ -94,7 +95,7 @@ def test_the_six_emotions_each_give_a_different_face(model):
     from structface.solve.ual import initialise, resolve
     homes, pivots = api.face_frame(model)
     states = {}
-    for emotion in EMOTIONS[1:]:
+    for emotion in tables().emotions[1:]:
         utterance, script = say(text=JULIA, emotion=emotion)
         mid = utterance.duration / 2
         actions, _ = initialise(script.terms_at(mid), regions=model.regions,
@@ -249,7 +250,7 @@ def test_say_with_a_transcript(tmp_path, capsys):
 
 
 def test_emotion_blends_mix_the_tables():
-    from structface.behaviour.tables import tables
+    from structface.model.tables import tables
     blend = tables().emotion("happiness:0.5+surprise:0.5")
     happy, surprised = tables().emotion("happiness"), tables().emotion("surprise")
     assert blend["aus"][12] == pytest.approx(0.5 * happy["aus"][12])
@@ -359,12 +360,12 @@ def test_arpabet_s_and_z_do_not_pout_and_silences_rest(tmp_path, capsys):
     (["h", "@", "l", "oU", "a#", "aI@"], "espeak"),
 ])
 def test_the_phone_set_of_a_textgrid_is_detected(labels, expected):
-    from structface.behaviour.tables import tables
+    from structface.model.tables import tables
     assert tables().detect_phoneset(labels) == expected
 
 
 def test_each_phone_set_has_its_own_table():
-    from structface.behaviour.tables import normalise, tables
+    from structface.model.tables import normalise, tables
     t = tables()
     assert t.cluster_of(normalise("S", "arpabet"), "arpabet").name == "sibilant"
     assert t.cluster_of("S", "espeak").name == "postalveolar"

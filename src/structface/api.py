@@ -72,13 +72,31 @@ class Pose:
 def face(spec=None, *, landmarks=None, model: Model | None = None):
     """A built-in face by name (``structface faces``; default head-5000) or a user's mesh file
     (.obj, .ply, .glb) with its landmark file (``landmarks``, default MESH.landmarks.json
-    beside it), bound to the model's regions. A Face passes through."""
+    beside it), bound to the model's regions; a user's mesh keeps its own frame and units for
+    exports. A Face passes through."""
+    from structface import exchange
     from structface.geometry.face import Face
-    from structface.geometry.faces import get_face
+    from structface.geometry.faces import face_names, get_face
 
     if isinstance(spec, Face):
         return spec
-    return get_face(None if spec is None else str(spec), model or load_model(), landmarks)
+    model = model or load_model()
+    if spec is not None and str(spec) not in face_names() and \
+            Path(spec).suffix.lower() in exchange.suffixes("mesh", "read"):
+        return _user_face(Path(spec), landmarks, model)
+    return get_face(None if spec is None else str(spec), model, landmarks)
+
+
+def _user_face(path: Path, landmarks, model: Model):
+    """A user's mesh file with its landmark file, bound to the regions."""
+    from structface import exchange
+    from structface.exchange.landmarkfile import read_landmark_file
+    from structface.geometry.userface import default_landmark_path, user_face
+
+    vertices, triangles = exchange.read(path, "mesh")
+    landmark_path = Path(landmarks) if landmarks else default_landmark_path(path)
+    given = read_landmark_file(landmark_path, vertices, model.landmarks)
+    return user_face(path.stem, vertices, triangles, given, model, source=str(landmark_path))
 
 
 _as_face = face          # for functions whose ``face`` parameter hides the function
@@ -169,13 +187,63 @@ def say(text: str | None = None, *, emotion: str = "neutral", rate: str = "norma
     its ``textgrid`` or ``transcript``, with an emotion (a name or a blend such as
     ``happiness:0.6+surprise:0.4``) and a rate (slow, normal, fast); the speech (an
     Utterance: its phones, words, samples) and the timed AU script the behaviour rules make
-    of it, ``pad`` seconds of rest before and after (default 0.8)."""
-    from structface.speech.say import say as recipe
+    of it, with ``pad`` seconds of rest before and after (default 0.8; the audio and times
+    include them, and a recording begins ``pad`` seconds into the script)."""
+    import dataclasses
+    import math
 
-    return recipe(text=text, audio=audio, textgrid=textgrid, transcript=transcript,
-                  phones=phones, emotion=emotion, rate=rate, seed=seed,
-                  **({} if pad is None else {"pad": pad}),
-                  audio_name=str(audio) if audio else None)
+    from structface.behaviour.rules import script_for
+    from structface.model.tables import tables
+    from structface.speech.utterance import DEFAULT_PAD_S, MAX_PAD_S, padded
+
+    pad = DEFAULT_PAD_S if pad is None else pad
+    tables().emotion(emotion)            # refuses unknown emotions and bad blends first
+    if isinstance(pad, bool) or not isinstance(pad, (int, float)) or not math.isfinite(pad) \
+            or not 0.0 <= pad <= MAX_PAD_S:
+        raise StructfaceError(f"the pad is seconds from 0 to {MAX_PAD_S:g}", value=pad)
+    spoken = _utterance(text, audio, textgrid, transcript, emotion, rate, phones)
+    speech = padded(spoken, pad, pad)
+    name = str(audio) if audio else None
+    script = script_for(speech, emotion=emotion, seed=seed, audio=name)
+    if name:
+        script = dataclasses.replace(script, audio_offset=float(pad))
+    return speech, script
+
+
+def _utterance(text, audio, textgrid, transcript, emotion: str, rate: str, phones):
+    """The speech, from text or from a recording with its alignment."""
+    import dataclasses
+
+    from structface.model.tables import tables
+    from structface.speech import front
+    from structface.speech.espeak import RATES
+
+    voice = tables().emotion(emotion)["voice"]
+    if rate not in RATES:
+        raise StructfaceError(f"the rate is {', '.join(RATES)}", value=rate)
+    if audio is None:
+        if textgrid is not None or transcript is not None:
+            raise StructfaceError("a textgrid or transcript goes with a recording (audio)")
+        if phones is not None:
+            raise StructfaceError("a phone set (phones) goes with a textgrid")
+        if text is None or not text.strip():
+            raise StructfaceError("there is no text to say", value=text)
+        words_per_minute = int(round(RATES[rate] * voice["rate"]))
+        spoken = front.from_text(text, rate=words_per_minute, pitch=int(voice["pitch"]),
+                                 pitch_range=int(voice["range"]))
+        return dataclasses.replace(spoken, speech_rate=rate)
+    if text:
+        raise StructfaceError("give text or a recording (audio), not both")
+    if textgrid is not None and transcript is not None:
+        raise StructfaceError("give a textgrid or a transcript, not both")
+    if transcript is not None:
+        if phones is not None:
+            raise StructfaceError("a phone set (phones) goes with a textgrid")
+        return front.from_transcript(Path(audio), transcript, rate=rate)
+    if textgrid is None:
+        raise StructfaceError("a recording (audio) needs its textgrid (words and phones) or its "
+                              "transcript")
+    return front.from_recording(Path(audio), Path(textgrid), rate=rate, phones=phones)
 
 
 def render(p: Pose, settings=None):
@@ -243,7 +311,7 @@ def write_frames(folder, animation, suffix: str = ".obj", *, settings=None,
     import shutil
 
     from structface import exchange
-    from structface.exchange.atomic import temporary_path
+    from structface.atomic import temporary_path
 
     chosen = exchange.find(f"frame{suffix}", ("still", "mesh"))
     folder = Path(folder)

@@ -297,6 +297,9 @@ def animate(
     check_fps(fps)
     folder = not output.suffix
     if folder:
+        kinds = [s[1:] for s in exchange.suffixes(("still", "mesh"))]
+        if frames_format.lower() not in kinds:
+            raise StructfaceError(f"--frames is {', '.join(kinds)}", value=frames_format)
         chosen = exchange.find(f"frame.{frames_format}", ("still", "mesh"))
         if output.exists() and (not output.is_dir() or any(output.iterdir())):
             raise StructfaceError("the output folder must be new or empty", source=str(output))
@@ -347,12 +350,13 @@ def _animated(script, face, landmarks, model, fps: float, *, rendering: bool, vi
 def _user_face(face, model, landmarks):
     """A user's mesh, loaded (and checked) before anything is prepared; None for a built-in
     head, which ``_preparing`` announces."""
+    from structface import api
     from structface.geometry.faces import face_names, get_face
     if face is None or face in face_names():
         if landmarks is not None:
             get_face(face, model, landmarks)          # refuses --face-landmarks for a head
         return None
-    return get_face(face, model, landmarks)
+    return api.face(face, landmarks=landmarks, model=model)
 
 
 @contextlib.contextmanager
@@ -412,8 +416,9 @@ def say(
     output: Path = typer.Option(..., "-o", "--output", help="out.mp4 (video with the speech), "
                                 "out.glb, out.wav (the speech), or a script format (.json the "
                                 "AU script, .csv, .tsv, .rhubarb.json; `structface formats`)."),
-    emotion: str = typer.Option("neutral", "--emotion", help="neutral, happiness, sadness, fear, "
-                                "anger, surprise or disgust; or a blend such as "
+    emotion: str = typer.Option("neutral", "--emotion", help="An emotion of the behaviour "
+                                "table (neutral, happiness, sadness, fear, anger, surprise, "
+                                "disgust), with a weight (sadness:0.4) or a blend such as "
                                 "happiness:0.6+surprise:0.4 (weights 0-1)."),
     rate: str = typer.Option("normal", "--rate", help="slow, normal or fast."),
     audio: Optional[Path] = typer.Option(None, "--audio", help="A recording (16-bit PCM WAV).",
@@ -455,7 +460,6 @@ def say(
 
     from structface import api, exchange
     from structface.exchange.video import check_fps
-    from structface.speech.say import say as run_say
 
     chosen = exchange.output(output, ("animation", "script", "audio"))
     if script_out is not None:
@@ -463,10 +467,8 @@ def say(
     check_fps(fps)
     settings = _settings(size, view, background, chosen) if chosen.renders else None
     model = _model(None, None, None, None, None)
-    utterance, script = run_say(text=text, audio=audio, textgrid=textgrid, transcript=transcript,
-                                phones=phones, emotion=emotion, rate=rate, seed=seed,
-                                **({} if pad is None else {"pad": pad}),
-                                audio_name=str(audio) if audio else None)
+    utterance, script = api.say(text, audio=audio, textgrid=textgrid, transcript=transcript,
+                                phones=phones, emotion=emotion, rate=rate, seed=seed, pad=pad)
     if script_out is not None:
         api.write(script_out, script, catalog=model.aus, fps=fps)
     if chosen.kind != "animation":

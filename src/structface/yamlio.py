@@ -104,7 +104,7 @@ def load_data_file(path, default: Path, *, format_tag: str, keys: set[str], what
                    ) -> tuple[str, LineDict]:
     """Open a YAML data file (the built-in ``default`` when ``path`` is None), check its keys and
     its ``format:`` tag; return its source name and contents."""
-    from structface.model import validate
+    from structface import validate
 
     path = Path(path) if path is not None else default
     source = str(path)

@@ -15,7 +15,7 @@ from pathlib import Path
 from structface import __version__
 from structface.batch.spec import BatchSpec, Item
 from structface.errors import StructfaceError
-from structface.exchange.atomic import atomic_output
+from structface.atomic import atomic_output
 
 MANIFEST = "manifest"
 THUMBS = ".thumbs"

@@ -152,7 +152,7 @@ def _check_expressions(expressions, where: _Where) -> None:
     """Refuse what would fail on every item before any work starts: FACS strings, emotion
     names, unreadable scripts."""
     from structface import exchange
-    from structface.behaviour.tables import tables
+    from structface.model.tables import tables
     from structface.model.bundle import load_model
     from structface.model.facs import parse_facs
 

@@ -35,8 +35,8 @@ def _model():
 @lru_cache(maxsize=8)
 def _face(name: str):
     """A built-in head or a user's mesh (which keeps its own frame for exports)."""
-    from structface.geometry.faces import get_face
-    return get_face(name, _model())
+    from structface import api
+    return api.face(name, model=_model())
 
 
 def make(item: Item) -> dict:
@@ -64,7 +64,7 @@ def _make(item: Item):
 
 def _terms(item: Item):
     """The still expression's AU terms at the item's intensity."""
-    from structface.behaviour.tables import tables
+    from structface.model.tables import tables
     from structface.model.facs import AUTerm, parse_facs
 
     catalog = _model().aus
@@ -127,7 +127,7 @@ def _script(item: Item):
         script = exchange.read(Path(item.expression.value), "script", catalog=_model().aus)
         scaled = tuple(_scaled(e, item.intensity) for e in script.events)
         return dataclasses.replace(script, events=scaled, audio=None), None
-    from structface.speech.say import say
+    from structface.api import say
 
     emotion = item.expression.emotion
     if emotion != "neutral" and item.intensity < 1.0:

@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from structface.animate.script import AUEvent, AUScript
-from structface.behaviour.tables import Tables, tables
+from structface.model.tables import Tables, tables
 from structface.model.facs import _TERM
 from structface.speech.utterance import Utterance
 

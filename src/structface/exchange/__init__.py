@@ -115,7 +115,7 @@ def find(path, kinds=None, mode: str = "write") -> Format:
 def output(path, kinds=None) -> Format:
     """The format ``path`` will be written in (``find``), its folder checked before any work
     starts (``atomic.check_writable``)."""
-    from structface.exchange.atomic import check_writable
+    from structface.atomic import check_writable
     chosen = find(path, kinds, "write")
     check_writable(path)
     return chosen

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from structface.exchange import Format
-from structface.exchange.atomic import atomic_output
+from structface.atomic import atomic_output
 from structface.geometry.mesh import MATERIAL_NAMES, triangle_materials
 
 MM = 0.001

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from structface.exchange import Format
-from structface.exchange.atomic import atomic_output
+from structface.atomic import atomic_output
 
 
 def write_png(path: Path, image: np.ndarray) -> None:

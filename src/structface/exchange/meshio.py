@@ -9,7 +9,7 @@ import numpy as np
 
 from structface.errors import StructfaceError
 from structface.exchange import Format, Surface
-from structface.exchange.atomic import atomic_output
+from structface.atomic import atomic_output
 from structface.geometry.mesh import MATERIAL_NAMES, triangle_materials
 
 READ_SUFFIXES = (".obj", ".ply", ".glb", ".gltf")

@@ -22,7 +22,7 @@ import numpy as np
 
 from structface.errors import StructfaceError
 from structface.exchange import Format
-from structface.exchange.atomic import atomic_output
+from structface.atomic import atomic_output
 
 # the intensity and presence columns OpenFace 2 writes, in its order
 R_AUS = (1, 2, 4, 5, 6, 7, 9, 10, 12, 14, 15, 17, 20, 23, 25, 26, 45)

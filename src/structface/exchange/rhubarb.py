@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from structface.exchange import Format
-from structface.exchange.atomic import atomic_output
+from structface.atomic import atomic_output
 
 STEP = 0.01            # s: Rhubarb's times are multiples of 0.01 s
 SHORTEST = 0.02        # s: a cue shorter than this joins the one before it (no flicker)

@@ -6,7 +6,7 @@ import json
 from pathlib import Path
 
 from structface.exchange import Format
-from structface.exchange.atomic import atomic_output
+from structface.atomic import atomic_output
 
 
 def _read(path: Path, *, catalog):

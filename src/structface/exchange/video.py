@@ -8,7 +8,7 @@ import numpy as np
 
 from structface.errors import StructfaceError
 from structface.exchange import Format
-from structface.exchange.atomic import atomic_path
+from structface.atomic import atomic_path
 
 # x264's constant rate factor and speed preset. On a 9-s, 512x512 `say` sequence (2-core
 # machine), against the frames, x264 on one thread, with our own 4:2:0 conversion below:

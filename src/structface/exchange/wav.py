@@ -10,7 +10,7 @@ import numpy as np
 
 from structface.errors import StructfaceError
 from structface.exchange import Format
-from structface.exchange.atomic import atomic_output
+from structface.atomic import atomic_output
 
 
 def read_wav(path: Path) -> tuple[np.ndarray, int]:

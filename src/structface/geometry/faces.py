@@ -1,4 +1,4 @@
-"""Which faces there are, and getting one by name or by path."""
+"""Which faces there are, and getting a built-in one by name."""
 
 from __future__ import annotations
 
@@ -51,19 +51,15 @@ def describe_faces(*, point_sets: bool = False) -> list[dict]:
     return out
 
 
-def get_face(spec: str | None, model, landmarks: Path | None = None):
-    """A built-in head by name, or a user's mesh file with its landmark file (the face keeps
-    its own frame and units, ``Face.frame``, for exports)."""
-    spec = spec or DEFAULT_FACE
-    if spec in RESOLUTIONS:
+def get_face(name: str | None, model, landmarks: Path | None = None):
+    """A built-in head by name (default head-5000), bound to the model's regions
+    (``api.face`` also loads a user's mesh file)."""
+    name = name or DEFAULT_FACE
+    if name in RESOLUTIONS:
         from structface.geometry.face import default_face
         if landmarks is not None:
             raise StructfaceError("face landmarks are for a mesh file, not a built-in face",
-                                  value=spec)
-        return default_face(spec, model)
-    path = Path(spec)
-    if path.suffix.lower() in (".obj", ".ply", ".glb", ".gltf"):
-        from structface.geometry.userface import load_user_face  # SciPy's RBF: only here
-        return load_user_face(path, model, landmarks)
+                                  value=name)
+        return default_face(name, model)
     raise StructfaceError(f"unknown face; built-in faces are {', '.join(RESOLUTIONS)}, or give "
-                          f"a mesh file (.obj, .ply, .glb)", value=spec)
+                          f"a mesh file (.obj, .ply, .glb)", value=name)

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from structface.exchange.atomic import atomic_output
+from structface.atomic import atomic_output
 from structface.geometry.mesh import Mesh
 
 SOURCES = ("headshape.py", "head.py", "sdf.py", "mesh.py")

@@ -16,8 +16,6 @@ import numpy as np
 from scipy.interpolate import RBFInterpolator
 
 from structface.errors import StructfaceError
-from structface.exchange.landmarkfile import read_landmark_file
-from structface.exchange.meshio import read_mesh
 from structface.geometry.face import Face, make_face
 from structface.geometry.head import INTERIOR, SKIN
 from structface.geometry.mesh import MATERIAL_SKIN, Mesh
@@ -59,7 +57,7 @@ def umeyama(source: np.ndarray, target: np.ndarray) -> Similarity:
 OFF_SURFACE_MM = 8.0
 
 
-def _check_on_surface(vertices, triangles, points, landmark_path) -> None:
+def _check_on_surface(vertices, triangles, points, source: str) -> None:
     """Refuse landmarks that fit a face's shape but float off this mesh (another scan's file, or
     the wrong units for some of them): the median landmark must lie within a few millimetres, or
     within one and a half edges on a coarse mesh, of a vertex."""
@@ -70,20 +68,19 @@ def _check_on_surface(vertices, triangles, points, landmark_path) -> None:
     distance = float(np.median(cKDTree(vertices).query(np.asarray(points))[0]))
     if distance > max(OFF_SURFACE_MM, 1.5 * spacing):
         raise StructfaceError(f"the landmarks do not fit the mesh: after alignment they lie "
-                              f"{distance:.0f} mm (median) from its surface", source=str(landmark_path))
+                              f"{distance:.0f} mm (median) from its surface", source=source)
 
 
 def default_landmark_path(mesh_path: Path) -> Path:
     return Path(mesh_path).with_suffix(".landmarks.json")
 
 
-def load_user_face(mesh_path: Path, model: Model, landmark_path: Path | None = None) -> Face:
-    """A user's mesh bound to the regions, in the head frame; ``Face.frame`` maps it back."""
-    mesh_path = Path(mesh_path)
-    vertices, triangles = read_mesh(mesh_path)
-    landmark_path = Path(landmark_path) if landmark_path else default_landmark_path(mesh_path)
+def user_face(name: str, vertices: np.ndarray, triangles: np.ndarray,
+              given: dict[str, np.ndarray], model: Model, *, source: str) -> Face:
+    """A user's mesh (``vertices`` and ``triangles`` in its own frame and units) bound to the
+    regions in the head frame, from the landmarks ``given`` on it (their file is ``source``,
+    for messages); ``Face.frame`` maps it back."""
     catalogue = model.landmarks
-    given = read_landmark_file(landmark_path, vertices, catalogue)
     canonical = {n: np.array(lm.position) for n, lm in catalogue.landmarks.items()}
     names = list(given)
     frame = umeyama(np.array([given[n] for n in names]), np.array([canonical[n] for n in names]))
@@ -93,8 +90,8 @@ def load_user_face(mesh_path: Path, model: Model, landmark_path: Path | None = N
     if residual > 25.0:
         raise StructfaceError(f"the landmarks do not fit a face: after alignment they lie "
                               f"{residual:.0f} mm (RMS) from the canonical head; check their order",
-                              source=str(landmark_path))
-    _check_on_surface(head_vertices, triangles, [given_head[n] for n in names], landmark_path)
+                              source=source)
+    _check_on_surface(head_vertices, triangles, [given_head[n] for n in names], source)
     warp = RBFInterpolator(np.array([canonical[n] for n in names]),
                            np.array([given_head[n] - canonical[n] for n in names]),
                            kernel="thin_plate_spline", smoothing=1.0)
@@ -116,6 +113,6 @@ def load_user_face(mesh_path: Path, model: Model, landmark_path: Path | None = N
         positions[name] = point
         indices[name] = int(np.argmin(np.linalg.norm(head_vertices - point, axis=1)))
     n = len(head_vertices)
-    mesh = Mesh(mesh_path.stem, head_vertices, triangles, np.tile(SKIN, (n, 1)),
+    mesh = Mesh(name, head_vertices, triangles, np.tile(SKIN, (n, 1)),
                 np.full(n, MATERIAL_SKIN), np.zeros(n, dtype=np.int64), ("skin",), indices)
     return dataclasses.replace(make_face(mesh, model, positions), frame=frame)

@@ -11,7 +11,7 @@ from types import MappingProxyType
 from typing import Mapping
 
 from structface.errors import StructfaceError
-from structface.model import validate
+from structface import validate
 from structface.model.landmarks import default_path
 from structface.yamlio import load_data_file
 

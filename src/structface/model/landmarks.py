@@ -15,7 +15,7 @@ from typing import Mapping
 import numpy as np
 
 from structface.errors import StructfaceError
-from structface.model import validate
+from structface import validate
 from structface.model.directions import SIDE_NAMES
 from structface.yamlio import load_data_file
 

@@ -18,7 +18,7 @@ from typing import Mapping
 import numpy as np
 
 from structface.errors import StructfaceError
-from structface.model import validate
+from structface import validate
 from structface.model.directions import (MOVE_DIRECTIONS, ROTATE_DIRECTIONS, SIDE_NAMES,
                                          canonical_direction)
 from structface.model.landmarks import LandmarkSet, default_path

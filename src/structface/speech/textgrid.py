@@ -22,7 +22,7 @@ def read_textgrid(path: Path, duration: float, *, phones: str | None = None
     about once (StructfaceWarning) and shaped as a neutral consonant."""
     from praatio import textgrid
 
-    from structface.behaviour.tables import PHONE_SETS, normalise, tables
+    from structface.model.tables import PHONE_SETS, normalise, tables
 
     path = Path(path)
     if phones is not None and phones not in PHONE_SETS:

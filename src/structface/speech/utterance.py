@@ -7,9 +7,18 @@ from dataclasses import dataclass, field
 import numpy as np
 
 
+# Silence before and after an utterance, so that its video starts and ends at rest: enough for
+# the phrase-end blink (0.27 s, behaviour.yaml), the emotion's release after the last word
+# (0.25 s, 0.375 s at sadness's slower pace) and the tissue settling after them (relax_ms up to
+# 250). On head-1200 the last frame of "Julia prefers popcorn." lies within 0.5 mm of rest at
+# 0.8 s for five of the seven emotions (1.1 for sadness and surprise); 1.4-3.2 mm at 0.6.
+DEFAULT_PAD_S = 0.8
+MAX_PAD_S = 10.0
+
+
 @dataclass(frozen=True)
 class Phone:
-    symbol: str            # in its phone set's spelling (behaviour.tables.normalise)
+    symbol: str            # in its phone set's spelling (model.tables.normalise)
     start: float           # seconds
     end: float
     stress: int = 0        # 0 none, 1 primary, 2 secondary

@@ -28,6 +28,7 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from structface import __version__, api, exchange
 from structface.errors import StructfaceError
+from structface.model.tables import tables
 from structface.render.base import DISTANCE_RANGE, PITCH_RANGE, YAW_RANGE
 from structface.studio.guard import Guard
 
@@ -125,7 +126,7 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1"):
     from structface.geometry.faces import describe_faces, face_names, get_face
     from structface.model.bundle import load_model
     from structface.render import RenderSettings
-    from structface.speech.say import say
+    from structface.api import say
 
     model = load_model()
     out_dir = Path(output) if output else Path(tempfile.mkdtemp(prefix="structface-studio-"))
@@ -195,11 +196,9 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1"):
                      "unilateral": info.unilateral, "bilateral": info.bilateral,
                      "lips": info.lips} for code, info in sorted(model.aus.aus.items())],
             "letters": dict(model.aus.letters),
-            "emotions": ["neutral", "happiness", "sadness", "fear", "anger", "surprise",
-                         "disgust"],
-            "prototypes": {"happiness": "6+12", "sadness": "1+4+15B", "fear": "1+2+4+5+20+25",
-                           "anger": "4+5+7+23", "surprise": "1+2+5B+26", "disgust": "9+10+17",
-                           "neutral": "0"},
+            # the emotions the behaviour table knows, each shown as the display `say` holds
+            "emotions": list(tables().emotions),
+            "prototypes": {name: _display(name, model) for name in tables().emotions},
             "faces": describe_faces(),
             "regions": [{"name": n, "type": r.type, "side": r.side,
                          "max_motion": dict(r.max_motion), "furrow": r.is_furrow,
@@ -261,7 +260,7 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1"):
     @app.post("/api/say")
     def speak(request: SayRequest):
         known(request.face)
-        from structface.speech.say import DEFAULT_PAD_S
+        from structface.speech.utterance import DEFAULT_PAD_S
         floor = len(request.text) / SPEECH_CHARS_PER_S + 2 * DEFAULT_PAD_S
         nbytes = check_size(request.face, floor, request.fps, "utterances")
         with budget.reserve(nbytes):
@@ -356,6 +355,15 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1"):
     app.state.output = out_dir
     app.state.budget = budget
     return app
+
+
+def _display(emotion: str, model) -> str:
+    """An emotion's affect display (behaviour.yaml) as a FACS string ("0" for none)."""
+    from structface.model.facs import AUTerm, format_facs
+    shown = tables().emotion(emotion)["aus"]
+    terms = [AUTerm(int(au), None, None, float(v))
+             for au, v in sorted(shown.items(), key=lambda kv: int(kv[0]))]
+    return format_facs(terms, model.aus) or "0"
 
 
 def _names(kinds) -> tuple[str, ...]:

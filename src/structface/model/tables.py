@@ -92,6 +92,11 @@ class Tables:
 
         return max(("arpabet", "xsampa", "espeak"), key=known)
 
+    @property
+    def emotions(self) -> tuple[str, ...]:
+        """The emotions the behaviour table knows, neutral first."""
+        return tuple(self.behaviour["emotions"])
+
     def emotion(self, name: str) -> Mapping:
         """An emotion's table, or a blend such as ``happiness:0.5+surprise:0.5`` (weights 0-1;
         ``sadness:0.4`` is a weak sadness): displays and actions scale by weight, rates and
