@@ -94,3 +94,15 @@ def test_no_two_packages_import_each_other():
              for target in imports if _layer(target) not in (_layer(module), "__version__")}
     circles = {tuple(sorted(e)) for e in edges if (e[1], e[0]) in edges}
     assert circles == {tuple(sorted(pair)) for pair in KNOWN}, circles
+
+
+def test_the_renderer_interface_names_no_backend():
+    """Backends are found by what they declare (``RENDERER``), not imported by name."""
+    from structface.render.base import backends, get_renderer
+    from structface.render.raster import RasterRenderer
+
+    base = SOURCE / "render" / "base.py"
+    assert not [m for m in _imports(ast.parse(base.read_text())) if m != "structface.errors"
+                and not m.startswith("structface.render.base")]
+    assert backends() == {"raster": RasterRenderer}
+    assert isinstance(get_renderer("raster"), RasterRenderer)

@@ -118,11 +118,29 @@ def get_renderer(name: str = "raster") -> Renderer:
     return _RENDERERS[name]
 
 
+def backends() -> dict[str, type]:
+    """The renderer backends by name: each module of this package that declares ``RENDERER``
+    (its Renderer class) offers one. Adding a backend is one module; none is imported until a
+    renderer is asked for."""
+    import importlib
+    import pkgutil
+    from pathlib import Path
+
+    found = {}
+    for module in pkgutil.iter_modules([str(Path(__file__).parent)]):
+        backend = getattr(importlib.import_module(f"{__package__}.{module.name}"), "RENDERER",
+                          None)
+        if backend is not None:
+            found[backend.name] = backend
+    return found
+
+
 def _new_renderer(name: str) -> Renderer:
-    if name != "raster":
-        raise StructfaceError("unknown renderer backend", value=name)
-    from structface.render.raster import RasterRenderer
-    return RasterRenderer()
+    available = backends()
+    if name not in available:
+        raise StructfaceError(f"unknown renderer backend; backends: {', '.join(sorted(available))}",
+                              value=name)
+    return available[name]()
 
 
 def render_sequence(scenes, count: int, settings: RenderSettings, *, name: str = "raster"):

@@ -745,3 +745,6 @@ def shading_constants() -> dict:
 
 def _linear(srgb: np.ndarray) -> np.ndarray:
     return np.where(srgb <= 0.04045, srgb / 12.92, ((srgb + 0.055) / 1.055) ** 2.4)
+
+
+RENDERER = RasterRenderer          # this module's backend (render.base.backends)
