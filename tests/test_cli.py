@@ -253,3 +253,54 @@ def test_the_notice_names_the_kernels_while_they_are_not_compiled(monkeypatch):
     assert line.startswith("preparing the face kernels once (about 51 s)")
     monkeypatch.setattr(firstrun, "_compiled", lambda name: True)
     assert firstrun.notice("head-5000", firstrun.POSE, head=False) is None
+
+
+def test_export_data_writes_every_data_file_and_each_loads_back(tmp_path, capsys):
+    """All seven data files, the viseme and behaviour tables too; loaded from the copies the
+    model is the built-in one, and `say` from them writes the same script."""
+    from structface.model.bundle import DATA_FILES, load_model
+    from structface.model.landmarks import default_path
+
+    folder = tmp_path / "model"
+    assert run(capsys, "export-data", str(folder))[0] == 0
+    assert sorted(p.name for p in folder.iterdir()) == sorted(DATA_FILES)
+    assert {"visemes.yaml", "behaviour.yaml"} <= set(DATA_FILES)
+    for name in DATA_FILES:
+        assert (folder / name).read_bytes() == default_path(name).read_bytes()
+    keys = ("regions", "actions", "descriptions", "aus", "landmarks", "visemes", "behaviour")
+    copy = load_model(**dict(zip(keys, (folder / n for n in DATA_FILES))))
+    built_in = load_model()
+    assert copy is not built_in
+    assert list(copy.regions.regions) == list(built_in.regions.regions)
+    assert copy.tables.clusters == built_in.tables.clusters
+    assert copy.tables.emotions == built_in.tables.emotions
+    assert dict(copy.tables.emotion("happiness")["aus"]) == \
+        dict(built_in.tables.emotion("happiness")["aus"])
+    scripts = []
+    for extra in ([], ["--visemes", str(folder / "visemes.yaml"),
+                       "--behaviour", str(folder / "behaviour.yaml")]):
+        out = tmp_path / f"s{len(scripts)}.json"
+        code, _, err = run(capsys, "say", "Hello there.", "-o", str(out), *extra)
+        assert code == 0, err
+        scripts.append(out.read_text())
+    assert scripts[0] == scripts[1]
+
+
+@pytest.mark.parametrize("file,old,new,fragment", [
+    ("visemes.yaml", "    vowel: true\n", "    vowel: maybe\n", "vowel is true or false"),
+    ("visemes.yaml", "unknown: velar", "unknown: nasal", "must be one of the clusters"),
+    ("visemes.yaml", "aus: {24: 0.45}", "aus: {24: 4.5}", "at most 1"),
+    ("behaviour.yaml", "aus: {6: 0.45, 12: 0.6}", "aus: {6: 0.45, 99: 0.6}", "AU99"),
+    ("behaviour.yaml", "voice: {pitch: 60,", "voice: {pitch: loud,", "must be a number"),
+])
+def test_a_bad_viseme_or_behaviour_table_names_its_line(tmp_path, capsys, file, old, new,
+                                                        fragment):
+    run(capsys, "export-data", str(tmp_path))
+    path = tmp_path / file
+    text = path.read_text()
+    assert old in text
+    path.write_text(text.replace(old, new, 1))
+    flag = "--visemes" if file == "visemes.yaml" else "--behaviour"
+    code, _, err = run(capsys, "say", "Hi.", "-o", str(tmp_path / "x.json"), flag, str(path))
+    assert code == EXIT_INPUT and fragment in err and f"{file}, line " in err, err
+    assert "Traceback" not in err and not (tmp_path / "x.json").exists()

@@ -182,43 +182,43 @@ def animate(script, *, face="head-5000", fps: float = 30.0, model: Model | None 
 
 def say(text: str | None = None, *, emotion: str = "neutral", rate: str = "normal",
         audio=None, textgrid=None, transcript: str | None = None, phones: str | None = None,
-        seed: int = 0, pad: float | None = None):
+        seed: int = 0, pad: float | None = None, model: Model | None = None):
     """(speech, script): ``text`` spoken by espeak-ng, or a recording (``audio``, a WAV) with
     its ``textgrid`` or ``transcript``, with an emotion (a name or a blend such as
     ``happiness:0.6+surprise:0.4``) and a rate (slow, normal, fast); the speech (an
     Utterance: its phones, words, samples) and the timed AU script the behaviour rules make
     of it, with ``pad`` seconds of rest before and after (default 0.8; the audio and times
-    include them, and a recording begins ``pad`` seconds into the script)."""
+    include them, and a recording begins ``pad`` seconds into the script). The viseme and
+    behaviour tables are the model's."""
     import dataclasses
     import math
 
     from structface.behaviour.rules import script_for
-    from structface.model.tables import tables
     from structface.speech.utterance import DEFAULT_PAD_S, MAX_PAD_S, padded
 
+    tables = (model or load_model()).tables
     pad = DEFAULT_PAD_S if pad is None else pad
-    tables().emotion(emotion)            # refuses unknown emotions and bad blends first
+    tables.emotion(emotion)              # refuses unknown emotions and bad blends first
     if isinstance(pad, bool) or not isinstance(pad, (int, float)) or not math.isfinite(pad) \
             or not 0.0 <= pad <= MAX_PAD_S:
         raise StructfaceError(f"the pad is seconds from 0 to {MAX_PAD_S:g}", value=pad)
-    spoken = _utterance(text, audio, textgrid, transcript, emotion, rate, phones)
+    spoken = _utterance(text, audio, textgrid, transcript, emotion, rate, phones, tables)
     speech = padded(spoken, pad, pad)
     name = str(audio) if audio else None
-    script = script_for(speech, emotion=emotion, seed=seed, audio=name)
+    script = script_for(speech, emotion=emotion, seed=seed, audio=name, tables=tables)
     if name:
         script = dataclasses.replace(script, audio_offset=float(pad))
     return speech, script
 
 
-def _utterance(text, audio, textgrid, transcript, emotion: str, rate: str, phones):
+def _utterance(text, audio, textgrid, transcript, emotion: str, rate: str, phones, tables):
     """The speech, from text or from a recording with its alignment."""
     import dataclasses
 
-    from structface.model.tables import tables
     from structface.speech import front
     from structface.speech.espeak import RATES
 
-    voice = tables().emotion(emotion)["voice"]
+    voice = tables.emotion(emotion)["voice"]
     if rate not in RATES:
         raise StructfaceError(f"the rate is {', '.join(RATES)}", value=rate)
     if audio is None:
@@ -230,7 +230,7 @@ def _utterance(text, audio, textgrid, transcript, emotion: str, rate: str, phone
             raise StructfaceError("there is no text to say", value=text)
         words_per_minute = int(round(RATES[rate] * voice["rate"]))
         spoken = front.from_text(text, rate=words_per_minute, pitch=int(voice["pitch"]),
-                                 pitch_range=int(voice["range"]))
+                                 pitch_range=int(voice["range"]), tables=tables)
         return dataclasses.replace(spoken, speech_rate=rate)
     if text:
         raise StructfaceError("give text or a recording (audio), not both")
@@ -243,7 +243,8 @@ def _utterance(text, audio, textgrid, transcript, emotion: str, rate: str, phone
     if textgrid is None:
         raise StructfaceError("a recording (audio) needs its textgrid (words and phones) or its "
                               "transcript")
-    return front.from_recording(Path(audio), Path(textgrid), rate=rate, phones=phones)
+    return front.from_recording(Path(audio), Path(textgrid), rate=rate, phones=phones,
+                                tables=tables)
 
 
 def render(p: Pose, settings=None):

@@ -43,6 +43,10 @@ DescriptionsOpt = typer.Option(None, "--descriptions", help="AU description file
                                "format).", dir_okay=False)
 AusOpt = typer.Option(None, "--aus", help="AU catalogue (YAML).", dir_okay=False)
 LandmarksOpt = typer.Option(None, "--landmarks", help="Landmark catalogue (YAML).", dir_okay=False)
+VisemesOpt = typer.Option(None, "--visemes", help="Viseme table (YAML) to use instead of the "
+                          "built-in one.", dir_okay=False)
+BehaviourOpt = typer.Option(None, "--behaviour", help="Behaviour table (YAML) to use instead "
+                            "of the built-in one.", dir_okay=False)
 
 
 def _version(value: bool):
@@ -57,10 +61,10 @@ def main_options(version: bool = typer.Option(False, "--version", callback=_vers
     """structface command line."""
 
 
-def _model(regions, actions, descriptions, aus, landmarks):
+def _model(regions, actions, descriptions, aus, landmarks, visemes=None, behaviour=None):
     from structface.model.bundle import load_model
     return load_model(regions=regions, actions=actions, descriptions=descriptions, aus=aus,
-                      landmarks=landmarks)
+                      landmarks=landmarks, visemes=visemes, behaviour=behaviour)
 
 
 FaceOpt = typer.Option(None, "--face", help="A built-in face (see `structface faces`) or a mesh "
@@ -444,6 +448,8 @@ def say(
     size: str = SizeOpt,
     background: str = BackgroundOpt,
     quiet: bool = QuietOpt,
+    visemes: Optional[Path] = VisemesOpt,
+    behaviour: Optional[Path] = BehaviourOpt,
 ):
     """Say an utterance with an emotion: speech, a timed AU script from the behaviour rules, and
     the talking face with the sound in sync.
@@ -466,9 +472,10 @@ def say(
         exchange.output(script_out, "script")
     check_fps(fps)
     settings = _settings(size, view, background, chosen) if chosen.renders else None
-    model = _model(None, None, None, None, None)
+    model = _model(None, None, None, None, None, visemes, behaviour)
     utterance, script = api.say(text, audio=audio, textgrid=textgrid, transcript=transcript,
-                                phones=phones, emotion=emotion, rate=rate, seed=seed, pad=pad)
+                                phones=phones, emotion=emotion, rate=rate, seed=seed, pad=pad,
+                                model=model)
     if script_out is not None:
         api.write(script_out, script, catalog=model.aus, fps=fps)
     if chosen.kind != "animation":
@@ -584,8 +591,9 @@ def export_data(
     folder: Path = typer.Argument(..., help="Folder to write the built-in data files into."),
     force: bool = typer.Option(False, "--force", help="Overwrite files that already exist."),
 ):
-    """Write the built-in region, action, AU and landmark files to FOLDER, to edit and pass back
-    with --regions, --actions, --descriptions, --aus and --landmarks."""
+    """Write the built-in data files to FOLDER (regions, actions, AU descriptions and catalogue,
+    landmarks, visemes, behaviour), to edit and pass back with --regions, --actions,
+    --descriptions, --aus, --landmarks, --visemes and --behaviour."""
     from structface.model.bundle import DATA_FILES
     from structface.model.landmarks import default_path
 

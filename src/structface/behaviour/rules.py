@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from structface.animate.script import AUEvent, AUScript
-from structface.model.tables import Tables, tables
+from structface.model.tables import Tables, tables as built_in_tables
 from structface.model.facs import _TERM
 from structface.speech.utterance import Utterance
 
@@ -40,11 +40,11 @@ def _cluster(t: Tables, phone):
 
 
 def _is_vowel(t: Tables, phone) -> bool:
-    return _cluster(t, phone).rank >= 7
+    return _cluster(t, phone).vowel
 
 
 def _is_silence(t: Tables, phone) -> bool:
-    return _cluster(t, phone).rank == 0
+    return _cluster(t, phone).silence
 
 
 def _closure_start(utterance: Utterance, burst: float, earliest: float, t: Tables) -> float:
@@ -84,7 +84,7 @@ def lip_poses(utterance: Utterance, t: Tables) -> list[tuple[float, dict]]:
         for term, value in cluster.aus.items():
             au, _ = _term(term)
             aus[term] = value * (scale["jaw"] if au in (JAW, 25) else scale["lips"])
-        if p.stress == 1 and cluster.rank >= 7:             # accented vowels open more
+        if p.stress == 1 and cluster.vowel:                 # accented vowels open more
             aus = {k: v * 1.15 for k, v in aus.items()}
         targets.append(aus)
     for i, p in enumerate(phones):                           # look-ahead coarticulation
@@ -120,7 +120,7 @@ def lip_poses(utterance: Utterance, t: Tables) -> list[tuple[float, dict]]:
             # the burst is the release: closure poses keep their acoustic times (no visual lead)
             poses.append((closed_from + t.visual_lead, targets[i]))
             poses.append((closed_to + t.visual_lead, targets[i]))
-        elif cluster.rank == 0:            # a pause: the lips rest through it
+        elif cluster.silence:              # a pause: the lips rest through it
             for time in _rest_times(p):
                 poses.append((time, {}))
         else:
@@ -308,9 +308,10 @@ def _settled(events: list[AUEvent], duration: float) -> list[AUEvent]:
 
 
 def script_for(utterance: Utterance, *, emotion: str = "neutral", seed: int = 0,
-               audio: str | None = None) -> AUScript:
-    """The AU script for an utterance spoken with an emotion; every event names its rule."""
-    t = tables()
+               audio: str | None = None, tables: Tables | None = None) -> AUScript:
+    """The AU script for an utterance spoken with an emotion, by the viseme and behaviour
+    ``tables`` (a model's; the built-in ones by default); every event names its rule."""
+    t = tables or built_in_tables()
     e = t.emotion(emotion)
     rng = np.random.default_rng(seed)
     events = (lips(utterance, t, e) + blinks(utterance, t, e, rng) + brows(utterance, t, e, rng)

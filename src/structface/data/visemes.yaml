@@ -9,7 +9,9 @@
 # marks removed); `arpabet` the CMU/MFA english_us_arpa symbols (stress digits removed); `ipa` MFA's
 # english_mfa phones and plain IPA (length marks and diacritics such as aspiration and
 # palatalisation removed: tʰ and tʲ are t); `xsampa` X-SAMPA (length, "_" diacritics and "="
-# removed). `silences` below holds what means silence in every set.
+# removed). `silences` below holds what means silence in every set. A cluster says what it is:
+# `vowel: true` (the accent rules and the look-ahead of deformable consonants find vowels by it),
+# `silence: true` (the lips rest), `closure: true` (the lips close, never blended away).
 format: structface-visemes/1
 
 rate:                  # how speech rate scales the lip and jaw AUs (FACS_REFERENCE.md 6.3)
@@ -20,6 +22,8 @@ rate:                  # how speech rate scales the lip and jaw AUs (FACS_REFERE
 visual_lead_s: 0.04    # the mouth moves a little ahead of the sound (ITU-R BT.1359 window)
 closure_search_s: 0.16 # how far before a stop's burst to look for its closure silence
 deformable_rank: 6     # clusters at this rank take rounding and spreading from the next vowel
+unknown: velar         # the cluster of a phone no table knows (warned about): a neutral, slightly
+                       # open consonant
 
 # labels that mean silence in any phone set (aligners' pauses, spoken noise, empty intervals):
 # the lips rest there; compared without regard to case
@@ -28,6 +32,7 @@ silences: ["", "sil", "sp", "spn", "<eps>", "<sil>", "<sp>", "\"\"", "#", "_", "
 clusters:
   silence:
     rank: 0
+    silence: true
     aus: {}
     espeak: ["_", "_:", "_!", "||", "|", "_^_"]
   labiodental:
@@ -83,12 +88,13 @@ clusters:
   velar:
     rank: 6
     aus: {25: 0.5, 26: 0.3}
-    espeak: [k, g, N, h, j, "x", "?"]
+    espeak: [k, g, N, h, j, "x", "?", ";"]     # ";": espeak's palatal glide (Julia), as j
     arpabet: [K, G, NG, HH, Y]
     ipa: ["k", "g", "ɡ", "ŋ", "h", "j", "ç", "c", "ɟ", "ʔ", "x", "ɣ"]
     xsampa: ["k", "g", "N", "h", "j", "C", "c", "J\\", "?", "x", "G"]
   open-vowel:
     rank: 7
+    vowel: true
     aus: {25: 0.8, 26: 0.7}
     espeak: [a, "a#", "A:", "A@", aI, aU, "aI@", "aU@", "V"]
     arpabet: [AA, AY, AW, AH]
@@ -96,6 +102,7 @@ clusters:
     xsampa: ["a", "A", "V", "6", "aI", "aU"]
   front-vowel:
     rank: 7
+    vowel: true
     aus: {25: 0.7, 26: 0.45, 20: 0.15}
     espeak: [e, "e@", eI, E, "E2", "a2"]
     arpabet: [AE, EH, EY]
@@ -103,6 +110,7 @@ clusters:
     xsampa: ["{", "e", "E", "eI"]
   close-front-vowel:
     rank: 7
+    vowel: true
     aus: {25: 0.6, 26: 0.15, 20: 0.35}
     espeak: [i, "i:", I, "I#", "I2", "i@", "i@3"]
     arpabet: [IY, IH]
@@ -110,6 +118,7 @@ clusters:
     xsampa: ["i", "I", "1"]
   back-rounded-vowel:
     rank: 7
+    vowel: true
     aus: {25: 0.7, 26: 0.5, 22: 0.4}
     espeak: ["0", O, "O:", "O@", OI, "o@"]
     arpabet: [AO, OY]
@@ -117,6 +126,7 @@ clusters:
     xsampa: ["O", "Q", "OI"]
   rounded-vowel:
     rank: 7
+    vowel: true
     aus: {18: 0.6, 22: 0.45, 25: 0.5, 26: 0.12}
     espeak: ["u:", U, "U@", "@U", "oU", "u@"]
     arpabet: [UW, UH, OW]
@@ -124,6 +134,7 @@ clusters:
     xsampa: ["u", "U", "}", "o", "oU", "@U"]
   central-vowel:
     rank: 7
+    vowel: true
     aus: {22: 0.15, 25: 0.55, 26: 0.25}
     espeak: ["@", "3", "3:", "@L", "@2", "@5", "a#"]
     arpabet: [AX, ER, AXR, IX, UX]

@@ -10,6 +10,7 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Mapping
 
+from structface import validate
 from structface.errors import StructfaceError
 from structface.model.landmarks import default_path
 from structface.yamlio import load_data_file
@@ -18,13 +19,14 @@ from structface.yamlio import load_data_file
 @dataclass(frozen=True)
 class Cluster:
     name: str
-    rank: int
+    rank: int                       # how much context deforms it (1 least); see visemes.yaml
     aus: Mapping[str, float]        # FACS terms ("B28", "24") -> intensity
-    closure: bool
+    closure: bool                   # the lips close (p b m): never blended away
+    vowel: bool = False
+    silence: bool = False
 
 
 PHONE_SETS = ("arpabet", "ipa", "xsampa", "espeak")
-UNKNOWN_CLUSTER = "velar"           # a phone no table knows: a neutral, slightly open consonant
 # IPA modifier letters that only colour a phone (aspiration, labialisation, palatalisation,
 # velarisation, pharyngealisation, length, ejective); combining marks go the same way
 _IPA_MODIFIERS = dict.fromkeys(map(ord, "ʰʷʲˠˤːˑʼ˞"), None)
@@ -59,6 +61,7 @@ class Tables:
     closure_search: float
     deformable_rank: int
     behaviour: Mapping
+    unknown: str = "velar"          # the cluster of a phone no table knows (warned about)
 
     def is_silence(self, label: str) -> bool:
         return label.strip().lower() in self.silences
@@ -75,7 +78,9 @@ class Tables:
         return name
 
     def cluster_of(self, symbol: str, phoneset: str = "espeak") -> Cluster:
-        return self.clusters[self.cluster_name(symbol, phoneset) or UNKNOWN_CLUSTER]
+        """The symbol's cluster; the table's ``unknown`` one for a symbol it does not know
+        (the front ends warn about those as they read them)."""
+        return self.clusters[self.cluster_name(symbol, phoneset) or self.unknown]
 
     def detect_phoneset(self, labels) -> str:
         """Which set a list of aligner labels is in: IPA where any is not ASCII; otherwise the
@@ -155,29 +160,143 @@ def tables() -> Tables:
     return load_tables()
 
 
-def load_tables(visemes_path: Path | None = None, behaviour_path: Path | None = None) -> Tables:
-    """The viseme and behaviour tables from these files (the built-in ones by default)."""
+VISEME_KEYS = {"rate", "visual_lead_s", "closure_search_s", "deformable_rank", "silences",
+               "unknown", "clusters"}
+CLUSTER_KEYS = {"rank", "aus", "closure", "vowel", "silence", *PHONE_SETS}
+BEHAVIOUR_KEYS = {"blink", "accent_brows", "question_brows", "head", "gaze_away", "emotions"}
+EMOTION_KEYS = {"aus", "signals", "amplitude", "speed", "blink", "baton", "accent", "voice"}
+
+
+def load_tables(visemes_path: Path | None = None, behaviour_path: Path | None = None, *,
+                catalog=None) -> Tables:
+    """The viseme and behaviour tables from these files (the built-in ones by default),
+    checked as the region and action files are (file, line and value on a mistake; AU keys
+    against ``catalog`` where given), and frozen."""
     viseme_source, visemes = load_data_file(visemes_path, default_path("visemes.yaml"),
-                                format_tag="structface-visemes/1",
-                                keys={"rate", "visual_lead_s", "closure_search_s",
-                                      "deformable_rank", "silences", "clusters"},
-                                what="the viseme table")
-    _, behaviour = load_data_file(behaviour_path, default_path("behaviour.yaml"),
-                                  format_tag="structface-behaviour/1",
-                                  keys={"blink", "accent_brows", "question_brows", "head",
-                                        "gaze_away", "emotions"}, what="the behaviour table")
+                                            format_tag="structface-visemes/1", keys=VISEME_KEYS,
+                                            what="the viseme table")
+    behaviour_source, behaviour = load_data_file(behaviour_path, default_path("behaviour.yaml"),
+                                                 format_tag="structface-behaviour/1",
+                                                 keys=BEHAVIOUR_KEYS, what="the behaviour table")
     clusters = {}
     symbols: dict[str, dict[str, str]] = {phoneset: {} for phoneset in PHONE_SETS}
-    for name, body in visemes["clusters"].items():
-        _check_terms(body["aus"], f"cluster {name}", viseme_source)
-        clusters[name] = Cluster(name, int(body["rank"]),
-                                 MappingProxyType({str(k): float(v) for k, v in body["aus"].items()}),
-                                 bool(body.get("closure", False)))
+    body_of = validate.mapping(visemes.get("clusters"), what="clusters", source=viseme_source,
+                               line=visemes.line_of("clusters"))
+    for name, body in body_of.items():
+        clusters[name] = _cluster(str(name), body, viseme_source, catalog)
         for phoneset in PHONE_SETS:
-            for symbol in body.get(phoneset, []):
-                symbols[phoneset].setdefault(str(symbol), name)
-    silences = frozenset(str(label).strip().lower() for label in visemes["silences"])
+            listed = body.get(phoneset, [])
+            if not isinstance(listed, list):
+                raise StructfaceError(f"cluster {name}: {phoneset} is a list of phones",
+                                      source=viseme_source, line=body.line_of(phoneset),
+                                      value=listed)
+            for symbol in listed:
+                symbols[phoneset].setdefault(str(symbol), str(name))
+    unknown = str(visemes.get("unknown", "velar"))
+    if unknown not in clusters:
+        raise StructfaceError("unknown: the cluster of phones no table knows must be one of "
+                              "the clusters", source=viseme_source,
+                              line=visemes.line_of("unknown"), value=unknown)
+    if not any(c.silence for c in clusters.values()) or not any(c.vowel for c in clusters.values()):
+        raise StructfaceError("the clusters need one with `silence: true` and vowels with "
+                              "`vowel: true`", source=viseme_source,
+                              line=visemes.line_of("clusters"))
+    rate = _rates(visemes, viseme_source)
+    numbers = {key: validate.number(visemes.get(key), what=key, source=viseme_source,
+                                    line=visemes.line_of(key), low=0, high=high)
+               for key, high in (("visual_lead_s", 0.5), ("closure_search_s", 1.0),
+                                 ("deformable_rank", 20))}
+    silences = visemes.get("silences", [])
+    if not isinstance(silences, list):
+        raise StructfaceError("silences is a list of labels", source=viseme_source,
+                              line=visemes.line_of("silences"), value=silences)
+    _check_emotions(behaviour, behaviour_source, catalog)
     return Tables(MappingProxyType(clusters),
-                  MappingProxyType({k: MappingProxyType(v) for k, v in symbols.items()}), silences,
-                  MappingProxyType(dict(visemes["rate"])), float(visemes["visual_lead_s"]),
-                  float(visemes["closure_search_s"]), int(visemes["deformable_rank"]), behaviour)
+                  MappingProxyType({k: MappingProxyType(v) for k, v in symbols.items()}),
+                  frozenset(str(label).strip().lower() for label in silences),
+                  MappingProxyType(rate), numbers["visual_lead_s"], numbers["closure_search_s"],
+                  int(numbers["deformable_rank"]), _frozen(behaviour), unknown)
+
+
+def _cluster(name: str, body, source: str, catalog) -> Cluster:
+    what = f"cluster {name}"
+    body = validate.mapping(body, what=what, source=source, line=getattr(body, "line", None))
+    validate.known_keys(body, CLUSTER_KEYS, what=what, source=source)
+    rank = validate.number(body.get("rank"), what=f"{what} rank", source=source,
+                           line=body.line_of("rank"), low=0, high=20)
+    flags = {}
+    for flag in ("closure", "vowel", "silence"):
+        value = body.get(flag, False)
+        if not isinstance(value, bool):
+            raise StructfaceError(f"{what}: {flag} is true or false", source=source,
+                                  line=body.line_of(flag), value=value)
+        flags[flag] = value
+    aus = _aus(body.get("aus", {}), what, source, catalog, line=body.line_of("aus"))
+    return Cluster(name, int(rank), aus, **flags)
+
+
+def _aus(aus, what: str, source: str, catalog, *, line) -> Mapping[str, float]:
+    """A table's AU terms and their intensities (0-1), checked."""
+    aus = validate.mapping(aus, what=f"{what} aus", source=source, line=line)
+    _check_terms(aus, what, source)
+    out = {}
+    for key, value in aus.items():
+        at = aus.line_of(key) if hasattr(aus, "line_of") else line
+        out[str(key)] = validate.number(value, what=f"{what}: AU {key}", source=source, line=at,
+                                        low=0, high=1)
+        if catalog is not None:
+            from structface.model.facs import _TERM
+            code = int(_TERM.match(str(key))["au"])
+            if code not in catalog.aus:
+                raise StructfaceError(f"{what}: AU{code} is not in the AU catalogue",
+                                      source=source, line=at, value=key)
+    return MappingProxyType(out)
+
+
+def _rates(visemes, source: str) -> dict:
+    rates = validate.mapping(visemes.get("rate"), what="rate", source=source,
+                             line=visemes.line_of("rate"))
+    out = {}
+    for name in ("slow", "normal", "fast"):
+        row = validate.mapping(rates.get(name), what=f"rate {name}", source=source,
+                               line=rates.line_of(name) if name in rates else rates.line)
+        out[name] = MappingProxyType({part: validate.number(
+            row.get(part), what=f"rate {name} {part}", source=source,
+            line=row.line_of(part) if part in row else row.line, low=0, high=2)
+            for part in ("lips", "jaw")})
+    return out
+
+
+def _check_emotions(behaviour, source: str, catalog) -> None:
+    emotions = validate.mapping(behaviour.get("emotions"), what="emotions", source=source,
+                                line=behaviour.line_of("emotions"))
+    if "neutral" not in emotions:
+        raise StructfaceError("emotions need a neutral one", source=source,
+                              line=behaviour.line_of("emotions"))
+    for name, body in emotions.items():
+        what = f"emotion {name}"
+        body = validate.mapping(body, what=what, source=source, line=emotions.line_of(name))
+        validate.known_keys(body, EMOTION_KEYS, what=what, source=source)
+        missing = EMOTION_KEYS - set(body)
+        if missing:
+            raise StructfaceError(f"{what}: give {', '.join(sorted(missing))}", source=source,
+                                  line=emotions.line_of(name))
+        for key in ("aus", "baton", "accent"):
+            _aus(body[key], f"{what} {key}", source, catalog, line=body.line_of(key))
+        for key in ("signals", "amplitude", "speed", "blink"):
+            validate.number(body[key], what=f"{what} {key}", source=source,
+                            line=body.line_of(key), low=0, high=5)
+        voice = validate.mapping(body["voice"], what=f"{what} voice", source=source,
+                                 line=body.line_of("voice"))
+        for key, high in (("pitch", 100), ("range", 100), ("rate", 3)):
+            validate.number(voice.get(key), what=f"{what} voice {key}", source=source,
+                            line=body.line_of("voice"), low=0, high=high)
+
+
+def _frozen(value):
+    """A loaded YAML value, read-only all the way down."""
+    if isinstance(value, dict):
+        return MappingProxyType({k: _frozen(v) for k, v in value.items()})
+    if isinstance(value, list):
+        return tuple(_frozen(v) for v in value)
+    return value

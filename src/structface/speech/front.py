@@ -9,6 +9,21 @@ from structface.speech import intonation
 from structface.speech.utterance import Utterance, Word
 
 
+def _warn_unknown(phones, tables) -> None:
+    import warnings
+
+    from structface.errors import StructfaceWarning
+    from structface.model.tables import tables as built_in
+
+    t = tables or built_in()
+    unknown = sorted({p.symbol for p in phones
+                      if t.cluster_name(p.symbol, p.phoneset) is None})
+    for symbol in unknown:
+        warnings.warn(StructfaceWarning(f"espeak-ng phone {symbol!r} is not in the espeak "
+                                        f"table; shaped as the {t.unknown} cluster"),
+                      stacklevel=3)
+
+
 def _finish(phones, words, audio, rate, speech_rate) -> Utterance:
     f0_times, f0 = intonation.f0_track(audio, rate)
     accented = intonation.accents(phones, words, f0_times, f0)
@@ -39,26 +54,30 @@ def _finish(phones, words, audio, rate, speech_rate) -> Utterance:
 
 
 def from_text(text: str, *, rate: str | int = "normal", pitch: int = 50, pitch_range: int = 50,
-              voice: str = "en-us") -> Utterance:
+              voice: str = "en-us", tables=None) -> Utterance:
+    """Text spoken by espeak-ng; a phone the viseme ``tables`` do not know is warned about
+    once."""
     from structface.speech.espeak import phones_and_words, synthesise
 
     audio, sample_rate, events = synthesise(text, voice=voice, rate=rate, pitch=pitch,
                                             pitch_range=pitch_range)
     phones, words = phones_and_words(text, audio, sample_rate, events)
+    _warn_unknown(phones, tables)
     label = rate if isinstance(rate, str) else ("slow" if rate < 140 else
                                                  "fast" if rate > 200 else "normal")
     return _finish(phones, words, audio, sample_rate, label)
 
 
 def from_recording(wav: Path, textgrid: Path, *, rate: str = "normal",
-                   phones: str | None = None) -> Utterance:
+                   phones: str | None = None, tables=None) -> Utterance:
     """A recording and its TextGrid; ``phones`` names the TextGrid's phone set (arpabet, ipa,
-    xsampa, espeak), or None to detect it."""
+    xsampa, espeak), or None to detect it, in the viseme ``tables``."""
     from structface.exchange.wav import read_wav
     from structface.speech.textgrid import read_textgrid
 
     audio, sample_rate = read_wav(wav)
-    phones, words = read_textgrid(textgrid, len(audio) / sample_rate, phones=phones)
+    phones, words = read_textgrid(textgrid, len(audio) / sample_rate, phones=phones,
+                                  tables=tables)
     return _finish(phones, words, audio, sample_rate, rate)
 
 

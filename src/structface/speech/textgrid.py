@@ -15,14 +15,15 @@ from structface.speech.utterance import Phone, Word
 TOLERANCE_S = 0.05
 
 
-def read_textgrid(path: Path, duration: float, *, phones: str | None = None
+def read_textgrid(path: Path, duration: float, *, phones: str | None = None, tables=None
                   ) -> tuple[list[Phone], list[Word]]:
     """The phones and words of a TextGrid; ``phones`` names the phone set (arpabet, ipa,
-    xsampa, espeak) or None to detect it. A phone its set's table does not know is warned
-    about once (StructfaceWarning) and shaped as a neutral consonant."""
+    xsampa, espeak) or None to detect it, in the viseme ``tables`` (a model's; the built-in
+    ones by default). A phone its set's table does not know is warned about once
+    (StructfaceWarning) and shaped as the table's ``unknown`` cluster."""
     from praatio import textgrid
 
-    from structface.model.tables import PHONE_SETS, normalise, tables
+    from structface.model.tables import PHONE_SETS, normalise, tables as built_in
 
     path = Path(path)
     if phones is not None and phones not in PHONE_SETS:
@@ -42,7 +43,7 @@ def read_textgrid(path: Path, duration: float, *, phones: str | None = None
     if grid.maxTimestamp > duration + TOLERANCE_S:
         raise StructfaceError(f"the TextGrid runs to {grid.maxTimestamp:.2f} s but the audio "
                               f"lasts {duration:.2f} s", source=str(path))
-    t = tables()
+    t = tables or built_in()
     words = [Word(label.strip(), float(start), float(end), False, "")
              for start, end, label in grid.getTier(words_name).entries
              if not t.is_silence(label)]
@@ -65,6 +66,6 @@ def read_textgrid(path: Path, duration: float, *, phones: str | None = None
     for label in unknown:
         shown = label if len(label) <= 24 else label[:24] + "..."
         warnings.warn(StructfaceWarning(
-            f"{path}: phone {shown!r} is not in the {phoneset} table; shaped as a neutral "
-            f"consonant (name the set with --phones if it was detected wrongly)"), stacklevel=2)
+            f"{path}: phone {shown!r} is not in the {phoneset} table; shaped as the {t.unknown} "
+            f"cluster (name the phone set if it was detected wrongly)"), stacklevel=2)
     return result, words
