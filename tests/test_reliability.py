@@ -22,6 +22,7 @@ EXAMPLE = ROOT / "examples" / "smile-and-blink.json"
 HOLD = r"""
 import sys
 import structface.cli as cli
+import structface.cli.options as options
 import structface.exchange.images as images
 
 def holding(frames, every):
@@ -31,8 +32,8 @@ def holding(frames, every):
             sys.stdin.readline()
         yield item
 
-rendered = cli._rendered
-cli._rendered = lambda *a, **k: holding(rendered(*a, **k), 1)
+rendered = options.rendered
+options.rendered = lambda *a, **k: holding(rendered(*a, **k), 1)
 sys.argv = ["structface"] + sys.argv[1:]
 cli.entry()
 """

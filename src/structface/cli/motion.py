@@ -1,0 +1,186 @@
+"""The commands that move the face: `animate` (a script) and `say` (speech)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from structface.cli import app, options
+from structface.cli.options import (ActionsOpt, AusOpt, BackgroundOpt, BehaviourOpt,
+                                    DescriptionsOpt, FaceLandmarksOpt, FaceOpt, LandmarksOpt,
+                                    QuietOpt, RegionsOpt, SizeOpt, ViewOpt, VisemesOpt)
+from structface.errors import StructfaceError
+
+
+@app.command()
+def animate(
+    script: Path = typer.Argument(..., help="An AU script (.json), OpenFace CSV (.csv) or BML "
+                                  "(.xml, .bml).", dir_okay=False),
+    output: Path = typer.Option(..., "-o", "--output", help="out.mp4, out.glb, or a script "
+                                "format (.json, .csv AU curves, .tsv and .rhubarb.json mouth "
+                                "cues; `structface formats`), or a folder (a name without a "
+                                "suffix) for frames (see --frames)."),
+    fps: float = typer.Option(30.0, "--fps", help="Frames per second."),
+    face: Optional[str] = FaceOpt,
+    face_landmarks: Optional[Path] = FaceLandmarksOpt,
+    frames_format: str = typer.Option("obj", "--frames", help="Frame files for a folder output: "
+                                      "obj, ply or png."),
+    view: str = ViewOpt,
+    size: str = SizeOpt,
+    background: str = BackgroundOpt,
+    audio: Optional[Path] = typer.Option(None, "--audio", help="Audio for the MP4 (default: the "
+                                         "script's `audio`).", dir_okay=False),
+    quiet: bool = QuietOpt,
+    regions: Optional[Path] = RegionsOpt,
+    actions: Optional[Path] = ActionsOpt,
+    descriptions: Optional[Path] = DescriptionsOpt,
+    aus: Optional[Path] = AusOpt,
+    landmarks: Optional[Path] = LandmarksOpt,
+):
+    """Animate an AU script: keyframes resolved by the region solve, smoothed, in-betweened.
+
+    Examples:
+
+      structface animate smile.json -o smile.mp4 --fps 30 --size 640x640
+
+      structface animate smile.json -o smile.glb --face head-30000
+
+      structface animate openface.csv -o frames/ --frames png
+    """
+    from structface import api, exchange
+    from structface.exchange.video import check_fps
+
+    check_fps(fps)
+    folder = not output.suffix
+    if folder:
+        kinds = [s[1:] for s in exchange.suffixes(("still", "mesh"))]
+        if frames_format.lower() not in kinds:
+            raise StructfaceError(f"--frames is {', '.join(kinds)}", value=frames_format)
+        chosen = exchange.find(f"frame.{frames_format}", ("still", "mesh"))
+        if output.exists() and (not output.is_dir() or any(output.iterdir())):
+            raise StructfaceError("the output folder must be new or empty", source=str(output))
+        if not output.parent.is_dir():
+            raise StructfaceError("the output's parent folder does not exist",
+                                  source=str(output.parent))
+    else:
+        chosen = exchange.output(output, ("animation", "script"))
+    settings = options.render_settings(size, view, background, chosen) if chosen.renders else None
+    model = options.data_model(regions, actions, descriptions, aus, landmarks)
+    the_script = exchange.read(script, "script", catalog=model.aus)
+    if chosen.kind == "script":
+        api.write(output, the_script, catalog=model.aus, fps=fps)
+        options.done(output, quiet)
+        return
+    if audio is None and the_script.audio and chosen.sound:
+        audio = (script.parent / the_script.audio)
+    animation = options.animated(the_script, face, face_landmarks, model, fps,
+                                 rendering=settings is not None, video=chosen.sound,
+                                 quiet=quiet)
+    if folder:
+        _write_frames(animation, output, chosen, settings, quiet)
+    else:
+        frames = options.rendered(animation, settings, quiet) if settings is not None else None
+        api.write(output, animation, settings=settings, frames=frames, audio=audio,
+                  audio_offset=the_script.audio_offset)
+    options.done(output, quiet)
+
+
+def _write_frames(animation, output: Path, chosen, settings, quiet: bool) -> None:
+    from structface import api
+    frames = options.rendered(animation, settings, quiet) if chosen.renders else None
+    api.write_frames(output, animation, chosen.suffixes[0], settings=settings, frames=frames)
+
+
+@app.command()
+def say(
+    text: Optional[str] = typer.Argument(None, help="What to say (or use --audio)."),
+    output: Path = typer.Option(..., "-o", "--output", help="out.mp4 (video with the speech), "
+                                "out.glb, out.wav (the speech), or a script format (.json the "
+                                "AU script, .csv, .tsv, .rhubarb.json; `structface formats`)."),
+    emotion: str = typer.Option("neutral", "--emotion", help="An emotion of the behaviour "
+                                "table (neutral, happiness, sadness, fear, anger, surprise, "
+                                "disgust), with a weight (sadness:0.4) or a blend such as "
+                                "happiness:0.6+surprise:0.4 (weights 0-1)."),
+    rate: str = typer.Option("normal", "--rate", help="slow, normal or fast."),
+    audio: Optional[Path] = typer.Option(None, "--audio", help="A recording (16-bit PCM WAV).",
+                                         dir_okay=False),
+    textgrid: Optional[Path] = typer.Option(None, "--textgrid", help="Its Praat TextGrid with "
+                                            "words and phones tiers.", dir_okay=False),
+    transcript: Optional[str] = typer.Option(None, "--transcript", help="Its transcript."),
+    phones: Optional[str] = typer.Option(None, "--phones", help="The TextGrid's phone set: "
+                                         "arpabet, ipa, xsampa or espeak (default: detected "
+                                         "from its labels)."),
+    script_out: Optional[Path] = typer.Option(None, "--script-out", help="Also write the AU "
+                                              "script (.json, or another script format).",
+                                              dir_okay=False),
+    seed: int = typer.Option(0, "--seed", help="Seed for blinks and head motion."),
+    pad: Optional[float] = typer.Option(None, "--pad", help="Seconds of stillness before and "
+                                        "after the speech, so the clip starts and ends at "
+                                        "rest (default 0.8: the mouth closes, the "
+                                        "phrase-end blink finishes and the face settles)."),
+    fps: float = typer.Option(30.0, "--fps"),
+    face: Optional[str] = FaceOpt,
+    face_landmarks: Optional[Path] = FaceLandmarksOpt,
+    view: str = ViewOpt,
+    size: str = SizeOpt,
+    background: str = BackgroundOpt,
+    quiet: bool = QuietOpt,
+    visemes: Optional[Path] = VisemesOpt,
+    behaviour: Optional[Path] = BehaviourOpt,
+):
+    """Say an utterance with an emotion: speech, a timed AU script from the behaviour rules, and
+    the talking face with the sound in sync.
+
+    Examples:
+
+      structface say "Julia prefers popcorn." --emotion happiness --rate slow -o julia.mp4
+
+      structface say --audio x.wav --textgrid x.TextGrid -o x.mp4 --script-out x.json
+
+      structface say --audio x.wav --transcript "Julia prefers popcorn." -o x.mp4
+    """
+    import tempfile
+
+    from structface import api, exchange
+    from structface.exchange.video import check_fps
+
+    chosen = exchange.output(output, ("animation", "script", "audio"))
+    if script_out is not None:
+        exchange.output(script_out, "script")
+    check_fps(fps)
+    settings = options.render_settings(size, view, background, chosen) if chosen.renders else None
+    model = options.data_model(None, None, None, None, None, visemes, behaviour)
+    utterance, script = api.say(text, audio=audio, textgrid=textgrid, transcript=transcript,
+                                phones=phones, emotion=emotion, rate=rate, seed=seed, pad=pad,
+                                model=model)
+    if script_out is not None:
+        api.write(script_out, script, catalog=model.aus, fps=fps)
+    if chosen.kind != "animation":
+        api.write(output, script if chosen.kind == "script" else utterance, catalog=model.aus,
+                  fps=fps)
+        options.done(output, quiet)
+        return
+    animation = options.animated(script, face, face_landmarks, model, fps,
+                                 rendering=settings is not None, video=chosen.sound,
+                                 quiet=quiet)
+    if chosen.sound:
+        with tempfile.TemporaryDirectory() as folder:
+            sound = Path(folder) / "speech.wav"          # the speech with its lead-in and tail
+            api.write(sound, utterance)
+            frames = options.rendered(animation, settings, quiet) if settings is not None else None
+            api.write(output, animation, settings=settings, frames=frames,
+                      audio=sound)
+    else:
+        api.write(output, animation, settings=settings)
+        sound = output.with_suffix(".wav")
+        if audio is not None and sound.resolve() == Path(audio).resolve():
+            sound = output.with_suffix(".speech.wav")       # never over the recording
+        api.write(sound, utterance)
+        if not quiet:
+            typer.echo(f"wrote {sound} ({output.suffix} has no audio track: play it beside "
+                       f"{output.name})")
+    options.done(output, quiet)
+
+
