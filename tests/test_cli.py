@@ -232,6 +232,7 @@ def test_the_stored_face_counts_are_the_heads_counts(name):
     assert (stored["points"], stored["triangles"]) == (mesh.points, len(mesh.triangles))
 
 
+@pytest.mark.slow
 def test_a_first_run_says_what_it_prepares_and_a_second_says_nothing(tmp_path):
     import os
     env = dict(os.environ, STRUCTFACE_CACHE=str(tmp_path / "cache"))

@@ -208,6 +208,7 @@ ENDPOINTS = ["/api/pose", "/api/render", "/api/export?kind=obj", "/api/export?ki
 @settings(max_examples=EXAMPLES * 2, deadline=None,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 @given(endpoint=st.sampled_from(ENDPOINTS), body=request_bodies(), raw=st.booleans())
+@pytest.mark.slow
 def test_studio_request_bodies_get_answers_not_crashes(studio, endpoint, body, raw):
     COUNTS["studio"] += 1
     if endpoint == "/api/say" and isinstance(body, dict) and body.get("text") == "Hi.":

@@ -132,6 +132,7 @@ def _run_all(folder: Path, hash_seed: str) -> dict:
     return out
 
 
+@pytest.mark.slow
 def test_outputs_are_byte_identical_across_processes(tmp_path):
     (tmp_path / "a").mkdir()
     (tmp_path / "b").mkdir()
@@ -169,6 +170,7 @@ def _pose_many(url: str, count: int, clients: int) -> list:
             return list(pool.map(one, range(count)))
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="reads memory from /proc")
 def test_the_studio_under_a_few_hundred_concurrent_poses(tmp_path):
     """The real server (`structface serve`) answers every request of a bounded load, and its

@@ -263,6 +263,7 @@ PROTOTYPES = {"happiness": ("6C+12C", "6E+12E"), "sadness": ("1C+4C+15C", "1E+4E
               "surprise": ("1C+2C+5B+26C", "1E+2E+5B+26E"), "disgust": ("9C+15C+16C", "9E+15E+16E")}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["head-5000", "head-30000"])
 def test_no_background_is_enclosed_by_the_head_in_any_pose_or_view(model, name):
     """Every AU at E, the six prototypes at C and E, 10E+16E+25E+26C, and the head positions,

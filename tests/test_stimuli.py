@@ -60,6 +60,7 @@ def test_the_spec_expands_to_the_files_it_describes(spec):
     assert len({i.seed for i in spec.items}) == len(spec.items)
 
 
+@pytest.mark.slow
 def test_a_dask_cluster_makes_what_a_local_run_makes(spec, tmp_path):
     distributed = pytest.importorskip("distributed")
     local, cluster_out = tmp_path / "local", tmp_path / "dask"

@@ -189,6 +189,7 @@ LONG_SCRIPT = {"format": "structface-script/1", "duration": 12.0, "events": [
     {"au": 26, "keyframes": [[0.0, 0.0], [3.0, 0.6], [6.0, 0.0], [9.0, 0.6], [12.0, 0.0]]}]}
 
 
+@pytest.mark.slow
 def test_a_pose_answers_within_a_second_while_an_export_runs(app, live):
     """One global lock once made every client wait behind an export."""
     import httpx2 as httpx
@@ -270,6 +271,7 @@ def _slider(page, key):
     return float(page.eval_on_selector(f'input[data-key="{key}"]', "e => e.value"))
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(CHROMIUM is None, reason="Debian's chromium is not installed (.ci/run installs it)")
 def test_the_studio_in_a_browser(live, tmp_path):
     playwright = pytest.importorskip("playwright.sync_api")
