@@ -9,7 +9,7 @@ Each solve, render, say and animate entry has its own `peak_memory_mb` (and the 
 began; for `say` as a command, the command's own process. The top-level `peak_memory_mb` is
 the largest of them.
 
-"AU vector -> deformed points" is the batch region solve (solve.batch) plus skin stretching and
+"AU vector -> deformed points" is the batch region solve (solve.frames) plus skin stretching and
 rigid figures (geometry.face.deform_batch), for random frames with five active AU channels. The
 blendshape rig beside it is dense float32, one basis per AU channel, built from our own AU
 displacements at full intensity: one matrix product per frame batch. Both stream the 1,000 frames
@@ -49,9 +49,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from structface import api  # noqa: E402
 from structface.geometry.face import deform  # noqa: E402
-from structface.geometry.faces import get_face  # noqa: E402
+from structface.geometry.builtin import get_face  # noqa: E402
 from structface.geometry.head import RESOLUTIONS  # noqa: E402
-from structface.model.bundle import load_model  # noqa: E402
+from structface.model.load import load_model  # noqa: E402
 from structface.render import RenderSettings  # noqa: E402
 
 EXPRESSION = "1+2+5B+6+12+25+26"
@@ -93,7 +93,7 @@ def _random_intensities(solver, frames, rng):
 
 def bench_solve(model, faces, repeats, batch=1000):
     from structface.geometry.face import deform_batch
-    from structface.solve.batch import solver_for
+    from structface.solve.frames import solver_for
 
     rng = np.random.default_rng(0)
     rows = []

@@ -5,7 +5,7 @@ import pytest
 
 import json
 
-from structface.model.bundle import load_model
+from structface.model.load import load_model
 
 FIXTURES = Path(__file__).parent / "fixtures"
 
@@ -18,7 +18,7 @@ def model():
 @pytest.fixture
 def data_copy(tmp_path):
     """A writable copy of the built-in data files, to break on purpose."""
-    from structface.model.bundle import DATA_FILES
+    from structface.model.load import DATA_FILES
     from structface.model.landmarks import default_path
 
     for name in DATA_FILES:
@@ -52,7 +52,7 @@ def imported(tmp_path_factory, model):
     rotation = np.array([[np.cos(angle), 0, np.sin(angle)], [0, 1, 0],
                          [-np.sin(angle), 0, np.cos(angle)]])
     to_scan = lambda p: (np.asarray(p) @ rotation.T) / 1000.0 + np.array([0.1, 1.6, -0.2])
-    from structface.exchange.meshio import write_mesh
+    from structface.exchange.meshes import write_mesh
     write_mesh(folder / "scan.ply", to_scan(vertices), faces)
     ibug = [to_scan(model.landmarks.landmarks[n].position).tolist() for n in model.landmarks.ibug68]
     (folder / "scan.landmarks.json").write_text(json.dumps({"ibug68": ibug}))

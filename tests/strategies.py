@@ -2,7 +2,7 @@
 
 from hypothesis import strategies as st
 
-from structface.model.bundle import load_model
+from structface.model.load import load_model
 from structface.model.facs import AUTerm
 
 MODEL = load_model()

@@ -15,7 +15,7 @@ from structface.animate.timeline import (frame_times, inbetween, smooth_points, 
                                          solve_keyframes)
 from structface.cli import EXIT_INPUT, main
 from structface.errors import StructfaceError
-from structface.geometry.faces import get_face
+from structface.geometry.builtin import get_face
 
 SCRIPT = {
     "format": "structface-script/1", "duration": 3.0, "seed": 7,
@@ -324,7 +324,7 @@ def test_animate_to_glb_with_its_animation(tmp_path, capsys, script_file, model)
 
 
 def test_animate_to_an_obj_sequence(tmp_path, capsys, script_file):
-    from structface.exchange.meshio import read_mesh
+    from structface.exchange.meshes import read_mesh
     out = tmp_path / "frames"
     code, _, err = _run(capsys, "animate", str(script_file), "-o", str(out), "--fps", "5",
                         "--face", "head-400", "-q")

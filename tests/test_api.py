@@ -27,7 +27,7 @@ def test_a_face_by_name_poses_and_writes_as_an_image_and_a_mesh(tmp_path):
     api.write(tmp_path / "smile.obj", smile)
     from PIL import Image
     assert Image.open(tmp_path / "smile.png").size == (64, 64)
-    from structface.exchange.meshio import read_mesh
+    from structface.exchange.meshes import read_mesh
     vertices, _ = read_mesh(tmp_path / "smile.obj")      # (trimesh regroups by material)
     assert np.allclose(np.sort(vertices, axis=0), np.sort(smile.deformed.vertices, axis=0),
                        atol=1e-4)

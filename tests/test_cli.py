@@ -211,7 +211,7 @@ def test_a_letter_beyond_e_says_letters_run_a_to_e(capsys):
 
 
 def test_faces_answers_from_the_stored_counts_without_building_a_head(capsys, monkeypatch):
-    import structface.geometry.faces as faces
+    import structface.geometry.builtin as faces
 
     def refuse(name):
         raise AssertionError(f"built {name}")
@@ -225,7 +225,7 @@ def test_faces_answers_from_the_stored_counts_without_building_a_head(capsys, mo
 
 @pytest.mark.parametrize("name", ["head-400", "head-1200", "head-5000", "head-30000"])
 def test_the_stored_face_counts_are_the_heads_counts(name):
-    from structface.geometry.faces import stored_faces
+    from structface.geometry.builtin import stored_faces
     from structface.geometry.head import build_head
     mesh = build_head(name)
     stored = stored_faces()[name]
@@ -259,7 +259,7 @@ def test_the_notice_names_the_kernels_while_they_are_not_compiled(monkeypatch):
 def test_export_data_writes_every_data_file_and_each_loads_back(tmp_path, capsys):
     """All seven data files, the viseme and behaviour tables too; loaded from the copies the
     model is the built-in one, and `say` from them writes the same script."""
-    from structface.model.bundle import DATA_FILES, load_model
+    from structface.model.load import DATA_FILES, load_model
     from structface.model.landmarks import default_path
 
     folder = tmp_path / "model"

@@ -8,8 +8,8 @@ import pytest
 from structface import api
 from structface.errors import StructfaceError
 from structface.geometry.face import creases
-from structface.geometry.faces import get_face
-from structface.model.bundle import load_model
+from structface.geometry.builtin import get_face
+from structface.model.load import load_model
 from structface.model.regions import load_regions
 from structface.model.landmarks import load_landmarks
 from structface.render import RenderSettings

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from structface.cli import main
-from structface.exchange.meshio import read_mesh
+from structface.exchange.meshes import read_mesh
 
 EXAMPLE = Path(__file__).parent.parent / "examples" / "smile-and-blink.json"
 
@@ -109,7 +109,7 @@ def test_a_spoken_scan_as_gltf_is_in_its_own_units_with_its_sound_beside(tmp_pat
 
 
 def test_a_built_in_head_as_gltf_is_in_metres(tmp_path, model):
-    from structface.geometry.faces import get_face
+    from structface.geometry.builtin import get_face
     out = tmp_path / "a.glb"
     assert main(["animate", str(EXAMPLE), "--face", "head-400", "-o", str(out), "--fps", "4",
                  "-q"]) == 0

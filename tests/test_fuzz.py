@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 from conftest import FIXTURES
 from fuzz import inputs
 from structface.errors import StructfaceError
-from structface.model.bundle import load_model
+from structface.model.load import load_model
 from structface.model.landmarks import default_path
 
 EXAMPLES = int(os.environ.get("STRUCTFACE_FUZZ_EXAMPLES", "40"))
@@ -29,7 +29,7 @@ ERRORS: Counter = Counter()
 
 
 def _small_face():
-    from structface.geometry.faces import get_face
+    from structface.geometry.builtin import get_face
     return get_face("head-400", MODEL)
 
 
@@ -50,7 +50,7 @@ def _openface_bytes(tmp: Path) -> bytes:
 
 
 def _mesh_bytes(tmp: Path, suffix: str) -> bytes:
-    from structface.exchange.meshio import write_mesh
+    from structface.exchange.meshes import write_mesh
     face = _small_face()
     write_mesh(tmp / f"m{suffix}", face.mesh.vertices, face.mesh.triangles)
     return (tmp / f"m{suffix}").read_bytes()
@@ -73,7 +73,7 @@ def _targets_made_in(tmp: Path):
     regions, catalog = MODEL.regions, MODEL.aus
     from structface import exchange
     from structface.exchange.landmarkfile import read_landmark_file
-    from structface.exchange.meshio import read_mesh
+    from structface.exchange.meshes import read_mesh
     from structface.model.aus import load_aus
     from structface.model.descriptions import load_descriptions
     from structface.model.landmarks import load_landmarks

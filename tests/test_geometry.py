@@ -7,8 +7,8 @@ import pytest
 
 from structface import api
 from structface.errors import StructfaceError
-from structface.exchange.meshio import read_mesh, write_mesh
-from structface.geometry.faces import describe_faces, get_face
+from structface.exchange.meshes import read_mesh, write_mesh
+from structface.geometry.builtin import describe_faces, get_face
 from structface.geometry.head import build_head
 
 SMALL = ("head-400", "head-1200", "head-5000")

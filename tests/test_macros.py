@@ -3,7 +3,7 @@
 import pytest
 
 from structface.errors import StructfaceError
-from structface.model.bundle import load_model
+from structface.model.load import load_model
 from structface.model.macros import expand, parse_macros
 
 

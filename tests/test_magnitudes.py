@@ -9,8 +9,8 @@ import pytest
 
 from structface import api
 from structface.errors import StructfaceError
-from structface.geometry.faces import get_face
-from structface.model.bundle import load_model
+from structface.geometry.builtin import get_face
+from structface.model.load import load_model
 from structface.model.measured import load_targets, measure
 
 TARGETS = load_targets()

@@ -5,7 +5,7 @@ import pytest
 
 from conftest import FIXTURES
 from structface import api
-from structface.model.bundle import load_model
+from structface.model.load import load_model
 from structface.model.descriptions import check_au, parse_descriptions
 from structface.solve.ual import Action, resolve
 

@@ -7,7 +7,7 @@ import pytest
 
 from structface import api
 from structface.errors import StructfaceError
-from structface.geometry.faces import get_face
+from structface.geometry.builtin import get_face
 from structface.render import RenderSettings
 from structface.render.base import project
 

@@ -287,7 +287,7 @@ def _said(tmp_path, capsys, grid, seconds, *extra):
     err = capsys.readouterr().err
     assert code == 0, err
     from structface import exchange
-    from structface.model.bundle import load_model
+    from structface.model.load import load_model
     return exchange.read(out, "script", catalog=load_model().aus), err
 
 
@@ -406,7 +406,7 @@ def test_a_say_video_starts_and_ends_at_rest(tmp_path, capsys, model, emotion):
     from structface.animate.animation import animate
     from structface import exchange
     from structface.exchange.video import probe
-    from structface.geometry.faces import get_face
+    from structface.geometry.builtin import get_face
     out = tmp_path / "j.mp4"
     code = main(["say", JULIA, "--emotion", emotion, "-o", str(out), "--script-out",
                  str(tmp_path / "j.json"), "--face", "head-1200", "--size", "64x64", "-q"])

@@ -12,8 +12,8 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from structface import api  # noqa: E402
-from structface.geometry.faces import get_face  # noqa: E402
-from structface.model.bundle import load_model  # noqa: E402
+from structface.geometry.builtin import get_face  # noqa: E402
+from structface.model.load import load_model  # noqa: E402
 from structface.model.measured import load_targets, measure  # noqa: E402
 
 

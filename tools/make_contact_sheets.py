@@ -21,8 +21,8 @@ from PIL import Image, ImageDraw
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from structface import api  # noqa: E402
-from structface.geometry.faces import STILL_FACE, get_face  # noqa: E402
-from structface.model.bundle import load_model  # noqa: E402
+from structface.geometry.builtin import STILL_FACE, get_face  # noqa: E402
+from structface.model.load import load_model  # noqa: E402
 from structface.render import RenderSettings  # noqa: E402
 from structface.render.base import project  # noqa: E402
 

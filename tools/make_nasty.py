@@ -73,7 +73,7 @@ def meshes() -> None:
     """A small head of its own topology, with its landmark file, then broken in several ways."""
     import trimesh
 
-    from structface.exchange.meshio import obj_text
+    from structface.exchange.meshes import obj_text
     from structface.geometry import headshape
     from structface.model.landmarks import load_landmarks
 

@@ -14,8 +14,8 @@ from PIL import Image
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from structface import api  # noqa: E402
-from structface.geometry.faces import get_face  # noqa: E402
-from structface.model.bundle import load_model  # noqa: E402
+from structface.geometry.builtin import get_face  # noqa: E402
+from structface.model.load import load_model  # noqa: E402
 from structface.render import RenderSettings  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]

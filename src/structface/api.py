@@ -23,11 +23,11 @@ import numpy as np
 from structface import __version__
 from structface.errors import StructfaceError
 from structface.geometry.skin import bind_points, skin
-from structface.model.bundle import Model, face_frame, load_model
+from structface.model.load import Model, face_frame, load_model
 from structface.model.descriptions import Check, check_au
 from structface.model.facs import AUTerm, format_facs, parse_facs, validate_terms
 from structface.model.regions import landmark_region
-from structface.solve.ual import Action, FaceState, Rejection, initialise, resolve
+from structface.solve.ual import Action, RegionState, Rejection, initialise, resolve
 
 __all__ = ["Pose", "face", "pose", "solve", "render", "animate", "say", "surface", "write",
            "write_frames", "face_frame", "load_model", "FRAME"]
@@ -44,7 +44,7 @@ class Pose:
     terms: tuple[AUTerm, ...]
     actions: tuple[Action, ...]
     rejected: tuple[Rejection, ...]
-    state: FaceState
+    state: RegionState
     checks: tuple[Check, ...]
     landmarks: Mapping[str, np.ndarray]     # world positions (head pose applied), mm
     ibug68: np.ndarray                      # (68, 3)
@@ -76,7 +76,7 @@ def face(spec=None, *, landmarks=None, model: Model | None = None):
     exports. A Face passes through."""
     from structface import exchange
     from structface.geometry.face import Face
-    from structface.geometry.faces import face_names, get_face
+    from structface.geometry.builtin import face_names, get_face
 
     if isinstance(spec, Face):
         return spec
@@ -113,7 +113,7 @@ def _terms(expression, model: Model) -> tuple[AUTerm, ...]:
     return validate_terms(terms, model.aus)
 
 
-def solve(expression, *, model: Model | None = None) -> tuple[FaceState, tuple, tuple, tuple]:
+def solve(expression, *, model: Model | None = None) -> tuple[RegionState, tuple, tuple, tuple]:
     """Resolve an event: (state, UAL actions, rejected actions, terms)."""
     model = model or load_model()
     terms = _terms(expression, model)
@@ -366,7 +366,7 @@ def _check(terms, state, model: Model) -> list[Check]:
     return checks
 
 
-def _landmarks(model: Model, state: FaceState, homes: dict, pivots: dict):
+def _landmarks(model: Model, state: RegionState, homes: dict, pivots: dict):
     names = model.landmarks.names
     points = model.landmarks.positions()
     regions = [landmark_region(model.landmarks.landmarks[n], model.regions.regions) for n in names]

@@ -49,7 +49,7 @@ def kernels_to_compile(*groups: tuple[str, ...]) -> int:
 
 def head_to_prepare(name: str | None) -> int:
     """Estimated seconds of building and binding a built-in head that is not cached yet."""
-    from structface.geometry.faces import stored_faces
+    from structface.geometry.builtin import stored_faces
     from structface.geometry.head import DEFAULT_FACE, RESOLUTIONS
     from structface.geometry.meshcache import mesh_path
 

@@ -16,7 +16,7 @@ import numpy as np
 from structface.animate.script import AUScript
 from structface.animate.timeline import (Keyframes, frame_times, inbetween, region_classes,
                                          smooth_points, smoothing_weights, solve_keyframes)
-from structface.model.bundle import Model
+from structface.model.load import Model
 
 ANIMATION_KEY_STEP = 0.05       # seconds between regular keyframes for animation
 # frames made together when they are streamed (about 2 s at 30 fps: 9 MB of head-5000 points)
@@ -162,7 +162,7 @@ def animate(script: AUScript, *, model: Model, face=None, fps: float = 30.0,
             smoothing: bool = True) -> Animation:
     """Resolve every keyframe; the face's frames (deformed, smoothed across the sequence and
     in-betweened at fps) are made when they are asked for."""
-    from structface.model.bundle import face_frame
+    from structface.model.load import face_frame
 
     homes, pivots = (dict(face.homes), dict(face.pivots)) if face is not None else face_frame(model)
     keys = solve_keyframes(script, model, homes, pivots, step=ANIMATION_KEY_STEP)

@@ -28,8 +28,8 @@ from numba import njit, prange
 
 from structface.animate.script import AUScript
 from structface.animate.spline import pchip
-from structface.model.bundle import Model
-from structface.solve.ual import FaceState, frame_states
+from structface.model.load import Model
+from structface.solve.ual import RegionState, frame_states
 
 KEY_STEP = 0.1              # seconds between regular keyframes
 DYNAMICS_STEP = 0.004       # seconds, the dynamics integration step
@@ -45,7 +45,7 @@ class Keyframes:
     arrays: Mapping[str, np.ndarray]     # (K, regions, ...) region state arrays, after dynamics
 
     @cached_property
-    def states(self) -> tuple[FaceState, ...]:
+    def states(self) -> tuple[RegionState, ...]:
         return tuple(frame_states(self.names, self.arrays))
 
 
@@ -57,7 +57,7 @@ def keyframe_times(script: AUScript, step: float = KEY_STEP) -> np.ndarray:
 
 def solve_keyframes(script: AUScript, model: Model, homes, pivots, *, step: float = KEY_STEP,
                     dynamics: bool = True) -> Keyframes:
-    from structface.solve.batch import solver_for
+    from structface.solve.frames import solver_for
 
     times = keyframe_times(script, step)
     solver = solver_for(model, homes, pivots)

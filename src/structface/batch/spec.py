@@ -153,7 +153,7 @@ def _check_expressions(expressions, where: _Where) -> None:
     names, unreadable scripts."""
     from structface import exchange
     from structface.model.tables import tables
-    from structface.model.bundle import load_model
+    from structface.model.load import load_model
     from structface.model.facs import parse_facs
 
     catalog = load_model().aus
@@ -314,7 +314,7 @@ def _renders(fmt: str) -> bool:
 
 
 def _check_item(item: Item, where: _Where) -> None:
-    from structface.geometry.faces import face_names
+    from structface.geometry.builtin import face_names
     from structface.render.base import VIEWS
 
     allowed = _formats_for(item.expression)

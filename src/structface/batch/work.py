@@ -28,7 +28,7 @@ _LOCK = threading.Lock()
 
 @lru_cache(maxsize=1)
 def _model():
-    from structface.model.bundle import load_model
+    from structface.model.load import load_model
     return load_model()
 
 

@@ -26,7 +26,7 @@ BehaviourOpt = typer.Option(None, "--behaviour", help="Behaviour table (YAML) to
 
 
 def data_model(regions, actions, descriptions, aus, landmarks, visemes=None, behaviour=None):
-    from structface.model.bundle import load_model
+    from structface.model.load import load_model
     return load_model(regions=regions, actions=actions, descriptions=descriptions, aus=aus,
                       landmarks=landmarks, visemes=visemes, behaviour=behaviour)
 
@@ -78,7 +78,7 @@ def animated(script, face, landmarks, model, fps: float, *, rendering: bool, vid
     """The animation of ``script`` on ``face``, a first run announced."""
     from structface import firstrun
     from structface.animate.animation import animate
-    from structface.geometry.faces import get_face
+    from structface.geometry.builtin import get_face
 
     the_face = user_face(face, model, landmarks)
     groups = (firstrun.POSE, firstrun.ANIMATE) + ((firstrun.RENDER,) if rendering else ()) + \
@@ -95,7 +95,7 @@ def user_face(face, model, landmarks):
     """A user's mesh, loaded (and checked) before anything is prepared; None for a built-in
     head, which ``_preparing`` announces."""
     from structface import api
-    from structface.geometry.faces import face_names, get_face
+    from structface.geometry.builtin import face_names, get_face
     if face is None or face in face_names():
         if landmarks is not None:
             get_face(face, model, landmarks)          # refuses --face-landmarks for a head

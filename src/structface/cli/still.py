@@ -25,7 +25,7 @@ def faces(as_json: bool = typer.Option(False, "--json", help="Print a JSON list.
 
       structface faces --json
     """
-    from structface.geometry.faces import describe_faces
+    from structface.geometry.builtin import describe_faces
 
     listing = describe_faces(point_sets=all_sets)
     if as_json:
@@ -102,7 +102,7 @@ def pose(
             settings = options.render_settings(size, view, background, chosen)
     model = options.data_model(regions, actions, descriptions, aus, landmarks)
     from structface import firstrun
-    from structface.geometry.faces import STILL_FACE, get_face
+    from structface.geometry.builtin import STILL_FACE, get_face
     from structface.model.facs import parse_facs
 
     terms = parse_facs(expression, model.aus)     # mistakes first, before anything is prepared

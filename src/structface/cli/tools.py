@@ -102,7 +102,7 @@ def export_data(
     """Write the built-in data files to FOLDER (regions, actions, AU descriptions and catalogue,
     landmarks, visemes, behaviour), to edit and pass back with --regions, --actions,
     --descriptions, --aus, --landmarks, --visemes and --behaviour."""
-    from structface.model.bundle import DATA_FILES
+    from structface.model.load import DATA_FILES
     from structface.model.landmarks import default_path
 
     if folder.exists() and not folder.is_dir():

@@ -15,12 +15,12 @@ import numpy as np
 from structface.geometry import meshcache
 from structface.geometry.binding import MeshBinding, bind_mesh, mesh_edges
 from structface.geometry.mesh import MATERIAL_SKIN, Mesh
-from structface.model.bundle import Model
+from structface.model.load import Model
 from structface.geometry.kernels import (LID_CLOSING, LID_REACH_RAMP, cut_grooves,
                                          deform_frames, pose_points, surface_attributes,
                                          vertex_normals)
 from structface.solve.kernels import figure_motions
-from structface.solve.ual import FaceState, rigid_transform
+from structface.solve.ual import RegionState, rigid_transform
 
 EYE_CLEARANCE = 0.35
 MAX_LID_SAG = 2.0           # mm: the most a coarse lid is held off the eye for its long edges
@@ -130,7 +130,7 @@ def default_face(name: str, model: Model) -> Face:
     return face
 
 
-def deform(face: Face, state: FaceState, model: Model) -> Deformed:
+def deform(face: Face, state: RegionState, model: Model) -> Deformed:
     """Vertex positions for a resolved face state, and the surface attributes to render."""
     v = face.mesh.vertices
     names = state.names
@@ -158,7 +158,7 @@ def deform(face: Face, state: FaceState, model: Model) -> Deformed:
 
 
 def _solver(face: Face, model: Model):
-    from structface.solve.batch import solver_for
+    from structface.solve.frames import solver_for
     return solver_for(model, dict(face.homes), dict(face.pivots))
 
 
@@ -326,7 +326,7 @@ def _make_share_pivots(face: Face, model: Model) -> np.ndarray:
     return pivots
 
 
-def head_pose(points, shares, state: FaceState, model: Model, pivots,
+def head_pose(points, shares, state: RegionState, model: Model, pivots,
               share_pivots: np.ndarray | None = None) -> np.ndarray:
     """Turn points by the skull's rotation and translation (AU51-58), each by its share of it
     (``shares``: ``head_shares`` for a mesh, ``label_shares`` for other points), about the
@@ -409,7 +409,7 @@ def _head_moves(plan: _BatchPlan, head: int, rotation, translation):
 
 def deform_batch(face: Face, arrays: dict, model: Model, out: np.ndarray | None = None, *,
                  pose: bool = True):
-    """Vertex positions (F, n, 3) for batch-solved region states (``solve.batch``'s
+    """Vertex positions (F, n, 3) for batch-solved region states (``solve.frames``'s
     displacement, its carried part, rotation and translation): skin stretching, rigid figures
     and what they carry, lids outside the eyes and (with ``pose``) the head's pose. Furrow
     grooves and surface shading are ``deform_sequence``'s. The result is a view of a point-major
@@ -458,7 +458,7 @@ def _still(plan: _BatchPlan, frames: int) -> tuple:
 
 
 def deform_sequence(face: Face, arrays: dict, model: Model) -> Deformed:
-    """``deform`` for many region states at once (``solve.batch`` arrays, (K, regions, ...)):
+    """``deform`` for many region states at once (``solve.frames`` arrays, (K, regions, ...)):
     vertices (K, n, 3) (a view of point-major memory) and the surface attributes (K, n), in
     the same order of steps: skin stretching, rigid figures and lids; furrow grooves; the
     head's pose."""

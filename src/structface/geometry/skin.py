@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from structface.model.regions import RegionDB
-from structface.solve.ual import FaceState, rigid_transform
+from structface.solve.ual import RegionState, rigid_transform
 
 
 @dataclass(frozen=True)
@@ -69,7 +69,7 @@ def bind_points(points: np.ndarray, point_regions, regions: RegionDB, homes: dic
     return SkinBinding(own, other, weight, rigid)
 
 
-def skin(points: np.ndarray, binding: SkinBinding, state: FaceState, regions: RegionDB,
+def skin(points: np.ndarray, binding: SkinBinding, state: RegionState, regions: RegionDB,
          pivots: dict) -> np.ndarray:
     """Deformed positions (m, 3) of the bound points for a resolved face state."""
     points = np.asarray(points, dtype=float)

@@ -19,7 +19,7 @@ from structface.errors import StructfaceError
 from structface.geometry.face import Face, make_face
 from structface.geometry.head import INTERIOR, SKIN
 from structface.geometry.mesh import MATERIAL_SKIN, Mesh
-from structface.model.bundle import Model
+from structface.model.load import Model
 
 
 @dataclass(frozen=True)

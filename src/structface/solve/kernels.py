@@ -1,4 +1,4 @@
-"""Compiled inner loops of the batch region solve (``solve.batch``), frames-major.
+"""Compiled inner loops of the batch region solve (``solve.frames``), frames-major.
 
 Each wave of the resolution is a scatter of the moving pairs' motion along the region graph
 (skipping pairs that do not move: a frame usually engages a small part of the face) and a clip

@@ -61,7 +61,7 @@ class Rejection:
 
 
 @dataclass(frozen=True)
-class FaceState:
+class RegionState:
     """Region state after resolution, indexed like ``names``. Arrays are read-only.
 
     ``displacement`` is each region's total centroid displacement in the head frame (mm): its own
@@ -86,8 +86,8 @@ class FaceState:
         return self.names.index(name)
 
 
-def frame_states(names, arrays) -> list[FaceState]:
-    """One read-only FaceState per frame of (F, regions, ...) state arrays (``solve.batch``)."""
+def frame_states(names, arrays) -> list[RegionState]:
+    """One read-only RegionState per frame of (F, regions, ...) state arrays (``solve.frames``)."""
     out = []
     for f in range(np.shape(arrays["displacement"])[0]):
         values = {}
@@ -95,7 +95,7 @@ def frame_states(names, arrays) -> list[FaceState]:
             a = np.ascontiguousarray(array[f])
             a.setflags(write=False)
             values[key] = a
-        out.append(FaceState(tuple(names), **values))
+        out.append(RegionState(tuple(names), **values))
     return out
 
 
@@ -283,7 +283,7 @@ def _graph(regions: RegionDB, homes: dict, pivots: dict) -> _Graph:
     return graph
 
 
-def resolve(actions, *, regions: RegionDB, homes: dict, pivots: dict) -> FaceState:
+def resolve(actions, *, regions: RegionDB, homes: dict, pivots: dict) -> RegionState:
     """Apply a UAL as one concurrent step from the neutral face and propagate until it is empty."""
     g = _graph(regions, homes, pivots)
     n = len(g.names)
@@ -360,7 +360,7 @@ def resolve(actions, *, regions: RegionDB, homes: dict, pivots: dict) -> FaceSta
         displacement[i] = g.transform(i, rotation[i], translation[i], g.homes[i]) - g.homes[i]
     _furrow_follow(displacement, g)
     clipped.setflags(write=False)
-    return FaceState(g.names, *(_frozen(a) for a in (displacement, own, carried, rotation,
+    return RegionState(g.names, *(_frozen(a) for a in (displacement, own, carried, rotation,
                                                        translation, wrinkle, wrinkle_angle, line,
                                                        line_angle, furrow)), clipped)
 

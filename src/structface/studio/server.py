@@ -123,8 +123,8 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1"):
     localhost."""
     from structface.animate.animation import animate
     from structface.animate.script import parse_script
-    from structface.geometry.faces import describe_faces, face_names, get_face
-    from structface.model.bundle import load_model
+    from structface.geometry.builtin import describe_faces, face_names, get_face
+    from structface.model.load import load_model
     from structface.render import RenderSettings
     from structface.api import say
 

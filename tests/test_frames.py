@@ -1,4 +1,4 @@
-"""The batch solver gives exactly what the reference UAL resolver gives."""
+"""The frames solver (solve.frames) gives exactly what the reference UAL resolver gives."""
 
 import numpy as np
 import pytest
@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 
 from strategies import MODEL, events
 from structface import api
-from structface.solve.batch import BatchSolver
+from structface.solve.frames import BatchSolver
 from structface.solve.ual import initialise, resolve
 
 FIELDS = ("displacement", "own", "carried", "rotation", "translation", "wrinkle", "line",
@@ -48,7 +48,7 @@ def test_many_frames_at_once(solver):
 
 def test_batch_skinning_equals_deform_without_grooves(solver):
     from structface.geometry.face import deform, deform_batch
-    from structface.geometry.faces import get_face
+    from structface.geometry.builtin import get_face
     face = get_face("head-1200", MODEL)
     frames = [api._terms(text, MODEL) for text in ("0", "6+12E", "26E+61C", "1+2+4", "54C")]
     arrays = solver.solve(solver.intensities(frames, MODEL.aus))
@@ -61,7 +61,7 @@ def test_batch_skinning_equals_deform_without_grooves(solver):
 
 def test_batch_skinning_into_a_reused_buffer(solver):
     from structface.geometry.face import deform_batch
-    from structface.geometry.faces import get_face
+    from structface.geometry.builtin import get_face
     face = get_face("head-1200", MODEL)
     frames = [api._terms(text, MODEL) for text in ("51C+12", "26E+61C", "0")]
     arrays = solver.solve(solver.intensities(frames, MODEL.aus))
@@ -76,7 +76,7 @@ def test_deform_sequence_equals_deform_frame_by_frame(solver):
     """Grooves, wrinkles, shading and the head's pose included: the batch is ``deform`` for many
     states at once, within rounding."""
     from structface.geometry.face import deform, deform_sequence
-    from structface.geometry.faces import get_face
+    from structface.geometry.builtin import get_face
     face = get_face("head-1200", MODEL)
     frames = [api._terms(text, MODEL) for text in ("0", "6+12E", "51C+61B+12C", "1+2+4",
                                                      "9+10+17+54C", "26E+43E")]
@@ -93,7 +93,7 @@ def test_deform_sequence_equals_deform_frame_by_frame(solver):
 
 def test_lids_are_kept_outside_the_eyes_in_many_frames_at_once():
     from structface.geometry.face import keep_lids_outside
-    from structface.geometry.faces import get_face
+    from structface.geometry.builtin import get_face
     face = get_face("head-1200", MODEL)
     rng = np.random.default_rng(4)
     frames = face.mesh.vertices + rng.normal(scale=1.5, size=(4, face.mesh.points, 3))
@@ -115,7 +115,7 @@ def test_lagged_keyframes_keep_their_carried_part_fitting_the_figures():
     again, and the own part is the rest."""
     from structface.animate.script import AUEvent, AUScript
     from structface.animate.timeline import solve_keyframes
-    from structface.solve.batch import solver_for
+    from structface.solve.frames import solver_for
 
     homes, pivots = api.face_frame(MODEL)
     script = AUScript((AUEvent(26, None, intensity=1.0, start=0.1, apex=0.25, release=0.45,

@@ -24,7 +24,7 @@ from structface.model.facs import AUTerm
 from structface.model.macros import expand, reach, refusal
 from structface.solve.kernels import carry_frames, finish_frames, frame_scalars, line_amounts, \
     resolve_waves, rigid_frames
-from structface.solve.ual import FaceState, frame_states, glide_table, macro_names
+from structface.solve.ual import RegionState, frame_states, glide_table, macro_names
 
 
 @dataclass(frozen=True)
@@ -369,7 +369,7 @@ class BatchSolver:
                      carried, out)
         return carried, out
 
-    def states(self, arrays: dict) -> list[FaceState]:
+    def states(self, arrays: dict) -> list[RegionState]:
         return frame_states(self.names, arrays)
 
 
