@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 
 from strategies import MODEL, events
 from structface import api
-from structface.solve.frames import BatchSolver
+from structface.solve.frames import FrameSolver
 from structface.solve.ual import initialise, resolve
 
 FIELDS = ("displacement", "own", "carried", "rotation", "translation", "wrinkle", "line",
@@ -17,7 +17,7 @@ FIELDS = ("displacement", "own", "carried", "rotation", "translation", "wrinkle"
 @pytest.fixture(scope="module")
 def solver():
     homes, pivots = api.face_frame(MODEL)
-    return BatchSolver(MODEL.regions, MODEL.macros, MODEL.aus, homes, pivots)
+    return FrameSolver(MODEL.regions, MODEL.macros, MODEL.aus, homes, pivots)
 
 
 def reference(terms):

@@ -7,7 +7,7 @@ to the next pairs, with a factor per sign since factors are per direction. The c
 (``solve.kernels.resolve_waves``) then touches only the pairs that move in each frame; the rigid
 figures, their carries, the scalars and the furrow strips are compiled loops over frames too
 (``kernels.rigid_frames``, ``carry_frames``, ``frame_scalars``, ``finish_frames``), so that a
-batch costs a few kernel calls however few frames it has. ``tests/test_batch.py`` checks it
+batch of frames costs a few kernel calls however few it has. ``tests/test_frames.py`` checks it
 against the reference resolver on random events.
 """
 
@@ -39,7 +39,7 @@ class Line:
     angle: float
 
 
-class BatchSolver:
+class FrameSolver:
     """Resolve frames of AU channel intensities into region states."""
 
     def __init__(self, regions, macros, catalog, homes, pivots):
@@ -376,12 +376,12 @@ class BatchSolver:
 _SOLVERS: dict = {}
 
 
-def solver_for(model, homes, pivots) -> BatchSolver:
-    """A BatchSolver for a model and a face's homes (kept for reuse)."""
+def solver_for(model, homes, pivots) -> FrameSolver:
+    """A FrameSolver for a model and a face's homes (kept for reuse)."""
     key = (id(model), tuple(np.round(np.array([homes[n] for n in model.regions.names]), 6).ravel()))
     solver = _SOLVERS.get(key)
     if solver is None or solver.db is not model.regions:
-        solver = BatchSolver(model.regions, model.macros, model.aus, homes, pivots)
+        solver = FrameSolver(model.regions, model.macros, model.aus, homes, pivots)
         if len(_SOLVERS) > 8:
             _SOLVERS.clear()
         _SOLVERS[key] = solver

@@ -3,7 +3,7 @@
 Each wave of the resolution is a scatter of the moving pairs' motion along the region graph
 (skipping pairs that do not move: a frame usually engages a small part of the face) and a clip
 of the summed motion at every region's limits. The operators are plain arrays built once by
-``BatchSolver``; these loops only read them.
+``FrameSolver``; these loops only read them.
 """
 
 from __future__ import annotations
