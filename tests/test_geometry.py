@@ -660,3 +660,19 @@ def test_the_duchenne_smile_raises_the_cheeks_and_lower_lids_and_parts_the_lips(
     parted = api.pose("6D+12D+25", model=model, face=face).landmarks
     gap = parted["inner-upper-lip-mid"][1] - parted["inner-lower-lip-mid"][1]
     assert gap > 2.0
+
+
+def test_a_face_knows_its_model_and_keeps_what_it_derives(model):
+    """What deformation derives from a face's binding is kept on the face, for the model it was
+    bound to; deforming it by another model is refused rather than mixing the two."""
+    import dataclasses
+
+    from structface.geometry.face import creases, deform
+    face = get_face("head-1200", model)
+    assert face.model is model
+    assert creases(face, model) is creases(face, model)
+    state = api.pose("12", model=model).state
+    assert np.array_equal(deform(face, state).vertices, deform(face, state, model).vertices)
+    other = dataclasses.replace(model)
+    with pytest.raises(ValueError, match="another model"):
+        deform(face, state, other)

@@ -155,7 +155,7 @@ def pose(expression: str | Sequence[AUTerm], *, model: Model | None = None,
     deformed = None
     if face is not None:
         from structface.geometry.face import deform
-        deformed = deform(face, state, model)
+        deformed = deform(face, state)
         for name, vertex in face.mesh.landmarks.items():
             named[name] = deformed.vertices[vertex]
     named = MappingProxyType(named)

@@ -182,8 +182,11 @@ def probe(path: Path) -> dict:
     import imageio_ffmpeg
 
     reader = imageio_ffmpeg.read_frames(str(path))
-    meta = next(reader)
-    frames = sum(1 for _ in reader)
+    try:
+        meta = next(reader)
+        frames = sum(1 for _ in reader)
+    finally:
+        reader.close()                  # ends ffmpeg and closes its pipes
     return {"frames": frames, "fps": meta.get("fps"), "size": meta.get("size"),
             "audio": bool(meta.get("audio_codec"))}
 

@@ -49,6 +49,17 @@ class Face:
     # a user's mesh's own frame and units (userface.Similarity: to_mesh maps the head frame
     # back to it), which its exports are written in; None for a built-in head
     frame: object = None
+    model: object = None             # the Model its binding was made for
+
+    def derived(self, name: str, model, make):
+        """``make(self, model)``, made once per face and model and kept on the face (what the
+        deformation and the renderer derive from the binding: figure shares, crease field)."""
+        if self.model is not None and model is not self.model:
+            raise ValueError(f"{self.name} is bound to another model")
+        store = self.__dict__.setdefault("_derived", {})
+        if name not in store:
+            store[name] = make(self, model)
+        return store[name]
 
     @property
     def name(self) -> str:
@@ -89,7 +100,8 @@ def make_face(mesh: Mesh, model: Model, landmark_positions: Mapping[str, np.ndar
         rest = np.linalg.norm(mesh.vertices[lids] - centre, axis=1)
         eyes.append((centre, radius, lids,
                      np.column_stack([rest, _lid_reach(longest[lids], radius)])))
-    return Face(mesh, dict(landmark_positions), homes, pivots, binding, tuple(eyes))
+    return Face(mesh, dict(landmark_positions), homes, pivots, binding, tuple(eyes),
+                model=model)
 
 
 def _lid_reach(longest: np.ndarray, radius: float) -> np.ndarray:
@@ -130,8 +142,10 @@ def default_face(name: str, model: Model) -> Face:
     return face
 
 
-def deform(face: Face, state: RegionState, model: Model) -> Deformed:
-    """Vertex positions for a resolved face state, and the surface attributes to render."""
+def deform(face: Face, state: RegionState, model: Model | None = None) -> Deformed:
+    """Vertex positions for a resolved face state, and the surface attributes to render (by
+    the model the face is bound to; another one is refused)."""
+    model = model if model is not None else face.model
     v = face.mesh.vertices
     names = state.names
     binding = face.binding
@@ -169,7 +183,7 @@ def _figure_shares(face: Face, model: Model) -> list:
     weights. So carried motion moves each vertex as the figure moves that vertex, not as it
     moves the carried region's home: a chin translated as a whole beside a turning jaw creased
     the skin along their border."""
-    return _per_face(_SHARES, face, model, _make_figure_shares)
+    return _per_face("shares", face, model, _make_figure_shares)
 
 
 def _make_figure_shares(face: Face, model: Model) -> list:
@@ -193,7 +207,7 @@ def _make_figure_shares(face: Face, model: Model) -> list:
 
 def creases(face: Face, model: Model) -> np.ndarray:
     """The face's crease field (``geometry.creases``), made once per face and model."""
-    return _per_face(_CREASES, face, model, _make_creases)
+    return _per_face("creases", face, model, _make_creases)
 
 
 def _make_creases(face: Face, model: Model) -> np.ndarray:
@@ -202,23 +216,9 @@ def _make_creases(face: Face, model: Model) -> np.ndarray:
                         face.landmark_positions, face.mesh.colors)
 
 
-_CREASES: dict = {}
-
-
-def _per_face(cache: dict, face: Face, model: Model, make):
-    """``make(face, model)``, kept in ``cache`` for that face and model (a few at a time)."""
-    key = (id(face), id(model))
-    cached = cache.get(key)
-    if cached is not None and cached[0] is face and cached[1] is model:
-        return cached[2]
-    value = make(face, model)
-    if len(cache) > 8:
-        cache.clear()
-    cache[key] = (face, model, value)
-    return value
-
-
-_SHARES: dict = {}
+def _per_face(cache: str, face: Face, model: Model, make):
+    """``make(face, model)``, kept on the face (``Face.derived``)."""
+    return face.derived(cache, model, make)
 
 
 def keep_lids_outside(face: Face, vertices: np.ndarray) -> np.ndarray:
@@ -260,10 +260,7 @@ def label_shares(labels, model: Model) -> np.ndarray:
 
 def head_shares(face: Face, model: Model) -> np.ndarray:
     """Each vertex's share of the head's pose, in HEAD_SHARE_STEPS steps (cached per face)."""
-    return _per_face(_HEAD_SHARES, face, model, _make_head_shares)
-
-
-_HEAD_SHARES: dict = {}
+    return _per_face("head_shares", face, model, _make_head_shares)
 
 
 def _make_head_shares(face: Face, model: Model) -> np.ndarray:
@@ -303,10 +300,7 @@ def share_pivots(face: Face, model: Model) -> np.ndarray:
     neck turns about its own axis, and the pivot moves up to the skull's as the share grows:
     turned about the skull's pivot, the lower neck swung sideways and its long triangles
     folded over (cached per face)."""
-    return _per_face(_SHARE_PIVOTS, face, model, _make_share_pivots)
-
-
-_SHARE_PIVOTS: dict = {}
+    return _per_face("share_pivots", face, model, _make_share_pivots)
 
 
 def _make_share_pivots(face: Face, model: Model) -> np.ndarray:
@@ -362,11 +356,8 @@ class _BatchPlan:
     motion: tuple                  # (pivots (R, 3), glide start, glide rows): kernels' figures
 
 
-_PLANS: dict = {}
-
-
 def _batch_plan(face: Face, model: Model) -> _BatchPlan:
-    return _per_face(_PLANS, face, model, _make_batch_plan)
+    return _per_face("plans", face, model, _make_batch_plan)
 
 
 def _make_batch_plan(face: Face, model: Model) -> _BatchPlan:
@@ -407,13 +398,14 @@ def _head_moves(plan: _BatchPlan, head: int, rotation, translation):
     return matrices, offsets, moving[:, -1]
 
 
-def deform_batch(face: Face, arrays: dict, model: Model, out: np.ndarray | None = None, *,
-                 pose: bool = True):
+def deform_batch(face: Face, arrays: dict, model: Model | None = None,
+                 out: np.ndarray | None = None, *, pose: bool = True):
     """Vertex positions (F, n, 3) for batch-solved region states (``solve.frames``'s
     displacement, its carried part, rotation and translation): skin stretching, rigid figures
     and what they carry, lids outside the eyes and (with ``pose``) the head's pose. Furrow
     grooves and surface shading are ``deform_sequence``'s. The result is a view of a point-major
     buffer (n, F, 3): ``out``, when given (reused across batches, it saves the allocation)."""
+    model = model if model is not None else face.model
     plan = _batch_plan(face, model)
     names = model.regions.names
     rotation, translation = _motions(arrays)
@@ -477,7 +469,7 @@ def deform_sequence(face: Face, arrays: dict, model: Model) -> Deformed:
 def _groove_patch(face: Face, model: Model) -> tuple:
     """What ``cut_grooves`` reads of the mesh: the triangles with a corner that can have a
     groove (one on a furrow's strip), their corners, and those points."""
-    return _per_face(_PATCHES, face, model, _make_groove_patch)
+    return _per_face("patches", face, model, _make_groove_patch)
 
 
 def _make_groove_patch(face: Face, model: Model) -> tuple:
@@ -485,9 +477,6 @@ def _make_groove_patch(face: Face, model: Model) -> tuple:
     grooved = face.binding.furrow_region >= 0
     patch = np.ascontiguousarray(triangles[grooved[triangles].any(axis=1)])
     return patch, np.unique(patch), np.flatnonzero(grooved)
-
-
-_PATCHES: dict = {}
 
 
 # the region state arrays the surface attributes come from
