@@ -65,3 +65,16 @@ def test_results_print_in_a_line():
                          (script, "<AUScript"), (animation, "<Animation")):
         text = repr(value)
         assert text.startswith(start) and len(text) < 200 and "\n" not in text, text
+
+
+def test_a_script_alone_writes_in_every_script_format(tmp_path):
+    from structface import exchange
+    script = exchange.read(EXAMPLE, "script", catalog=api.load_model().aus)
+    for suffix in exchange.suffixes("script"):
+        api.write(tmp_path / f"x{suffix}", script)
+        assert (tmp_path / f"x{suffix}").stat().st_size > 20, suffix
+
+
+def test_rendering_a_pose_without_a_face_says_how_to_give_one():
+    with pytest.raises(StructfaceError, match='face="head-5000"'):
+        api.render(api.pose("12"))

@@ -253,7 +253,7 @@ def render(p: Pose, settings=None):
     from structface.render.base import Scene
 
     if p.deformed is None:
-        raise StructfaceError("rendering needs a face: pose(..., face=get_face(...))")
+        raise StructfaceError("rendering needs a face: pose(..., face=\"head-5000\")")
     from structface.geometry.face import creases
 
     mesh, d = p.face.mesh, p.deformed
@@ -268,7 +268,7 @@ def surface(p: Pose, *, materials: bool = True):
     from structface.exchange import Surface
 
     if p.deformed is None:
-        raise StructfaceError("a mesh needs a face: pose(..., face=get_face(...))")
+        raise StructfaceError("a mesh needs a face: pose(..., face=\"head-5000\")")
     mesh = p.face.mesh
     vertices = p.face.own(p.deformed.vertices)
     return Surface(vertices, mesh.triangles, mesh.colors,
@@ -297,8 +297,9 @@ def write(path, result, *, settings=None, **options) -> None:
                                                        "fps": result.fps, **options})
         else:
             chosen.write(Path(path), result, settings=settings, **options)
-    elif isinstance(result, AUScript):
-        exchange.write(path, result, "script", **options)
+    elif isinstance(result, AUScript):              # AU curves: the built-in catalogue, 30 fps
+        exchange.write(path, result, "script", **{"catalog": load_model().aus, "fps": 30.0,
+                                                  **options})
     else:
         exchange.write(path, result, "audio", **options)
 
