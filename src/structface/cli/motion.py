@@ -8,13 +8,13 @@ from typing import Optional
 import typer
 
 from structface.cli import app, options
-from structface.cli.options import (ActionsOpt, AusOpt, BackgroundOpt, BehaviourOpt,
-                                    DescriptionsOpt, FaceLandmarksOpt, FaceOpt, LandmarksOpt,
-                                    QuietOpt, RegionsOpt, SizeOpt, ViewOpt, VisemesOpt)
+from structface.cli.options import (BackgroundOpt, BehaviourOpt, FaceLandmarksOpt, FaceOpt,
+                                    QuietOpt, SizeOpt, ViewOpt, VisemesOpt)
 from structface.errors import StructfaceError
 
 
 @app.command()
+@options.with_data_files
 def animate(
     script: Path = typer.Argument(..., help="An AU script (.json), OpenFace CSV (.csv) or BML "
                                   "(.xml, .bml).", dir_okay=False),
@@ -33,11 +33,7 @@ def animate(
     audio: Optional[Path] = typer.Option(None, "--audio", help="Audio for the MP4 (default: the "
                                          "script's `audio`).", dir_okay=False),
     quiet: bool = QuietOpt,
-    regions: Optional[Path] = RegionsOpt,
-    actions: Optional[Path] = ActionsOpt,
-    descriptions: Optional[Path] = DescriptionsOpt,
-    aus: Optional[Path] = AusOpt,
-    landmarks: Optional[Path] = LandmarksOpt,
+    files: dict = None,                # the data-file options (options.with_data_files)
 ):
     """Animate an AU script: keyframes resolved by the region solve, smoothed, in-betweened.
 
@@ -67,7 +63,7 @@ def animate(
     else:
         chosen = exchange.output(output, ("animation", "script"))
     settings = options.render_settings(size, view, background, chosen) if chosen.renders else None
-    model = options.data_model(regions, actions, descriptions, aus, landmarks)
+    model = options.data_model(**files)
     the_script = exchange.read(script, "script", catalog=model.aus)
     if chosen.kind == "script":
         api.write(output, the_script, catalog=model.aus, fps=fps)

@@ -6,6 +6,7 @@ from __future__ import annotations
 import contextlib
 import sys
 from pathlib import Path
+from typing import Optional
 
 import typer
 
@@ -23,6 +24,34 @@ VisemesOpt = typer.Option(None, "--visemes", help="Viseme table (YAML) to use in
                           "built-in one.", dir_okay=False)
 BehaviourOpt = typer.Option(None, "--behaviour", help="Behaviour table (YAML) to use instead "
                             "of the built-in one.", dir_okay=False)
+
+
+DATA_FILE_OPTIONS = {"regions": RegionsOpt, "actions": ActionsOpt,
+                     "descriptions": DescriptionsOpt, "aus": AusOpt, "landmarks": LandmarksOpt}
+
+
+def with_data_files(command):
+    """The command also takes --regions, --actions, --descriptions, --aus and --landmarks (the
+    model's own data files), handed to it together as ``files``."""
+    import functools
+    import inspect
+
+    signature = inspect.signature(command)
+    kept = [p for p in signature.parameters.values() if p.name != "files"]
+    added = [inspect.Parameter(name, inspect.Parameter.POSITIONAL_OR_KEYWORD, default=option,
+                               annotation=Optional[Path])
+             for name, option in DATA_FILE_OPTIONS.items()]
+
+    @functools.wraps(command)
+    def wrapper(*args, **kwargs):
+        files = {name: kwargs.pop(name, None) for name in DATA_FILE_OPTIONS}
+        return command(*args, files=files, **kwargs)
+
+    wrapper.__signature__ = signature.replace(parameters=kept + added)
+    wrapper.__annotations__ = {**{k: v for k, v in command.__annotations__.items()
+                                  if k != "files"},
+                               **{name: Optional[Path] for name in DATA_FILE_OPTIONS}}
+    return wrapper
 
 
 def data_model(regions, actions, descriptions, aus, landmarks, visemes=None, behaviour=None):

@@ -9,8 +9,7 @@ from typing import Optional
 import typer
 
 from structface.cli import EXIT_STRICT, app, options
-from structface.cli.options import (ActionsOpt, AusOpt, BackgroundOpt, DescriptionsOpt,
-                                    FaceLandmarksOpt, FaceOpt, LandmarksOpt, RegionsOpt, SizeOpt,
+from structface.cli.options import (BackgroundOpt, FaceLandmarksOpt, FaceOpt, SizeOpt,
                                     ViewOpt)
 
 
@@ -63,6 +62,7 @@ def formats(as_json: bool = typer.Option(False, "--json", help="Print a JSON lis
 
 
 @app.command()
+@options.with_data_files
 def pose(
     expression: str = typer.Argument(..., help="A FACS event, e.g. 1+2+5B+26, R12A+L14, 12@0.4, "
                                      "or 0 for neutral."),
@@ -78,11 +78,7 @@ def pose(
     quiet: bool = typer.Option(False, "--quiet", "-q", help="Print nothing but errors (with -o)."),
     strict: bool = typer.Option(False, "--strict", help="Fail (exit 3) when an AU's description "
                                 "predicates or mandatory clause do not hold."),
-    regions: Optional[Path] = RegionsOpt,
-    actions: Optional[Path] = ActionsOpt,
-    descriptions: Optional[Path] = DescriptionsOpt,
-    aus: Optional[Path] = AusOpt,
-    landmarks: Optional[Path] = LandmarksOpt,
+    files: dict = None,                # the data-file options (options.with_data_files)
 ):
     """Pose the face for a FACS event and report region displacements and landmarks.
 
@@ -100,7 +96,7 @@ def pose(
         chosen = exchange.output(output, ("still", "mesh"))
         if chosen.renders:
             settings = options.render_settings(size, view, background, chosen)
-    model = options.data_model(regions, actions, descriptions, aus, landmarks)
+    model = options.data_model(**files)
     from structface import firstrun
     from structface.geometry.builtin import STILL_FACE, get_face
     from structface.model.facs import parse_facs
