@@ -171,11 +171,6 @@ def deform(face: Face, state: RegionState, model: Model | None = None) -> Deform
     return Deformed(moved, wrinkle, wrinkle_angle, shade)
 
 
-def _solver(face: Face, model: Model):
-    from structface.solve.frames import solver_for
-    return solver_for(model, dict(face.homes), dict(face.pivots))
-
-
 def _figure_shares(face: Face, model: Model) -> list:
     """Per rigid figure but the head: (region index, vertices, share of its motion where that
     motion is positive (m, 3), where negative (m, 3)). The figure's own vertices take it all,
@@ -194,7 +189,7 @@ def _make_figure_shares(face: Face, model: Model) -> list:
         if names[r] != HEAD_FIGURE:
             share = np.repeat(np.asarray(weights, dtype=float)[:, None], 3, axis=1)
             parts.setdefault(r, []).append((np.asarray(verts, dtype=np.int64), share, share))
-    for r, _, targets, up, down in _solver(face, model).carry_groups:
+    for r, targets, up, down in model.regions.carries():
         if names[r] == HEAD_FIGURE:
             continue
         carried = soft[:, targets]
@@ -380,7 +375,14 @@ def _make_batch_plan(face: Face, model: Model) -> _BatchPlan:
                              [np.zeros((0, 2))])),
         head_class=np.round(head_shares(face, model) * HEAD_SHARE_STEPS).astype(np.int64),
         share_pivots=share_pivots(face, model),
-        motion=_solver(face, model).motion_table)
+        motion=_frame_solver(face, model).motion_table)
+
+
+def _frame_solver(face: Face, model: Model):
+    """The frames solver of the face's homes (the animation that deforms in batches has it
+    already): its figures' pivots and glides, for the batch plan."""
+    from structface.solve.frames import solver_for
+    return solver_for(model, dict(face.homes), dict(face.pivots))
 
 
 SHARE_LEVELS = np.arange(HEAD_SHARE_STEPS + 1) / HEAD_SHARE_STEPS

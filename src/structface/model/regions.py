@@ -146,6 +146,26 @@ class RegionDB:
     def outgoing(self, name: str) -> tuple[Connection, ...]:
         return self._outgoing.get(name, ())
 
+    def carries(self) -> tuple:
+        """What each rigid figure carries, by its `carry` connections: (figure's index, the
+        carried regions' indices, their factors for the figure's positive and negative motion
+        per axis (m, 3) each), in region order; made once."""
+        cached = self.__dict__.get("_carries")
+        if cached is None:
+            from structface.model.directions import signed_factors
+            index = {name: i for i, name in enumerate(self.regions)}
+            groups: dict[int, list] = {}
+            for conn in self.connections:
+                if conn.kind == "carry" and conn.passes_motion:
+                    pos, neg = signed_factors(conn.factors, conn.side, 0.0)
+                    groups.setdefault(index[conn.source], []).append(
+                        (index[conn.target], pos, neg))
+            cached = tuple((i, np.array([t for t, _, _ in items], dtype=np.int64),
+                            np.array([p for _, p, _ in items]), np.array([q for _, _, q in items]))
+                           for i, items in sorted(groups.items()))
+            self.__dict__["_carries"] = cached
+        return cached
+
     def __post_init__(self):
         outgoing: dict[str, list[Connection]] = {}
         for conn in self.connections:
