@@ -158,3 +158,11 @@ def test_compiled_figure_motion_equals_the_reference_rigid_transform(seed):
             expected = rigid_transform(region, pivots[names[i]], rotation[f, i] * share,
                                        translation[f, i] * share, points)
             assert np.allclose(points @ matrices[f, g].T + offsets[f, g], expected, atol=1e-9)
+
+
+def test_the_region_database_lists_the_carries_the_solver_uses(solver):
+    """Geometry reads what the rigid figures carry from the region database, without building
+    a frames solver: the same groups and factors as the solver's."""
+    listed = {r: (t.tolist(), u.tolist(), d.tolist()) for r, t, u, d in MODEL.regions.carries()}
+    for r, _, targets, up, down in solver.carry_groups:
+        assert listed[r] == (targets.tolist(), up.tolist(), down.tolist())
