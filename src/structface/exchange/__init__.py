@@ -10,9 +10,10 @@ The kinds and the values their writers take:
 
 - ``still``: an sRGB image, (height, width, 3) uint8.
 - ``mesh``: a ``Surface`` (a posed mesh in its own frame and units).
-- ``animation``: an ``animate.animation.Animation``; options name what a format needs
-  (``settings`` and ``fps`` for video, ``frame`` for a user's mesh).
-- ``script``: an ``animate.script.AUScript``.
+- ``animation``: an ``animate.animation.Animation`` (its face says the frame and units to
+  write in); options name what a format needs (``settings``, ``frames`` and ``audio`` for
+  video). Writers take the options they know and ignore the rest.
+- ``script``: an ``animate.script.AUScript`` (``catalog`` and ``fps`` for AU curves).
 - ``audio``: anything with ``audio`` (int16 samples) and ``rate`` (Hz), such as an Utterance.
 
 Readers take the path and what they need to make sense of it (``catalog``: the AU catalogue,
