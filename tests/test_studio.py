@@ -372,5 +372,16 @@ def test_the_studio_in_a_browser(live, tmp_path):
         _status(page, "playing", timeout=10000)
         page.wait_for_function("+document.getElementById('timeline').value > 3 && "
                                "+document.getElementById('timeline').value < 40", timeout=30000)
+        # the spoken script downloads in every format the registry offers: Rhubarb's cues too
+        offered = page.eval_on_selector_all("#animation-downloads button",
+                                            "bs => bs.map(b => b.textContent)")
+        assert {"MP4", "GLB", "JSON", "CSV", "TSV", "RHUBARB.JSON"} <= set(offered), offered
+        links = page.eval_on_selector_all("#downloads a", "links => links.length")
+        page.click("#dl-tsv")
+        page.wait_for_function(f"document.querySelectorAll('#downloads a').length > {links}",
+                               timeout=30000)
+        url = page.eval_on_selector_all("#downloads a", "links => links[links.length - 1].href")
+        cues = urllib.request.urlopen(url).read().decode().splitlines()
+        assert cues[0] == "0.00\tX" and cues[-1].endswith("\tX") and len(cues) > 4
         assert not errors, errors
         browser.close()

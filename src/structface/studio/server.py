@@ -199,6 +199,8 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1"):
             # the emotions the behaviour table knows, each shown as the display `say` holds
             "emotions": list(tables().emotions),
             "prototypes": {name: _display(name, model) for name in tables().emotions},
+            # what an animation can be downloaded as (the format registry's suffixes)
+            "animation_formats": list(_names(("animation", "script"))),
             "faces": describe_faces(),
             "regions": [{"name": n, "type": r.type, "side": r.side,
                          "max_motion": dict(r.max_motion), "furrow": r.is_furrow,

@@ -491,18 +491,25 @@ $("dl-obj").addEventListener("click", async () => {
   try { const d = await call("/api/export", { facs: $("facs").value, face: state.face }, "?kind=obj"); offer(d.url, "pose.obj").click(); }
   catch (err) { status(err.message); }
 });
-for (const kind of ["mp4", "glb", "json"]) $(`dl-${kind}`).addEventListener("click", async () => {
-  if (!state.script) { status("say something or load a script first"); return; }
-  status(`making ${kind}`);
-  try { const d = await call("/api/export-animation", { script: state.script, face: state.face, audio: state.audioUrl }, `?kind=${kind}`); offer(d.url, `animation.${kind}`); status(`made ${kind}`); }
-  catch (err) { status(err.message); }
-});
+// one button per format an animation can be written in (the server's format registry)
+function buildAnimationDownloads() {
+  for (const kind of state.model.animation_formats) {
+    const b = document.createElement("button"); b.id = `dl-${kind.replace(".", "-")}`;
+    b.textContent = kind.toUpperCase(); $("animation-downloads").appendChild(b);
+    b.addEventListener("click", async () => {
+      if (!state.script) { status("say something or load a script first"); return; }
+      status(`making ${kind}`);
+      try { const d = await call("/api/export-animation", { script: state.script, face: state.face, audio: state.audioUrl }, `?kind=${kind}`); offer(d.url, `animation.${kind}`); status(`made ${kind}`); }
+      catch (err) { status(err.message); }
+    });
+  }
+}
 
 // ---------------------------------------------------------------- start
 (async () => {
   state.model = await call("/api/model");
   for (const f of state.model.faces) { const o = document.createElement("option"); o.value = f.name; o.textContent = `${f.name} (${f.points})`; if (f.name === "head-5000") o.selected = true; $("face").appendChild(o); }
-  buildSliders(); buildEmotions(); buildTree();
+  buildSliders(); buildEmotions(); buildTree(); buildAnimationDownloads();
   await loadFace("head-5000");
   document.body.dataset.ready = "1";
 })();
