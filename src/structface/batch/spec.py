@@ -77,7 +77,7 @@ class Item:
     @property
     def file(self) -> str:
         parts = [self.face, self.expression.name, f"i{self.intensity:g}"]
-        if _renders(self.format):
+        if renders(self.format):
             parts += [self.view, self.size]
         stem = "_".join(re.sub(r"[^A-Za-z0-9.+-]+", "-", p) for p in parts)
         return f"{stem}_{self.key[:6]}.{self.format}"
@@ -253,7 +253,7 @@ def _items(combos, seed: int, where: _Where) -> list[Item]:
     """Items of the combinations; image-only dimensions collapse for other formats."""
     seen, out = set(), []
     for face, expression, intensity, view, size, fmt in combos:
-        if not _renders(fmt):
+        if not renders(fmt):
             view, size = "front", "-"
         if expression.kind == "facs" and expression.value.strip() == "0":
             intensity = 1.0                    # neutral has nothing to scale
@@ -307,8 +307,8 @@ def _format(fmt: str):
     return exchange.find(f"item.{fmt}")
 
 
-def _renders(fmt: str) -> bool:
-    """Whether the format renders (its items multiply by views and sizes)."""
+def renders(fmt: str) -> bool:
+    """Whether the batch format renders (its items multiply by views and sizes)."""
     from structface import exchange
     return any(f.renders for f in exchange.supported() if f".{fmt}" in f.suffixes)
 
@@ -325,7 +325,7 @@ def _check_item(item: Item, where: _Where) -> None:
     if item.face not in face_names() and not Path(item.face).suffix:
         raise where.error(f"unknown face; faces: {', '.join(face_names())} or a mesh file",
                           "faces", value=item.face)
-    if _renders(item.format):
+    if renders(item.format):
         if item.view not in VIEWS:
             raise where.error(f"views are {', '.join(VIEWS)}", "views", value=item.view)
         if not re.fullmatch(r"\d{2,4}x\d{2,4}", item.size):

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from structface import __version__
-from structface.batch.spec import Item
+from structface.batch.spec import Item, renders
 
 THUMB = 112
 _LOCK = threading.Lock()
@@ -198,15 +198,6 @@ def _motion_bytes(item: Item, kind: str, animation, script, utterance) -> bytes:
         if kind == "script":
             api.write(path, script, catalog=_model().aus, fps=30.0)
             return
-        sound = None
-        if utterance is not None:
-            sound = path.parent / "speech.wav"
-            api.write(sound, utterance)
-        api.write(path, animation, settings=_settings(item) if _renders(item.format) else None,
-                  audio=sound)
+        api.write(path, animation, settings=_settings(item) if renders(item.format) else None,
+                  audio=utterance)
     return _written(f"item.{item.format}", write)
-
-
-def _renders(fmt: str) -> bool:
-    from structface import exchange
-    return exchange.find(f"item.{fmt}").renders

@@ -137,8 +137,6 @@ def say(
 
       structface say --audio x.wav --transcript "Julia prefers popcorn." -o x.mp4
     """
-    import tempfile
-
     from structface import api, exchange
     from structface.exchange.video import check_fps
 
@@ -161,13 +159,9 @@ def say(
     animation = options.animated(script, face, face_landmarks, model, fps,
                                  rendering=settings is not None, video=chosen.sound,
                                  quiet=quiet)
-    if chosen.sound:
-        with tempfile.TemporaryDirectory() as folder:
-            sound = Path(folder) / "speech.wav"          # the speech with its lead-in and tail
-            api.write(sound, utterance)
-            frames = options.rendered(animation, settings, quiet) if settings is not None else None
-            api.write(output, animation, settings=settings, frames=frames,
-                      audio=sound)
+    if chosen.sound:                     # the speech with its lead-in and tail
+        frames = options.rendered(animation, settings, quiet) if settings is not None else None
+        api.write(output, animation, settings=settings, frames=frames, audio=utterance)
     else:
         api.write(output, animation, settings=settings)
         sound = output.with_suffix(".wav")

@@ -25,7 +25,7 @@ from __future__ import annotations
 import functools
 import importlib
 import pkgutil
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
@@ -43,7 +43,7 @@ class Format:
     only read or only written); whether writing it renders (an image or a video: the writer
     takes ``settings``, RenderSettings) and a check of those settings to run before any work
     (an MP4 needs an even size); whether it carries a sound track (the writer takes
-    ``audio``, a WAV's path)."""
+    ``audio``: a WAV's path, or the sound itself)."""
 
     name: str
     suffixes: tuple[str, ...]
@@ -65,7 +65,7 @@ class Surface:
     vertices: np.ndarray
     triangles: np.ndarray
     colors: np.ndarray | None = None
-    materials: np.ndarray | None = field(default=None)
+    materials: np.ndarray | None = None
     comment: str = ""
 
 

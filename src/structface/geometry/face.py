@@ -178,7 +178,7 @@ def _figure_shares(face: Face, model: Model) -> list:
     weights. So carried motion moves each vertex as the figure moves that vertex, not as it
     moves the carried region's home: a chin translated as a whole beside a turning jaw creased
     the skin along their border."""
-    return _per_face("shares", face, model, _make_figure_shares)
+    return face.derived("shares", model, _make_figure_shares)
 
 
 def _make_figure_shares(face: Face, model: Model) -> list:
@@ -202,18 +202,13 @@ def _make_figure_shares(face: Face, model: Model) -> list:
 
 def creases(face: Face, model: Model) -> np.ndarray:
     """The face's crease field (``geometry.creases``), made once per face and model."""
-    return _per_face("creases", face, model, _make_creases)
+    return face.derived("creases", model, _make_creases)
 
 
 def _make_creases(face: Face, model: Model) -> np.ndarray:
     from structface.geometry.creases import crease_field
     return crease_field(face.mesh.vertices, face.binding.crease, model.regions.regions,
                         face.landmark_positions, face.mesh.colors)
-
-
-def _per_face(cache: str, face: Face, model: Model, make):
-    """``make(face, model)``, kept on the face (``Face.derived``)."""
-    return face.derived(cache, model, make)
 
 
 def keep_lids_outside(face: Face, vertices: np.ndarray) -> np.ndarray:
@@ -255,7 +250,7 @@ def label_shares(labels, model: Model) -> np.ndarray:
 
 def head_shares(face: Face, model: Model) -> np.ndarray:
     """Each vertex's share of the head's pose, in HEAD_SHARE_STEPS steps (cached per face)."""
-    return _per_face("head_shares", face, model, _make_head_shares)
+    return face.derived("head_shares", model, _make_head_shares)
 
 
 def _make_head_shares(face: Face, model: Model) -> np.ndarray:
@@ -295,7 +290,7 @@ def share_pivots(face: Face, model: Model) -> np.ndarray:
     neck turns about its own axis, and the pivot moves up to the skull's as the share grows:
     turned about the skull's pivot, the lower neck swung sideways and its long triangles
     folded over (cached per face)."""
-    return _per_face("share_pivots", face, model, _make_share_pivots)
+    return face.derived("share_pivots", model, _make_share_pivots)
 
 
 def _make_share_pivots(face: Face, model: Model) -> np.ndarray:
@@ -352,7 +347,7 @@ class _BatchPlan:
 
 
 def _batch_plan(face: Face, model: Model) -> _BatchPlan:
-    return _per_face("plans", face, model, _make_batch_plan)
+    return face.derived("plans", model, _make_batch_plan)
 
 
 def _make_batch_plan(face: Face, model: Model) -> _BatchPlan:
@@ -471,7 +466,7 @@ def deform_sequence(face: Face, arrays: dict, model: Model) -> Deformed:
 def _groove_patch(face: Face, model: Model) -> tuple:
     """What ``cut_grooves`` reads of the mesh: the triangles with a corner that can have a
     groove (one on a furrow's strip), their corners, and those points."""
-    return _per_face("patches", face, model, _make_groove_patch)
+    return face.derived("patches", model, _make_groove_patch)
 
 
 def _make_groove_patch(face: Face, model: Model) -> tuple:
