@@ -74,7 +74,7 @@ def _mean_pores(face, model, name):
 
 def test_pores_are_deepest_on_the_nose_and_absent_under_the_hair(model):
     face = get_face("head-5000", model)
-    nose, lips = _mean_pores(face, model, "nose-tip"), _mean_pores(face, model, "lower-lip-red-central")
+    nose, lips = _mean_pores(face, model, "nose-tip"), _mean_pores(face, model, "lower-lip-red-central-outer")
     assert nose > 0.9 and lips < 0.2
     assert _mean_pores(face, model, "scalp") < 0.05
 

@@ -98,9 +98,14 @@ def test_regions_cover_each_resolution(model):
                         if not r.is_rigid and not r.is_furrow and n != "tongue"]
         share = np.mean([n in covered for n in skin_regions])
         assert share > (0.9 if name == "head-400" else 0.99), (name, share)
-        for region in ("left-brow-medial", "left-lip-corner", "upper-lip-red-central",
-                       "lower-lip-red-central", "chin-boss", "nose-tip", "left-upper-lid"):
+        for region in ("left-brow-medial", "left-lip-corner", "chin-boss", "nose-tip",
+                       "left-upper-lid"):
             assert region in covered, (name, region)
+        # each lip's red has both its bands, but on head-400, whose lips are a few vertices
+        for lip in ("upper-lip-red-central", "lower-lip-red-central"):
+            bands = model.regions.members(lip)
+            present = [band in covered for band in bands]
+            assert any(present) if name == "head-400" else all(present), (name, lip)
 
 
 @pytest.mark.parametrize("name", ["head-5000", "head-30000"])
@@ -120,7 +125,8 @@ def test_regions_never_grow_across_a_furrow(model, name):
     of = lambda *regions: np.isin(labels, [names.index(f"left-{r}") for r in regions])
     assert cheek_side.sum() > 20 and lip_side.sum() > 20
     assert not np.any(cheek_side & of("upper-lip-lateral", "upper-lip-medial", "lip-corner",
-                                      "upper-lip-red-lateral"))
+                                      "upper-lip-red-lateral-outer",
+                                      "upper-lip-red-lateral-inner"))
     assert not np.any(lip_side & of("infraorbital", "malar", "buccal", "lateral-cheek"))
 
 

@@ -171,3 +171,19 @@ def test_a_parting_passes_no_motion_and_takes_no_factor(model, data_copy):
     with pytest.raises(StructfaceError, match="parting") as info:
         load_model(regions=path)
     assert info.value.line == _line_of(path, "upper-lid // lower-lid 0.5")
+
+
+def test_a_group_named_in_a_connection_connects_each_of_its_regions(model):
+    """`upper-lip-central -- upper-lip-red-central 0.5` reaches both bands of the lip's red,
+    and a sided group (`upper-lip-red-lateral -- lip-corner`) connects each side's bands to
+    that side's corner only."""
+    pairs = {(c.source, c.target): c for c in model.regions.connections}
+    for band in model.regions.members("upper-lip-red-central"):
+        assert pairs[("upper-lip-central", band)].factors
+    for side in ("left", "right"):
+        for band in model.regions.members(f"{side}-upper-lip-red-lateral"):
+            assert (band, f"{side}-lip-corner") in pairs
+            other = "right" if side == "left" else "left"
+            assert (band, f"{other}-lip-corner") not in pairs
+    parted = {k for k, c in pairs.items() if c.kind == "part"}
+    assert ("upper-lip-red-central-inner", "lower-lip-red-central-inner") in parted

@@ -106,6 +106,26 @@ def test_the_lips_sucked_in_do_not_show_the_teeth_through_the_skin(model, face30
     assert not green.any()
 
 
+@pytest.mark.parametrize("name", ["head-5000", "head-30000"])
+def test_the_lips_rolled_in_hide_their_red(model, name):
+    """At 28E the lips roll in over the teeth and their red all but disappears from the
+    front (pixels as red as the lips: red over green by more than 72 levels): each lip's
+    outer band comes to the meeting line while its inner band turns into the mouth. Moved
+    as one region per part, the red drew back whole and a band of it stayed in sight (0.31
+    and 0.40 of the neutral lips' red pixels on head-5000 and head-30000; 0.12 and 0.10
+    now)."""
+    face = get_face(name, model)
+
+    def red_pixels(expr: str) -> int:
+        image = api.render(api.pose(expr, model=model, face=face),
+                           RenderSettings(width=512, height=512)).astype(int)
+        return int((image[..., 0] - image[..., 1] > 72).sum())
+
+    neutral = red_pixels("0")
+    assert neutral > 1000
+    assert red_pixels("28E") < 0.2 * neutral
+
+
 STRANDS = ("lashes", "brow-hairs")
 
 

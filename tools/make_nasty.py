@@ -143,7 +143,8 @@ def main() -> None:
     (OUT / "regions-unknown-landmark.yaml").write_text(replaced(
         "regions.yaml", "skull: {site: head-pivot}", "skull: {site: head-pivott}"))
     regions = default_path("regions.yaml").read_text()
-    (OUT / "regions-truncated.yaml").write_text(regions[: len(regions) // 2])
+    types = regions[: regions.index("\nhierarchy:")]       # cut after a line of the types
+    (OUT / "regions-truncated.yaml").write_text(types[: types.rindex("\n", 0, len(types) * 2 // 3)])
     (OUT / "regions-crlf.yaml").write_bytes(regions.replace("\n", "\r\n").encode())
 
     (OUT / "actions-unknown-region.macros").write_text(

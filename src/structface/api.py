@@ -56,7 +56,13 @@ class Pose:
         return format_facs(self.terms, self.model.aus)
 
     def displacement(self, region: str) -> np.ndarray:
-        return np.asarray(self.state.displacement[self.state.index(region)])
+        """A region's displacement (mm), or a group's mean (``lower-lip-red-central``: both of
+        its bands)."""
+        members = self.model.regions.members(region)
+        if members is None:
+            raise StructfaceError("unknown region or group", value=region)
+        rows = [self.state.index(m) for m in members]
+        return np.asarray(self.state.displacement[rows].mean(axis=0))
 
     def to_json(self) -> dict:
         return pose_to_json(self)

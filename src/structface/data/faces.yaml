@@ -6,25 +6,25 @@ faces:
   head-400:
     points: 482
     triangles: 838
-    source_key: 32bcef1458aed5767b8c
-    prepare_s: 1
+    source_key: 24b513a381c0c227a214
+    prepare_s: 2
   head-1200:
     points: 1194
     triangles: 2211
-    source_key: 900376c8cc0d253e5f27
+    source_key: 5d371ee916141658c787
     prepare_s: 3
   head-5000:
     points: 10475
     triangles: 15708
-    source_key: 1b1832cc97e0fdd493ef
-    prepare_s: 8
+    source_key: 3fbd7c929e8aee510274
+    prepare_s: 9
   head-30000:
     points: 40331
     triangles: 75004
-    source_key: c6008de70072e79af473
-    prepare_s: 26
+    source_key: b080057078528dd4d891
+    prepare_s: 30
   head-100000:
     points: 116967
     triangles: 227876
-    source_key: 19d3d5c3920c709bd9ab
-    prepare_s: 64
+    source_key: 65b6c3f5e69e671ed2d9
+    prepare_s: 74

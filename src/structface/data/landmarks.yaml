@@ -62,16 +62,22 @@ bilateral:
   nasolabial-end:      {at: [  31.0,  -67.0,    0.5], region: nasolabial-furrow-lower}
   philtrum-side:       {at: [   8.0,  -52.0,   10.7], region: upper-lip-medial}
   upper-lip-skin-outer: {at: [  17.0,  -53.0,    8.9], region: upper-lip-lateral}
-  upper-lip-peak:      {at: [   6.0,  -57.0,   12.5], region: upper-lip-red-medial}
-  upper-lip-lateral:   {at: [  15.0,  -60.0,   11.7], region: upper-lip-red-lateral}
+  upper-lip-peak:      {at: [   6.0,  -57.0,   12.5], region: upper-lip-red-medial-outer}
+  upper-lip-lateral:   {at: [  15.0,  -60.0,   11.7], region: upper-lip-red-lateral-outer}
   mouth-corner:        {at: [  25.0,  -66.8,    4.0], region: lip-corner}
   inner-mouth-corner:  {at: [  22.0,  -66.6,    5.8], region: lip-corner}
-  inner-upper-lip:     {at: [   9.0,  -66.1,   10.9], region: upper-lip-red-medial}
-  inner-lower-lip:     {at: [   9.0,  -66.1,   10.9], region: lower-lip-red-medial}
-  inner-upper-lip-lateral: {at: [  18.0,  -66.4,    7.9], region: upper-lip-red-lateral}
-  inner-lower-lip-lateral: {at: [  18.0,  -66.4,    7.9], region: lower-lip-red-lateral}
-  lower-lip-lateral:   {at: [  15.0,  -72.0,    9.4], region: lower-lip-red-lateral}
-  lower-lip-medial:    {at: [   6.0,  -75.0,   10.4], region: lower-lip-red-medial}
+  inner-upper-lip:     {at: [   9.0,  -66.1,   10.9], region: upper-lip-red-medial-inner}
+  inner-lower-lip:     {at: [   9.0,  -66.1,   10.9], region: lower-lip-red-medial-inner}
+  inner-upper-lip-lateral: {at: [  18.0,  -66.4,    7.9], region: upper-lip-red-lateral-inner}
+  inner-lower-lip-lateral: {at: [  18.0,  -66.4,    7.9], region: lower-lip-red-lateral-inner}
+  # the middle of each lip's red front, between its border and the meeting line: the outer
+  # bands of the red grow from here and from the border
+  upper-lip-front:     {at: [   7.5,  -61.8,   13.6], region: upper-lip-red-medial-outer}
+  upper-lip-front-lateral: {at: [  16.5,  -63.2,   10.6], region: upper-lip-red-lateral-outer}
+  lower-lip-front:     {at: [   7.5,  -70.5,   11.8], region: lower-lip-red-medial-outer}
+  lower-lip-front-lateral: {at: [  16.5,  -69.2,    8.5], region: lower-lip-red-lateral-outer}
+  lower-lip-lateral:   {at: [  15.0,  -72.0,    9.4], region: lower-lip-red-lateral-outer}
+  lower-lip-medial:    {at: [   6.0,  -75.0,   10.4], region: lower-lip-red-medial-outer}
   lower-lip-skin-outer: {at: [  14.0,  -82.0,    1.5], region: lower-lip-skin-lateral}
   buccal:              {at: [  36.0,  -67.0,   -2.3], region: buccal}
   below-corner:        {at: [  26.0,  -82.0,   -6.8], region: below-corner}
@@ -104,11 +110,13 @@ midline:
   nose-tip:            {at: [   0.0,  -34.0,   29.9], region: nose-tip}
   subnasale:           {at: [   0.0,  -46.0,   15.8], region: nose-tip}
   philtrum:            {at: [   0.0,  -51.0,   11.5], region: upper-lip-central}
-  upper-lip-top:       {at: [   0.0,  -58.0,   13.3], region: upper-lip-red-central}
-  inner-upper-lip-mid: {at: [   0.0,  -66.0,   11.8], region: upper-lip-red-central}
-  stomion:             {at: [   0.0,  -66.0,   11.8], region: upper-lip-red-central}
-  inner-lower-lip-mid: {at: [   0.0,  -66.0,   11.8], region: lower-lip-red-central}
-  lower-lip-bottom:    {at: [   0.0,  -76.0,    9.8], region: lower-lip-red-central}
+  upper-lip-top:       {at: [   0.0,  -58.0,   13.3], region: upper-lip-red-central-outer}
+  inner-upper-lip-mid: {at: [   0.0,  -66.0,   11.8], region: upper-lip-red-central-inner}
+  stomion:             {at: [   0.0,  -66.0,   11.8], region: upper-lip-red-central-inner}
+  inner-lower-lip-mid: {at: [   0.0,  -66.0,   11.8], region: lower-lip-red-central-inner}
+  upper-lip-front-mid: {at: [   0.0,  -62.2,   14.0], region: upper-lip-red-central-outer}
+  lower-lip-front-mid: {at: [   0.0,  -71.0,   12.6], region: lower-lip-red-central-outer}
+  lower-lip-bottom:    {at: [   0.0,  -76.0,    9.8], region: lower-lip-red-central-outer}
   lower-lip-skin:      {at: [   0.0,  -81.0,    5.0], region: lower-lip-skin-central}
   sublabiale:          {at: [   0.0,  -86.0,    5.5], region: mentolabial-furrow}
   pogonion:            {at: [   0.0, -100.0,    9.7], region: chin-boss}

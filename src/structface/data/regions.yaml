@@ -246,7 +246,7 @@ types:
     pores: 0.1
     description: the red part of a lip
     max_motion: {up: 8, down: 6, med: 5, lat: 6, fwd: 8, back: 6}
-    smoothing: 1.5
+    smoothing: 3.0
     primitives: {narrow: back, tighten: back+med, flatten: back}
   upper-lip-red-central: {parent: lip-red, max_motion: {lat: 1}, primitives: {narrow: back, widen: fwd, tighten: back, stretch: none, puff: none}}
   upper-lip-red-medial: {parent: lip-red}
@@ -409,19 +409,44 @@ hierarchy:
                   upper-lip-central: {site: philtrum}
                   upper-lip-medial: {bilateral: true, site: philtrum-side}
                   upper-lip-lateral: {bilateral: true, site: upper-lip-skin-outer}
+                  # each lip's red is two bands: the outer, from the vermilion border over the
+                  # lip's front (grown from the border and the front's middle), and the inner,
+                  # the meeting line and the lining behind it: they part when a lip rolls in (28)
                   upper-lip-red:
                     children:
-                      upper-lip-red-central: {site: upper-lip-top + inner-upper-lip-mid}
-                      upper-lip-red-medial: {bilateral: true, site: upper-lip-peak + inner-upper-lip}
-                      upper-lip-red-lateral: {bilateral: true, site: upper-lip-lateral + inner-upper-lip-lateral}
+                      upper-lip-red-central:
+                        children:
+                          upper-lip-red-central-outer: {type: upper-lip-red-central, site: upper-lip-top + upper-lip-front-mid}
+                          upper-lip-red-central-inner: {type: upper-lip-red-central, site: inner-upper-lip-mid}
+                      upper-lip-red-medial:
+                        bilateral: true
+                        children:
+                          upper-lip-red-medial-outer: {type: upper-lip-red-medial, site: upper-lip-peak + upper-lip-front}
+                          upper-lip-red-medial-inner: {type: upper-lip-red-medial, site: inner-upper-lip}
+                      upper-lip-red-lateral:
+                        bilateral: true
+                        children:
+                          upper-lip-red-lateral-outer: {type: upper-lip-red-lateral, site: upper-lip-lateral + upper-lip-front-lateral}
+                          upper-lip-red-lateral-inner: {type: upper-lip-red-lateral, site: inner-upper-lip-lateral}
               lip-corner: {bilateral: true, site: mouth-corner + inner-mouth-corner}
               lower-lip:
                 children:
                   lower-lip-red:
                     children:
-                      lower-lip-red-central: {site: lower-lip-bottom + inner-lower-lip-mid}
-                      lower-lip-red-medial: {bilateral: true, site: lower-lip-medial + inner-lower-lip}
-                      lower-lip-red-lateral: {bilateral: true, site: lower-lip-lateral + inner-lower-lip-lateral}
+                      lower-lip-red-central:
+                        children:
+                          lower-lip-red-central-outer: {type: lower-lip-red-central, site: lower-lip-bottom + lower-lip-front-mid}
+                          lower-lip-red-central-inner: {type: lower-lip-red-central, site: inner-lower-lip-mid}
+                      lower-lip-red-medial:
+                        bilateral: true
+                        children:
+                          lower-lip-red-medial-outer: {type: lower-lip-red-medial, site: lower-lip-medial + lower-lip-front}
+                          lower-lip-red-medial-inner: {type: lower-lip-red-medial, site: inner-lower-lip}
+                      lower-lip-red-lateral:
+                        bilateral: true
+                        children:
+                          lower-lip-red-lateral-outer: {type: lower-lip-red-lateral, site: lower-lip-lateral + lower-lip-front-lateral}
+                          lower-lip-red-lateral-inner: {type: lower-lip-red-lateral, site: inner-lower-lip-lateral}
                   lower-lip-skin-central: {site: lower-lip-skin}
                   lower-lip-skin-lateral: {bilateral: true, site: lower-lip-skin-outer}
               perioral:
@@ -444,7 +469,8 @@ hierarchy:
 
 # One connection per line:   A -- B  FACTOR  [options]   (both ways)   or   A -> B  FACTOR  (one way).
 # Names without a side (brow-central) mean the same side on both ends, instanced for left and right;
-# a midline name (between-brow) connects to both sides. FACTOR is the fraction of the actual (clipped)
+# a midline name (between-brow) connects to both sides; a group's name (lower-lip-red-central, both
+# of its bands) connects each of its regions. FACTOR is the fraction of the actual (clipped)
 # motion passed on: one number, or per direction (up:0.4,down:0.3). med/lat are the side's.
 # A connection into a furrow passes nothing on: `deepen=up:0.6,lat:-0.3` says how many mm of depth each
 # mm of motion toward each direction adds (negative flattens). From a rigid figure, `carry` connections
@@ -555,6 +581,13 @@ connections: |
   upper-lip-red-medial  // lower-lip-red-lateral
   upper-lip-red-lateral // lower-lip-red-medial
   upper-lip-red-lateral // lower-lip-red-lateral
+  # a lip's two bands (a group's name above stands for both of its bands)
+  upper-lip-red-central-outer -- upper-lip-red-central-inner 0.5
+  upper-lip-red-medial-outer  -- upper-lip-red-medial-inner  0.5
+  upper-lip-red-lateral-outer -- upper-lip-red-lateral-inner 0.5
+  lower-lip-red-central-outer -- lower-lip-red-central-inner 0.5
+  lower-lip-red-medial-outer  -- lower-lip-red-medial-inner  0.5
+  lower-lip-red-lateral-outer -- lower-lip-red-lateral-inner 0.5
   lower-lip-red-lateral -- lower-lip-skin-lateral 0.5
   lower-lip-red-medial  -- lower-lip-skin-lateral 0.4
   lower-lip-skin-central -- lower-lip-skin-lateral 0.5
@@ -579,7 +612,8 @@ connections: |
   jaw -> lower-lip-skin-lateral carry 0.95
   jaw -> lower-lip-red-central  carry 0.95
   jaw -> lower-lip-red-medial   carry 0.9
-  jaw -> lower-lip-red-lateral  carry 0.8
+  jaw -> lower-lip-red-lateral-outer carry 0.8
+  jaw -> lower-lip-red-lateral-inner carry 0.75   # its edge tapers to the corner's 0.45
   jaw -> below-corner           carry 0.85
   jaw -> lip-corner             carry 0.45
   jaw -> buccal                 carry 0.3

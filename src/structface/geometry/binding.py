@@ -143,23 +143,7 @@ def region_labels(mesh: Mesh, regions: RegionDB, landmark_positions, homes,
         furrow_distance = np.where(strip, dist, furrow_distance)
     # grow the other regions over the skin, from their homes, around the furrows
     free = skin & (labels < 0)
-    seeds, seed_regions = [], []
-    free_ids = np.flatnonzero(free)
-    for name, region in regions.regions.items():
-        if region.is_furrow or name in RIGID_PARTS.values() or name == "skull":
-            continue
-        if region.is_rigid and name != "jaw":
-            continue
-        claimed = set(seeds)
-        own = [mesh.landmarks[l] for l in region.site if l in mesh.landmarks]
-        own = [i for i in own if free[i] and i not in claimed]
-        if not own:                 # the nearest vertex to the home that no region has taken
-            home = np.asarray(homes[name])
-            order = free_ids[np.argsort(np.linalg.norm(v[free_ids] - home, axis=1))]
-            own = [next((int(c) for c in order[:64] if int(c) not in claimed), int(order[0]))]
-        for vertex in dict.fromkeys(own):
-            seeds.append(int(vertex))
-            seed_regions.append(index[name])
+    seeds, seed_regions = _seeds(mesh, regions, homes, free)
     keep = free[edges[:, 0]] & free[edges[:, 1]] & ~crossing
     e = edges[keep]
     length = np.linalg.norm(v[e[:, 0]] - v[e[:, 1]], axis=1) + 1e-9
@@ -176,6 +160,51 @@ def region_labels(mesh: Mesh, regions: RegionDB, landmark_positions, homes,
         d = np.linalg.norm(v[stray][:, None, :] - v[np.array(seeds)][None], axis=2)
         labels[stray] = np.array(seed_regions)[d.argmin(axis=1)]
     return labels
+
+
+def _grown_regions(regions: RegionDB) -> list[str]:
+    """The regions that grow over the free skin (not furrows, bones but the jaw, rigid parts)."""
+    return [name for name, region in regions.regions.items()
+            if not (region.is_furrow or name in RIGID_PARTS.values() or name == "skull"
+                    or (region.is_rigid and name != "jaw"))]
+
+
+def _seeds(mesh: Mesh, regions: RegionDB, homes, free: np.ndarray) -> tuple[list, list]:
+    """The vertices each growing region starts from: its site's landmark vertices. A vertex two
+    regions' sites name goes to the one whose home is nearer (on a coarse head one vertex can
+    be the nearest to the upper lip's peak and to the lower lip's inner edge); a region left
+    without one starts from the free vertex nearest its home that no region has taken."""
+    names = regions.names
+    index = {n: i for i, n in enumerate(names)}
+    v = mesh.vertices
+    grown = _grown_regions(regions)
+    owner: dict[int, str] = {}
+    for name in grown:
+        home = np.asarray(homes[name])
+        for landmark in regions.regions[name].site:
+            vertex = mesh.landmarks.get(landmark)
+            if vertex is None or not free[vertex]:
+                continue
+            rival = owner.get(vertex)
+            if rival is None or (np.linalg.norm(v[vertex] - home)
+                                 < np.linalg.norm(v[vertex] - np.asarray(homes[rival]))):
+                owner[vertex] = name
+    seeds, seed_regions = [], []
+    for vertex, name in owner.items():
+        seeds.append(int(vertex))
+        seed_regions.append(index[name])
+    claimed = set(seeds)
+    free_ids = np.flatnonzero(free)
+    for name in grown:
+        if index[name] in seed_regions:
+            continue
+        home = np.asarray(homes[name])
+        order = free_ids[np.argsort(np.linalg.norm(v[free_ids] - home, axis=1))]
+        vertex = next((int(c) for c in order[:64] if int(c) not in claimed), int(order[0]))
+        seeds.append(vertex)
+        seed_regions.append(index[name])
+        claimed.add(vertex)
+    return seeds, seed_regions
 
 
 def bind_mesh(mesh: Mesh, regions: RegionDB, landmark_positions, homes, *,

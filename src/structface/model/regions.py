@@ -208,7 +208,7 @@ def load_regions(path: Path | None = None, *, landmarks: LandmarkSet) -> RegionD
     types = _resolve_types(data["types"], source)
     regions, groups = _instance_hierarchy(data["hierarchy"], types, landmarks, source)
     connections = _parse_connections(data["connections"], data.line_of("connections"), regions,
-                                     source)
+                                     source, groups)
     prop = validate.mapping(data.get("propagation", LineDict()), what="propagation", source=source,
                             line=data.line_of("propagation"))
     pres = validate.mapping(data.get("presence", LineDict()), what="presence", source=source,
@@ -610,7 +610,8 @@ def _to_float(text: str, source: str, line: int):
 _SKIN_ONLY = {"~~": "skin only", "//": "parting"}
 
 
-def _parse_connections(text, first_line: int, regions: dict[str, Region], source: str):
+def _parse_connections(text, first_line: int, regions: dict[str, Region], source: str,
+                       groups: Mapping[str, tuple[str, ...]]):
     if not isinstance(text, str):
         raise StructfaceError("`connections` must be a block of lines (connections: |)",
                               source=source, line=first_line)
@@ -633,7 +634,7 @@ def _parse_connections(text, first_line: int, regions: dict[str, Region], source
                                       "factor", source=source, line=line,
                                       value=match["rest"].strip())
             for side, src, dst in _instances(match["a"].lower(), match["b"].lower(), regions,
-                                             source, line):
+                                             groups, source, line):
                 key = (src, dst)
                 if key in seen:
                     raise StructfaceError(f"connection {src} {arrow} {dst} is already given on "
@@ -654,7 +655,7 @@ def _parse_connections(text, first_line: int, regions: dict[str, Region], source
                 raise StructfaceError("unexpected word in a connection", source=source, line=line,
                                       value=token)
         a, b = match["a"].lower(), match["b"].lower()
-        for side, src, dst in _instances(a, b, regions, source, line):
+        for side, src, dst in _instances(a, b, regions, groups, source, line):
             pairs = [(src, dst)] + ([(dst, src)] if match["arrow"] == "--" else [])
             for s, t in pairs:
                 conn = _make_connection(s, t, side, factors, deepen, carry, regions, source, line)
@@ -669,24 +670,36 @@ def _parse_connections(text, first_line: int, regions: dict[str, Region], source
     return out
 
 
-def _instances(a: str, b: str, regions, source: str, line: int):
+def _instances(a: str, b: str, regions, groups, source: str, line: int):
+    """(side, source region, target region) of each connection a line stands for. A name
+    without a side is instanced for the left and the right; a group's name stands for each of
+    its regions (`upper-lip -- upper-lip-red` connects every region of one to every region
+    of the other)."""
     def kind(name: str) -> str:
         if name in regions:
             return "fixed"
-        if f"left-{name}" in regions and f"right-{name}" in regions:
+        sides = (f"left-{name}", f"right-{name}")
+        if all(s in regions or s in groups for s in sides):
             return "sided"
+        if name in groups:
+            return "fixed"
         raise StructfaceError("unknown region in a connection", source=source, line=line,
                               value=name)
 
+    def members(name: str) -> tuple[str, ...]:
+        return (name,) if name in regions else groups[name]
+
     ka, kb = kind(a), kind(b)
     if ka == "fixed" and kb == "fixed":
-        side = regions[b].side or regions[a].side
-        return [(side, a, b)]
+        named = [(a, b)]
+    else:
+        named = [(_side_name(a, side) if ka == "sided" else a,
+                  _side_name(b, side) if kb == "sided" else b) for side in (1, -1)]
     result = []
-    for side in (1, -1):
-        na = _side_name(a, side) if ka == "sided" else a
-        nb = _side_name(b, side) if kb == "sided" else b
-        result.append((side, na, nb))
+    for na, nb in named:
+        for ra in members(na):
+            for rb in members(nb):
+                result.append((regions[rb].side or regions[ra].side, ra, rb))
     return result
 
 
