@@ -68,6 +68,10 @@ targets:
      source: "[FACS] AU22 funnels the lips forward"}
   - {pose: 22E, landmark: inner-upper-lip-mid, measure: apart, to: inner-lower-lip-mid,
      at_least: 5.0, source: "[FACS] AU22 everts the lips, so that they part"}
+  - {pose: 22E, landmark: upper-lip-top, measure: apart, to: lower-lip-bottom, at_least: 6.0,
+     source: "[FACS] AU22 turns the lips out: more of their red shows"}
+  - {pose: 22E, landmark: mouth-corner, measure: apart, to: right-mouth-corner, at_most: -10.0,
+     source: "[FACS] AU22 draws the corners in: the opening is small and round"}
   - {pose: 23E, landmark: upper-lip-top, measure: move, direction: back, at_least: 2.0,
      source: "[FACS] AU23 tightens the lips: their red narrows, rolling in"}
   - {pose: 28E, landmark: upper-lip-top, measure: move, direction: back, at_least: 2.0,
