@@ -193,10 +193,10 @@ def _seeds(mesh: Mesh, regions: RegionDB, homes, free: np.ndarray) -> tuple[list
     for vertex, name in owner.items():
         seeds.append(int(vertex))
         seed_regions.append(index[name])
-    claimed = set(seeds)
+    claimed, seeded = set(seeds), set(owner.values())
     free_ids = np.flatnonzero(free)
     for name in grown:
-        if index[name] in seed_regions:
+        if name in seeded:
             continue
         home = np.asarray(homes[name])
         order = free_ids[np.argsort(np.linalg.norm(v[free_ids] - home, axis=1))]

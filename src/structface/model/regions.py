@@ -673,8 +673,8 @@ def _parse_connections(text, first_line: int, regions: dict[str, Region], source
 def _instances(a: str, b: str, regions, groups, source: str, line: int):
     """(side, source region, target region) of each connection a line stands for. A name
     without a side is instanced for the left and the right; a group's name stands for each of
-    its regions (`upper-lip -- upper-lip-red` connects every region of one to every region
-    of the other)."""
+    its regions (`upper-lip-central -- upper-lip-red-central` connects the skin to both
+    bands of the red; between two groups, every region of one to every region of the other)."""
     def kind(name: str) -> str:
         if name in regions:
             return "fixed"
