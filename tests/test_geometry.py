@@ -422,6 +422,30 @@ def test_symmetric_expressions_deform_the_default_heads_symmetrically(model, nam
         assert asymmetry.max() < 0.01, expression
 
 
+def _turned_over(rest: np.ndarray, moved: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """Which triangles' normals point against their rest normals: skin folded over."""
+    def normals(points):
+        a, b, c = (points[triangles[:, k]] for k in range(3))
+        return np.cross(b - a, c - a)
+    return np.einsum("ij,ij->i", normals(rest), normals(moved)) < 0
+
+
+@pytest.mark.parametrize("name", ["head-5000", "head-30000"])
+def test_head_turns_tilts_and_nods_bend_the_neck_without_folding_it(model, name):
+    """At every head position at E (51-58), and a turn with a nod, no skin triangle folds over:
+    the neck bends smoothly between the head and its base. Its share of the head's turn once
+    came from a harmonic field over the mesh's edges, which ran three times as fast beside the
+    front midline as on it: 158 neck triangles folded over at 55E (a dark crack under the
+    jaw), 377 at 51E. Then turned about a pivot level with the ears, the neck's top swung 35 mm
+    back as the head nodded down, and its front folded over (664 at 54E)."""
+    face = get_face(name, model)
+    skin = face.mesh.part_mask("skin")
+    triangles = face.mesh.triangles[skin[face.mesh.triangles].all(axis=1)]
+    for expression in [f"{au}E" for au in range(51, 59)] + ["51E+53C", "52D+54D"]:
+        moved = api.pose(expression, model=model, face=face).deformed.vertices
+        assert not _turned_over(face.mesh.vertices, moved, triangles).any(), expression
+
+
 def test_parted_regions_never_blend_where_a_mesh_joins_them(model):
     """A scan with closed eyes joins the lids with edges; `upper-lid // lower-lid` keeps the
     weights' blur from crossing there (without it the upper lids of a 40,962-point sphere head

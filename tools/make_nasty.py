@@ -150,7 +150,10 @@ def main() -> None:
     (OUT / "actions-unknown-region.macros").write_text(
         default_path("actions.macros").read_text() + "\nAU99 = MOVE(nose-tipp, up, 0.5)\n")
     macros = default_path("actions.macros").read_text()
-    (OUT / "actions-truncated.macros").write_text(macros[: len(macros) // 3])
+    # cut inside a line's first word, so that the file ends in a broken action wherever the
+    # third falls (a cut at a line's end left a valid file with fewer macros)
+    start = macros.rindex("\n", 0, len(macros) // 3) + 1
+    (OUT / "actions-truncated.macros").write_text(macros[: start + 3])
     (OUT / "aus-bad-letter.yaml").write_text(replaced("aus.yaml", "B: 0.25", "B: 2.5"))
     aus = default_path("aus.yaml").read_text()
     (OUT / "aus-empty-curves.yaml").write_text(re.sub(r"(?m)^curves:\n(  .*\n)+", "curves:\n", aus))

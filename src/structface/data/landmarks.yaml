@@ -123,7 +123,11 @@ midline:
   menton:              {at: [   0.0, -112.0,   -2.3], region: chin-boss}
   tongue-tip:          {at: [   0.0,  -67.0,   -3.0], region: tongue}
   jaw-joint:           {at: [   0.0,  -14.0,  -72.0], region: jaw}
-  head-pivot:          {at: [   0.0,  -48.0,  -92.0], region: skull}
+  # where the head turns (AU51-58): in the neck, behind its axis (the cervical spine) and
+  # 16 mm below its top. The neck bends between its base and top as a beam does, whose ends
+  # turn about its middle; about a pivot level with the ears the neck's top swung 35 mm back
+  # as the head nodded down and the neck's front folded over.
+  head-pivot:          {at: [   0.0, -120.0,  -80.0], region: skull}
   vertex:              {at: [   0.0,  105.7,  -77.7], region: scalp}
   scalp-front:         {at: [   0.0,   91.1,  -26.4], region: scalp}
   opisthocranion:      {at: [   0.0,   39.1, -178.8], region: scalp}

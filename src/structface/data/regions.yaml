@@ -289,6 +289,7 @@ types:
     parent: region
     pores: 0.3
     movement_class: low
+    smoothing: 15.0      # the jaw pulls the neck's front (26, 27): a 5 mm blend creased its borders
     max_motion: {up: 3, down: 3, med: 2, lat: 2, fwd: 2, back: 2}
     line_capacity: 1.0
     wrinkle_capacity: 0.5

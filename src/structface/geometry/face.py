@@ -2,7 +2,7 @@
 
 Post-animation (paper 7.4): skin stretching moves every vertex from the region centroids; lids are
 kept outside the eyeballs; furrow strips sink by their depth; wrinkles become shading; then the
-head's own rotation (AU51-58) turns everything, the neck by half.
+head's own rotation (AU51-58) turns everything, the neck bending between the head and its base.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from structface.geometry.kernels import (LID_CLOSING, LID_REACH_RAMP, cut_groove
                                          deform_frames, pose_points, surface_attributes,
                                          vertex_normals)
 from structface.solve.kernels import figure_motions
-from structface.solve.ual import RegionState, rigid_transform
+from structface.solve.ual import RegionState, rigid_transform, rotation_matrix
 
 EYE_CLEARANCE = 0.35
 MAX_LID_SAG = 2.0           # mm: the most a coarse lid is held off the eye for its long edges
@@ -28,11 +28,12 @@ LID_STRETCH = 1.5           # a closing lid's edges over the cornea grow to abou
 HEAD_FIGURE = "skull"
 NECK_GROUP = "neck"
 NECK_SHARE = 0.5            # the neck's share of the head's pose, for points without a mesh
-# A mesh's neck takes a share of the head's pose that runs smoothly from all of it where the
-# neck meets the head to none at its base (a harmonic field over the neck's vertices, eased),
-# in this many steps: at 60 degrees of turn a step is 0.5 degree, 0.4 mm at the neck's side.
-# (One share of 0.5 for every neck vertex tore the jaw-neck junction into a staircase.)
+# A mesh's neck vertices lie at levels from its base (0) to where it meets the head (1), in
+# this many steps, and each level takes its share of the head's pose (``NeckBend``): at 60
+# degrees of turn a step is 0.5 degree, 0.4 mm at the neck's side. (One share of 0.5 for
+# every neck vertex tore the jaw-neck junction into a staircase.)
 HEAD_SHARE_STEPS = 128
+SHARE_LEVELS = np.arange(HEAD_SHARE_STEPS + 1) / HEAD_SHARE_STEPS
 NECK_BASE_MM = 3.0          # the neck's lowest vertices within this height are its fixed base
 
 
@@ -167,7 +168,7 @@ def deform(face: Face, state: RegionState, model: Model | None = None) -> Deform
         normals = vertex_normals(moved, face.mesh.triangles)
         moved -= normals * (0.6 * groove)[:, None]
     moved = head_pose(moved, head_shares(face, model), state, model, face.pivots,
-                      share_pivots(face, model))
+                      neck_bend(face, model))
     return Deformed(moved, wrinkle, wrinkle_angle, shade)
 
 
@@ -189,11 +190,12 @@ def _make_figure_shares(face: Face, model: Model) -> list:
         if names[r] != HEAD_FIGURE:
             share = np.repeat(np.asarray(weights, dtype=float)[:, None], 3, axis=1)
             parts.setdefault(r, []).append((np.asarray(verts, dtype=np.int64), share, share))
+    held = head_shares(face, model)[:, None]      # what is carried fades down the neck
     for r, targets, up, down in model.regions.carries():
         if names[r] == HEAD_FIGURE:
             continue
         carried = soft[:, targets]
-        up_share, down_share = np.asarray(carried @ up), np.asarray(carried @ down)
+        up_share, down_share = held * (carried @ up), held * (carried @ down)
         verts = np.flatnonzero(up_share.any(axis=1) | down_share.any(axis=1))
         parts.setdefault(int(r), []).append((verts, up_share[verts], down_share[verts]))
     return [(r, *(np.concatenate([part[k] for part in parts[r]]) for k in range(3)))
@@ -242,6 +244,12 @@ def _neck_ids(model: Model) -> list[int]:
     return [model.regions.names.index(n) for n in (model.regions.members(NECK_GROUP) or ())]
 
 
+def _neck_skin(face: Face, model: Model) -> np.ndarray:
+    """Which of the face's vertices are the neck's skin."""
+    return np.isin(face.binding.labels, _neck_ids(model)) & \
+        (face.mesh.material == MATERIAL_SKIN)
+
+
 def label_shares(labels, model: Model) -> np.ndarray:
     """Each point's share of the head's pose by its region alone: the neck's regions
     NECK_SHARE, the rest all of it (for points that are not a mesh's, such as landmarks)."""
@@ -254,67 +262,139 @@ def head_shares(face: Face, model: Model) -> np.ndarray:
 
 
 def _make_head_shares(face: Face, model: Model) -> np.ndarray:
-    """1 off the neck; on it, the harmonic field over the neck's edges that is 1 where it
-    meets the head and 0 at its base (its lowest NECK_BASE_MM), eased by smoothstep so that
-    the bend starts and ends without a crease."""
-    import scipy.sparse as sp
-    from scipy.sparse.linalg import spsolve
-
-    labels = face.binding.labels
-    neck = np.isin(labels, _neck_ids(model)) & (face.mesh.material == MATERIAL_SKIN)
-    share = np.ones(len(labels))
+    """1 off the neck; on it, how far up the neck each vertex lies, from 0 at its base (its
+    lowest NECK_BASE_MM) to 1 where it meets the head (``_neck_tops``), in HEAD_SHARE_STEPS
+    steps. A harmonic field over the mesh's edges did this before: the grid's mirrored
+    diagonals made it run three times as fast beside the front midline as on it, and a tilt
+    turned those vertices past their neighbours (158 neck triangles folded over at 55E)."""
+    neck = _neck_skin(face, model)
+    share = np.ones(len(neck))
     if not neck.any():
         return share
-    y = face.mesh.vertices[:, 1]
-    base = neck & (y <= y[neck].min() + NECK_BASE_MM)
-    share[base] = 0.0
-    free = neck & ~base
+    v = face.mesh.vertices
+    base = v[neck, 1].min() + NECK_BASE_MM
+    axis = v[neck][:, [0, 2]].mean(axis=0)
+    around = np.arctan2(v[:, 0] - axis[0], v[:, 2] - axis[1])
+    top = _neck_tops(face, neck, around)
+    height = np.clip((v[neck, 1] - base) / np.maximum(top[neck] - base, 1e-6), 0.0, 1.0)
+    share[neck] = np.round(height * HEAD_SHARE_STEPS) / HEAD_SHARE_STEPS
+    return share
+
+
+NECK_TOP_BINS = 72           # the neck's top is found in bins of 5 degrees round its axis,
+NECK_TOP_SPREAD = 12         # each lowered to the lowest within this many bins either side
+                             # and then smoothed over as many: an even rim a little below the
+                             # staircase of the regions' border
+
+
+def _neck_tops(face: Face, neck: np.ndarray, around: np.ndarray) -> np.ndarray:
+    """The height (mm) at which the neck meets the head, for each vertex at its angle round
+    the neck's axis: a smooth rim no higher than the lowest neck vertex beside the head."""
     edges = mesh_edges(face.mesh.triangles)
-    n = len(labels)
-    adjacency = sp.coo_matrix((np.ones(2 * len(edges)), (np.r_[edges[:, 0], edges[:, 1]],
-                                                          np.r_[edges[:, 1], edges[:, 0]])),
-                              shape=(n, n)).tocsr()
-    laplacian = sp.diags(np.asarray(adjacency.sum(axis=1)).ravel()) - adjacency
-    index = np.flatnonzero(free)
-    if len(index):
-        fixed = np.flatnonzero(~free)
-        rhs = -laplacian[index][:, fixed] @ share[fixed]
-        share[index] = spsolve(laplacian[index][:, index].tocsc(), rhs)
-    eased = np.clip(share, 0.0, 1.0)
-    eased = eased * eased * (3.0 - 2.0 * eased)
-    return np.round(eased * HEAD_SHARE_STEPS) / HEAD_SHARE_STEPS
+    skin = face.mesh.material == MATERIAL_SKIN
+    rim = np.zeros(len(neck), bool)
+    for a, b in ((edges[:, 0], edges[:, 1]), (edges[:, 1], edges[:, 0])):
+        beside = neck[a] & ~neck[b] & skin[b]
+        rim[a[beside]] = True
+    bins = NECK_TOP_BINS
+    slot = ((around + np.pi) / (2 * np.pi) * bins).astype(int) % bins
+    y = face.mesh.vertices[:, 1]
+    lowest = np.full(bins, np.inf)
+    np.minimum.at(lowest, slot[rim], y[rim])
+    known = np.isfinite(lowest)
+    centres = np.arange(bins)
+    lowest = np.interp(centres, centres[known], lowest[known], period=bins)
+    spread = np.arange(-NECK_TOP_SPREAD, NECK_TOP_SPREAD + 1)
+    lowered = np.min([np.roll(lowest, s) for s in spread], axis=0)
+    smooth = np.mean([np.roll(lowered, s) for s in spread], axis=0)
+    angle = (around + np.pi) / (2 * np.pi) * bins - 0.5
+    return np.interp(angle, centres, np.minimum(smooth, lowest), period=bins)
 
 
-def share_pivots(face: Face, model: Model) -> np.ndarray:
-    """(HEAD_SHARE_STEPS + 1, 3): where each share of the head's turn pivots. A slice of the
-    neck turns about its own axis, and the pivot moves up to the skull's as the share grows:
-    turned about the skull's pivot, the lower neck swung sideways and its long triangles
-    folded over (cached per face)."""
-    return face.derived("share_pivots", model, _make_share_pivots)
+# The share of the head's turn a neck vertex takes, by how far up the neck it lies: eased
+# partly by smoothstep so that the bend starts and ends softly (smoothstep alone bent the
+# neck's middle 1.5 times as fast and folded it at 45 degrees of nod)
+NECK_EASE = 0.25
 
 
-def _make_share_pivots(face: Face, model: Model) -> np.ndarray:
-    skull = np.asarray(face.pivots[HEAD_FIGURE], dtype=float)
-    pivots = np.tile(skull, (len(SHARE_LEVELS), 1))
-    shares = head_shares(face, model)
-    neck = shares < 1.0
+@dataclass(frozen=True)
+class NeckBend:
+    """How the neck bends: each level's share of the head's turn, and the centres of the
+    neck's base and top, between which its axis bends as a cubic curve."""
+
+    turned: np.ndarray             # (HEAD_SHARE_STEPS + 1,) the head's turn at each level
+    base: np.ndarray               # (3,) the centre of the neck's base
+    top: np.ndarray                # (3,) the centre of the neck's top
+
+
+def neck_bend(face: Face, model: Model) -> NeckBend:
+    """The face's ``NeckBend`` (cached per face)."""
+    return face.derived("neck_bend", model, _make_neck_bend)
+
+
+def _make_neck_bend(face: Face, model: Model) -> NeckBend:
+    t = SHARE_LEVELS
+    turned = t + NECK_EASE * (t * t * (3.0 - 2.0 * t) - t)
+    neck = _neck_skin(face, model)
     if not neck.any():
-        return pivots
-    points = face.mesh.vertices
-    axis_z = float(points[neck, 2].mean())
-    level = np.round(shares * HEAD_SHARE_STEPS).astype(np.int64)
-    for k in np.unique(level[neck]):
-        w = SHARE_LEVELS[k]
-        own = np.array([0.0, points[level == k, 1].mean(), axis_z])
-        pivots[k] = (1.0 - w) * own + w * skull
-    return pivots
+        skull = np.asarray(face.pivots[HEAD_FIGURE], dtype=float)
+        return NeckBend(turned, skull, skull)
+    v = face.mesh.vertices
+    x, z = v[neck][:, [0, 2]].mean(axis=0)
+    top = neck & (head_shares(face, model) == 1.0)
+    high = v[top, 1].mean() if top.any() else v[neck, 1].max()
+    return NeckBend(turned, np.array([x, v[neck, 1].min() + NECK_BASE_MM, z]),
+                    np.array([x, high, z]))
+
+
+def _bent(matrix: np.ndarray, offset: np.ndarray, bend: NeckBend) -> tuple:
+    """(F, K, 3, 3) matrices and (F, K, 3) offsets, one per level up the neck, for the head's
+    (F, 3, 3) matrices and (F, 3) offsets: each level turns by its share of the head's
+    rotation (of its angle, about its axis) and its centre goes onto the neck's bent axis, a
+    cubic from the base's centre, leaving straight up, to the top's centre where the head
+    takes it, arriving along the head's own axis. (Each share turned about a pivot that rose
+    with it, the neck sheared: its top swung back as the head nodded down, and 664 neck
+    triangles folded over at 54E.)"""
+    t = SHARE_LEVELS[None, :, None]
+    span = bend.top - bend.base
+    end = (np.einsum("fij,j->fi", matrix, bend.top) + offset)[:, None]
+    end_tangent = np.einsum("fij,j->fi", matrix, span)[:, None]
+    curve = (2 * t ** 3 - 3 * t ** 2 + 1) * bend.base + (t ** 3 - 2 * t ** 2 + t) * span \
+        + (3 * t ** 2 - 2 * t ** 3) * end + (t ** 3 - t ** 2) * end_tangent
+    axis, angle = _axis_angle(matrix)
+    matrices = _rotations(axis[:, None], angle[:, None] * bend.turned[None])
+    centres = bend.base + SHARE_LEVELS[:, None] * span
+    return matrices, curve - np.einsum("fkij,kj->fki", matrices, centres)
+
+
+def _axis_angle(matrix: np.ndarray) -> tuple:
+    """(F, 3) unit axes and (F,) angles (radians) of (F, 3, 3) rotations."""
+    skew = np.stack([matrix[:, 2, 1] - matrix[:, 1, 2], matrix[:, 0, 2] - matrix[:, 2, 0],
+                     matrix[:, 1, 0] - matrix[:, 0, 1]], -1)
+    sine = np.linalg.norm(skew, axis=-1) / 2.0
+    cosine = (np.trace(matrix, axis1=1, axis2=2) - 1.0) / 2.0
+    angle = np.arctan2(sine, cosine)
+    axis = np.where(sine[:, None] > 1e-12, skew / np.maximum(2.0 * sine, 1e-12)[:, None],
+                    [0.0, 1.0, 0.0])
+    return axis, angle
+
+
+def _rotations(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
+    """Rodrigues: (..., 3, 3) rotations about unit axes (..., 3) by angles (...)."""
+    x, y, z = axis[..., 0], axis[..., 1], axis[..., 2]
+    zero = np.zeros_like(x)
+    cross = np.stack([np.stack([zero, -z, y], -1), np.stack([z, zero, -x], -1),
+                      np.stack([-y, x, zero], -1)], -2)
+    s, c = np.sin(angle)[..., None, None], np.cos(angle)[..., None, None]
+    return np.eye(3) + s * cross + (1.0 - c) * (cross @ cross)
 
 
 def head_pose(points, shares, state: RegionState, model: Model, pivots,
-              share_pivots: np.ndarray | None = None) -> np.ndarray:
-    """Turn points by the skull's rotation and translation (AU51-58), each by its share of it
-    (``shares``: ``head_shares`` for a mesh, ``label_shares`` for other points), about the
-    skull's pivot or, with ``share_pivots``, about each share's own."""
+              bend: NeckBend | None = None) -> np.ndarray:
+    """Turn points by the skull's rotation and translation (AU51-58). With ``bend``,
+    ``shares`` are each mesh vertex's level up the neck (``head_shares``), which the neck's
+    bend moves (``_bent``); without, each point's share of the turn about the skull's pivot
+    (``label_shares``, for points that are not a mesh's)."""
     skull = model.regions.regions.get(HEAD_FIGURE)
     if skull is None or not skull.is_rigid:
         return points
@@ -322,15 +402,19 @@ def head_pose(points, shares, state: RegionState, model: Model, pivots,
     rotation, translation = np.asarray(state.rotation[k]), np.asarray(state.translation[k])
     if not rotation.any() and not translation.any():
         return points
-    share = np.asarray(shares)
-    out = np.empty_like(points)
-    for value in np.unique(share):
-        mask = share == value
-        pivot = pivots[HEAD_FIGURE] if share_pivots is None else \
-            share_pivots[int(round(value * HEAD_SHARE_STEPS))]
-        out[mask] = rigid_transform(skull, pivot, rotation * value, translation * value,
-                                    points[mask])
-    return out
+    pivot = np.asarray(pivots[HEAD_FIGURE], dtype=float)
+    if bend is None:
+        share = np.asarray(shares)
+        out = np.empty_like(points)
+        for value in np.unique(share):
+            mask = share == value
+            out[mask] = rigid_transform(skull, pivot, rotation * value, translation * value,
+                                        points[mask])
+        return out
+    offset = rigid_transform(skull, pivot, rotation, translation, np.zeros((1, 3)))
+    matrices, offsets = (a[0] for a in _bent(rotation_matrix(rotation)[None], offset, bend))
+    levels = np.round(np.asarray(shares) * HEAD_SHARE_STEPS).astype(np.int64)
+    return np.einsum("nij,nj->ni", matrices[levels], points) + offsets[levels]
 
 
 @dataclass(frozen=True)
@@ -342,7 +426,7 @@ class _BatchPlan:
     figure_ids: np.ndarray
     eyes: tuple
     head_class: np.ndarray
-    share_pivots: np.ndarray       # (K, 3) where each share of the head's pose pivots
+    bend: NeckBend                 # how the neck bends between the head and its base
     motion: tuple                  # (pivots (R, 3), glide start, glide rows): kernels' figures
 
 
@@ -369,7 +453,7 @@ def _make_batch_plan(face: Face, model: Model) -> _BatchPlan:
               np.concatenate([np.asarray(r, dtype=float) for _, _, _, r in face.eyes] +
                              [np.zeros((0, 2))])),
         head_class=np.round(head_shares(face, model) * HEAD_SHARE_STEPS).astype(np.int64),
-        share_pivots=share_pivots(face, model),
+        bend=neck_bend(face, model),
         motion=_frame_solver(face, model).motion_table)
 
 
@@ -380,19 +464,12 @@ def _frame_solver(face: Face, model: Model):
     return solver_for(model, dict(face.homes), dict(face.pivots))
 
 
-SHARE_LEVELS = np.arange(HEAD_SHARE_STEPS + 1) / HEAD_SHARE_STEPS
-
-
 def _head_moves(plan: _BatchPlan, head: int, rotation, translation):
-    """(F, K, 3, 3) matrices, (F, K, 3) offsets and (F,) moving flags of the head's pose: each
-    share of it (``head_class`` k is the share k / HEAD_SHARE_STEPS), about its own pivot."""
-    matrices, offsets, moving = figure_motions(
-        rotation, translation, np.full(len(SHARE_LEVELS), head), SHARE_LEVELS, *plan.motion)
-    # x' = M (x - P) + P + o about the skull's pivot P; about P_k instead the offset gains
-    # (I - M)(P_k - P)
-    shift = plan.share_pivots - plan.motion[0][head]
-    offsets = offsets + shift[None] - np.einsum("fkij,kj->fki", matrices, shift)
-    return matrices, offsets, moving[:, -1]
+    """(F, K, 3, 3) matrices, (F, K, 3) offsets and (F,) moving flags of the head's pose at
+    each level up the neck (``head_class``), on the neck's bent axis."""
+    matrix, offset, moving = figure_motions(rotation, translation, np.array([head]),
+                                            np.ones(1), *plan.motion)
+    return (*_bent(matrix[:, 0], offset[:, 0], plan.bend), moving[:, 0])
 
 
 def deform_batch(face: Face, arrays: dict, model: Model | None = None,
