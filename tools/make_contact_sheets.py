@@ -1,13 +1,16 @@
-"""Contact sheets in docs/aus/: every AU at C and E (front and three-quarter) and the six emotion
-prototypes at C and E (front, three-quarter, profile), on the still-image head, each tile
-labelled. Run after a change to how the face moves or looks, and look at them:
+"""Contact sheets in docs/aus/: every AU at C and E (front and three-quarter), the six emotion
+prototypes at C and E (front, three-quarter, profile), and the head positions 51-58 at C and E
+with the whole head and neck in view (front, three-quarter, profile), on the still-image head,
+each tile labelled. Run after a change to how the face moves or looks, and look at them:
 
     python tools/make_contact_sheets.py [--face head-30000] [--out docs/aus]
         [--before OLD-emotions.jpg --compare NAME.jpg]
+        [--before-positions OLD-positions.jpg --compare-positions NAME.jpg]
 
 With --before (an emotions sheet from an earlier version, e.g. `git show REV:docs/aus/
 emotions.jpg > old.jpg`), it also writes a before/after sheet: per emotion, the C and E
-fronts and the E three-quarter view, each old beside new.
+fronts and the E three-quarter view, each old beside new. With --before-positions (an
+earlier head-positions sheet), the same for the head positions at E, in all three views.
 """
 
 from __future__ import annotations
@@ -44,6 +47,9 @@ def au_terms(model) -> list[str]:
     return out
 
 
+POSITIONS_DISTANCE_MM = 950     # the camera's distance for the head positions: head and neck
+
+
 def tile(pose, view: str, label: str) -> Image.Image:
     """The face (its 68 iBUG points' box, with a margin, squared), with its label."""
     size = 3 * TILE
@@ -58,6 +64,15 @@ def tile(pose, view: str, label: str) -> Image.Image:
     crop = Image.fromarray(image).crop(box).resize((TILE, TILE), Image.LANCZOS)
     ImageDraw.Draw(crop).text((4, 3), label, fill=(20, 20, 20))
     return crop
+
+
+def whole_tile(pose, view: str, label: str) -> Image.Image:
+    """The whole head and neck from farther off, with its label."""
+    settings = RenderSettings(width=2 * TILE, height=2 * TILE, view=view,
+                              distance_mm=POSITIONS_DISTANCE_MM)
+    image = Image.fromarray(api.render(pose, settings)).resize((TILE, TILE), Image.LANCZOS)
+    ImageDraw.Draw(image).text((4, 3), label, fill=(20, 20, 20))
+    return image
 
 
 def sheet(tiles: list[Image.Image], path: Path, columns: int = COLUMNS) -> None:
@@ -77,6 +92,10 @@ def main(argv=None) -> None:
     parser.add_argument("--before", type=Path, help="an earlier emotions sheet to compare with")
     parser.add_argument("--compare", default="before-after.jpg",
                         help="the before/after sheet's file name in --out")
+    parser.add_argument("--before-positions", type=Path,
+                        help="an earlier head-positions sheet to compare with")
+    parser.add_argument("--compare-positions", default="before-after-positions.jpg",
+                        help="the head positions' before/after sheet's file name in --out")
     args = parser.parse_args(argv)
     model = load_model()
     face = get_face(args.face, model)
@@ -94,17 +113,28 @@ def main(argv=None) -> None:
             for view in ("front", "three-quarter", "profile"):
                 tiles.append(tile(posed, view, f"{name} {expr}" if view == "front" else view))
     sheet(tiles, args.out / "emotions.jpg", columns=6)
+    tiles = []
+    for au in range(51, 59):
+        for letter in "CE":
+            posed = api.pose(f"{au}{letter}", model=model, face=face)
+            for view in ("front", "three-quarter", "profile"):
+                tiles.append(whole_tile(posed, view, f"{au}{letter}" if view == "front" else view))
+    sheet(tiles, args.out / "head-positions.jpg", columns=6)
     if args.before:
         compare(Image.open(args.before), Image.open(args.out / "emotions.jpg"),
                 args.out / args.compare)
+    if args.before_positions:
+        compare(Image.open(args.before_positions), Image.open(args.out / "head-positions.jpg"),
+                args.out / args.compare_positions, rows=range(8), columns=(3, 4, 5))
 
 
-def compare(before: Image.Image, after: Image.Image, path: Path) -> None:
-    """Per emotion row of two emotions sheets: C front, E front, E three-quarter, each old
-    then new, labelled."""
+def compare(before: Image.Image, after: Image.Image, path: Path, *,
+            rows=range(len(PROTOTYPES)), columns=(0, 3, 4)) -> None:
+    """Per row of two sheets of six columns (by default the emotions': C front, E front, E
+    three-quarter), those columns' tiles, each old then new, labelled."""
     tiles = []
-    for row in range(len(PROTOTYPES)):
-        for column in (0, 3, 4):
+    for row in rows:
+        for column in columns:
             for label, source in (("before", before), ("after", after)):
                 box = (column * TILE, row * TILE, (column + 1) * TILE, (row + 1) * TILE)
                 t = source.crop(box)
