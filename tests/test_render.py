@@ -71,6 +71,39 @@ def _with_parts_coloured(pose, parts, colour, settings):
                                  settings).astype(int)
 
 
+def _dark_at_the_inner_corners(pose, view: str) -> int:
+    """Dark pixels (mean level < 90) within 25 pixels of either eye's inner corner at
+    1024 x 1024, with the skin white and no hairs or lashes drawn: the skin's inside, where
+    the skin folds over, or a hole's shadow."""
+    from structface.render import get_renderer
+    from structface.render.base import Scene
+    mesh, d = pose.face.mesh, pose.deformed
+    hairs = mesh.part_mask("brow-hairs") | mesh.part_mask("lashes")
+    keep = ~hairs[mesh.triangles].any(axis=1)
+    settings = RenderSettings(width=1024, height=1024, view=view)
+    image = get_renderer().render(Scene(d.vertices, mesh.triangles[keep],
+                                        np.ones_like(mesh.colors), mesh.material, d.wrinkle,
+                                        d.wrinkle_angle, d.shade, mesh.cull_mask()[keep]),
+                                  settings).astype(int).mean(axis=-1)
+    dark = 0
+    for side in ("left", "right"):
+        x, y = project([pose.landmarks[f"{side}-eye-inner-corner"]], settings)[0].astype(int)
+        dark += int((image[y - 25:y + 25, x - 25:x + 25] < 90).sum())
+    return dark
+
+
+@pytest.mark.parametrize("expression", ["43E", "45E"])
+def test_closed_lids_meet_at_the_inner_corners_without_folding(model, expression):
+    """The upper lid moves as one region, 13 mm at a blink, even beside the inner corner where
+    the opening is 2 mm high: those points went past the lower lid and the skin folded, a dark
+    notch beside the caruncle at every blink (64 and 32 dark pixels here, front and
+    three-quarter, on head-30000). Now a lid point eases into a stop just past the lower
+    lid's margin below it."""
+    pose = api.pose(expression, model=model, face=get_face("head-30000", model))
+    for view in ("front", "three-quarter"):
+        assert _dark_at_the_inner_corners(pose, view) <= 8, view
+
+
 def test_the_mouth_interior_shows_when_it_opens(model, face5000):
     """Between the parted lips one sees the mouth's inside (its cavity, tongue and teeth,
     drawn blue here), not skin."""

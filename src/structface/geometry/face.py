@@ -16,7 +16,8 @@ from structface.geometry import meshcache
 from structface.geometry.binding import MeshBinding, bind_mesh, mesh_edges
 from structface.geometry.mesh import MATERIAL_SKIN, Mesh
 from structface.model.load import Model
-from structface.geometry.kernels import (LID_CLOSING, LID_REACH_RAMP, cut_grooves,
+from structface.geometry.kernels import (LID_CLOSING, LID_KNEE, LID_OVERLAP, LID_REACH_RAMP,
+                                         cut_grooves,
                                          deform_frames, pose_points, surface_attributes,
                                          vertex_normals)
 from structface.solve.kernels import figure_motions
@@ -99,8 +100,9 @@ def make_face(mesh: Mesh, model: Model, landmark_positions: Mapping[str, np.ndar
         near = np.linalg.norm(mesh.vertices - centre, axis=1) < radius + 12.0
         lids = np.flatnonzero(near & mesh.part_mask("skin"))
         rest = np.linalg.norm(mesh.vertices[lids] - centre, axis=1)
+        drop = _lid_drop(mesh.vertices[lids], landmark_positions, side)
         eyes.append((centre, radius, lids,
-                     np.column_stack([rest, _lid_reach(longest[lids], radius)])))
+                     np.column_stack([rest, _lid_reach(longest[lids], radius), drop])))
     return Face(mesh, dict(landmark_positions), homes, pivots, binding, tuple(eyes),
                 model=model)
 
@@ -113,6 +115,27 @@ def _lid_reach(longest: np.ndarray, radius: float) -> np.ndarray:
     edges stretched to 12.7 mm over the cornea, 1.6 mm of sag)."""
     sag = np.minimum((LID_STRETCH * longest) ** 2 / (8.0 * radius), MAX_LID_SAG)
     return radius + EYE_CLEARANCE + sag
+
+
+# The lower lid's rest margin, corner to corner: the line a closing upper lid meets
+LOWER_MARGIN = ("eye-inner-corner", "lower-lid-inner", "lower-lid-mid", "lower-lid-outer",
+                "eye-outer-corner")
+
+
+def _lid_drop(points: np.ndarray, landmark_positions: Mapping[str, np.ndarray],
+              side: str) -> np.ndarray:
+    """How far down each lid point may travel (``kernels.LID_OVERLAP`` past the lower lid's
+    rest margin below it; unlimited for points on or below that line). The upper lid moves
+    as one region, its full 13 mm at a blink even beside the inner corner, where the opening
+    is 2 mm high: those points went past the lower lid and folded (a dark notch and the
+    caruncle standing out at every blink)."""
+    names = [f"{side}-{name}" for name in LOWER_MARGIN]
+    if not all(n in landmark_positions for n in names):
+        return np.full(len(points), np.inf)
+    margin = np.array([landmark_positions[n] for n in names], dtype=float)
+    margin = margin[np.argsort(margin[:, 0])]
+    above = points[:, 1] - np.interp(points[:, 0], margin[:, 0], margin[:, 1])
+    return np.where(above > 0.0, above + LID_OVERLAP, np.inf)
 
 
 def _longest_edges(mesh: Mesh) -> np.ndarray:
@@ -224,6 +247,8 @@ def keep_lids_outside(face: Face, vertices: np.ndarray) -> np.ndarray:
     rest = face.mesh.vertices
     for centre, _, lids, reach in face.eyes:
         lid = out[..., lids, :]
+        travel = rest[lids, 1] - lid[..., 1]
+        lid[..., 1] = rest[lids, 1] - _eased_travel(travel, reach[:, 2])
         far = np.abs(lid - rest[lids]).max(axis=-1)
         closing = (rest[lids, 1] - lid[..., 1]).max(axis=-1, keepdims=True)
         closing = np.clip((closing - LID_CLOSING[0]) / (LID_CLOSING[1] - LID_CLOSING[0]), 0, 1)
@@ -232,6 +257,15 @@ def keep_lids_outside(face: Face, vertices: np.ndarray) -> np.ndarray:
         radius = np.where(at_rest < full, at_rest + grow * (full - at_rest), full)
         out[..., lids, :] = _outside_sphere(lid, centre, radius[..., None])
     return out
+
+
+def _eased_travel(travel: np.ndarray, drop: np.ndarray) -> np.ndarray:
+    """A lid point's downward ``travel``, unchanged until it comes within LID_KNEE of its
+    ``drop`` and then easing into it (``kernels.eased_travel`` for one point)."""
+    knee = drop - LID_KNEE
+    with np.errstate(invalid="ignore", over="ignore"):
+        eased = drop - LID_KNEE * np.exp(-(travel - knee) / LID_KNEE)
+    return np.where(travel > knee, eased, travel)
 
 
 def _outside_sphere(points, centre, radius):
@@ -451,7 +485,7 @@ def _make_batch_plan(face: Face, model: Model) -> _BatchPlan:
               np.concatenate(lids + [np.zeros(0, dtype=np.int64)]),
               np.array([c for c, _, _, _ in face.eyes], dtype=float).reshape(-1, 3),
               np.concatenate([np.asarray(r, dtype=float) for _, _, _, r in face.eyes] +
-                             [np.zeros((0, 2))])),
+                             [np.zeros((0, 3))])),
         head_class=np.round(head_shares(face, model) * HEAD_SHARE_STEPS).astype(np.int64),
         bend=neck_bend(face, model),
         motion=_frame_solver(face, model).motion_table)

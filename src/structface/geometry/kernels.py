@@ -16,6 +16,10 @@ from structface.solve.kernels import motion_offset
 # pushed them up to 2.9 mm out (head-5000), so that the neutral face and 2A differed there
 LID_REACH_RAMP = 2.0
 LID_CLOSING = (3.0, 8.0)
+# an upper lid's point goes at most this far (mm) past the lower lid's rest margin below it,
+# its travel easing into that limit over the last LID_KNEE (``face._lid_drop``)
+LID_OVERLAP = 1.0
+LID_KNEE = 0.75
 
 
 @njit(cache=True, nogil=True)
@@ -28,7 +32,8 @@ def deform_frames(rest, soft, displacement, figures, figure_moves, eyes, head, o
     ``figure_moves`` (matrices (F, G, 3, 3), offsets (F, G, 3), moving (F, G)); each point
     takes, per axis, the share ``up`` (m, 3) of its figure's motion from rest where that
     motion is positive, ``down`` where it is negative. ``eyes`` (start, vertices, centres,
-    reach (m, 2): rest distance, full reach)): lid points nearer an eyeball's centre than their
+    reach (m, 3): rest distance, full reach, the most it may drop)): lid points go down at
+    most their drop (``eased_travel``), and those nearer an eyeball's centre than their
     reach go out to it, the reach growing with how far they moved (``LID_REACH_RAMP``) or as
     their eye's lids close (``LID_CLOSING``). ``head`` (class per point, matrices
     (F, K, 3, 3), offsets (F, K, 3), moving (F,)): the head's pose, a share of it per point
@@ -68,7 +73,9 @@ def deform_frames(rest, soft, displacement, figures, figure_moves, eyes, head, o
         for e in range(eye_start[k], eye_start[k + 1]):
             v = eye_vertices[e]
             for f in range(frames):
-                closing[f] = max(closing[f], rest[v, 1] - out[v, 3 * f + 1])
+                travel = eased_travel(rest[v, 1] - out[v, 3 * f + 1], reach[e, 2])
+                out[v, 3 * f + 1] = rest[v, 1] - travel
+                closing[f] = max(closing[f], travel)
         for f in range(frames):
             closing[f] = min(max((closing[f] - LID_CLOSING[0]) /
                                  (LID_CLOSING[1] - LID_CLOSING[0]), 0.0), 1.0)
@@ -93,6 +100,16 @@ def deform_frames(rest, soft, displacement, figures, figure_moves, eyes, head, o
                     out[v, j + 2] = centres[k, 2] + dz * scale
     for v in np.flatnonzero(late):
         _pose(out, v, turning, head_matrix, head_offset, head_class[v])
+
+
+@njit(cache=True, nogil=True, inline="always")
+def eased_travel(travel, drop):
+    """A lid point's downward ``travel``, unchanged until it comes within LID_KNEE of the
+    most it may drop, ``drop``, then easing into that (C1 at the knee)."""
+    knee = drop - LID_KNEE
+    if travel <= knee:
+        return travel
+    return drop - LID_KNEE * np.exp(-(travel - knee) / LID_KNEE)
 
 
 @njit(cache=True, nogil=True, inline="always")
