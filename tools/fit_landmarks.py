@@ -2,7 +2,7 @@
 
 Run after changing the head's shape: it rewrites each `at:` so that the point lies on the surface
 (lid and lip landmarks on their margins, pupils on the cornea), keeping the file's comments.
-tests/test_head.py checks that the file and the surface agree.
+tests/geometry/test_head.py checks that the file and the surface agree.
 """
 
 import re

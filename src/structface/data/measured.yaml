@@ -7,7 +7,7 @@
 #   apart     the change in distance between `landmark` and `to`, mm (negative: closer)
 #   angle     the direction of its travel in the front view, degrees above the horizontal
 # A measured target has `mm` (or `deg`) and `within` (the study's standard deviation, or the
-# spread it reports); `tests/test_magnitudes.py` holds every head to it. A design target has
+# spread it reports); `tests/model/test_measured.py` holds every head to it. A design target has
 # only `at_least` (or `at_most`): the appearance FACS describes with no published size, here a
 # size large enough to score at E on a 512-pixel image. `tools/check_magnitudes.py` prints the
 # table for a head.

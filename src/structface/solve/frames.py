@@ -7,8 +7,8 @@ to the next pairs, with a factor per sign since factors are per direction. The c
 (``solve.kernels.resolve_waves``) then touches only the pairs that move in each frame; the rigid
 figures, their carries, the scalars and the furrow strips are compiled loops over frames too
 (``kernels.rigid_frames``, ``carry_frames``, ``frame_scalars``, ``finish_frames``), so that a
-batch of frames costs a few kernel calls however few it has. ``tests/test_frames.py`` checks it
-against the reference resolver on random events.
+batch of frames costs a few kernel calls however few it has. ``tests/solve/test_frames.py``
+checks it against the reference resolver on random events.
 """
 
 from __future__ import annotations

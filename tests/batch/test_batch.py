@@ -1,5 +1,4 @@
-"""`structface batch`: a spec becomes files with a manifest, the same on a Dask cluster as
-locally; resumable; failed items retried, then reported without stopping the rest."""
+"""Stimulus sets (batch): specs, local and Dask runs, retries."""
 
 from __future__ import annotations
 
@@ -14,8 +13,6 @@ from structface.batch.spec import load_spec
 from structface.cli import main
 from structface.errors import StructfaceError
 
-ROOT = Path(__file__).resolve().parents[1]
-
 SPEC = """format: structface-batch/1
 seed: 11
 faces: [head-400]
@@ -28,6 +25,7 @@ views: [front, profile]
 sizes: [48x48]
 formats: [png, obj, json]
 """
+
 
 BLINK = {"format": "structface-script/1", "duration": 0.6, "events": [
     {"au": 45, "side": None, "intensity": 1.0, "start": 0.1, "apex": 0.2, "release": 0.3,
@@ -151,4 +149,3 @@ def test_bad_specs_are_refused_before_any_work(tmp_path, capsys, change, message
     err = capsys.readouterr().err
     assert code == 1 and message in err and "spec.yaml" in err, err
     assert not (tmp_path / "out").exists()
-

@@ -1,4 +1,4 @@
-"""The studio: its API, and the page in headless Chromium (Debian's chromium with Playwright)."""
+"""The studio (studio.server), through its HTTP API and in a browser."""
 
 import base64
 import io
@@ -8,16 +8,14 @@ import shutil
 import socket
 import threading
 import time
-from pathlib import Path
 
 import numpy as np
-
 import pytest
-
-fastapi = pytest.importorskip("fastapi")
 from fastapi.testclient import TestClient  # noqa: E402
 
 from structface.studio.server import create_app  # noqa: E402
+
+from conftest import ROOT
 
 
 @pytest.fixture(scope="module")
@@ -28,6 +26,78 @@ def app(tmp_path_factory):
 @pytest.fixture(scope="module")
 def client(app):
     return TestClient(app, base_url="http://127.0.0.1:8765")
+
+
+EXAMPLE = ROOT / "examples" / "smile-and-blink.json"
+
+
+def _free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture(scope="module")
+def live(app):
+    import uvicorn
+
+    from structface.studio.guard import GuardedH11
+    port = _free_port()
+    server = uvicorn.Server(uvicorn.Config(app, host="127.0.0.1", port=port, log_level="warning",
+                                           http=GuardedH11, timeout_keep_alive=5))
+    thread = threading.Thread(target=server.run, daemon=True)
+    thread.start()
+    while not server.started:
+        time.sleep(0.05)
+    yield f"http://127.0.0.1:{port}/"
+    server.should_exit = True
+    thread.join(timeout=10)
+
+
+LONG_SCRIPT = {"format": "structface-script/1", "duration": 12.0, "events": [
+    {"au": 12, "intensity": 0.8, "start": 0.5, "apex": 1.5, "release": 10.0, "end": 11.0},
+    {"au": 26, "keyframes": [[0.0, 0.0], [3.0, 0.6], [6.0, 0.0], [9.0, 0.6], [12.0, 0.0]]}]}
+
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+
+
+def _assert_drawn_as_rendered(page, png, texture=False):
+    """The canvas as drawn against the renderer's PNG of the same view: within 6 levels a
+    channel over the face (the page's own simple shading once differed by 19); with
+    ``texture``, as rough from pixel to pixel within 15% (the pores)."""
+    from PIL import Image
+    drawn = page.evaluate("() => document.getElementById('view').toDataURL()")
+    drawn = np.asarray(Image.open(io.BytesIO(base64.b64decode(drawn.split(",")[1])))
+                       .convert("RGB"), dtype=float)
+    rendered = np.asarray(png.convert("RGB"), dtype=float)
+    face = np.abs(rendered - rendered[0, 0]).sum(axis=2) > 10
+    assert face.mean() > 0.2
+    assert np.abs(drawn - rendered)[face].mean() < 6.0
+    if texture:
+        inside = face[:, 1:] & face[:, :-1]
+        rough = lambda image: np.abs(np.diff(image.mean(axis=2), axis=1))[inside].mean()
+        assert abs(rough(drawn) / rough(rendered) - 1.0) < 0.15
+
+
+def _status(page, prefix, timeout=60000):
+    page.wait_for_function(
+        f"document.getElementById('status').textContent.startsWith({json.dumps(prefix)})",
+        timeout=timeout)
+
+
+def _changed(page, before, tries=20) -> bool:
+    """Whether the canvas comes to differ from ``before`` (a screenshot) within a few frames:
+    on a loaded machine the compositor can hand back the previous frame once."""
+    for _ in range(tries):
+        if page.locator("#view").screenshot() != before:
+            return True
+        page.wait_for_timeout(250)
+    return False
+
+
+def _slider(page, key):
+    return float(page.eval_on_selector(f'input[data-key="{key}"]', "e => e.value"))
 
 
 def test_the_page_and_its_own_scripts(client):
@@ -77,9 +147,6 @@ def test_downloads(client):
     assert client.get(png["url"]).content[:4] == b"\x89PNG"
     obj = client.post("/api/export?kind=obj", json={"facs": "12", "face": "head-400"}).json()
     assert client.get(obj["url"]).text.startswith("# structface")
-
-
-EXAMPLE = Path(__file__).parent.parent / "examples" / "smile-and-blink.json"
 
 
 def test_a_script_plays_through_the_api(client):
@@ -161,34 +228,6 @@ def test_old_outputs_are_swept_by_age_and_by_total_size(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["f2.bin", "f3.bin"]
 
 
-def _free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-@pytest.fixture(scope="module")
-def live(app):
-    import uvicorn
-
-    from structface.studio.guard import GuardedH11
-    port = _free_port()
-    server = uvicorn.Server(uvicorn.Config(app, host="127.0.0.1", port=port, log_level="warning",
-                                           http=GuardedH11, timeout_keep_alive=5))
-    thread = threading.Thread(target=server.run, daemon=True)
-    thread.start()
-    while not server.started:
-        time.sleep(0.05)
-    yield f"http://127.0.0.1:{port}/"
-    server.should_exit = True
-    thread.join(timeout=10)
-
-
-LONG_SCRIPT = {"format": "structface-script/1", "duration": 12.0, "events": [
-    {"au": 12, "intensity": 0.8, "start": 0.5, "apex": 1.5, "release": 10.0, "end": 11.0},
-    {"au": 26, "keyframes": [[0.0, 0.0], [3.0, 0.6], [6.0, 0.0], [9.0, 0.6], [12.0, 0.0]]}]}
-
-
 @pytest.mark.slow
 def test_a_pose_answers_within_a_second_while_an_export_runs(app, live):
     """One global lock once made every client wait behind an export."""
@@ -214,8 +253,9 @@ def test_a_pose_answers_within_a_second_while_an_export_runs(app, live):
 
 def test_half_open_connections_do_not_shut_the_studio_out(live):
     """530 connections that never sent a request once made it answer 503 to everyone."""
-    import httpx2 as httpx
     from urllib.parse import urlparse
+
+    import httpx2 as httpx
 
     from structface.studio.guard import MAX_CONNECTIONS
     address = urlparse(live)
@@ -228,47 +268,6 @@ def test_half_open_connections_do_not_shut_the_studio_out(live):
     finally:
         for connection in idle:
             connection.close()
-
-
-CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
-
-
-def _assert_drawn_as_rendered(page, png, texture=False):
-    """The canvas as drawn against the renderer's PNG of the same view: within 6 levels a
-    channel over the face (the page's own simple shading once differed by 19); with
-    ``texture``, as rough from pixel to pixel within 15% (the pores)."""
-    from PIL import Image
-    drawn = page.evaluate("() => document.getElementById('view').toDataURL()")
-    drawn = np.asarray(Image.open(io.BytesIO(base64.b64decode(drawn.split(",")[1])))
-                       .convert("RGB"), dtype=float)
-    rendered = np.asarray(png.convert("RGB"), dtype=float)
-    face = np.abs(rendered - rendered[0, 0]).sum(axis=2) > 10
-    assert face.mean() > 0.2
-    assert np.abs(drawn - rendered)[face].mean() < 6.0
-    if texture:
-        inside = face[:, 1:] & face[:, :-1]
-        rough = lambda image: np.abs(np.diff(image.mean(axis=2), axis=1))[inside].mean()
-        assert abs(rough(drawn) / rough(rendered) - 1.0) < 0.15
-
-
-def _status(page, prefix, timeout=60000):
-    page.wait_for_function(
-        f"document.getElementById('status').textContent.startsWith({json.dumps(prefix)})",
-        timeout=timeout)
-
-
-def _changed(page, before, tries=20) -> bool:
-    """Whether the canvas comes to differ from ``before`` (a screenshot) within a few frames:
-    on a loaded machine the compositor can hand back the previous frame once."""
-    for _ in range(tries):
-        if page.locator("#view").screenshot() != before:
-            return True
-        page.wait_for_timeout(250)
-    return False
-
-
-def _slider(page, key):
-    return float(page.eval_on_selector(f'input[data-key="{key}"]', "e => e.value"))
 
 
 @pytest.mark.slow
@@ -328,9 +327,10 @@ def test_the_studio_in_a_browser(live, tmp_path):
         _status(page, "posed 12E")
         page.click("#dl-png")
         page.wait_for_selector("#downloads a", timeout=60000)
-        from PIL import Image
         import io
         import urllib.request
+
+        from PIL import Image
         url = page.eval_on_selector("#downloads a", "a => a.href")
         png = Image.open(io.BytesIO(urllib.request.urlopen(url).read()))
         assert png.size == (640, 640)

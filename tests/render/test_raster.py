@@ -1,4 +1,4 @@
-"""The renderer: golden images, the standard views, and off-the-shelf face detectors."""
+"""The renderer (render.raster): goldens, settings, what shows in every pose and view."""
 
 from pathlib import Path
 
@@ -11,7 +11,9 @@ from structface.geometry.builtin import get_face
 from structface.render import RenderSettings
 from structface.render.base import project
 
-GOLDEN = Path(__file__).parent / "golden"
+from conftest import GOLDEN
+
+GOLDEN = GOLDEN
 
 
 @pytest.fixture(scope="module")
@@ -27,36 +29,6 @@ def face5000(model):
 @pytest.fixture(scope="module")
 def face30000(model):
     return get_face("head-30000", model)
-
-
-@pytest.mark.parametrize("name,expr,view", [
-    ("neutral-front", "0", "front"), ("26E-front", "26E", "front"),
-    ("12E-three-quarter", "6+12E", "three-quarter"), ("1+2+4-profile", "1+2+4E", "profile")])
-def test_renders_match_their_golden_images(model, face1200, name, expr, view):
-    from PIL import Image
-    expected = np.asarray(Image.open(GOLDEN / f"{name}.png").convert("RGB"), dtype=float)
-    image = api.render(api.pose(expr, model=model, face=face1200),
-                       RenderSettings(width=128, height=128, view=view)).astype(float)
-    difference = np.abs(image - expected)
-    assert difference.mean() < 1.0
-    assert np.percentile(difference, 99) < 24
-
-
-def test_size_background_and_antialiasing(model, face1200):
-    p = api.pose("0", model=model, face=face1200)
-    image = api.render(p, RenderSettings(width=160, height=96, background=(1.0, 0.0, 0.0)))
-    assert image.shape == (96, 160, 3) and image.dtype == np.uint8
-    assert tuple(image[0, 0]) == (255, 0, 0)
-    # supersampling blends the silhouette: edge pixels take in-between values
-    rough = api.render(p, RenderSettings(width=160, height=96, supersample=1))
-    assert len(np.unique(image.reshape(-1, 3), axis=0)) > len(np.unique(rough.reshape(-1, 3), axis=0))
-
-
-def test_bad_render_settings_are_refused():
-    with pytest.raises(StructfaceError, match="unknown view"):
-        RenderSettings(view="top").checked()
-    with pytest.raises(StructfaceError, match="whole number"):
-        RenderSettings(width=10 ** 6).checked()
 
 
 def _with_parts_coloured(pose, parts, colour, settings):
@@ -92,6 +64,91 @@ def _dark_at_the_inner_corners(pose, view: str) -> int:
     return dark
 
 
+STRANDS = ("lashes", "brow-hairs")
+
+
+def _surfaces_only(pose, settings):
+    """``pose`` rendered without its strands (lashes, brows' hairs), which stand off the skin
+    and may well enclose a speck of background between them: the test is of the surfaces."""
+    from structface.geometry.face import creases
+    from structface.render import get_renderer
+    from structface.render.base import Scene
+    mesh, d = pose.face.mesh, pose.deformed
+    strand = np.isin(mesh.part, [i for i, p in enumerate(mesh.part_names) if p in STRANDS])
+    keep = ~strand[mesh.triangles[:, 0]]
+    scene = Scene(d.vertices, mesh.triangles[keep], mesh.colors, mesh.material, d.wrinkle,
+                  d.wrinkle_angle, d.shade, mesh.cull_mask()[keep], creases(pose.face, pose.model))
+    return get_renderer().render(scene, settings)
+
+
+def _background_seen_through(pose, view: str):
+    """The settings of a 512 x 512 render of ``pose`` on a pure red background and the mask
+    of its background pixels that the face encloses (not joined to the image's border): seen
+    through the face, since the skin's inside is never drawn."""
+    from scipy import ndimage
+    settings = RenderSettings(width=512, height=512, view=view, background=(1.0, 0.0, 0.0))
+    parts, _ = ndimage.label(np.all(_surfaces_only(pose, settings) == [255, 0, 0], axis=-1))
+    border = np.concatenate([parts[0], parts[-1], parts[:, 0], parts[:, -1]])
+    return settings, (parts > 0) & ~np.isin(parts, border)
+
+
+def _detectors():
+    cv2 = pytest.importorskip("cv2")
+    root = Path(cv2.data.haarcascades)
+    return cv2, [cv2.CascadeClassifier(str(root / f"haarcascade_{n}.xml"))
+                 for n in ("frontalface_default", "frontalface_alt2", "profileface")]
+
+
+def _every_au_at_e(model) -> list[str]:
+    terms = []
+    for au, info in sorted(model.aus.aus.items()):
+        side = "" if info.bilateral else "L" if info.unilateral else "T"
+        terms.append(f"{side}{au}E")
+    return terms
+
+
+PROTOTYPES = {"happiness": ("6C+12C", "6E+12E"), "sadness": ("1C+4C+15C", "1E+4E+15E"),
+              "fear": ("1C+2C+4C+5C+20C+26C", "1E+2E+4E+5E+20E+26E"),
+              "anger": ("4C+5C+7C+23C", "4E+5E+7D+23E"),
+              "surprise": ("1C+2C+5B+26C", "1E+2E+5B+26E"), "disgust": ("9C+15C+16C", "9E+15E+16E")}
+
+
+def _tooth_pixels(pose, settings) -> int:
+    """Pixels that see the teeth, with the teeth drawn pure green."""
+    image = _with_parts_coloured(pose, ("upper-teeth", "lower-teeth"), (0.0, 1.0, 0.0), settings)
+    return int(((image[..., 1] - np.maximum(image[..., 0], image[..., 2])) > 60).sum())
+
+
+@pytest.mark.parametrize("name,expr,view", [
+    ("neutral-front", "0", "front"), ("26E-front", "26E", "front"),
+    ("12E-three-quarter", "6+12E", "three-quarter"), ("1+2+4-profile", "1+2+4E", "profile")])
+def test_renders_match_their_golden_images(model, face1200, name, expr, view):
+    from PIL import Image
+    expected = np.asarray(Image.open(GOLDEN / f"{name}.png").convert("RGB"), dtype=float)
+    image = api.render(api.pose(expr, model=model, face=face1200),
+                       RenderSettings(width=128, height=128, view=view)).astype(float)
+    difference = np.abs(image - expected)
+    assert difference.mean() < 1.0
+    assert np.percentile(difference, 99) < 24
+
+
+def test_size_background_and_antialiasing(model, face1200):
+    p = api.pose("0", model=model, face=face1200)
+    image = api.render(p, RenderSettings(width=160, height=96, background=(1.0, 0.0, 0.0)))
+    assert image.shape == (96, 160, 3) and image.dtype == np.uint8
+    assert tuple(image[0, 0]) == (255, 0, 0)
+    # supersampling blends the silhouette: edge pixels take in-between values
+    rough = api.render(p, RenderSettings(width=160, height=96, supersample=1))
+    assert len(np.unique(image.reshape(-1, 3), axis=0)) > len(np.unique(rough.reshape(-1, 3), axis=0))
+
+
+def test_bad_render_settings_are_refused():
+    with pytest.raises(StructfaceError, match="unknown view"):
+        RenderSettings(view="top").checked()
+    with pytest.raises(StructfaceError, match="whole number"):
+        RenderSettings(width=10 ** 6).checked()
+
+
 @pytest.mark.parametrize("expression", ["43E", "45E"])
 def test_closed_lids_meet_at_the_inner_corners_without_folding(model, expression):
     """The upper lid moves as one region, 13 mm at a blink, even beside the inner corner where
@@ -117,7 +174,6 @@ def test_the_mouth_interior_shows_when_it_opens(model, face5000):
     blue = lambda image: (image[..., 2] - np.maximum(image[..., 0], image[..., 1]))[window]
     assert (blue(_with_parts_coloured(opened, inside, (0.0, 0.0, 1.0), settings)) > 30).all()
     assert (blue(_with_parts_coloured(closed, inside, (0.0, 0.0, 1.0), settings)) < 0).all()
-
 
 
 @pytest.mark.parametrize("view", ["front", "three-quarter"])
@@ -159,34 +215,6 @@ def test_the_lips_rolled_in_hide_their_red(model, name):
     assert red_pixels("28E") < 0.2 * neutral
 
 
-STRANDS = ("lashes", "brow-hairs")
-
-
-def _surfaces_only(pose, settings):
-    """``pose`` rendered without its strands (lashes, brows' hairs), which stand off the skin
-    and may well enclose a speck of background between them: the test is of the surfaces."""
-    from structface.geometry.face import creases
-    from structface.render import get_renderer
-    from structface.render.base import Scene
-    mesh, d = pose.face.mesh, pose.deformed
-    strand = np.isin(mesh.part, [i for i, p in enumerate(mesh.part_names) if p in STRANDS])
-    keep = ~strand[mesh.triangles[:, 0]]
-    scene = Scene(d.vertices, mesh.triangles[keep], mesh.colors, mesh.material, d.wrinkle,
-                  d.wrinkle_angle, d.shade, mesh.cull_mask()[keep], creases(pose.face, pose.model))
-    return get_renderer().render(scene, settings)
-
-
-def _background_seen_through(pose, view: str):
-    """The settings of a 512 x 512 render of ``pose`` on a pure red background and the mask
-    of its background pixels that the face encloses (not joined to the image's border): seen
-    through the face, since the skin's inside is never drawn."""
-    from scipy import ndimage
-    settings = RenderSettings(width=512, height=512, view=view, background=(1.0, 0.0, 0.0))
-    parts, _ = ndimage.label(np.all(_surfaces_only(pose, settings) == [255, 0, 0], axis=-1))
-    border = np.concatenate([parts[0], parts[-1], parts[:, 0], parts[:, -1]])
-    return settings, (parts > 0) & ~np.isin(parts, border)
-
-
 @pytest.mark.parametrize("name", ["head-5000", "head-30000"])
 def test_no_background_shows_through_the_open_mouth(model, name):
     """Through the open mouth (26E, 27E, 12+25+26, 19, 20C+26), front and three-quarter, no
@@ -224,13 +252,6 @@ def test_no_background_shows_through_the_eye_corners(model, name):
         for x, y in project(np.array([pose.landmarks["left-pupil"],
                                       pose.landmarks["right-pupil"]]), settings):
             assert not np.any(np.hypot(xs - x, ys - y) < 40), (expr, view)
-
-
-def _detectors():
-    cv2 = pytest.importorskip("cv2")
-    root = Path(cv2.data.haarcascades)
-    return cv2, [cv2.CascadeClassifier(str(root / f"haarcascade_{n}.xml"))
-                 for n in ("frontalface_default", "frontalface_alt2", "profileface")]
 
 
 @pytest.mark.parametrize("expr", ["0", "1+2", "6+12", "4+7", "26"])
@@ -302,20 +323,6 @@ def test_the_wrinkle_ripple_sine_and_cosine_are_within_their_stated_error():
         assert abs(cosine - np.cos(2 * np.pi * turns)) < 2e-5
 
 
-def _every_au_at_e(model) -> list[str]:
-    terms = []
-    for au, info in sorted(model.aus.aus.items()):
-        side = "" if info.bilateral else "L" if info.unilateral else "T"
-        terms.append(f"{side}{au}E")
-    return terms
-
-
-PROTOTYPES = {"happiness": ("6C+12C", "6E+12E"), "sadness": ("1C+4C+15C", "1E+4E+15E"),
-              "fear": ("1C+2C+4C+5C+20C+26C", "1E+2E+4E+5E+20E+26E"),
-              "anger": ("4C+5C+7C+23C", "4E+5E+7D+23E"),
-              "surprise": ("1C+2C+5B+26C", "1E+2E+5B+26E"), "disgust": ("9C+15C+16C", "9E+15E+16E")}
-
-
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["head-5000", "head-30000"])
 def test_no_background_is_enclosed_by_the_head_in_any_pose_or_view(model, name):
@@ -339,12 +346,6 @@ def test_no_background_is_enclosed_by_the_head_in_any_pose_or_view(model, name):
         assert not enclosed.any(), (expr, view, int(enclosed.sum()))
 
 
-def _tooth_pixels(pose, settings) -> int:
-    """Pixels that see the teeth, with the teeth drawn pure green."""
-    image = _with_parts_coloured(pose, ("upper-teeth", "lower-teeth"), (0.0, 1.0, 0.0), settings)
-    return int(((image[..., 1] - np.maximum(image[..., 0], image[..., 2])) > 60).sum())
-
-
 @pytest.mark.parametrize("name", ["head-5000", "head-30000"])
 def test_the_teeth_show_when_the_lips_part(model, name):
     """At 10E, 12E+25, 26 and 6D+12D+25 the teeth show between the lips (the mouth cavity's
@@ -359,9 +360,9 @@ def test_the_teeth_show_when_the_lips_part(model, name):
 
 def test_the_teeth_show_in_a_say_frame_of_an_open_vowel(model):
     from structface.animate.animation import animate
-    from structface.render.frames import frame_scene
-    from structface.render import get_renderer
     from structface.api import say
+    from structface.render import get_renderer
+    from structface.render.frames import frame_scene
     face = get_face("head-5000", model)
     utterance, script = say(text="Father calls.", seed=1)
     animation = animate(script, model=model, face=face, fps=30)

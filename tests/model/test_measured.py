@@ -1,5 +1,4 @@
-"""Each AU's movement on the built-in heads against movements measured on adults (and, where no
-study gives a size, the appearance FACS describes at a size that scores): data/measured.yaml."""
+"""Measured magnitudes per AU (model.measured)."""
 
 from __future__ import annotations
 
@@ -14,6 +13,8 @@ from structface.model.load import load_model
 from structface.model.measured import load_targets, measure
 
 TARGETS = load_targets()
+
+
 HEADS = ("head-5000", "head-30000")
 
 

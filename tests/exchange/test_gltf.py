@@ -1,8 +1,7 @@
-"""Exports from a user's mesh are in that mesh's own units and frame; glTF grows linearly."""
+"""glTF (exchange.gltf): units, frames, memory, morph weights."""
 
 import json
 import tracemalloc
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -10,7 +9,9 @@ import pytest
 from structface.cli import main
 from structface.exchange.meshes import read_mesh
 
-EXAMPLE = Path(__file__).parent.parent / "examples" / "smile-and-blink.json"
+from conftest import ROOT
+
+EXAMPLE = ROOT / "examples" / "smile-and-blink.json"
 
 
 def _box(points):
@@ -50,21 +51,23 @@ def scan(imported):
     return path, vertices
 
 
-# a scan in metres: an expression moves the skin a few millimetres, the example script's head
-# turn (AU51 at 0.2) the head's sides about a centimetre
-TOLERANCE_M = 0.004
 TURNING_M = 0.015
 
 
-@pytest.mark.parametrize("suffix", [".obj", ".ply"])
-def test_a_posed_scan_is_written_in_its_own_units_and_frame(tmp_path, scan, suffix):
-    path, vertices = scan
-    out = tmp_path / f"posed{suffix}"
-    assert main(["pose", "12E", "--face", str(path), "-o", str(out), "-q"]) == 0
-    posed, _ = read_mesh(out)
-    assert len(posed) == len(vertices)
-    _assert_same_box(posed, vertices, TOLERANCE_M)
-    assert 0.001 < np.abs(posed - vertices).max() < 0.02          # it moved, in metres
+def _glb_peak(tmp_path, frames: int, points: int = 60) -> int:
+    from structface.exchange.gltf import write_glb
+    rng = np.random.default_rng(0)
+    base = rng.normal(size=(points, 3))
+    triangles = np.arange(points - points % 3).reshape(-1, 3)
+    colors = np.ones((points, 3)) * 0.5
+    blocks = (base + rng.normal(scale=0.1, size=(min(64, frames - i), points, 3))
+              for i in range(0, frames, 64))
+    tracemalloc.start()
+    write_glb(tmp_path / f"m{frames}.glb", base, triangles, colors, blocks,
+              np.arange(frames) / 30.0)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    return peak
 
 
 def test_an_animated_scan_as_gltf_is_in_its_own_units_and_frame(tmp_path, scan):
@@ -77,21 +80,6 @@ def test_an_animated_scan_as_gltf_is_in_its_own_units_and_frame(tmp_path, scan):
     _assert_same_box(base, vertices, 1e-4)
     for frame in frames:
         _assert_same_box(frame, vertices, TURNING_M)
-
-
-@pytest.mark.parametrize("fmt", ["obj", "ply"])
-def test_an_animated_scan_as_frame_files_is_in_its_own_units_and_frame(tmp_path, scan, fmt):
-    path, vertices = scan
-    out = tmp_path / "frames"
-    assert main(["animate", str(EXAMPLE), "--face", str(path), "-o", str(out), "--fps", "2",
-                 "--frames", fmt, "-q"]) == 0
-    files = sorted(out.glob(f"*.{fmt}"))
-    assert len(files) == 6
-    if fmt == "obj":         # the frames share their materials
-        assert sorted(p.name for p in out.iterdir() if p.suffix != ".obj") == ["materials.mtl"]
-        assert all(f.read_text().splitlines()[1] == "mtllib materials.mtl" for f in files)
-    for file in files:
-        _assert_same_box(read_mesh(file)[0], vertices, TURNING_M)
 
 
 def test_a_spoken_scan_as_gltf_is_in_its_own_units_with_its_sound_beside(tmp_path, scan,
@@ -118,22 +106,6 @@ def test_a_built_in_head_as_gltf_is_in_metres(tmp_path, model):
     assert np.allclose(base, head / 1000.0, atol=1e-6)
 
 
-def _glb_peak(tmp_path, frames: int, points: int = 60) -> int:
-    from structface.exchange.gltf import write_glb
-    rng = np.random.default_rng(0)
-    base = rng.normal(size=(points, 3))
-    triangles = np.arange(points - points % 3).reshape(-1, 3)
-    colors = np.ones((points, 3)) * 0.5
-    blocks = (base + rng.normal(scale=0.1, size=(min(64, frames - i), points, 3))
-              for i in range(0, frames, 64))
-    tracemalloc.start()
-    write_glb(tmp_path / f"m{frames}.glb", base, triangles, colors, blocks,
-              np.arange(frames) / 30.0)
-    peak = tracemalloc.get_traced_memory()[1]
-    tracemalloc.stop()
-    return peak
-
-
 def test_gltf_memory_grows_linearly_with_the_frames(tmp_path):
     small, large = _glb_peak(tmp_path, 300), _glb_peak(tmp_path, 1200)
     # four times the frames: about four times the memory (the weights once took frames^2)
@@ -144,6 +116,7 @@ def test_gltf_memory_grows_linearly_with_the_frames(tmp_path):
 
 def test_the_sparse_weights_key_one_target_per_frame(tmp_path):
     import pygltflib
+
     from structface.exchange.gltf import write_glb
     base = np.zeros((3, 3))
     write_glb(tmp_path / "w.glb", base, np.array([[0, 1, 2]]), np.ones((3, 3)),
@@ -158,29 +131,3 @@ def test_the_sparse_weights_key_one_target_per_frame(tmp_path):
                                  gltf.bufferViews[output.sparse.values.bufferView].byteOffset)
     assert np.array_equal(dense.reshape(4, 4), np.eye(4))
     assert json.loads(gltf.to_json())["asset"]["version"] == "2.0"
-
-
-def test_a_posed_head_as_obj_carries_its_materials(tmp_path):
-    """Skin, eyes, teeth and the mouth's inside each get their finish, in an MTL beside the OBJ
-    and as glTF materials (one primitive each), as the renderer shades them."""
-    import json
-    import struct
-    out = tmp_path / "smile.obj"
-    assert main(["pose", "6E+12E+25", "-o", str(out), "-q"]) == 0
-    mtl = (tmp_path / "smile.mtl").read_text()
-    names = [line.split()[1] for line in mtl.splitlines() if line.startswith("newmtl")]
-    assert names == ["skin", "eye", "teeth", "mouth"]
-    text = out.read_text()
-    assert "mtllib smile.mtl" in text and text.count("usemtl ") == 4
-    glb = tmp_path / "smile.glb"
-    assert main(["animate", str(EXAMPLE), "-o", str(glb), "--fps", "2", "-q"]) == 0
-    raw = glb.read_bytes()
-    document = json.loads(raw[20:20 + struct.unpack("<I", raw[12:16])[0]])
-    materials = {m["name"]: m["pbrMetallicRoughness"]["roughnessFactor"]
-                 for m in document["materials"]}
-    assert set(materials) == {"skin", "eye", "teeth", "mouth"}
-    assert materials["eye"] < materials["teeth"] < materials["skin"] < materials["mouth"]
-    primitives = document["meshes"][0]["primitives"]
-    assert len(primitives) == 4 and len({p["indices"] for p in primitives}) == 4
-    assert sum(document["accessors"][p["indices"]]["count"] for p in primitives) == \
-        3 * sum(1 for line in text.splitlines() if line.startswith("f "))

@@ -1,12 +1,13 @@
-"""AU descriptions (Figure 7 formalism): parsing, predicate grammar, checks on every AU."""
+"""AU descriptions and their predicates (model.descriptions)."""
 
 import pytest
 
-from strategies import sides_for
 from structface import api
 from structface.errors import StructfaceError
 from structface.model.descriptions import evaluate, parse_descriptions
 from structface.model.facs import AUTerm
+
+from strategies import sides_for
 
 
 def parse(text, model):

@@ -1,14 +1,15 @@
-"""The frames solver (solve.frames) gives exactly what the reference UAL resolver gives."""
+"""The frames solver (solve.frames) held to the reference resolver (solve.ual)."""
 
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from strategies import MODEL, events
 from structface import api
 from structface.solve.frames import FrameSolver
 from structface.solve.ual import initialise, resolve
+
+from strategies import MODEL, events
 
 FIELDS = ("displacement", "own", "carried", "rotation", "translation", "wrinkle", "line",
           "furrow", "clipped")
@@ -44,69 +45,6 @@ def test_many_frames_at_once(solver):
     arrays = solver.solve(solver.intensities(frames, MODEL.aus))
     for f, terms in enumerate(frames):
         assert np.allclose(arrays["displacement"][f], reference(terms).displacement, atol=1e-9)
-
-
-def test_batch_skinning_equals_deform_without_grooves(solver):
-    from structface.geometry.face import deform, deform_batch
-    from structface.geometry.builtin import get_face
-    face = get_face("head-1200", MODEL)
-    frames = [api._terms(text, MODEL) for text in ("0", "6+12E", "26E+61C", "1+2+4", "54C")]
-    arrays = solver.solve(solver.intensities(frames, MODEL.aus))
-    batch = deform_batch(face, arrays, MODEL)
-    for f, state in enumerate(solver.states(arrays)):
-        if state.furrow.any():
-            state = __import__("dataclasses").replace(state, furrow=np.zeros_like(state.furrow))
-        assert np.allclose(batch[f], deform(face, state, MODEL).vertices, atol=1e-6), f
-
-
-def test_batch_skinning_into_a_reused_buffer(solver):
-    from structface.geometry.face import deform_batch
-    from structface.geometry.builtin import get_face
-    face = get_face("head-1200", MODEL)
-    frames = [api._terms(text, MODEL) for text in ("51C+12", "26E+61C", "0")]
-    arrays = solver.solve(solver.intensities(frames, MODEL.aus))
-    buffer = np.full((face.mesh.points, 3, 3), np.nan)
-    assert np.array_equal(deform_batch(face, arrays, MODEL, out=buffer),
-                          deform_batch(face, arrays, MODEL))
-    with pytest.raises(ValueError, match="shape"):
-        deform_batch(face, arrays, MODEL, out=np.empty((face.mesh.points, 2, 3)))
-
-
-def test_deform_sequence_equals_deform_frame_by_frame(solver):
-    """Grooves, wrinkles, shading and the head's pose included: the batch is ``deform`` for many
-    states at once, within rounding."""
-    from structface.geometry.face import deform, deform_sequence
-    from structface.geometry.builtin import get_face
-    face = get_face("head-1200", MODEL)
-    frames = [api._terms(text, MODEL) for text in ("0", "6+12E", "51C+61B+12C", "1+2+4",
-                                                     "9+10+17+54C", "26E+43E")]
-    arrays = solver.solve(solver.intensities(frames, MODEL.aus))
-    batch = deform_sequence(face, arrays, MODEL)
-    assert batch.vertices.shape == (len(frames), face.mesh.points, 3)
-    for f, state in enumerate(solver.states(arrays)):
-        one = deform(face, state, MODEL)
-        assert np.allclose(batch.vertices[f], one.vertices, atol=1e-9), f
-        for name in ("wrinkle", "wrinkle_angle", "shade"):
-            assert np.allclose(getattr(batch, name)[f], getattr(one, name), atol=1e-12), name
-    assert np.any(batch.shade[1] > 0) and np.any(batch.vertices[2] != batch.vertices[0])
-
-
-def test_lids_are_kept_outside_the_eyes_in_many_frames_at_once():
-    from structface.geometry.face import keep_lids_outside
-    from structface.geometry.builtin import get_face
-    face = get_face("head-1200", MODEL)
-    rng = np.random.default_rng(4)
-    frames = face.mesh.vertices + rng.normal(scale=1.5, size=(4, face.mesh.points, 3))
-    together = keep_lids_outside(face, frames)
-    for f in range(len(frames)):
-        assert np.array_equal(together[f], keep_lids_outside(face, frames[f]))
-    centre, radius, lids, reach = face.eyes[0]
-    assert np.all(reach[:, 1] > radius)
-    from structface.geometry.kernels import LID_REACH_RAMP
-    far = np.abs(frames[:, lids] - face.mesh.vertices[lids]).max(axis=-1)
-    distance = np.linalg.norm(together[:, lids] - centre, axis=-1)
-    assert np.all((distance >= reach[:, 1] - 1e-9)[far >= LID_REACH_RAMP])
-    assert np.all(distance >= reach.min(axis=1) - 1e-9)
 
 
 def test_lagged_keyframes_keep_their_carried_part_fitting_the_figures():

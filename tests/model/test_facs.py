@@ -1,14 +1,22 @@
-"""FACS notation both ways."""
+"""FACS strings (model.facs)."""
 
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from strategies import MODEL, sides_for
 from structface.errors import StructfaceError
 from structface.model.facs import AUTerm, format_facs, parse_facs
 
+from strategies import MODEL, sides_for
+
 CAT = MODEL.aus
+
+
+@st.composite
+def lettered_terms(draw):
+    codes = draw(st.lists(st.sampled_from(sorted(CAT.aus)), min_size=1, max_size=6, unique=True))
+    return [AUTerm(c, draw(st.sampled_from(sides_for(c))), draw(st.sampled_from([None, *"ABCDE"])))
+            for c in codes]
 
 
 @pytest.mark.parametrize("text,expected", [
@@ -75,13 +83,6 @@ def test_one_sided_exclusive_pairs_only_collide_on_the_same_side():
     assert len(parse_facs("L5+R43", CAT)) == 2
     with pytest.raises(StructfaceError):
         parse_facs("L5+L43", CAT)
-
-
-@st.composite
-def lettered_terms(draw):
-    codes = draw(st.lists(st.sampled_from(sorted(CAT.aus)), min_size=1, max_size=6, unique=True))
-    return [AUTerm(c, draw(st.sampled_from(sides_for(c))), draw(st.sampled_from([None, *"ABCDE"])))
-            for c in codes]
 
 
 @settings(max_examples=200, deadline=None)

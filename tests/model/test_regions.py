@@ -1,16 +1,38 @@
-"""The region database: inheritance, instancing, connections, and refusing bad files."""
+"""The region database (model.regions)."""
 
 import pytest
 
 from structface.errors import StructfaceError
-from structface.model.load import load_model
 from structface.model.directions import unit
 from structface.model.landmarks import load_landmarks
+from structface.model.load import load_model
 from structface.model.regions import load_regions
 
 PAPER_NAMES = ["right-brow-central", "right-brow-medial", "between-brow",
                "right-above-brow-central", "left-brow-central", "left-above-brow-central",
                "left-brow-medial"]
+
+
+def load_yaml_types():
+    from structface.model.landmarks import default_path
+    from structface.yamlio import load_yaml
+    path = default_path("regions.yaml")
+    return load_yaml(path.read_text(), source=str(path))["types"]
+
+
+def _broken(data_copy, old, new):
+    path = data_copy / "regions.yaml"
+    text = path.read_text()
+    assert old in text
+    path.write_text(text.replace(old, new, 1))
+    return path
+
+
+def _line_of(path, snippet):
+    for number, line in enumerate(path.read_text().splitlines(), start=1):
+        if snippet in line:
+            return number
+    raise AssertionError(snippet)
 
 
 def test_covers_the_whole_face(model):
@@ -37,13 +59,6 @@ def test_furrowing_properties_are_inherited_from_the_parent_type(model):
         assert part.furrow.max_depth == parent["furrow"]["max_depth"]
     # the child types set nothing of their own
     assert "furrow" not in load_yaml_types()["nasolabial-furrow-upper"]
-
-
-def load_yaml_types():
-    from structface.model.landmarks import default_path
-    from structface.yamlio import load_yaml
-    path = default_path("regions.yaml")
-    return load_yaml(path.read_text(), source=str(path))["types"]
 
 
 def test_bilateral_instances_fix_which_way_is_out(model):
@@ -79,21 +94,6 @@ def test_paper_attenuation_is_stated_in_the_database(model):
     [conn] = [c for c in model.regions.connections
               if (c.source, c.target) == ("left-brow-central", "left-above-brow-central")]
     assert conn.factors["up"] == pytest.approx(0.4)       # 0.1 in -> 0.04 in (paper section 5)
-
-
-def _broken(data_copy, old, new):
-    path = data_copy / "regions.yaml"
-    text = path.read_text()
-    assert old in text
-    path.write_text(text.replace(old, new, 1))
-    return path
-
-
-def _line_of(path, snippet):
-    for number, line in enumerate(path.read_text().splitlines(), start=1):
-        if snippet in line:
-            return number
-    raise AssertionError(snippet)
 
 
 @pytest.mark.parametrize("old,new,message,value", [

@@ -1,4 +1,4 @@
-"""Action macro files: the format, templates, calls, and refusing bad lines."""
+"""Action macros (model.macros)."""
 
 import pytest
 
@@ -29,8 +29,8 @@ def test_calls_and_groups_expand_to_minimal_regions(model):
 
 
 def test_every_built_in_au_has_a_macro(model):
-    from structface.solve.ual import macro_names
     from structface.model.facs import AUTerm
+    from structface.solve.ual import macro_names
     for code, info in model.aus.aus.items():
         sides = ([None] if info.bilateral else []) + (["L", "R"] if info.unilateral else []) + \
                 (["T", "B"] if info.lips else [])
@@ -68,9 +68,10 @@ def test_macro_call_cycles_are_refused(model):
 def test_group_actions_reject_only_the_regions_that_cannot_take_them(model):
     # the eye group holds lids that cannot ROTATE and eyeballs that can
     macros = parse("MACRO LOOK\nLEFT-EYE ROTATE DOWN 1.0\n", model)
-    from structface.solve.ual import initialise
-    from structface.model.facs import AUTerm
     import dataclasses
+
+    from structface.model.facs import AUTerm
+    from structface.solve.ual import initialise
     macro_set = dataclasses.replace(macros, macros={"AU64": macros.macros["LOOK"]})
     actions, rejected = initialise([AUTerm(64, None, "E")], regions=model.regions,
                                    macros=macro_set, catalog=model.aus)

@@ -1,0 +1,43 @@
+"""The cached skin binding (geometry.meshcache)."""
+
+import numpy as np
+
+from structface.geometry.head import build_head
+
+
+def test_a_cached_binding_is_the_binding_and_follows_the_regions(tmp_path, monkeypatch, model):
+    import dataclasses
+
+    from structface.geometry import meshcache
+    from structface.geometry.binding import bind_mesh
+
+    monkeypatch.setenv("STRUCTFACE_CACHE", str(tmp_path))
+    mesh = build_head("head-400")
+    positions = {n: np.array(lm.position) for n, lm in model.landmarks.landmarks.items()}
+    homes = model.regions.homes(positions)
+    calls = []
+
+    def bind(*args, **kwargs):
+        calls.append(1)
+        return bind_mesh(*args, **kwargs)
+
+    fresh = meshcache.cached_binding(mesh, model.regions, positions, homes, True, bind)
+    stored = meshcache.cached_binding(mesh, model.regions, positions, homes, True, bind)
+    assert len(calls) == 1
+    for name in ("labels", "furrow_region", "furrow_profile", "centroids"):
+        assert np.array_equal(getattr(fresh, name), getattr(stored, name), equal_nan=True)
+    for name in ("soft", "crease"):
+        a, b = getattr(fresh, name), getattr(stored, name)
+        assert (a != b).nnz == 0 and a.shape == b.shape
+    assert [(r, v.tolist(), w.tolist()) for r, v, w in fresh.rigid] == \
+        [(r, v.tolist(), w.tolist()) for r, v, w in stored.rigid]
+    # other regions, or the sharp (unsmoothed) weights, are bound afresh
+    meshcache.cached_binding(mesh, model.regions, positions, homes, False, bind)
+    regions = dataclasses.replace(model.regions, max_hops=model.regions.max_hops + 1)
+    meshcache.cached_binding(mesh, regions, positions, homes, True, bind)
+    assert len(calls) == 3
+    # a damaged entry is bound again
+    for entry in tmp_path.glob("binding-*.npz"):
+        entry.write_bytes(b"not an npz")
+    again = meshcache.cached_binding(mesh, model.regions, positions, homes, True, bind)
+    assert len(calls) == 4 and np.array_equal(again.labels, fresh.labels)

@@ -1,0 +1,198 @@
+"""Speech to a talking face end to end (api.say, the say command)."""
+
+import json
+import wave
+
+import numpy as np
+import pytest
+
+from structface.cli import EXIT_INPUT, main
+from structface.exchange.wav import write_wav
+from structface.speech.front import from_text
+
+from conftest import FIXTURES
+
+JULIA = "Julia prefers popcorn."
+
+
+def _textgrid(tmp_path, utterance, end=None):
+    from praatio import textgrid
+    grid = textgrid.Textgrid()
+    duration = end or utterance.duration
+    words = [(w.start, w.end, w.text) for w in utterance.words]
+    arpabet = {"dZ": "JH", "u:": "UW1", "l": "L", "i": "IY0", "@": "AH0", "p": "P", "r": "R",
+               "I": "IH0", "f": "F", "3:": "ER1", "z": "Z", "0": "AA1", "k": "K", "O@": "AO0",
+               "n": "N"}
+    phones = [(p.start, p.end, arpabet.get(p.symbol, "AH0")) for p in utterance.phones
+              if p.word >= 0]
+    grid.addTier(textgrid.IntervalTier("words", words, 0, duration))
+    grid.addTier(textgrid.IntervalTier("phones", phones, 0, duration))
+    path = tmp_path / "x.TextGrid"
+    grid.save(str(path), format="long_textgrid", includeBlankSpaces=True)
+    return path
+
+
+def _eight_bit(path):
+    with wave.open(str(path), "wb") as out:
+        out.setnchannels(1)
+        out.setsampwidth(1)
+        out.setframerate(8000)
+        out.writeframes(bytes(8000))
+
+
+MFA = FIXTURES / "mfa"
+
+
+def _wav_for(path, seconds, rate=16000):
+    """A quiet 16-bit recording of the TextGrid's length (the speech's sound does not shape
+    the lips; its phones do)."""
+    rng = np.random.default_rng(0)
+    samples = (rng.normal(scale=300, size=int(seconds * rate))).astype("<i2")
+    with wave.open(str(path), "wb") as out:
+        out.setnchannels(1)
+        out.setsampwidth(2)
+        out.setframerate(rate)
+        out.writeframes(samples.tobytes())
+    return path
+
+
+def _said(tmp_path, capsys, grid, seconds, *extra):
+    wav = _wav_for(tmp_path / f"{grid.stem}.wav", seconds)
+    out = tmp_path / f"{grid.stem}.json"
+    code = main(["say", "--audio", str(wav), "--textgrid", str(grid), "-o", str(out), *extra])
+    err = capsys.readouterr().err
+    assert code == 0, err
+    from structface import exchange
+    from structface.model.load import load_model
+    return exchange.read(out, "script", catalog=load_model().aus), err
+
+
+def test_say_makes_an_mp4_with_the_speech_in_sync(tmp_path, capsys):
+    from structface.exchange.video import probe
+    out = tmp_path / "julia.mp4"
+    code = main(["say", JULIA, "--emotion", "happiness", "--rate", "slow", "-o", str(out),
+                 "--script-out", str(tmp_path / "s.json"), "--face", "head-400",
+                 "--size", "96x96", "--fps", "20", "-q"])
+    _, err = capsys.readouterr()
+    assert code == 0, err
+    info = probe(out)
+    script = json.loads((tmp_path / "s.json").read_text())
+    assert info["audio"]
+    assert info["frames"] == int(round(script["duration"] * 20))
+    import subprocess
+
+    import imageio_ffmpeg
+    done = subprocess.run([imageio_ffmpeg.get_ffmpeg_exe(), "-i", str(out), "-map", "0:a",
+                           "-f", "null", "-"], capture_output=True, text=True)
+    stamp = [l for l in done.stderr.splitlines() if "time=" in l][-1]
+    clock = stamp.split("time=")[1].split()[0]
+    h, m, s = clock.split(":")
+    audio_seconds = int(h) * 3600 + int(m) * 60 + float(s)
+    assert abs(audio_seconds - script["duration"]) < 0.1
+
+
+def test_say_from_a_recording(tmp_path, capsys):
+    spoken = from_text(JULIA)
+    write_wav(tmp_path / "x.wav", spoken)
+    grid = _textgrid(tmp_path, spoken)
+    out = tmp_path / "x.mp4"
+    code = main(["say", "--audio", str(tmp_path / "x.wav"), "--textgrid", str(grid), "-o",
+                 str(out), "--face", "head-400", "--size", "64x64", "--fps", "10", "-q"])
+    _, err = capsys.readouterr()
+    assert code == 0, err
+    from structface.exchange.video import probe
+    assert probe(out)["audio"]
+
+
+@pytest.mark.parametrize("case,fragment", [
+    ("empty", "no text"),
+    ("emotion", "unknown emotion"),
+    ("rate", "the rate is slow"),
+    ("long-grid", "the audio lasts"),
+    ("eight-bit", "16-bit"),
+    ("garbage", "unsupported audio"),
+    ("no-grid", "needs its textgrid"),
+])
+def test_say_refuses_bad_input(tmp_path, capsys, case, fragment):
+    out = tmp_path / "o.mp4"
+    args = {"empty": ["say", "  ", "-o", str(out)],
+            "emotion": ["say", JULIA, "--emotion", "boredom", "-o", str(out)],
+            "rate": ["say", JULIA, "--rate", "ludicrous", "-o", str(out)]}.get(case)
+    if args is None:
+        spoken = from_text(JULIA)
+        wav = tmp_path / "x.wav"
+        write_wav(wav, spoken)
+        grid = _textgrid(tmp_path, spoken)
+        if case == "long-grid":
+            grid = _textgrid(tmp_path, spoken, end=spoken.duration + 3.0)
+        if case == "eight-bit":
+            _eight_bit(wav)
+        if case == "garbage":
+            wav.write_bytes(b"RIFF nonsense")
+        args = ["say", "--audio", str(wav), "-o", str(out)]
+        if case != "no-grid":
+            args += ["--textgrid", str(grid)]
+    code = main(args + ["--face", "head-400", "-q"])
+    _, err = capsys.readouterr()
+    assert code == EXIT_INPUT and fragment in err and "Traceback" not in err
+    assert not out.exists()
+
+
+def test_say_with_a_transcript(tmp_path, capsys):
+    write_wav(tmp_path / "x.wav", from_text(JULIA, rate=130))
+    code = main(["say", "--audio", str(tmp_path / "x.wav"), "--transcript", JULIA, "-o",
+                 str(tmp_path / "x.json"), "-q"])
+    _, err = capsys.readouterr()
+    assert code == 0, err
+    script = json.loads((tmp_path / "x.json").read_text())
+    assert [w["text"] for w in script["words"]] == ["Julia", "prefers", "popcorn"]
+
+
+@pytest.mark.parametrize("emotion", ["neutral", "happiness", "sadness"])
+def test_a_say_video_starts_and_ends_at_rest(tmp_path, capsys, model, emotion):
+    """The first frame once had the lips apart (AU25 at 0.4) and the phrase-end blink fell
+    after the clip's end; now a lead-in and a tail (--pad, 0.8 s) frame the utterance."""
+    from structface import exchange
+    from structface.animate.animation import animate
+    from structface.exchange.video import probe
+    from structface.geometry.builtin import get_face
+    out = tmp_path / "j.mp4"
+    code = main(["say", JULIA, "--emotion", emotion, "-o", str(out), "--script-out",
+                 str(tmp_path / "j.json"), "--face", "head-1200", "--size", "64x64", "-q"])
+    assert code == 0, capsys.readouterr().err
+    script = exchange.read(tmp_path / "j.json", "script", catalog=model.aus)
+    frames = probe(out)["frames"]
+    ends = np.array([0.0, (frames - 1) / 30.0])
+    for channel, curve in script.values(ends).items():
+        assert curve.max() <= 0.05, (channel, curve)
+    words = script.meta["words"]
+    assert words[0]["start"] >= 0.75 and script.duration - words[-1]["end"] >= 0.75
+    blink = [e for e in script.events if e.source == "rule:blink:phrase-end"]
+    assert blink and blink[0].end < script.duration
+    face = get_face("head-1200", model)
+    animation = animate(script, model=model, face=face, fps=30)
+    rest = face.mesh.vertices
+    landmarks = face.mesh.landmarks
+    upper = [landmarks["left-inner-upper-lip"], landmarks["right-inner-upper-lip"]]
+    lower = [landmarks["left-inner-lower-lip"], landmarks["right-inner-lower-lip"]]
+    jaw = animation.keyframes.names.index("jaw")
+    for index in (0, animation.frames - 1):
+        frame = animation.span(index, index + 1).vertices[0]
+        gap = frame[upper, 1] - frame[lower, 1]
+        assert np.allclose(gap, rest[upper, 1] - rest[lower, 1], atol=0.2), (index, gap)
+    for row in (0, -1):
+        assert np.abs(animation.keyframes.arrays["rotation"][row, jaw]).max() < 0.05
+
+
+def test_a_recording_is_padded_in_sync_and_the_pad_is_checked(tmp_path, capsys):
+    grid = MFA / "mfa_michael.TextGrid"
+    script, _ = _said(tmp_path, capsys, grid, 1.4, "--pad", "0.5")
+    assert script.duration == pytest.approx(1.4 + 1.0, abs=0.01)
+    assert script.audio_offset == pytest.approx(0.5)
+    first = min(w["start"] for w in script.meta["words"])
+    assert first == pytest.approx(0.5, abs=0.01)             # "montreal" began at 0.0
+    wav = _wav_for(tmp_path / "p.wav", 1.4)
+    for bad in ("-1", "nan", "60"):
+        code = main(["say", "--audio", str(wav), "--textgrid", str(grid), "--pad", bad,
+                     "-o", str(tmp_path / "p.json")])
+        assert code == EXIT_INPUT and "the pad is seconds from 0 to 10" in capsys.readouterr().err
