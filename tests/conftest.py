@@ -1,9 +1,12 @@
+"""What the tests share: the model, paths, data-file copies, an imported scan, an AU script, a
+quiet recording."""
+
+import json
+import wave
 from pathlib import Path
 
 import numpy as np
 import pytest
-
-import json
 
 from structface.model.load import load_model
 
@@ -20,8 +23,8 @@ def model():
 @pytest.fixture
 def data_copy(tmp_path):
     """A writable copy of the built-in data files, to break on purpose."""
-    from structface.model.load import DATA_FILES
     from structface.model.landmarks import default_path
+    from structface.model.load import DATA_FILES
 
     for name in DATA_FILES:
         (tmp_path / name).write_text(default_path(name).read_text(encoding="utf-8"),
@@ -38,6 +41,7 @@ def mirrored(vector):
 def _icosphere_head(subdivisions=4):
     """A head of another topology: an icosphere shrink-wrapped onto the skin."""
     import trimesh
+
     from structface.geometry import headshape
     sphere = trimesh.creation.icosphere(subdivisions=subdivisions, radius=1.0)
     directions = np.asarray(sphere.vertices)
@@ -59,3 +63,98 @@ def imported(tmp_path_factory, model):
     ibug = [to_scan(model.landmarks.landmarks[n].position).tolist() for n in model.landmarks.ibug68]
     (folder / "scan.landmarks.json").write_text(json.dumps({"ibug68": ibug}))
     return folder / "scan.ply", to_scan
+
+
+EXAMPLE = ROOT / "examples" / "smile-and-blink.json"
+MFA = FIXTURES / "mfa"
+
+# an AU script of five events (a smile, a cheek raise, one brow's keyframes, a blink, a jaw
+# drop): the animation, script and command tests share it
+SCRIPT = {
+    "format": "structface-script/1", "duration": 3.0, "seed": 7,
+    "events": [
+        {"au": 12, "side": None, "intensity": 0.8, "start": 0.3, "apex": 0.8, "release": 2.0,
+         "end": 2.6, "source": "user"},
+        {"au": 6, "side": None, "intensity": 0.5, "start": 0.4, "apex": 0.9, "release": 1.9,
+         "end": 2.5, "source": "user"},
+        {"au": 1, "side": "L", "keyframes": [[0.0, 0.0], [1.2, 0.6], [1.6, 0.0]], "source": "rule"},
+        {"au": 45, "side": None, "intensity": 1.0, "start": 1.0, "apex": 1.08, "release": 1.12,
+         "end": 1.3, "source": "user"},
+        {"au": 26, "side": None, "intensity": 0.6, "start": 2.0, "apex": 2.3, "release": 2.6,
+         "end": 2.9, "source": "user"},
+    ],
+}
+
+
+@pytest.fixture
+def script_file(tmp_path):
+    path = tmp_path / "script.json"
+    path.write_text(json.dumps(SCRIPT, indent=1))
+    return path
+
+
+def quiet_wav(path, seconds, rate=16000):
+    """A quiet 16-bit recording of the TextGrid's length (the speech's sound does not shape
+    the lips; its phones do)."""
+    rng = np.random.default_rng(0)
+    samples = (rng.normal(scale=300, size=int(seconds * rate))).astype("<i2")
+    with wave.open(str(path), "wb") as out:
+        out.setnchannels(1)
+        out.setsampwidth(2)
+        out.setframerate(rate)
+        out.writeframes(samples.tobytes())
+    return path
+
+
+def said_from_textgrid(tmp_path, capsys, grid, seconds, *extra):
+    """The script ``say`` makes of a TextGrid (with a quiet recording of ``seconds``), and
+    what it printed on stderr."""
+    from structface import exchange
+    from structface.cli import main
+    wav = quiet_wav(tmp_path / f"{grid.stem}.wav", seconds)
+    out = tmp_path / f"{grid.stem}.json"
+    code = main(["say", "--audio", str(wav), "--textgrid", str(grid), "-o", str(out), *extra])
+    err = capsys.readouterr().err
+    assert code == 0, err
+    return exchange.read(out, "script", catalog=load_model().aus), err
+
+
+def box_of(points):
+    """The lowest and highest corners of the points' box."""
+    points = np.asarray(points).reshape(-1, 3)
+    return points.min(axis=0), points.max(axis=0)
+
+
+def assert_same_box(points, scan_points, tolerance):
+    low, high = box_of(points)
+    scan_low, scan_high = box_of(scan_points)
+    assert np.allclose(low, scan_low, atol=tolerance), (low, scan_low)
+    assert np.allclose(high, scan_high, atol=tolerance), (high, scan_high)
+
+
+@pytest.fixture(scope="session")
+def scan(imported):
+    """The imported scan's path and its vertices as its file has them."""
+    from structface.exchange.meshes import read_mesh
+    path, _ = imported
+    vertices, _ = read_mesh(path)
+    return path, vertices
+
+
+def textgrid_of(tmp_path, utterance, end=None):
+    """A TextGrid of an utterance's words and its phones in ARPAbet (as an aligner writes
+    them), ``end`` seconds long (the utterance's length by default)."""
+    from praatio import textgrid
+    grid = textgrid.Textgrid()
+    duration = end or utterance.duration
+    words = [(w.start, w.end, w.text) for w in utterance.words]
+    arpabet = {"dZ": "JH", "u:": "UW1", "l": "L", "i": "IY0", "@": "AH0", "p": "P", "r": "R",
+               "I": "IH0", "f": "F", "3:": "ER1", "z": "Z", "0": "AA1", "k": "K", "O@": "AO0",
+               "n": "N"}
+    phones = [(p.start, p.end, arpabet.get(p.symbol, "AH0")) for p in utterance.phones
+              if p.word >= 0]
+    grid.addTier(textgrid.IntervalTier("words", words, 0, duration))
+    grid.addTier(textgrid.IntervalTier("phones", phones, 0, duration))
+    path = tmp_path / "x.TextGrid"
+    grid.save(str(path), format="long_textgrid", includeBlankSpaces=True)
+    return path

@@ -3,8 +3,6 @@ for every result and format."""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
@@ -12,7 +10,8 @@ from structface import api
 from structface.errors import StructfaceError
 from structface.render import RenderSettings
 
-EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "smile-and-blink.json"
+from conftest import EXAMPLE
+
 SMALL = RenderSettings(width=64, height=64)
 
 

@@ -4,19 +4,10 @@ import json
 import tracemalloc
 
 import numpy as np
-import pytest
 
 from structface.cli import main
-from structface.exchange.meshes import read_mesh
 
-from conftest import ROOT
-
-EXAMPLE = ROOT / "examples" / "smile-and-blink.json"
-
-
-def _box(points):
-    points = np.asarray(points).reshape(-1, 3)
-    return points.min(axis=0), points.max(axis=0)
+from conftest import EXAMPLE, assert_same_box
 
 
 def _glb_positions(path):
@@ -35,20 +26,6 @@ def _glb_positions(path):
     base = read(primitive.attributes.POSITION)
     return base, [base + read(t["POSITION"] if isinstance(t, dict) else t.POSITION)
                   for t in primitive.targets]
-
-
-def _assert_same_box(points, scan_points, tolerance):
-    low, high = _box(points)
-    scan_low, scan_high = _box(scan_points)
-    assert np.allclose(low, scan_low, atol=tolerance), (low, scan_low)
-    assert np.allclose(high, scan_high, atol=tolerance), (high, scan_high)
-
-
-@pytest.fixture(scope="module")
-def scan(imported):
-    path, _ = imported
-    vertices, _ = read_mesh(path)
-    return path, vertices
 
 
 TURNING_M = 0.015
@@ -77,9 +54,9 @@ def test_an_animated_scan_as_gltf_is_in_its_own_units_and_frame(tmp_path, scan):
                  "-q"]) == 0
     base, frames = _glb_positions(out)
     assert len(frames) == 15
-    _assert_same_box(base, vertices, 1e-4)
+    assert_same_box(base, vertices, 1e-4)
     for frame in frames:
-        _assert_same_box(frame, vertices, TURNING_M)
+        assert_same_box(frame, vertices, TURNING_M)
 
 
 def test_a_spoken_scan_as_gltf_is_in_its_own_units_with_its_sound_beside(tmp_path, scan,
@@ -89,8 +66,8 @@ def test_a_spoken_scan_as_gltf_is_in_its_own_units_with_its_sound_beside(tmp_pat
     assert main(["say", "Hello.", "--face", str(path), "-o", str(out), "--fps", "10"]) == 0
     said = capsys.readouterr().out
     base, frames = _glb_positions(out)
-    _assert_same_box(base, vertices, 1e-4)
-    _assert_same_box(frames[len(frames) // 2], vertices, TURNING_M)
+    assert_same_box(base, vertices, 1e-4)
+    assert_same_box(frames[len(frames) // 2], vertices, TURNING_M)
     sound = tmp_path / "s.wav"
     assert sound.is_file() and sound.read_bytes()[:4] == b"RIFF"
     assert "s.wav" in said

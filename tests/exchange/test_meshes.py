@@ -7,29 +7,7 @@ from structface.cli import main
 from structface.exchange.meshes import read_mesh, write_mesh
 from structface.geometry.head import build_head
 
-from conftest import ROOT
-
-EXAMPLE = ROOT / "examples" / "smile-and-blink.json"
-
-
-def _box(points):
-    points = np.asarray(points).reshape(-1, 3)
-    return points.min(axis=0), points.max(axis=0)
-
-
-def _assert_same_box(points, scan_points, tolerance):
-    low, high = _box(points)
-    scan_low, scan_high = _box(scan_points)
-    assert np.allclose(low, scan_low, atol=tolerance), (low, scan_low)
-    assert np.allclose(high, scan_high, atol=tolerance), (high, scan_high)
-
-
-@pytest.fixture(scope="module")
-def scan(imported):
-    path, _ = imported
-    vertices, _ = read_mesh(path)
-    return path, vertices
-
+from conftest import EXAMPLE, assert_same_box
 
 # a scan in metres: an expression moves the skin a few millimetres, the example script's head
 # turn (AU51 at 0.2) the head's sides about a centimetre
@@ -56,7 +34,7 @@ def test_a_posed_scan_is_written_in_its_own_units_and_frame(tmp_path, scan, suff
     assert main(["pose", "12E", "--face", str(path), "-o", str(out), "-q"]) == 0
     posed, _ = read_mesh(out)
     assert len(posed) == len(vertices)
-    _assert_same_box(posed, vertices, TOLERANCE_M)
+    assert_same_box(posed, vertices, TOLERANCE_M)
     assert 0.001 < np.abs(posed - vertices).max() < 0.02          # it moved, in metres
 
 
@@ -72,7 +50,7 @@ def test_an_animated_scan_as_frame_files_is_in_its_own_units_and_frame(tmp_path,
         assert sorted(p.name for p in out.iterdir() if p.suffix != ".obj") == ["materials.mtl"]
         assert all(f.read_text().splitlines()[1] == "mtllib materials.mtl" for f in files)
     for file in files:
-        _assert_same_box(read_mesh(file)[0], vertices, TURNING_M)
+        assert_same_box(read_mesh(file)[0], vertices, TURNING_M)
 
 
 def test_a_posed_head_as_obj_carries_its_materials(tmp_path):

@@ -12,9 +12,7 @@ from structface import api, exchange
 from structface.cli import EXIT_INPUT, main
 from structface.errors import StructfaceError
 
-from conftest import ROOT
-
-EXAMPLE = ROOT / "examples" / "smile-and-blink.json"
+from conftest import EXAMPLE
 
 
 def run(capsys, *args):

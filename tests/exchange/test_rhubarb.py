@@ -7,10 +7,7 @@ from pathlib import Path
 
 from structface.cli import main
 
-from conftest import ROOT
-
-EXAMPLE = ROOT / "examples" / "smile-and-blink.json"
-
+from conftest import EXAMPLE
 
 SHAPES = set("ABCDEFGHX")
 

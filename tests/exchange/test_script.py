@@ -7,20 +7,7 @@ import pytest
 from structface.animate.script import parse_script
 from structface.errors import StructfaceError
 
-SCRIPT = {
-    "format": "structface-script/1", "duration": 3.0, "seed": 7,
-    "events": [
-        {"au": 12, "side": None, "intensity": 0.8, "start": 0.3, "apex": 0.8, "release": 2.0,
-         "end": 2.6, "source": "user"},
-        {"au": 6, "side": None, "intensity": 0.5, "start": 0.4, "apex": 0.9, "release": 1.9,
-         "end": 2.5, "source": "user"},
-        {"au": 1, "side": "L", "keyframes": [[0.0, 0.0], [1.2, 0.6], [1.6, 0.0]], "source": "rule"},
-        {"au": 45, "side": None, "intensity": 1.0, "start": 1.0, "apex": 1.08, "release": 1.12,
-         "end": 1.3, "source": "user"},
-        {"au": 26, "side": None, "intensity": 0.6, "start": 2.0, "apex": 2.3, "release": 2.6,
-         "end": 2.9, "source": "user"},
-    ],
-}
+from conftest import SCRIPT
 
 
 def test_script_json_round_trip(model):

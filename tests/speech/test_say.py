@@ -10,26 +10,9 @@ from structface.cli import EXIT_INPUT, main
 from structface.exchange.wav import write_wav
 from structface.speech.front import from_text
 
-from conftest import FIXTURES
+from conftest import MFA, quiet_wav, said_from_textgrid, textgrid_of
 
 JULIA = "Julia prefers popcorn."
-
-
-def _textgrid(tmp_path, utterance, end=None):
-    from praatio import textgrid
-    grid = textgrid.Textgrid()
-    duration = end or utterance.duration
-    words = [(w.start, w.end, w.text) for w in utterance.words]
-    arpabet = {"dZ": "JH", "u:": "UW1", "l": "L", "i": "IY0", "@": "AH0", "p": "P", "r": "R",
-               "I": "IH0", "f": "F", "3:": "ER1", "z": "Z", "0": "AA1", "k": "K", "O@": "AO0",
-               "n": "N"}
-    phones = [(p.start, p.end, arpabet.get(p.symbol, "AH0")) for p in utterance.phones
-              if p.word >= 0]
-    grid.addTier(textgrid.IntervalTier("words", words, 0, duration))
-    grid.addTier(textgrid.IntervalTier("phones", phones, 0, duration))
-    path = tmp_path / "x.TextGrid"
-    grid.save(str(path), format="long_textgrid", includeBlankSpaces=True)
-    return path
 
 
 def _eight_bit(path):
@@ -38,33 +21,6 @@ def _eight_bit(path):
         out.setsampwidth(1)
         out.setframerate(8000)
         out.writeframes(bytes(8000))
-
-
-MFA = FIXTURES / "mfa"
-
-
-def _wav_for(path, seconds, rate=16000):
-    """A quiet 16-bit recording of the TextGrid's length (the speech's sound does not shape
-    the lips; its phones do)."""
-    rng = np.random.default_rng(0)
-    samples = (rng.normal(scale=300, size=int(seconds * rate))).astype("<i2")
-    with wave.open(str(path), "wb") as out:
-        out.setnchannels(1)
-        out.setsampwidth(2)
-        out.setframerate(rate)
-        out.writeframes(samples.tobytes())
-    return path
-
-
-def _said(tmp_path, capsys, grid, seconds, *extra):
-    wav = _wav_for(tmp_path / f"{grid.stem}.wav", seconds)
-    out = tmp_path / f"{grid.stem}.json"
-    code = main(["say", "--audio", str(wav), "--textgrid", str(grid), "-o", str(out), *extra])
-    err = capsys.readouterr().err
-    assert code == 0, err
-    from structface import exchange
-    from structface.model.load import load_model
-    return exchange.read(out, "script", catalog=load_model().aus), err
 
 
 def test_say_makes_an_mp4_with_the_speech_in_sync(tmp_path, capsys):
@@ -94,7 +50,7 @@ def test_say_makes_an_mp4_with_the_speech_in_sync(tmp_path, capsys):
 def test_say_from_a_recording(tmp_path, capsys):
     spoken = from_text(JULIA)
     write_wav(tmp_path / "x.wav", spoken)
-    grid = _textgrid(tmp_path, spoken)
+    grid = textgrid_of(tmp_path, spoken)
     out = tmp_path / "x.mp4"
     code = main(["say", "--audio", str(tmp_path / "x.wav"), "--textgrid", str(grid), "-o",
                  str(out), "--face", "head-400", "--size", "64x64", "--fps", "10", "-q"])
@@ -122,9 +78,9 @@ def test_say_refuses_bad_input(tmp_path, capsys, case, fragment):
         spoken = from_text(JULIA)
         wav = tmp_path / "x.wav"
         write_wav(wav, spoken)
-        grid = _textgrid(tmp_path, spoken)
+        grid = textgrid_of(tmp_path, spoken)
         if case == "long-grid":
-            grid = _textgrid(tmp_path, spoken, end=spoken.duration + 3.0)
+            grid = textgrid_of(tmp_path, spoken, end=spoken.duration + 3.0)
         if case == "eight-bit":
             _eight_bit(wav)
         if case == "garbage":
@@ -186,12 +142,12 @@ def test_a_say_video_starts_and_ends_at_rest(tmp_path, capsys, model, emotion):
 
 def test_a_recording_is_padded_in_sync_and_the_pad_is_checked(tmp_path, capsys):
     grid = MFA / "mfa_michael.TextGrid"
-    script, _ = _said(tmp_path, capsys, grid, 1.4, "--pad", "0.5")
+    script, _ = said_from_textgrid(tmp_path, capsys, grid, 1.4, "--pad", "0.5")
     assert script.duration == pytest.approx(1.4 + 1.0, abs=0.01)
     assert script.audio_offset == pytest.approx(0.5)
     first = min(w["start"] for w in script.meta["words"])
     assert first == pytest.approx(0.5, abs=0.01)             # "montreal" began at 0.0
-    wav = _wav_for(tmp_path / "p.wav", 1.4)
+    wav = quiet_wav(tmp_path / "p.wav", 1.4)
     for bad in ("-1", "nan", "60"):
         code = main(["say", "--audio", str(wav), "--textgrid", str(grid), "--pad", bad,
                      "-o", str(tmp_path / "p.json")])

@@ -1,6 +1,5 @@
 """TextGrids and phone sets (speech.textgrid)."""
 
-import wave
 
 import numpy as np
 import pytest
@@ -10,7 +9,7 @@ from structface.cli import EXIT_INPUT, main
 from structface.exchange.wav import write_wav
 from structface.speech.front import from_recording, from_text
 
-from conftest import FIXTURES
+from conftest import MFA, quiet_wav, said_from_textgrid, textgrid_of
 
 JULIA = "Julia prefers popcorn."
 
@@ -18,50 +17,6 @@ JULIA = "Julia prefers popcorn."
 def _values(script, times):
     values = script.values(times)
     return lambda au: values.get((au, None), np.zeros(len(times)))
-
-
-def _textgrid(tmp_path, utterance, end=None):
-    from praatio import textgrid
-    grid = textgrid.Textgrid()
-    duration = end or utterance.duration
-    words = [(w.start, w.end, w.text) for w in utterance.words]
-    arpabet = {"dZ": "JH", "u:": "UW1", "l": "L", "i": "IY0", "@": "AH0", "p": "P", "r": "R",
-               "I": "IH0", "f": "F", "3:": "ER1", "z": "Z", "0": "AA1", "k": "K", "O@": "AO0",
-               "n": "N"}
-    phones = [(p.start, p.end, arpabet.get(p.symbol, "AH0")) for p in utterance.phones
-              if p.word >= 0]
-    grid.addTier(textgrid.IntervalTier("words", words, 0, duration))
-    grid.addTier(textgrid.IntervalTier("phones", phones, 0, duration))
-    path = tmp_path / "x.TextGrid"
-    grid.save(str(path), format="long_textgrid", includeBlankSpaces=True)
-    return path
-
-
-MFA = FIXTURES / "mfa"
-
-
-def _wav_for(path, seconds, rate=16000):
-    """A quiet 16-bit recording of the TextGrid's length (the speech's sound does not shape
-    the lips; its phones do)."""
-    rng = np.random.default_rng(0)
-    samples = (rng.normal(scale=300, size=int(seconds * rate))).astype("<i2")
-    with wave.open(str(path), "wb") as out:
-        out.setnchannels(1)
-        out.setsampwidth(2)
-        out.setframerate(rate)
-        out.writeframes(samples.tobytes())
-    return path
-
-
-def _said(tmp_path, capsys, grid, seconds, *extra):
-    wav = _wav_for(tmp_path / f"{grid.stem}.wav", seconds)
-    out = tmp_path / f"{grid.stem}.json"
-    code = main(["say", "--audio", str(wav), "--textgrid", str(grid), "-o", str(out), *extra])
-    err = capsys.readouterr().err
-    assert code == 0, err
-    from structface import exchange
-    from structface.model.load import load_model
-    return exchange.read(out, "script", catalog=load_model().aus), err
 
 
 def _phones_of(grid):
@@ -73,7 +28,7 @@ def _phones_of(grid):
 def test_a_recording_with_its_textgrid(tmp_path):
     spoken = from_text(JULIA)
     write_wav(tmp_path / "x.wav", spoken)
-    grid = _textgrid(tmp_path, spoken)
+    grid = textgrid_of(tmp_path, spoken)
     utterance = from_recording(tmp_path / "x.wav", grid)
     assert [w.text for w in utterance.words] == ["Julia", "prefers", "popcorn"]
     assert [p.symbol for p in utterance.phones].count("P") == 3
@@ -88,8 +43,8 @@ def test_an_mfa_ipa_and_arpabet_textgrid_of_one_sentence_move_the_mouth_alike(tm
     """MFA's english_mfa alignment of "montreal forced aligner" (IPA) and the same intervals in
     english_us_arpa's ARPAbet: the jaw and lips follow the same curves (IPA vowels once fell
     back to a consonant and hardly opened the jaw)."""
-    ipa, _ = _said(tmp_path, capsys, MFA / "mfa_michael.TextGrid", 1.4)
-    arpa, _ = _said(tmp_path, capsys, MFA / "mfa_michael_arpabet.TextGrid", 1.4)
+    ipa, _ = said_from_textgrid(tmp_path, capsys, MFA / "mfa_michael.TextGrid", 1.4)
+    arpa, _ = said_from_textgrid(tmp_path, capsys, MFA / "mfa_michael_arpabet.TextGrid", 1.4)
     times = np.arange(0.0, min(ipa.duration, arpa.duration), 0.01)
     a, b = _values(ipa, times), _values(arpa, times)
     # within the 15% that ARPAbet's stress digits add to its stressed vowels (IPA has none)
@@ -103,7 +58,7 @@ def test_arpabet_s_and_z_do_not_pout_and_silences_rest(tmp_path, capsys):
     sil, sp and empty intervals close the lips (upper-casing once moved them out of the
     silence table, so the mouth hung open in pauses)."""
     grid = MFA / "acoustic_corpus.TextGrid"
-    script, err = _said(tmp_path, capsys, grid, 26.8)
+    script, err = said_from_textgrid(tmp_path, capsys, grid, 26.8)
     assert "warning" not in err
     phones = _phones_of(grid)
     # the script begins with the lead-in: the recording's times are audio_offset later there
@@ -169,16 +124,16 @@ def test_an_unknown_phone_is_warned_about_once_naming_it_and_the_file(tmp_path, 
     text = (MFA / "mfa_michael_arpabet.TextGrid").read_text(encoding="utf-8")
     grid = tmp_path / "odd.TextGrid"
     grid.write_text(text.replace('"AA2"', '"QQ1"').replace('"AO1"', '"QQ1"'), encoding="utf-8")
-    _, err = _said(tmp_path, capsys, grid, 1.4)
+    _, err = said_from_textgrid(tmp_path, capsys, grid, 1.4)
     warnings = [line for line in err.splitlines() if line.startswith("warning:")]
     assert len(warnings) == 1
     assert "'QQ1'" in warnings[0] and "odd.TextGrid" in warnings[0]
 
 
 def test_the_phone_set_can_be_named_and_a_wrong_name_is_refused(tmp_path, capsys):
-    ipa, _ = _said(tmp_path, capsys, MFA / "mfa_michael.TextGrid", 1.4, "--phones", "ipa")
+    ipa, _ = said_from_textgrid(tmp_path, capsys, MFA / "mfa_michael.TextGrid", 1.4, "--phones", "ipa")
     assert ipa.events
-    wav = _wav_for(tmp_path / "x.wav", 1.4)
+    wav = quiet_wav(tmp_path / "x.wav", 1.4)
     code = main(["say", "--audio", str(wav), "--textgrid", str(MFA / "mfa_michael.TextGrid"),
                  "--phones", "klingon", "-o", str(tmp_path / "x.json")])
     err = capsys.readouterr().err

@@ -15,7 +15,7 @@ from fastapi.testclient import TestClient  # noqa: E402
 
 from structface.studio.server import create_app  # noqa: E402
 
-from conftest import ROOT
+from conftest import EXAMPLE
 
 
 @pytest.fixture(scope="module")
@@ -26,9 +26,6 @@ def app(tmp_path_factory):
 @pytest.fixture(scope="module")
 def client(app):
     return TestClient(app, base_url="http://127.0.0.1:8765")
-
-
-EXAMPLE = ROOT / "examples" / "smile-and-blink.json"
 
 
 def _free_port():
