@@ -61,9 +61,20 @@ _Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _constru
 _Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _construct_sequence)
 
 
-def read_text(path: Path) -> str:
-    """Read a UTF-8 text file, turning OS and encoding failures into :class:`StructfaceError`."""
+# A data file (regions, actions, AU table, landmarks, ...) over this many bytes is not a face
+# model: the largest built-in one is 33 KB. YAML nested deeper than MAX_NESTING is refused too
+# (the region hierarchy goes 15 deep; 300 brackets overflowed the parser's stack).
+MAX_DATA_BYTES = 4 * 1024 * 1024
+MAX_NESTING = 64
+
+
+def read_text(path: Path, *, max_bytes: int | None = None) -> str:
+    """Read a UTF-8 text file, turning OS and encoding failures into :class:`StructfaceError`;
+    with ``max_bytes``, a larger file is refused before it is read."""
     try:
+        if max_bytes is not None and Path(path).stat().st_size > max_bytes:
+            raise StructfaceError(f"the file is {Path(path).stat().st_size:,} bytes; a data file "
+                                  f"may have at most {max_bytes:,}", source=str(path))
         raw = Path(path).read_bytes()
     except FileNotFoundError:
         raise StructfaceError("file not found", source=str(path)) from None
@@ -83,8 +94,11 @@ def read_text(path: Path) -> str:
 
 
 def load_yaml(text: str, *, source: str) -> LineDict:
-    """Parse YAML text whose top level is a mapping; every mapping and list keeps its lines."""
+    """Parse YAML text whose top level is a mapping; every mapping and list keeps its lines.
+    Anchors and aliases are refused (a 28 KB file of aliases expanded past 4 GB) and so is
+    nesting over MAX_NESTING deep."""
     try:
+        _check_events(text, source)
         data = yaml.load(text, Loader=_Loader)  # noqa: S506 - SafeLoader subclass
     except StructfaceError as exc:
         raise exc.at(source=source) from None
@@ -100,6 +114,23 @@ def load_yaml(text: str, *, source: str) -> LineDict:
     return data
 
 
+def _check_events(text: str, source: str) -> None:
+    depth = 0
+    for event in yaml.parse(text, Loader=_Loader):
+        line = event.start_mark.line + 1 if event.start_mark is not None else None
+        if isinstance(event, yaml.AliasEvent) or getattr(event, "anchor", None):
+            name = ("*" if isinstance(event, yaml.AliasEvent) else "&") + str(event.anchor)
+            raise StructfaceError("YAML anchors and aliases (& and *) are not allowed; write the "
+                                  "value out", source=source, line=line, value=name)
+        if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
+            depth += 1
+            if depth > MAX_NESTING:
+                raise StructfaceError(f"lists and mappings nested over {MAX_NESTING} deep",
+                                      source=source, line=line)
+        elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
+            depth -= 1
+
+
 def load_data_file(path, default: Path, *, format_tag: str, keys: set[str], what: str
                    ) -> tuple[str, LineDict]:
     """Open a YAML data file (the built-in ``default`` when ``path`` is None), check its keys and
@@ -108,7 +139,7 @@ def load_data_file(path, default: Path, *, format_tag: str, keys: set[str], what
 
     path = Path(path) if path is not None else default
     source = str(path)
-    data = load_yaml(read_text(path), source=source)
+    data = load_yaml(read_text(path, max_bytes=MAX_DATA_BYTES), source=source)
     validate.known_keys(data, keys | {"format"}, what=what, source=source)
     if data.get("format") != format_tag:
         raise StructfaceError(f"expected `format: {format_tag}`", source=source,

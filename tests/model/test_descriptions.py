@@ -34,6 +34,11 @@ def test_predicate_grammar(model):
     ("AU 1 -- X\nPrimary Changes:\n  PC1: Move(dir=up): (* brow central)\nMandatory:\n  PC2\n",
      "undefined change"),
     ("AU 98 -- X\n", "not in the catalogue"),
+    # RecursionError once, past some hundreds of levels
+    ("AU 1 -- X\nPrimary Changes:\n  PC1: Move(dir=up): (* brow central)\nPredicates:\n  P1: "
+     + "(" * 100 + "PC1" + ")" * 100 + "\n", "nested over 32 deep"),
+    ("AU 1 -- X\nPrimary Changes:\n  PC1: Move(dir=up): (* brow central)\nPredicates:\n  P1: "
+     + "not " * 3000 + "PC1\n", "over 256 words"),
     ("Primary Changes:\n", "expected `AU n -- Name`"),
 ])
 def test_bad_descriptions_are_refused(model, text, fragment):

@@ -65,6 +65,31 @@ def test_macro_call_cycles_are_refused(model):
         parse("MACRO A\nB 1.0\nMACRO B\nA 1.0\n", model)
 
 
+def test_a_macro_that_doubles_at_every_call_is_refused_at_once(model):
+    """40 macros each calling the next twice flatten to 2^40 actions: checking every path took
+    27 s at 2^24 and weeks at 2^40. Each macro is now sized once, and one that flattens to too
+    many actions is refused naming itself and the call."""
+    import time
+    text = "MACRO M40\nLEFT-BROW-MEDIAL UP 0.1\n" + "".join(
+        f"MACRO M{i}\nM{i + 1} 1.0\nM{i + 1} 1.0\n" for i in range(39, -1, -1))
+    start = time.perf_counter()
+    with pytest.raises(StructfaceError, match="expands to over 20,000 actions") as info:
+        parse(text, model)
+    assert time.perf_counter() - start < 5.0          # not a timing target: it hung before
+    assert "M" in info.value.value and info.value.line is not None
+
+
+@pytest.mark.parametrize("top_down", [False, True])
+def test_macros_called_too_deep_are_refused_naming_the_chain(model, top_down):
+    """Each macro calling the next, 5,000 deep, whichever way round the file lists them."""
+    macros = [f"MACRO M{i}\nM{i + 1} 1.0\n" for i in range(5000)]
+    macros.append("MACRO M5000\nLEFT-BROW-MEDIAL UP 0.1\n")
+    text = "".join(macros if top_down else macros[::-1])
+    with pytest.raises(StructfaceError, match="over 32 deep: M") as info:
+        parse(text, model)
+    assert "->" in str(info.value)
+
+
 def test_group_actions_reject_only_the_regions_that_cannot_take_them(model):
     # the eye group holds lids that cannot ROTATE and eyeballs that can
     macros = parse("MACRO LOOK\nLEFT-EYE ROTATE DOWN 1.0\n", model)

@@ -187,3 +187,14 @@ def test_a_group_named_in_a_connection_connects_each_of_its_regions(model):
             assert (band, f"{other}-lip-corner") not in pairs
     parted = {k for k, c in pairs.items() if c.kind == "part"}
     assert ("upper-lip-red-central-inner", "lower-lip-red-central-inner") in parted
+
+
+def test_a_type_chain_too_deep_is_refused_naming_it(data_copy):
+    """3,000 types each inheriting from the next overflowed the stack (RecursionError)."""
+    path = data_copy / "regions.yaml"
+    chain = "".join(f"  deep{i}: {{parent: deep{i + 1}}}\n" for i in range(2999))
+    text = path.read_text().replace("\ntypes:\n", "\ntypes:\n" + chain +
+                                    "  deep2999: {parent: region}\n", 1)
+    path.write_text(text)
+    with pytest.raises(StructfaceError, match="types inherit over 32 deep: deep0 -> deep1"):
+        load_model(regions=path)

@@ -41,7 +41,7 @@ from structface.model.directions import (MOVE_DIRECTIONS, ROTATE_DIRECTIONS, axi
 from structface.model.landmarks import default_path
 from structface.model.macros import reach
 from structface.model.regions import PRIMITIVES, RegionDB
-from structface.yamlio import read_text
+from structface.yamlio import MAX_DATA_BYTES, read_text
 
 SECTIONS = {"primary changes": "primary", "secondary changes": "secondary",
             "tertiary changes": "tertiary", "predicates": "predicates", "mandatory": "mandatory"}
@@ -110,7 +110,8 @@ class Check:
 def load_descriptions(path: Path | None = None, *, regions: RegionDB,
                       catalog: AUCatalog) -> DescriptionSet:
     path = Path(path) if path is not None else default_path("au_descriptions.txt")
-    return parse_descriptions(read_text(path), source=str(path), regions=regions, catalog=catalog)
+    return parse_descriptions(read_text(path, max_bytes=MAX_DATA_BYTES), source=str(path),
+                              regions=regions, catalog=catalog)
 
 
 def parse_descriptions(text: str, *, source: str, regions: RegionDB,
@@ -242,9 +243,27 @@ def _target(words: str, regions: RegionDB, source: str, line: int) -> str:
     return name
 
 
+MAX_PREDICATE_WORDS = 256    # a predicate's words and brackets (the built-in ones: at most 13)
+MAX_PREDICATE_DEPTH = 32     # brackets, nots and implications inside one another
+
+
 def _parse_expr(text: str, source: str, line: int) -> tuple:
     tokens = [t for t in _TOKENS.findall(text)]
+    if len(tokens) > MAX_PREDICATE_WORDS:
+        raise StructfaceError(f"a predicate of over {MAX_PREDICATE_WORDS} words", source=source,
+                              line=line, value=text[:60] + "...")
     position = 0
+    depth = 0
+
+    def nested(parse):
+        nonlocal depth
+        depth += 1
+        if depth > MAX_PREDICATE_DEPTH:
+            raise StructfaceError(f"a predicate nested over {MAX_PREDICATE_DEPTH} deep",
+                                  source=source, line=line, value=text[:60] + "...")
+        node = parse()
+        depth -= 1
+        return node
 
     def peek():
         return tokens[position].lower() if position < len(tokens) else None
@@ -262,7 +281,7 @@ def _parse_expr(text: str, source: str, line: int) -> tuple:
         left = disjunction()
         if peek() == "->":
             take("->")
-            return ("->", left, implication())
+            return ("->", left, nested(implication))
         return left
 
     def disjunction():
@@ -283,10 +302,10 @@ def _parse_expr(text: str, source: str, line: int) -> tuple:
         token = peek()
         if token == "not":
             take("not")
-            return ("not", unary())
+            return ("not", nested(unary))
         if token == "(":
             take("(")
-            node = implication()
+            node = nested(implication)
             take(")")
             return node
         word = take()

@@ -17,7 +17,7 @@ from structface.model.directions import (MOVE_DIRECTIONS, ROTATE_DIRECTIONS, axi
                                          canonical_direction, rotation_axis, rotation_limits, unit)
 from structface.model.landmarks import default_path
 from structface.model.regions import PRIMITIVES, Region, RegionDB
-from structface.yamlio import read_text
+from structface.yamlio import MAX_DATA_BYTES, read_text
 
 SCALARS = ("wrinkle", "line")
 MAX_AMOUNT = 2.0
@@ -68,7 +68,8 @@ class Primitive:
 
 def load_macros(path: Path | None = None, *, regions: RegionDB) -> MacroSet:
     path = Path(path) if path is not None else default_path("actions.macros")
-    return parse_macros(read_text(path), source=str(path), regions=regions)
+    return parse_macros(read_text(path, max_bytes=MAX_DATA_BYTES), source=str(path),
+                        regions=regions)
 
 
 def parse_macros(text: str, *, source: str, regions: RegionDB) -> MacroSet:
@@ -212,18 +213,56 @@ def _check(macros: MacroSet, regions: RegionDB) -> None:
                                       f"{reasons[0]}", source=macros.source, line=step.line,
                                       value=step.primitive.upper() +
                                       (f" {step.direction.upper()}" if step.direction else ""))
+    sizes: dict[str, tuple[int, tuple[str, ...]]] = {}
     for name in macros.macros:
-        _expand_calls(macros, name, ())
+        _flattened(macros, regions, name, (), sizes)
 
 
-def _expand_calls(macros: MacroSet, name: str, chain: tuple[str, ...]) -> None:
+MAX_CALL_DEPTH = 32          # macros calling macros: the built-in ones go three deep
+MAX_EXPANDED = 20_000        # primitive actions one macro may flatten to (the largest: 44)
+
+
+def _flattened(macros: MacroSet, regions: RegionDB, name: str, chain: tuple[str, ...],
+               known: dict) -> tuple[int, tuple[str, ...]]:
+    """How many primitive actions ``name`` flattens to and its deepest chain of calls, each
+    macro worked out once (``known``): walking every path, a file of 40 macros each calling
+    the next twice took 2^40 steps to check. Refuses a cycle, calls over MAX_CALL_DEPTH deep
+    and a macro that flattens to over MAX_EXPANDED actions, naming the chain."""
+    if name in known:
+        return known[name]
+    macro = macros.macros[name]
     if name in chain:
-        macro = macros.macros[name]
         raise StructfaceError("macros call each other in a cycle: " + " -> ".join(chain + (name,)),
                               source=macros.source, line=macro.line, value=name)
-    for step in macros.macros[name].steps:
+    if len(chain) >= MAX_CALL_DEPTH:
+        raise StructfaceError(f"macros call each other over {MAX_CALL_DEPTH} deep: "
+                              + _chain_text(chain + (name,)), source=macros.source,
+                              line=macro.line, value=name)
+    total, deepest = 0, ()
+    for step in macro.steps:
         if step.primitive == "call":
-            _expand_calls(macros, step.target.upper(), chain + (name,))
+            count, calls = _flattened(macros, regions, step.target.upper(), chain + (name,),
+                                      known)
+            total += count
+            deepest = max(deepest, calls, key=len)
+        else:
+            total += len(regions.members(step.target))
+        if total > MAX_EXPANDED:
+            raise StructfaceError(f"macro {name} expands to over {MAX_EXPANDED:,} actions "
+                                  f"(through {_chain_text((name, step.target.upper()))})",
+                                  source=macros.source, line=step.line, value=name)
+    deepest = (name,) + deepest
+    if len(deepest) > MAX_CALL_DEPTH:
+        raise StructfaceError(f"macros call each other over {MAX_CALL_DEPTH} deep: "
+                              + _chain_text(deepest), source=macros.source, line=macro.line,
+                              value=name)
+    known[name] = total, deepest
+    return known[name]
+
+
+def _chain_text(chain: tuple[str, ...]) -> str:
+    shown = chain if len(chain) <= 6 else chain[:3] + ("...",) + chain[-2:]
+    return " -> ".join(shown)
 
 
 def refusal(region: Region, primitive: str, direction: str | None) -> str | None:

@@ -235,6 +235,9 @@ def load_regions(path: Path | None = None, *, landmarks: LandmarkSet) -> RegionD
     )
 
 
+MAX_TYPE_DEPTH = 32          # types inheriting from types (the built-in ones go four deep)
+
+
 def _resolve_types(raw: LineDict, source: str) -> dict[str, Mapping]:
     raw = validate.mapping(raw, what="types", source=source, line=None)
     declared: dict[str, LineDict] = {}
@@ -253,6 +256,10 @@ def _resolve_types(raw: LineDict, source: str) -> dict[str, Mapping]:
             cycle = " -> ".join(chain[chain.index(name):] + (name,))
             raise StructfaceError(f"type inheritance has a cycle: {cycle}", source=source,
                                   line=declared[name].line, value=name)
+        if len(chain) >= MAX_TYPE_DEPTH:
+            shown = " -> ".join(chain[:3] + ("...", name))
+            raise StructfaceError(f"types inherit over {MAX_TYPE_DEPTH} deep: {shown}",
+                                  source=source, line=declared[name].line, value=name)
         body = declared[name]
         parent = body.get("parent")
         if parent is None:
