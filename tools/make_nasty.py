@@ -96,6 +96,18 @@ def meshes() -> None:
           np.vstack([faces, [[a, b, len(vertices)]]]))
     write("mesh-index-out-of-range", vertices, np.vstack([faces, [[0, 1, len(vertices) + 50]]]))
     write("mesh-nan-vertex", np.vstack([vertices[:-1], [[np.nan, 0.0, 0.0]]]), faces)
+    ply = ("ply\nformat ascii 1.0\nelement vertex {}\nproperty float x\nproperty float y\n"
+           "property float z\nelement face {}\nproperty list uchar int vertex_indices\n"
+           "end_header\n")
+
+    def write_ply(stem: str, v, f) -> None:
+        body = [" ".join(f"{c:.6g}" for c in p) for p in v] + [f"3 {a} {b} {c}" for a, b, c in f]
+        (OUT / f"{stem}.ply").write_text(ply.format(len(v), len(f)) + "\n".join(body) + "\n")
+        (OUT / f"{stem}.landmarks.json").write_text(json.dumps({"ibug68": ibug}) + "\n")
+
+    # a negative index was written on to an OBJ as `f 1 2 -4`; 1e300 is infinite as float32
+    write_ply("mesh-negative-index", vertices, np.vstack([faces, [[0, 1, -4]]]))
+    write_ply("mesh-huge-vertex", np.vstack([vertices, [[1e300, 0.0, 0.0]]]), faces)
     write("mesh-landmarks-off-the-mesh", vertices, faces,
           (np.array(ibug) + [0.0, 0.0, 40.0]).round(3).tolist())
     write("mesh-landmarks-reversed", vertices, faces, ibug[::-1])
@@ -128,6 +140,10 @@ def main() -> None:
     script("script-huge-duration.json", lambda d: d.update(duration=1e9))
     script("script-string-duration.json", lambda d: d.update(duration="three"))
     (OUT / "script-with-bom.json").write_bytes(b"\xef\xbb\xbf" + text.encode())
+    (OUT / "script-huge-integer.json").write_text(text.replace('"duration": 3.0',
+                                                               '"duration": ' + "9" * 5000))
+    (OUT / "script-deeply-nested.json").write_text(
+        text.replace('"events": [', '"events": [' + "[" * 5000 + "]" * 5000 + ",", 1))
 
     (OUT / "regions-duplicate-name.yaml").write_text(replaced(
         "regions.yaml", "      skull: {site: head-pivot}",
@@ -146,6 +162,11 @@ def main() -> None:
     types = regions[: regions.index("\nhierarchy:")]       # cut after a line of the types
     (OUT / "regions-truncated.yaml").write_text(types[: types.rindex("\n", 0, len(types) * 2 // 3)])
     (OUT / "regions-crlf.yaml").write_bytes(regions.replace("\n", "\r\n").encode())
+    laughs = 'a0: &a0 ["lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol"]\n' + \
+        "".join(f"a{i}: &a{i} [" + ", ".join([f"*a{i - 1}"] * 10) + "]\n" for i in range(1, 9))
+    (OUT / "regions-aliases.yaml").write_text(regions.replace("\nformat:", "\n" + laughs +
+                                                              "format:", 1))
+    (OUT / "regions-nested.yaml").write_text(regions + "x: " + "[" * 300 + "]" * 300 + "\n")
 
     (OUT / "actions-unknown-region.macros").write_text(
         default_path("actions.macros").read_text() + "\nAU99 = MOVE(nose-tipp, up, 0.5)\n")
@@ -154,8 +175,12 @@ def main() -> None:
     # third falls (a cut at a line's end left a valid file with fewer macros)
     start = macros.rindex("\n", 0, len(macros) // 3) + 1
     (OUT / "actions-truncated.macros").write_text(macros[: start + 3])
+    (OUT / "actions-options-only.macros").write_text(replaced(
+        "actions.macros", "MACRO AU1*\n", "MACRO AU1*\nabove=0.5\n"))
     (OUT / "aus-bad-letter.yaml").write_text(replaced("aus.yaml", "B: 0.25", "B: 2.5"))
     aus = default_path("aus.yaml").read_text()
+    (OUT / "aus-exclusive-not-a-list.yaml").write_text(
+        re.sub(r"(?s)exclusive: \[.*?\]\n", "exclusive: '26 27'\n", aus))
     (OUT / "aus-empty-curves.yaml").write_text(re.sub(r"(?m)^curves:\n(  .*\n)+", "curves:\n", aus))
     descriptions = default_path("au_descriptions.txt").read_text()
     (OUT / "descriptions-truncated.txt").write_text(descriptions[: len(descriptions) // 2])
@@ -167,6 +192,9 @@ def main() -> None:
             "openface-nan.csv": ["1,0,0.0,0.98,1,nan,1.0", "2,0,0.5,0.98,1,1.0,2.0"],
             "openface-over-five.csv": ["1,0,0.0,0.98,1,0.0,1.0", "2,0,0.5,0.98,1,7.5,2.0"],
             "openface-ragged.csv": ["1,0,0.0,0.98,1,0.0,1.0", "2,0,0.5,0.98"]}
+    rows["openface-billion-seconds.csv"] = ["1,0,0.0,0.98,1,0.0,1.0", "2,0,1e9,0.98,1,1.0,2.0"]
+    rows["openface-huge-field.csv"] = ["1,0,0.0,0.98,1,0.0,1.0", "2,0,0.5,0.98,1,1.0,2" +
+                                       "0" * 135000]
     for name, body in rows.items():
         (OUT / name).write_text("\n".join([header] + body) + "\n")
 
@@ -183,6 +211,7 @@ def main() -> None:
     wav("speech.wav")
     wav("speech-8bit.wav", width=1)
     wav("speech-truncated.wav", cut=30000)
+    wav("speech-100hz.wav", rate=100)
     (OUT / "speech-not-audio.wav").write_bytes(b"RIFF\x00\x00\x00\x00WAVEjunkjunk")
     textgrid("speech.TextGrid")
     textgrid("speech-truncated.TextGrid", cut=120)

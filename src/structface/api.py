@@ -204,6 +204,8 @@ def say(text: str | None = None, *, emotion: str = "neutral", rate: str = "norma
 
     tables = (model or load_model()).tables
     pad = DEFAULT_PAD_S if pad is None else pad
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2 ** 63:
+        raise StructfaceError("the seed is a whole number, 0 or more", value=seed)
     tables.emotion(emotion)              # refuses unknown emotions and bad blends first
     if isinstance(pad, bool) or not isinstance(pad, (int, float)) or not math.isfinite(pad) \
             or not 0.0 <= pad <= MAX_PAD_S:
@@ -237,6 +239,8 @@ def _utterance(text, audio, textgrid, transcript, emotion: str, rate: str, phone
         words_per_minute = int(round(RATES[rate] * voice["rate"]))
         spoken = front.from_text(text, rate=words_per_minute, pitch=int(voice["pitch"]),
                                  pitch_range=int(voice["range"]), tables=tables)
+        if not spoken.words:
+            raise StructfaceError("the text has no words to speak", value=text)
         return dataclasses.replace(spoken, speech_rate=rate)
     if text:
         raise StructfaceError("give text or a recording (audio), not both")

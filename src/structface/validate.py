@@ -39,6 +39,12 @@ def mapping(value, *, what: str, source: str, line: int | None) -> dict:
     return value
 
 
+def sequence(value, *, what: str, source: str, line: int | None) -> list:
+    if not isinstance(value, list):
+        raise StructfaceError(f"{what} must be a list", source=source, line=line, value=value)
+    return value
+
+
 def known_keys(data: dict, allowed: set[str], *, what: str, source: str) -> None:
     """Refuse keys a loader does not know (a typo would otherwise be ignored silently)."""
     for key in data:

@@ -1,7 +1,9 @@
-"""Reading YAML data files with line numbers kept, so that errors can point at the bad line."""
+"""Reading YAML data files with line numbers kept, so that errors can point at the bad line;
+JSON text, with every way it can fail turned into our error."""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import yaml
@@ -129,6 +131,22 @@ def _check_events(text: str, source: str) -> None:
                                       source=source, line=line)
         elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
             depth -= 1
+
+
+def load_json(text: str, *, source: str):
+    """Parse JSON, turning every way it can fail into :class:`StructfaceError` (Python's parser
+    raises RecursionError past about a thousand brackets and ValueError for an integer of over
+    4,300 digits, besides its own error)."""
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise StructfaceError(f"malformed JSON: {exc.msg}", source=source, line=exc.lineno) \
+            from None
+    except RecursionError:
+        raise StructfaceError("the JSON is nested too deep", source=source) from None
+    except ValueError:
+        raise StructfaceError("a number in the JSON has over 4,300 digits", source=source) \
+            from None
 
 
 def load_data_file(path, default: Path, *, format_tag: str, keys: set[str], what: str

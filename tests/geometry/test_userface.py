@@ -44,3 +44,17 @@ def test_landmark_file_mistakes_are_clear(tmp_path, model):
         with pytest.raises(StructfaceError) as info:
             api.face(tmp_path / "m.obj", landmarks=landmarks, model=model)
         assert str(landmarks) in str(info.value) or name == "missing"
+
+
+def test_a_mesh_with_twin_vertices_binds(tmp_path, model):
+    """A mesh written with its slit's twin vertices (head-1200 as a PLY: the lips' and lids'
+    twins sit at one position) has edges of no length; a vertex whose edges were all such
+    made the blur's step infinite (OverflowError)."""
+    mesh = build_head("head-1200")
+    path = tmp_path / "twins.ply"
+    write_mesh(path, mesh.vertices, mesh.triangles)
+    ibug = [list(model.landmarks.landmarks[n].position) for n in model.landmarks.ibug68]
+    (tmp_path / "twins.landmarks.json").write_text(json.dumps({"ibug68": ibug}))
+    posed = api.pose("12E", model=model, face=path)
+    assert np.isfinite(posed.deformed.vertices).all()
+    assert np.abs(posed.deformed.vertices - mesh.vertices).max() > 1.0

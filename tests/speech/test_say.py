@@ -68,12 +68,16 @@ def test_say_from_a_recording(tmp_path, capsys):
     ("eight-bit", "16-bit"),
     ("garbage", "unsupported audio"),
     ("no-grid", "needs its textgrid"),
+    ("nothing-voiced", "no words to speak"),        # Praat's pitch analysis raised on 8 ms
+    ("negative-seed", "the seed is a whole number"),
 ])
 def test_say_refuses_bad_input(tmp_path, capsys, case, fragment):
     out = tmp_path / "o.mp4"
     args = {"empty": ["say", "  ", "-o", str(out)],
             "emotion": ["say", JULIA, "--emotion", "boredom", "-o", str(out)],
-            "rate": ["say", JULIA, "--rate", "ludicrous", "-o", str(out)]}.get(case)
+            "rate": ["say", JULIA, "--rate", "ludicrous", "-o", str(out)],
+            "nothing-voiced": ["say", "[[[[[[", "-o", str(out)],
+            "negative-seed": ["say", JULIA, "--seed", "-1", "-o", str(out)]}.get(case)
     if args is None:
         spoken = from_text(JULIA)
         wav = tmp_path / "x.wav"

@@ -32,6 +32,7 @@ import numpy as np
 from structface.errors import StructfaceError
 from structface.model.aus import AUCatalog
 from structface.model.facs import AUTerm, _parse_term
+from structface.yamlio import load_json
 
 FORMAT = "structface-script/1"
 EVENT_KEYS = {"au", "side", "intensity", "start", "apex", "release", "end", "keyframes", "source"}
@@ -240,11 +241,7 @@ def parse_event(raw, catalog: AUCatalog, source: str, line: int | None, index: i
 
 
 def parse_script(text: str, catalog: AUCatalog, *, source: str) -> AUScript:
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise StructfaceError(f"malformed JSON: {exc.msg}", source=source, line=exc.lineno) \
-            from None
+    data = load_json(text, source=source)
     if not isinstance(data, dict) or data.get("format") != FORMAT:
         raise StructfaceError(f"an AU script is a JSON object with \"format\": \"{FORMAT}\"",
                               source=source, line=1)

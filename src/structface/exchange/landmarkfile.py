@@ -15,14 +15,13 @@ face is aligned to the canonical head and every other named landmark is carried 
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 
 import numpy as np
 
 from structface.errors import StructfaceError
-from structface.yamlio import read_text
+from structface.yamlio import load_json, read_text
 
 
 def _point(value, vertices, source, what):
@@ -49,11 +48,7 @@ def read_landmark_file(path: Path, vertices: np.ndarray, catalogue) -> dict[str,
     if not path.is_file():
         raise StructfaceError("landmark file not found (name the face's landmark file, or put "
                               f"{path.name} beside the mesh)", source=source)
-    try:
-        data = json.loads(read_text(path))
-    except json.JSONDecodeError as exc:
-        raise StructfaceError(f"malformed JSON: {exc.msg}", source=source, line=exc.lineno) \
-            from None
+    data = load_json(read_text(path), source=source)
     if not isinstance(data, dict) or not ({"ibug68", "named"} & set(data)):
         raise StructfaceError("a landmark file is a JSON object with `ibug68` and/or `named`",
                               source=source)

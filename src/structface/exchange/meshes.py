@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import io
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -95,6 +96,9 @@ def write_mesh(path: Path, vertices, triangles, colors=None, comment: str = "",
     suffix = path.suffix.lower()
     vertices = np.asarray(vertices, dtype=float)
     triangles = np.asarray(triangles, dtype=np.int64)
+    if not np.isfinite(vertices).all():
+        raise StructfaceError("the mesh to write has coordinates that are not finite numbers",
+                              source=str(path))
     mtl = None
     if suffix == ".obj":
         if materials is not None:
@@ -128,17 +132,40 @@ def read_mesh(path: Path) -> tuple[np.ndarray, np.ndarray]:
     import trimesh
 
     try:
-        loaded = trimesh.load(str(path), process=False, force="mesh")
+        with warnings.catch_warnings():      # an overflowing float32 warns; it is refused below
+            warnings.simplefilter("ignore", RuntimeWarning)
+            loaded = trimesh.load(str(path), process=False, force="mesh")
     except Exception as exc:  # trimesh raises many types for malformed files
         raise StructfaceError(f"cannot read the mesh: {exc}", source=str(path)) from None
     vertices = np.asarray(getattr(loaded, "vertices", np.zeros((0, 3))), dtype=float)
     faces = np.asarray(getattr(loaded, "faces", np.zeros((0, 3))), dtype=np.int64)
+    return _checked(vertices, faces, str(path))
+
+
+MAX_COORDINATE = 1e6        # a face in any unit (metres to micrometres) lies well inside this
+
+
+def _checked(vertices: np.ndarray, faces: np.ndarray, source: str) -> tuple:
+    """Refuse a mesh that cannot be a face, naming the first bad vertex or triangle (counted
+    from 1): a negative PLY index was written to the OBJ as `f 1 2 -4`, one out of range
+    raised an IndexError, and a vertex at 1e300 gave NaN everywhere."""
     if len(vertices) < 20 or len(faces) < 20:
         raise StructfaceError("the mesh has too few vertices or triangles to be a face",
-                              source=str(path), value=(len(vertices), len(faces)))
-    if not np.all(np.isfinite(vertices)):
-        raise StructfaceError("the mesh has vertices that are not finite numbers",
-                              source=str(path))
+                              source=source, value=(len(vertices), len(faces)))
+    bad = ~np.all(np.isfinite(vertices) & (np.abs(vertices) <= MAX_COORDINATE), axis=1)
+    if bad.any():
+        first = int(np.flatnonzero(bad)[0])
+        raise StructfaceError(f"vertex {first + 1} is not a finite number within "
+                              f"{MAX_COORDINATE:g} of the origin", source=source,
+                              value=vertices[first].tolist())
+    if faces.ndim != 2 or faces.shape[1] != 3:
+        raise StructfaceError("the mesh's faces are not triangles", source=source,
+                              value=faces.shape)
+    wrong = ((faces < 0) | (faces >= len(vertices))).any(axis=1)
+    if wrong.any():
+        first = int(np.flatnonzero(wrong)[0])
+        raise StructfaceError(f"triangle {first + 1} names a vertex that is not there (the mesh "
+                              f"has {len(vertices)})", source=source, value=faces[first].tolist())
     return vertices, faces
 
 

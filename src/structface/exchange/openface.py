@@ -82,10 +82,24 @@ def _position_events(columns, rows, times, catalog):
     return events
 
 
+def _rows(reader, source: str):
+    """The CSV's rows, a field over the csv module's limit (128 KB) refused with its line."""
+    while True:
+        try:
+            yield next(reader)
+        except StopIteration:
+            return
+        except csv.Error as exc:
+            raise StructfaceError(f"unreadable CSV: {exc}", source=source,
+                                  line=reader.line_num) from None
+
+
 def parse_openface(text: str, catalog, *, source: str):
     from structface.animate.script import AUEvent, AUScript
 
-    reader = csv.reader(io.StringIO(text))
+    from structface.animate.script import MAX_SECONDS
+
+    reader = _rows(csv.reader(io.StringIO(text)), source)
     try:
         header = [h.strip() for h in next(reader)]
     except StopIteration:
@@ -116,6 +130,9 @@ def parse_openface(text: str, catalog, *, source: str):
         if not math.isfinite(t) or t < 0 or (times and t <= times[-1]):
             raise StructfaceError("timestamps must be finite and increase", source=source,
                                   line=number, value=t)
+        if t > MAX_SECONDS:
+            raise StructfaceError(f"timestamps run to at most {MAX_SECONDS:g} s (an AU script's "
+                                  "longest)", source=source, line=number, value=t)
         if not all(math.isfinite(v) and 0.0 <= v <= SCALE + 1e-6 for v in values):
             raise StructfaceError(f"AU intensities must be from 0 to {SCALE:g}", source=source,
                                   line=number, value=row)

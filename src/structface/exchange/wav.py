@@ -13,6 +13,11 @@ from structface.exchange import Format
 from structface.atomic import atomic_output
 
 
+# Telephone speech is 8 kHz; below it the pitch and alignment analyses have nothing to read
+# (at 100 Hz Praat's window was too short, at 1 Hz the aligner divided by zero)
+MIN_RATE, MAX_RATE = 8_000, 384_000
+
+
 def read_wav(path: Path) -> tuple[np.ndarray, int]:
     """16-bit PCM WAV (mono, or the mean of its channels)."""
     path = Path(path)
@@ -32,6 +37,9 @@ def read_wav(path: Path) -> tuple[np.ndarray, int]:
     if channels < 1 or rate < 1:
         raise StructfaceError("the WAV header is broken (no channels or no sample rate)",
                               source=str(path), value=(channels, rate))
+    if not MIN_RATE <= rate <= MAX_RATE:
+        raise StructfaceError(f"a sample rate of {rate} Hz: speech needs {MIN_RATE:,} to "
+                              f"{MAX_RATE:,} Hz", source=str(path), value=rate)
     whole = len(frames) // (2 * channels) * 2 * channels          # a cut-off last frame is dropped
     audio = np.frombuffer(frames[:whole], dtype="<i2").reshape(-1, channels).mean(axis=1)
     if len(audio) < rate * 0.1:

@@ -423,8 +423,9 @@ def _local_spacing(vertices: np.ndarray, src: np.ndarray, dst: np.ndarray) -> np
     5.3 mm, was too coarse to blur at all within the 5-mm smoothing distance, though its face
     is finer around the mouth and eyes, where its region borders showed as cracks."""
     lengths = np.linalg.norm(vertices[src] - vertices[dst], axis=1)
-    count = np.bincount(src, minlength=len(vertices))
-    total = np.bincount(src, weights=lengths, minlength=len(vertices))
+    real = lengths > 1e-9          # a mesh's twin vertices (a slit, a seam) join by no length
+    count = np.bincount(src[real], minlength=len(vertices))
+    total = np.bincount(src[real], weights=lengths[real], minlength=len(vertices))
     return np.where(count > 0, total / np.maximum(count, 1), np.inf)
 
 

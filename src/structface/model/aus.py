@@ -116,8 +116,10 @@ def load_aus(path: Path | None = None) -> AUCatalog:
             raise StructfaceError("AU codes must be whole numbers from 1 to 99", source=source,
                                   line=line, value=key)
         aus[key] = _au_info(key, entry, curves, source, line)
-    exclusions = tuple(_exclusion(text, aus, source, data["exclusive"].line_of(i))
-                       for i, text in enumerate(data.get("exclusive", [])))
+    pairs = validate.sequence(data.get("exclusive", []), what="exclusive (a list of pairs)",
+                              source=source, line=data.line_of("exclusive"))
+    exclusions = tuple(_exclusion(text, aus, source, pairs.line_of(i))
+                       for i, text in enumerate(pairs))
     return AUCatalog(source, MappingProxyType(aus), MappingProxyType(letters), unscored,
                      exclusions)
 

@@ -150,6 +150,9 @@ def _parse_step(words: list[str], line: int, side: str | None, source: str) -> S
     if angle is not None and not -180.0 <= angle <= 180.0:
         raise StructfaceError("angle= must be in [-180, 180] degrees", source=source, line=line,
                               value=angle)
+    if not plain:
+        raise StructfaceError("expected a region or macro before the options", source=source,
+                              line=line, value=" ".join(words))
     target = _target(plain[0], side, source, line)
     if len(plain) == 2:
         return Step(target, "call", None, _amount(plain[1], source, line), above, angle, line)

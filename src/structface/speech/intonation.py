@@ -11,14 +11,19 @@ import numpy as np
 
 PAUSE_S = 0.12
 ACCENT_Z = 0.5
+PITCH_FLOOR = 60.0           # Hz
 
 
 def f0_track(audio: np.ndarray, rate: int) -> tuple[np.ndarray, np.ndarray]:
-    """F0 (Hz, nan where unvoiced) every 10 ms."""
+    """F0 (Hz, nan where unvoiced) every 10 ms; all unvoiced for a sound shorter than Praat's
+    analysis window (three periods of the lowest pitch: `say "?"` speaks 8 ms of silence)."""
     import parselmouth
 
+    if len(audio) < rate * (3.0 / PITCH_FLOOR + 0.01):
+        times = np.arange(0.005, max(len(audio) / rate, 0.01), 0.01)
+        return times, np.full(len(times), np.nan)
     sound = parselmouth.Sound(audio.astype(np.float64) / 32768.0, sampling_frequency=rate)
-    pitch = sound.to_pitch(time_step=0.01, pitch_floor=60.0, pitch_ceiling=500.0)
+    pitch = sound.to_pitch(time_step=0.01, pitch_floor=PITCH_FLOOR, pitch_ceiling=500.0)
     values = pitch.selected_array["frequency"].astype(float)
     values[values <= 0] = np.nan
     return pitch.xs(), values
