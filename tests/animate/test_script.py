@@ -1,10 +1,12 @@
-"""AU scripts (animate.script): envelopes and channels."""
+"""AU scripts (animate.script): envelopes and channels, events by the line, their bounds."""
 
 import json
 
 import numpy as np
+import pytest
 
 from structface.animate.script import parse_script
+from structface.errors import StructfaceError
 
 from conftest import SCRIPT
 
@@ -16,3 +18,36 @@ def test_envelopes_and_channels(model):
     assert values[(1, "L")][4] == 0 and 0 < values[(1, "L")][3] < 0.6
     terms = script.terms_at(1.5)
     assert {(t.au, t.side) for t in terms} >= {(12, None), (6, None), (1, "L")}
+
+
+def _events_text(count: int) -> str:
+    events = [{"au": 12, "side": None, "intensity": 0.5, "start": i * 0.01,
+               "apex": i * 0.01 + 0.003, "release": i * 0.01 + 0.006, "end": i * 0.01 + 0.009,
+               "source": "user"} for i in range(count)]
+    return json.dumps({"format": "structface-script/1", "duration": 3600, "events": events},
+                      indent=1)
+
+
+def test_finding_the_events_lines_is_linear_in_their_number():
+    """Each event's line was counted from the top of the file: 250,000 events took 20 s.
+    Timed here at n and 4n in one run (the best of three each): linear is about 4x, the old
+    count 16x."""
+    import time
+    from structface.animate.script import _item_lines
+
+    def best(text):
+        runs = []
+        for _ in range(3):
+            start = time.perf_counter()
+            _item_lines(text, "events")
+            runs.append(time.perf_counter() - start)
+        return min(runs)
+    small, large = _events_text(5000), _events_text(20000)
+    assert best(large) < 8 * best(small)
+
+
+def test_a_script_of_too_many_events_is_refused(model):
+    text = '{"format": "structface-script/1", "duration": 1, "events": [' + "{}, " * 200_000 \
+        + "{}]}"
+    with pytest.raises(StructfaceError, match="200,001 events; a script has at most 200,000"):
+        parse_script(text, model.aus, source="s.json")

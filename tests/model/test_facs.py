@@ -103,3 +103,14 @@ def test_any_string_parses_or_raises_our_error(text):
         parse_facs(text, CAT)
     except StructfaceError:
         pass
+
+
+def test_a_string_of_a_million_characters_is_refused_at_once():
+    """Each term's message was made with the whole string in it: 40,000 terms took 12 s and a
+    megabyte about half an hour, to end in a repeat error. One event's string is short."""
+    import time
+    start = time.perf_counter()
+    with pytest.raises(StructfaceError, match="characters; one event is at most 4,000") as info:
+        parse_facs("+".join(["12C", "6B", "L1A", "25"] * 62500), CAT)
+    assert time.perf_counter() - start < 1.0          # not a timing target: it hung before
+    assert len(str(info.value)) < 300                 # the message quotes its start and end

@@ -154,13 +154,15 @@ def _item_lines(text: str, key: str) -> list[int]:
     if anchor < 0:
         return []
     pos = text.find("[", anchor) + 1
-    lines = []
+    lines, line, counted = [], 1, 0
     while True:
         while pos < len(text) and text[pos] in " \t\r\n,":
             pos += 1
         if pos >= len(text) or text[pos] == "]":
             return lines
-        lines.append(text.count("\n", 0, pos) + 1)
+        line += text.count("\n", counted, pos)        # counted on from the last item: 250,000
+        counted = pos                                  # events took 20 s counted from the top
+        lines.append(line)
         try:
             _, pos = decoder.raw_decode(text, pos)
         except json.JSONDecodeError:
@@ -168,6 +170,7 @@ def _item_lines(text: str, key: str) -> list[int]:
 
 
 MAX_SECONDS = 3600.0                 # a script is at most an hour long
+MAX_EVENTS = 200_000                 # an hour of speech makes about 40,000
 
 
 def _time(value, what, source, line) -> float:
@@ -248,6 +251,9 @@ def parse_script(text: str, catalog: AUCatalog, *, source: str) -> AUScript:
     events_raw = data.get("events")
     if not isinstance(events_raw, list):
         raise StructfaceError("`events` must be a list", source=source, value=events_raw)
+    if len(events_raw) > MAX_EVENTS:
+        raise StructfaceError(f"{len(events_raw):,} events; a script has at most {MAX_EVENTS:,}",
+                              source=source)
     lines = _item_lines(text, "events")
     events = tuple(parse_event(e, catalog, source, lines[i] if i < len(lines) else None, i)
                    for i, e in enumerate(events_raw))

@@ -69,12 +69,25 @@ def parse_facs(text: str, catalog: AUCatalog) -> tuple[AUTerm, ...]:
                               value=text)
     if cleaned == "0":
         return ()
+    if len(cleaned) > MAX_CHARS:
+        raise StructfaceError(f"a FACS string of {len(cleaned):,} characters; one event is at "
+                              f"most {MAX_CHARS:,} (every AU on both sides is under 1,000)",
+                              source=SOURCE, value=_shown(cleaned))
     terms = []
     for position, raw in enumerate(cleaned.split("+"), start=1):
         terms.append(_parse_term(raw.strip(), position, text, catalog))
     _check_repeats(terms, text)
     _check_exclusive(terms, text, catalog)
     return tuple(terms)
+
+
+MAX_CHARS = 4000
+
+
+def _shown(text: str) -> str:
+    """The text as a message quotes it: a long one by its start and end."""
+    text = text.strip()
+    return text if len(text) <= 80 else f"{text[:60]} ... {text[-12:]}"
 
 
 def validate_terms(terms, catalog: AUCatalog) -> tuple[AUTerm, ...]:
@@ -111,7 +124,7 @@ def validate_terms(terms, catalog: AUCatalog) -> tuple[AUTerm, ...]:
 
 
 def _parse_term(raw: str, position: int, text: str, catalog: AUCatalog) -> AUTerm:
-    where = f"term {position} of {text.strip()!r}"
+    where = f"term {position} of {_shown(text)!r}"
     match = _TERM.match(raw)
     if not match and _BAD_LETTER.match(raw):
         raise StructfaceError(f"{where}: intensity letters run A (trace) to E (maximum); "
@@ -164,7 +177,7 @@ def _check_repeats(terms: list[AUTerm], text: str) -> None:
     for term in terms:
         for other in seen.get(term.au, []):
             if _sides_covered(term) & _sides_covered(other) or "U" in (term.side, other.side):
-                raise StructfaceError(f"AU{term.au} appears twice in {text.strip()!r} "
+                raise StructfaceError(f"AU{term.au} appears twice in {_shown(text)!r} "
                                       f"({other.label()} and {term.label()})", source=SOURCE,
                                       value=term.label())
         seen.setdefault(term.au, []).append(term)
@@ -190,7 +203,7 @@ def _check_exclusive(terms: list[AUTerm], text: str, catalog: AUCatalog) -> None
             for b in seconds:
                 if a is not b and _same_place(a, b):
                     raise StructfaceError(
-                        f"{text.strip()!r} combines {rule.first.text} and {rule.second.text}, "
+                        f"{_shown(text)!r} combines {rule.first.text} and {rule.second.text}, "
                         f"which FACS scores as mutually exclusive "
                         f"({catalog.aus[a.au].name} / {catalog.aus[b.au].name})",
                         source=SOURCE, value=f"{format_term(a, catalog)}+{format_term(b, catalog)}")

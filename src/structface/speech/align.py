@@ -18,6 +18,10 @@ from structface.speech.utterance import Phone, Word
 HOP = 0.010
 WINDOW = 0.025
 BANDS = 26
+# The warping's table holds recording x reference frames: 120 s of each is 1.2 GB (an hour
+# wanted 86 GB). Longer recordings come with an aligner's TextGrid.
+MAX_ALIGN_S = 120.0
+MAX_TRANSCRIPT_CHARS = 3000          # about two minutes of speech
 
 
 def _mel_frames(audio: np.ndarray, rate: int) -> np.ndarray:
@@ -80,6 +84,13 @@ def align(transcript: str, audio: np.ndarray, rate: int) -> tuple[list[Phone], l
 
     if not transcript or not transcript.strip():
         raise StructfaceError("the transcript is empty", value=transcript)
+    if len(audio) > MAX_ALIGN_S * rate:
+        raise StructfaceError(f"a recording of {len(audio) / rate:.0f} s is too long to align to "
+                              f"its transcript here (at most {MAX_ALIGN_S:g} s); give its "
+                              "TextGrid from an aligner such as the Montreal Forced Aligner")
+    if len(transcript) > MAX_TRANSCRIPT_CHARS:
+        raise StructfaceError(f"a transcript of {len(transcript):,} characters is too long to "
+                              f"align (at most {MAX_TRANSCRIPT_CHARS:,})")
     reference, ref_rate, events = synthesise(transcript)
     phones, words = phones_and_words(transcript, reference, ref_rate, events)
     a, b = _mel_frames(reference, ref_rate), _mel_frames(audio, rate)

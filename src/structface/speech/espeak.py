@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from structface.errors import StructfaceError
-from structface.speech.utterance import Phone, Word
+from structface.speech.utterance import Phone, Word, word_finder
 
 AUDIO_OUTPUT_SYNCHRONOUS = 2
 INITIALIZE_PHONEME_EVENTS = 0x0001
@@ -165,8 +165,9 @@ def phones_and_words(text: str, audio: np.ndarray, rate: int, events) -> tuple[l
         words.append(Word(chunk or "?", start, end, False, mark))
     # a phone belongs to the word whose span holds its start; pauses belong to none
     labelled = []
+    word_of = word_finder(words, 1e-4)
     for p in phones:
-        index = next((j for j, w in enumerate(words) if w.start - 1e-4 <= p.start < w.end), -1)
+        index = word_of(p.start)
         if p.symbol in ("_", "_:", "_!", "||", "|"):
             index = -1
         labelled.append(Phone(p.symbol, p.start, p.end, p.stress, index))

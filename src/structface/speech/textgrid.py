@@ -10,7 +10,7 @@ import warnings
 from pathlib import Path
 
 from structface.errors import StructfaceError, StructfaceWarning
-from structface.speech.utterance import Phone, Word
+from structface.speech.utterance import Phone, Word, word_finder
 
 TOLERANCE_S = 0.05
 
@@ -51,6 +51,7 @@ def read_textgrid(path: Path, duration: float, *, phones: str | None = None, tab
                for start, end, label in grid.getTier(phones_name).entries if end > start]
     phoneset = phones or t.detect_phoneset(label for _, _, label in entries)
     result, unknown = [], []
+    word_of = word_finder(words, 1e-3)
     for start, end, label in entries:
         if t.is_silence(label):
             result.append(Phone("sil", start, end, 0, -1, phoneset))
@@ -59,7 +60,7 @@ def read_textgrid(path: Path, duration: float, *, phones: str | None = None, tab
         if t.cluster_name(symbol, phoneset) is None and label not in unknown:
             unknown.append(label)
         stress = int(label[-1]) if phoneset == "arpabet" and label[-1].isdigit() else 0
-        word = next((i for i, w in enumerate(words) if w.start - 1e-3 <= start < w.end), -1)
+        word = word_of(start)
         result.append(Phone(symbol, start, end, {1: 1, 2: 2}.get(stress, 0), word, phoneset))
     if all(t.is_silence(label) for _, _, label in entries):
         raise StructfaceError("the phones tier is empty", source=str(path))
