@@ -71,6 +71,7 @@ def test_continuous_intensity_prints_as_its_band_or_its_value():
     ("12@-0.1", "from 0 to 1"),
     ("", "empty"),
     ("1++2", "term 2"),
+    ("\u0661\u0662", "is not [side]AU[intensity]"),     # Arabic-Indic 12 once posed AU12
 ])
 def test_impossible_strings_are_refused_clearly(text, fragment):
     with pytest.raises(StructfaceError) as info:

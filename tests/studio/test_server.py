@@ -139,6 +139,18 @@ def test_bad_requests_get_clear_4xx_and_the_server_keeps_serving(client):
     assert client.post("/api/pose", json={"facs": "12"}).status_code == 200
 
 
+def test_a_nul_in_a_file_name_or_the_audio_is_refused_not_a_server_error(client):
+    """A NUL in a /files/ name, or in the audio an export names, made the path unusable: HTTP
+    500. An audio that is not a file the studio wrote was silently left out."""
+    assert client.get("/files/a%00b.wav").status_code == 404
+    script = {"format": "structface-script/1", "duration": 0.5, "events": []}
+    for audio in ("/files/a\x00b.wav", "/files/../x.wav", "elsewhere.wav", 5):
+        answer = client.post("/api/export-animation?kind=mp4",
+                             json={"script": script, "face": "head-400", "audio": audio})
+        assert answer.status_code == 400, audio
+        assert "a file the studio wrote" in answer.json()["error"]
+
+
 def test_downloads(client):
     png = client.post("/api/render", json={"facs": "12", "face": "head-400", "size": 64}).json()
     assert client.get(png["url"]).content[:4] == b"\x89PNG"

@@ -328,7 +328,7 @@ def _check_item(item: Item, where: _Where) -> None:
     if renders(item.format):
         if item.view not in VIEWS:
             raise where.error(f"views are {', '.join(VIEWS)}", "views", value=item.view)
-        if not re.fullmatch(r"\d{2,4}x\d{2,4}", item.size):
+        if not re.fullmatch(r"[0-9]{2,4}x[0-9]{2,4}", item.size):
             raise where.error("a size is WIDTHxHEIGHT, e.g. 256x256", "sizes", value=item.size)
         check = _format(item.format).check
         if check is not None:

@@ -17,7 +17,7 @@ from structface.yamlio import load_data_file
 
 LETTERS = "ABCDE"
 KINDS = ("AU", "AD", "GB", "position")
-_PATTERN = re.compile(r"^(?P<side>[LRTBS])?(?P<au>\d{1,2})(?P<letter>[A-E])?$")
+_PATTERN = re.compile(r"^(?P<side>[LRTBS])?(?P<au>[0-9]{1,2})(?P<letter>[A-E])?$")
 
 
 @dataclass(frozen=True)

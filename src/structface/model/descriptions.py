@@ -46,7 +46,7 @@ from structface.yamlio import MAX_DATA_BYTES, read_text
 SECTIONS = {"primary changes": "primary", "secondary changes": "secondary",
             "tertiary changes": "tertiary", "predicates": "predicates", "mandatory": "mandatory"}
 CHANGE_KINDS = ("move", "rotate", "wrinkle", "line") + PRIMITIVES
-_HEADER = re.compile(r"^AU\s*(?P<code>\d{1,2})\s*(?:--|-|:)\s*(?P<name>.+)$", re.IGNORECASE)
+_HEADER = re.compile(r"^AU\s*(?P<code>[0-9]{1,2})\s*(?:--|-|:)\s*(?P<name>.+)$", re.IGNORECASE)
 _CHANGE = re.compile(r"^(?P<id>[A-Za-z]+\d+)\s*:\s*(?P<kind>[A-Za-z-]+)\s*(?:\((?P<args>[^)]*)\))?"
                      r"\s*:\s*(?P<targets>(\([^)]*\)\s*)+)$")
 _PREDICATE = re.compile(r"^(?P<id>[A-Za-z]+\d+)\s*:\s*(?P<expr>.+)$")

@@ -24,7 +24,8 @@ from structface.errors import StructfaceError
 from structface.model.aus import LETTERS, AUCatalog
 
 SIDES = "LRTBUAS"
-_CODE = r"^(?:AU\s*)?(?P<side>[LRTBUAS])?\s*(?:AU\s*)?(?P<au>\d{1,2})"   # AU12, L12, AU 1
+# ASCII digits only: \d took Arabic-Indic and other digits, so that "١٢" posed AU12
+_CODE = r"^(?:AU\s*)?(?P<side>[LRTBUAS])?\s*(?:AU\s*)?(?P<au>[0-9]{1,2})"   # AU12, L12, AU 1
 _TERM = re.compile(_CODE + r"(?:\s*(?P<letter>[A-E])|\s*@\s*(?P<value>[-+0-9.eE]+|nan|inf))?$",
                    re.IGNORECASE)
 _BAD_LETTER = re.compile(_CODE + r"\s*[A-Z]+$", re.IGNORECASE)     # 12F: past E

@@ -339,8 +339,12 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1"):
             if chosen.renders else nbytes
         audio = body.get("audio")
         audio_path = None
-        if chosen.sound and isinstance(audio, str) and audio.startswith("/files/"):
-            audio_path = _inside(out_dir, audio[len("/files/"):])
+        if chosen.sound and audio is not None:
+            audio_path = _inside(out_dir, audio[len("/files/"):]) \
+                if isinstance(audio, str) and audio.startswith("/files/") else None
+            if audio_path is None:
+                raise HTTPException(400, "the audio is a /files/ address of a file the studio "
+                                    "wrote (a say's WAV)")
         with budget.reserve(nbytes):
             animation = animate(script, model=model, face=face_of(face_name), fps=30.0)
             api.write(target, animation, settings=RenderSettings(width=512, height=512),
@@ -374,8 +378,10 @@ def _names(kinds) -> tuple[str, ...]:
 
 
 def _inside(folder: Path, name: str) -> Path | None:
-    """A file directly inside ``folder`` (no separators, no traversal), or None."""
-    if not name or "/" in name or "\\" in name or name.startswith(".") or ".." in name:
+    """A file directly inside ``folder`` (no separators, no traversal, no control characters:
+    a NUL made the path unusable and the request end in HTTP 500), or None."""
+    if not name or "/" in name or "\\" in name or name.startswith(".") or ".." in name \
+            or any(ord(c) < 32 for c in name):
         return None
     path = (folder / name).resolve()
     return path if path.parent == folder.resolve() else None
