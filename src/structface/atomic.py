@@ -36,15 +36,33 @@ def temporary_path(path: Path, *, folder: bool = False) -> Path:
     path = Path(path)
     parent = path.parent if str(path.parent) else Path(".")
     sweep_leftovers(path)
-    prefix, suffix = f".{path.name}.{os.getpid()}.", PART + path.suffix
-    if folder:
-        return Path(tempfile.mkdtemp(prefix=prefix, suffix=PART, dir=parent))
-    fd, temp = tempfile.mkstemp(prefix=prefix, suffix=suffix, dir=parent)
-    os.close(fd)
+    prefix, suffix = f".{_stem(path)}.{os.getpid()}.", PART + path.suffix
     umask = os.umask(0)
     os.umask(umask)
+    if folder:
+        made = tempfile.mkdtemp(prefix=prefix, suffix=PART, dir=parent)
+        os.chmod(made, 0o777 & ~umask)     # mkdtemp makes it 0700; a folder of frames is not
+        return Path(made)                  # private
+    fd, temp = tempfile.mkstemp(prefix=prefix, suffix=suffix, dir=parent)
+    os.close(fd)
     os.chmod(temp, 0o666 & ~umask)         # as an ordinary new file would be
     return Path(temp)
+
+
+STEM_BYTES = 160        # a temporary name holds this much of the final name at most
+
+
+def _stem(path: Path) -> str:
+    """The final name as the temporary name holds it: a long one (a legal 254-character name
+    made a temporary name past the 255-byte limit) cut short, with a hash of it after."""
+    name = path.name
+    if len(name.encode()) <= STEM_BYTES:
+        return name
+    import hashlib
+    short = name
+    while len(short.encode()) > STEM_BYTES - 9:
+        short = short[:-1]
+    return f"{short}~{hashlib.sha1(name.encode()).hexdigest()[:8]}"
 
 
 def sweep_leftovers(path: Path) -> list[Path]:
@@ -52,8 +70,9 @@ def sweep_leftovers(path: Path) -> list[Path]:
     path = Path(path)
     parent = path.parent if str(path.parent) else Path(".")
     removed = []
-    for old in parent.glob(f".{glob.escape(path.name)}.*.*{PART}*"):
-        pid = old.name[len(path.name) + 2:].split(".", 1)[0]
+    stem = _stem(path)
+    for old in parent.glob(f".{glob.escape(stem)}.*.*{PART}*"):
+        pid = old.name[len(stem) + 2:].split(".", 1)[0]
         if pid.isdigit() and not _running(int(pid)):
             if old.is_dir():
                 shutil.rmtree(old, ignore_errors=True)
