@@ -74,6 +74,53 @@ def test_a_video_stopped_midway_leaves_no_partial_file_and_keeps_the_good_one(tm
     assert left == []
 
 
+# as HOLD, but midway it forks a process that holds every file the command has open (as a
+# forked render worker would) and says the holder's pid
+HOLD_FORKED = HOLD.replace(
+    'print("midway", flush=True)',
+    'import os\n'
+    '            holder = os.fork()\n'
+    '            if holder == 0:\n'
+    '                os.read(0, 1)\n'
+    '                os._exit(0)\n'
+    '            print("midway", holder, flush=True)')
+
+
+def _children(pid: int) -> list[int]:
+    found = []
+    for task in Path(f"/proc/{pid}/task").iterdir():
+        found += [int(c) for c in (task / "children").read_text().split()]
+    return found
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="PR_SET_PDEATHSIG is Linux's")
+def test_ffmpeg_dies_with_a_parent_killed_outright(tmp_path):
+    """Killed outright while another process still held the frames' pipe, the command left
+    its ffmpeg waiting on the pipe for ever."""
+    import select
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "src"))
+    process = subprocess.Popen([sys.executable, "-c", HOLD_FORKED, "animate", str(EXAMPLE),
+                                "-o", "smile.mp4", "--face", "head-400", "--size", "64x64",
+                                "--fps", "10", "-q"], cwd=tmp_path, env=env,
+                               stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+    said = process.stdout.readline().split()
+    assert said[:1] == ["midway"], process.stderr.read()
+    holder = int(said[1])
+    ffmpeg = [c for c in _children(process.pid) if c != holder
+              and "ffmpeg" in Path(f"/proc/{c}/cmdline").read_bytes().decode(errors="replace")]
+    assert len(ffmpeg) == 1
+    watch = os.pidfd_open(ffmpeg[0])
+    try:
+        process.kill()
+        process.wait()
+        ended, _, _ = select.select([watch], [], [], 30.0)
+        assert ended, "ffmpeg outlived its parent"
+    finally:
+        os.close(watch)
+        os.kill(holder, signal.SIGKILL)
+
+
 def test_a_frames_folder_stopped_midway_is_not_left_behind(tmp_path):
     code, _ = _stop_midway(["animate", str(EXAMPLE), "-o", "frames", "--frames", "png",
                             "--face", "head-400", "--size", "64x64", "--fps", "10", "-q"],
