@@ -300,3 +300,42 @@ def test_a_written_mp4_is_checked_whole(good_mp4):
     target, _ = good_mp4
     info = probe(target)
     assert info["frames"] == 90 and info["size"] == (96, 96)
+
+
+@pytest.fixture
+def read_only_install(tmp_path):
+    """structface's sources on a read-only file system, with a read-only HOME beside them
+    (a tmpfs mounted read-only; skipped where this process may not mount one)."""
+    import shutil
+    mount = tmp_path / "ro"
+    mount.mkdir()
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64m", "tmpfs", str(mount)],
+                      capture_output=True).returncode != 0:
+        pytest.skip("cannot mount a tmpfs here (needs root or CAP_SYS_ADMIN)")
+    try:
+        shutil.copytree(ROOT / "src" / "structface", mount / "structface",
+                        ignore=shutil.ignore_patterns("__pycache__"))
+        (mount / "home").mkdir()
+        subprocess.run(["mount", "-o", "remount,ro", str(mount)], check=True)
+        yield mount
+    finally:
+        subprocess.run(["umount", str(mount)], capture_output=True)
+
+
+@pytest.mark.slow
+def test_a_read_only_install_with_no_writable_home_keeps_its_kernels_in_the_temp_folder(
+        tmp_path, read_only_install):
+    """With nowhere numba could write, every command crashed in numba's cache."""
+    work = tmp_path / "work"
+    work.mkdir()
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("NUMBA_", "XDG_"))}
+    env.update(PYTHONPATH=str(read_only_install), HOME=str(read_only_install / "home"),
+               TMPDIR=str(work), STRUCTFACE_CACHE=str(work / "faces"))
+    done = subprocess.run([sys.executable, "-m", "structface", "pose", "12", "--face",
+                           "head-400", "--size", "64x64", "-o", "x.png", "-q"], cwd=work,
+                          env=env, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    assert done.stderr.count("compiled kernels are kept in") == 1, done.stderr
+    assert "Traceback" not in done.stderr
+    assert (work / "x.png").stat().st_size > 0
+    assert any((work / f"structface-numba-{os.getuid()}").iterdir())
