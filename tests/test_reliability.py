@@ -13,6 +13,7 @@ from pathlib import Path
 import pytest
 
 from structface.atomic import atomic_output, sweep_leftovers
+from structface.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "examples" / "smile-and-blink.json"
@@ -339,3 +340,55 @@ def test_a_read_only_install_with_no_writable_home_keeps_its_kernels_in_the_temp
     assert "Traceback" not in done.stderr
     assert (work / "x.png").stat().st_size > 0
     assert any((work / f"structface-numba-{os.getuid()}").iterdir())
+
+
+def _mounted(folder: Path, options: str):
+    folder.mkdir()
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", options, "tmpfs", str(folder)],
+                      capture_output=True).returncode != 0:
+        pytest.skip("cannot mount a tmpfs here (needs root or CAP_SYS_ADMIN)")
+    return folder
+
+
+@pytest.fixture
+def full_disk(tmp_path):
+    """A 16 KB file system: a face's image, mesh or data files do not fit."""
+    folder = _mounted(tmp_path / "full", "size=16k")
+    yield folder
+    subprocess.run(["umount", str(folder)], capture_output=True)
+
+
+@pytest.fixture
+def read_only_folder(tmp_path):
+    folder = _mounted(tmp_path / "ro", "ro,size=64k")
+    yield folder
+    subprocess.run(["umount", str(folder)], capture_output=True)
+
+
+OUTPUTS = {"image": ["pose", "12", "--face", "head-400", "--size", "512x512", "-o", "{}/x.png"],
+           "mesh": ["pose", "12", "--face", "head-400", "-o", "{}/x.obj"],
+           "frames": ["animate", str(EXAMPLE), "--face", "head-400", "--fps", "10", "-o",
+                      "{}/frames", "--frames", "png"],
+           "data": ["export-data", "{}/data"]}
+
+
+@pytest.mark.parametrize("kind", sorted(OUTPUTS))
+def test_a_full_disk_is_one_error_line_naming_the_output_and_leaves_nothing(full_disk, capsys,
+                                                                           kind):
+    """Every writer raised a traceback on a full disk (the files stayed whole: they still do),
+    and export-data's message named its source file."""
+    args = [a.format(full_disk) for a in OUTPUTS[kind]]
+    code = main(args + ["-q"] if kind != "data" else args)
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 1 and len(err) == 1, err
+    assert err[0].startswith(f"error: {full_disk}/") and "No space left on device" in err[0]
+    assert list(full_disk.iterdir()) == []
+
+
+@pytest.mark.parametrize("kind", ["frames", "data"])
+def test_a_read_only_folder_is_refused_before_any_work(read_only_folder, capsys, kind):
+    """A frames folder or export-data into a read-only place died with a traceback (the
+    frames after all the work)."""
+    code = main([a.format(read_only_folder) for a in OUTPUTS[kind]])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 1 and err == [f"error: {read_only_folder}: the output folder is not writable"]

@@ -348,6 +348,12 @@ def write_frames(folder, animation, suffix: str = ".obj", *, settings=None,
         if folder.exists():
             folder.rmdir()
         temp.rename(folder)
+    except StructfaceError as exc:
+        shutil.rmtree(temp, ignore_errors=True)
+        if exc.source and exc.source.startswith(str(temp)):      # said of the final folder
+            raise StructfaceError(exc.reason, source=str(folder / Path(exc.source).name),
+                                  line=exc.line, value=exc.value) from None
+        raise
     except BaseException:
         shutil.rmtree(temp, ignore_errors=True)
         raise

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import errno
 import glob
 import os
 import shutil
@@ -102,10 +103,18 @@ def atomic_path(path: Path):
     try:
         yield temp
         os.replace(temp, path)
-    except BaseException:
+    except BaseException as exc:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(temp)
+        if isinstance(exc, OSError) and exc.errno in DISK_ERRORS:
+            # a full disk, a file-size limit or a quota: said of the output, not of a source
+            # file or of nothing (it came as a traceback from every writer)
+            raise StructfaceError(f"cannot be written: {exc.strerror}", source=str(path)) \
+                from None
         raise
+
+
+DISK_ERRORS = {errno.ENOSPC, errno.EFBIG, errno.EDQUOT, errno.EROFS, errno.EIO}
 
 
 @contextlib.contextmanager

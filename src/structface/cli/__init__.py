@@ -98,6 +98,10 @@ def _run(argv: list[str] | None) -> int:
     except (typer.Abort, KeyboardInterrupt):
         typer.echo("interrupted; no output was written", err=True)
         return 130
+    except OSError as exc:      # the disk or the system refused: full, read-only, too large
+        where = f"{exc.filename}: " if exc.filename else ""
+        typer.echo(f"error: {where}{exc.strerror or exc}; no output was written", err=True)
+        return EXIT_INPUT
     except Exception as exc:  # usage errors of (typer's own copy of) click
         if hasattr(exc, "show") and isinstance(getattr(exc, "exit_code", None), int):
             exc.show()

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import Optional
 
@@ -60,6 +61,8 @@ def animate(
         if not output.parent.is_dir():
             raise StructfaceError("the output's parent folder does not exist",
                                   source=str(output.parent))
+        if not os.access(output.parent, os.W_OK):
+            raise StructfaceError("the output folder is not writable", source=str(output.parent))
     else:
         chosen = exchange.output(output, ("animation", "script"))
     settings = options.render_settings(size, view, background, chosen) if chosen.renders else None

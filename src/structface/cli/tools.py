@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+import os
 import shutil
 import sys
 from pathlib import Path
@@ -105,15 +107,39 @@ def export_data(
     from structface.model.load import DATA_FILES
     from structface.model.landmarks import default_path
 
+    from structface.atomic import atomic_path
+
     if folder.exists() and not folder.is_dir():
         raise StructfaceError("exists and is not a folder", source=str(folder))
     clashes = [name for name in DATA_FILES if (folder / name).exists()]
     if clashes and not force:
         raise StructfaceError("would overwrite " + ", ".join(clashes) + " (use --force)",
                               source=str(folder))
+    _check_folder_writable(folder)
+    made = not folder.exists()
     folder.mkdir(parents=True, exist_ok=True)
+    try:
+        with contextlib.ExitStack() as whole:      # every file written, or none replaced
+            written = [(whole.enter_context(atomic_path(folder / name)), name)
+                       for name in DATA_FILES]
+            for temp, name in written:
+                shutil.copyfile(default_path(name), temp)
+    except BaseException:
+        if made:
+            with contextlib.suppress(OSError):
+                folder.rmdir()
+        raise
     for name in DATA_FILES:
-        shutil.copyfile(default_path(name), folder / name)
         typer.echo(str(folder / name))
+
+
+def _check_folder_writable(folder: Path) -> None:
+    """Refuse, before any work, a folder that cannot be written or made (its nearest existing
+    ancestor not writable): export-data into a read-only place died with a traceback."""
+    existing = folder
+    while not existing.exists() and existing != existing.parent:
+        existing = existing.parent
+    if not os.access(existing, os.W_OK):
+        raise StructfaceError("the output folder is not writable", source=str(existing))
 
 
