@@ -1,6 +1,7 @@
 """Mutations of valid inputs for the fuzz tests: what hand-written and machine-written files look
-like when they go wrong (truncated, lines lost or doubled, numbers turned into NaN, inf, huge or
-negative values, junk pasted in, another encoding)."""
+like when they go wrong (truncated, lines lost, doubled or pasted thousands of times, numbers
+turned into NaN, inf, huge or negative values, junk, deep brackets or YAML aliases pasted in,
+another encoding)."""
 
 from __future__ import annotations
 
@@ -27,7 +28,8 @@ def mutation(draw, data: bytes) -> bytes:
     """One to four edits of ``data``."""
     for _ in range(draw(st.integers(1, 4))):
         kind = draw(st.sampled_from(["truncate", "drop-line", "double-line", "swap-lines",
-                                     "number", "word", "junk", "flip-byte", "encoding"]))
+                                     "number", "word", "junk", "flip-byte", "encoding",
+                                     "repeat-line", "nest", "alias"]))
         data = _edit(draw, kind, data)
     return data
 
@@ -57,6 +59,21 @@ def _edit(draw, kind: str, data: bytes) -> bytes:
             draw(st.sampled_from([b"unknown-region", b"AU99", b"", b"left-left", b"x" * 300,
                                   m.group(0) + m.group(0), m.group(0).upper()]))
         return data[:m.start()] + new + data[m.end():]
+    if kind == "repeat-line":                 # a line pasted thousands of times
+        lines = _lines(data)
+        i = draw(st.integers(0, len(lines) - 1))
+        lines[i:i + 1] = [lines[i]] * draw(st.sampled_from([200, 3000]))
+        return b"\n".join(lines)
+    if kind == "nest":                        # brackets inside brackets, past any stack
+        at = draw(st.integers(0, len(data)))
+        opening, closing = draw(st.sampled_from([(b"[", b"]"), (b"{", b"}"), (b"(", b")"),
+                                                 (b"<a>", b"</a>")]))
+        depth = draw(st.sampled_from([50, 2000]))
+        return data[:at] + opening * depth + closing * depth + data[at:]
+    if kind == "alias":                       # YAML anchors and aliases (a billion laughs)
+        at = draw(st.integers(0, len(data)))
+        return data[:at] + draw(st.sampled_from([b"&a ", b"*a", b"x: &a [1, 2]\ny: [*a, *a]\n"])) \
+            + data[at:]
     if kind == "junk":
         at = draw(st.integers(0, len(data)))
         return data[:at] + draw(st.sampled_from(JUNK)) + data[at:]

@@ -5,9 +5,12 @@ STRUCTFACE_FUZZ_REPORT names a JSON file for the counts."""
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
+import signal
 import tempfile
+import tracemalloc
 from collections import Counter
 from pathlib import Path
 
@@ -110,6 +113,29 @@ def _targets_made_in(tmp: Path):
 TARGETS = _targets()
 
 
+SECONDS, MEGABYTES = 20.0, 400      # what one small input may cost a reader, at most
+
+
+@contextlib.contextmanager
+def _bounded(seconds: float, megabytes: float):
+    """Fail a read that runs past ``seconds`` (an alarm interrupts it) or whose Python and
+    NumPy allocations peak past ``megabytes`` (tracemalloc): exponential or quadratic work
+    from a small file hung or ran out of memory before it was bounded."""
+    def late(_signum, _frame):
+        raise AssertionError(f"the reader ran past {seconds:g} s")
+    previous = signal.signal(signal.SIGALRM, late)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    tracemalloc.start()
+    try:
+        yield
+        peak = tracemalloc.get_traced_memory()[1] / 2 ** 20
+        assert peak < megabytes, f"the reader's memory peaked at {peak:.0f} MB"
+    finally:
+        tracemalloc.stop()
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+
+
 @pytest.fixture(scope="module", autouse=True)
 def report():
     yield
@@ -131,7 +157,8 @@ def test_a_parser_reads_or_names_where_its_input_went_wrong(target, data):
         path.write_bytes(content)
         COUNTS[name] += 1
         try:
-            read(path)
+            with _bounded(SECONDS, MEGABYTES):
+                read(path)
         except StructfaceError as exc:
             ERRORS[name] += 1
             assert exc.source is not None and Path(exc.source).name == path.name, str(exc)
