@@ -27,7 +27,7 @@ def test_a_recording_too_long_to_align_is_refused_before_any_work(tmp_path, caps
         out.setnchannels(1)
         out.setsampwidth(2)
         out.setframerate(8000)
-        out.writeframes(bytes(2 * 8000 * 200))
+        out.writeframes(bytes(2 * 8000 * 700))
     code = main(["say", "--audio", str(path), "--transcript", "hello", "-o",
                  str(tmp_path / "x.json"), "-q"])
     err = capsys.readouterr().err

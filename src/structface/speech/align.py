@@ -18,10 +18,11 @@ from structface.speech.utterance import Phone, Word
 HOP = 0.010
 WINDOW = 0.025
 BANDS = 26
-# The warping's table holds recording x reference frames: 120 s of each is 1.2 GB (an hour
-# wanted 86 GB). Longer recordings come with an aligner's TextGrid.
-MAX_ALIGN_S = 120.0
-MAX_TRANSCRIPT_CHARS = 3000          # about two minutes of speech
+# The warping keeps a byte per reference frame and band frame: 10 minutes in a 20-s band are
+# 240 MB. Longer recordings come with an aligner's TextGrid.
+MAX_ALIGN_S = 600.0
+MAX_TRANSCRIPT_CHARS = 12000         # about ten minutes of speech
+MIN_BAND, MAX_BAND = 300, 2000       # frames (10 ms each)
 
 
 def _mel_frames(audio: np.ndarray, rate: int) -> np.ndarray:
@@ -48,19 +49,39 @@ def _mel_frames(audio: np.ndarray, rate: int) -> np.ndarray:
 
 
 @njit(cache=True)
-def _dtw(a, b):
+def _dtw(a, b, band):
+    """For every frame of ``a``, the mean frame of ``b`` the cheapest monotone path matches it
+    to, searched within ``band`` frames of the diagonal: two rows of costs and a byte per cell
+    for the way back (the whole table of costs wanted 86 GB for an hour)."""
     n, m = a.shape[0], b.shape[0]
-    cost = np.full((n + 1, m + 1), np.inf)
-    cost[0, 0] = 0.0
+    width = 2 * band + 1
+    steps = np.zeros((n + 1, width), dtype=np.uint8)      # 0 diagonal, 1 from above, 2 left
+    low = np.empty(n + 1, dtype=np.int64)                 # each row's first column
+    for i in range(n + 1):
+        low[i] = max(0, (i * m) // max(n, 1) - band)
+    previous = np.full(width, np.inf)
+    previous[0 - low[0]] = 0.0                            # the path starts at (0, 0)
+    current = np.empty(width)
     for i in range(1, n + 1):
-        for j in range(1, m + 1):
+        current[:] = np.inf
+        for j in range(max(1, low[i]), min(m, low[i] + width - 1) + 1):
             d = 0.0
             for k in range(a.shape[1]):
                 diff = a[i - 1, k] - b[j - 1, k]
                 d += diff * diff
             d = np.sqrt(d)
-            best = min(cost[i - 1, j - 1], min(cost[i - 1, j], cost[i, j - 1]))
-            cost[i, j] = d + best
+            diag = _at(previous, j - 1 - low[i - 1], width)
+            up = _at(previous, j - low[i - 1], width)
+            left = _at(current, j - 1 - low[i], width)
+            if diag <= up and diag <= left:
+                best, step = diag, 0
+            elif up <= left:
+                best, step = up, 1
+            else:
+                best, step = left, 2
+            current[j - low[i]] = d + best
+            steps[i, j - low[i]] = step
+        previous, current = current, previous
     # trace back: for every frame of a, the mean matched frame of b
     i, j = n, m
     match = np.zeros(n)
@@ -68,14 +89,26 @@ def _dtw(a, b):
     while i > 0 and j > 0:
         match[i - 1] += j - 1
         counts[i - 1] += 1
-        diag, up, left = cost[i - 1, j - 1], cost[i - 1, j], cost[i, j - 1]
-        if diag <= up and diag <= left:
+        step = steps[i, j - low[i]]
+        if step == 0:
             i, j = i - 1, j - 1
-        elif up <= left:
+        elif step == 1:
             i -= 1
         else:
             j -= 1
     return match / np.maximum(counts, 1)
+
+
+@njit(cache=True, inline="always")
+def _at(row, index, width):
+    return row[index] if 0 <= index < width else np.inf
+
+
+def _band(n: int, m: int) -> int:
+    """How far (frames) the path may stray from the diagonal: a fifth of the longer signal,
+    from 3 s up to 20 s, and always enough to join consecutive rows."""
+    wanted = min(MAX_BAND, max(MIN_BAND, max(n, m) // 5))
+    return max(wanted, -(-m // max(n, 1)) + 1)
 
 
 def align(transcript: str, audio: np.ndarray, rate: int) -> tuple[list[Phone], list[Word]]:
@@ -97,7 +130,7 @@ def align(transcript: str, audio: np.ndarray, rate: int) -> tuple[list[Phone], l
     if len(b) > 12 * len(a) or len(a) > 12 * len(b):
         raise StructfaceError("the recording and the transcript differ too much in length to "
                               "align (is it the right transcript?)")
-    matched = _dtw(a, b) * HOP                    # recording time for each reference frame
+    matched = _dtw(a, b, _band(len(a), len(b))) * HOP   # recording time per reference frame
     ref_times = np.arange(len(a)) * HOP
     duration = len(audio) / rate
 
