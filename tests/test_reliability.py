@@ -392,3 +392,20 @@ def test_a_read_only_folder_is_refused_before_any_work(read_only_folder, capsys,
     code = main([a.format(read_only_folder) for a in OUTPUTS[kind]])
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 1 and err == [f"error: {read_only_folder}: the output folder is not writable"]
+
+
+def test_a_file_size_limit_is_one_error_line_and_leaves_nothing(tmp_path):
+    """Under RLIMIT_FSIZE every writer raised a traceback (EFBIG: Python ignores SIGXFSZ)."""
+    import resource
+
+    def limited():
+        resource.setrlimit(resource.RLIMIT_FSIZE, (8192, 8192))
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "src"))
+    done = subprocess.run([sys.executable, "-m", "structface", "pose", "12", "--face",
+                           "head-400", "--size", "512x512", "-o", "x.png", "-q"], cwd=tmp_path,
+                          env=env, capture_output=True, text=True, timeout=300,
+                          preexec_fn=limited)
+    assert done.returncode == 1, done.stderr
+    assert done.stderr.strip().splitlines() == [
+        "error: x.png: cannot be written: File too large"]
+    assert list(tmp_path.iterdir()) == []
