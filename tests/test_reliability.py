@@ -385,11 +385,17 @@ def test_a_full_disk_is_one_error_line_naming_the_output_and_leaves_nothing(full
     assert list(full_disk.iterdir()) == []
 
 
-@pytest.mark.parametrize("kind", ["frames", "data"])
-def test_a_read_only_folder_is_refused_before_any_work(read_only_folder, capsys, kind):
-    """A frames folder or export-data into a read-only place died with a traceback (the
-    frames after all the work)."""
-    code = main([a.format(read_only_folder) for a in OUTPUTS[kind]])
+@pytest.mark.parametrize("kind", ["frames", "data", "batch"])
+def test_a_read_only_folder_is_refused_before_any_work(read_only_folder, tmp_path, capsys,
+                                                       kind):
+    """A frames folder, export-data or a batch into a read-only place died with a traceback
+    (the frames after all the work)."""
+    spec = tmp_path / "spec.yaml"
+    spec.write_text("format: structface-batch/1\nfaces: [head-400]\nexpressions:\n"
+                    "  - {name: smile, facs: 12}\nviews: [front]\nsizes: [48x48]\n"
+                    "formats: [png]\n")
+    args = ["batch", str(spec), "-o", "{}/set", "-q"] if kind == "batch" else OUTPUTS[kind]
+    code = main([a.format(read_only_folder) for a in args])
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 1 and err == [f"error: {read_only_folder}: the output folder is not writable"]
 

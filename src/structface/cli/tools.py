@@ -80,6 +80,7 @@ def batch(
     if not output.parent.is_dir():
         raise StructfaceError("the output's parent folder does not exist",
                               source=str(output.parent))
+    _check_folder_writable(output)
     the_spec = load_spec(spec)
     with Progress(transient=True, disable=quiet or not sys.stderr.isatty()) as bar:
         task = bar.add_task("batch", total=len(the_spec.items))
