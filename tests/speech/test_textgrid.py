@@ -139,3 +139,35 @@ def test_the_phone_set_can_be_named_and_a_wrong_name_is_refused(tmp_path, capsys
     err = capsys.readouterr().err
     assert code == EXIT_INPUT and "the phone set is arpabet, ipa, xsampa, espeak" in err
     assert not (tmp_path / "x.json").exists()
+
+
+def _long_grid(path, phones: int) -> float:
+    """A TextGrid of ``phones`` phones, two to a word ("hi"); its length in seconds."""
+    from praatio import textgrid as tg
+    grid, words, entries = tg.Textgrid(), [], []
+    for i in range(phones // 2):
+        words.append((i * 0.3, i * 0.3 + 0.25, "hi"))
+        entries += [(i * 0.3, i * 0.3 + 0.1, "HH"), (i * 0.3 + 0.1, i * 0.3 + 0.25, "AY1")]
+    end = phones // 2 * 0.3
+    grid.addTier(tg.IntervalTier("words", words, 0, end))
+    grid.addTier(tg.IntervalTier("phones", entries, 0, end))
+    grid.save(str(path), format="long_textgrid", includeBlankSpaces=True)
+    return end
+
+
+def test_reading_a_textgrid_is_linear_in_its_phones(tmp_path):
+    """Each phone's word was found by scanning every word: 14,000 phones took 23-29 s. Timed
+    here at n and 4n in one run (the best of three each): linear is about 4x, the scan 16x."""
+    import time
+    from structface.speech.textgrid import read_textgrid
+
+    def best(phones):
+        path = tmp_path / f"g{phones}.TextGrid"
+        end = _long_grid(path, phones)
+        runs = []
+        for _ in range(3):
+            start = time.perf_counter()
+            read_textgrid(path, end + 1.0)
+            runs.append(time.perf_counter() - start)
+        return min(runs)
+    assert best(8000) < 8 * best(2000)
