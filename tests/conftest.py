@@ -158,3 +158,19 @@ def textgrid_of(tmp_path, utterance, end=None):
     path = tmp_path / "x.TextGrid"
     grid.save(str(path), format="long_textgrid", includeBlankSpaces=True)
     return path
+
+
+def growth(read, make, n: int) -> float:
+    """How many times longer ``read(make(4 * n))`` takes than ``read(make(n))``, each the best
+    of three runs in this one test run: about 4 for linear work, 16 for quadratic."""
+    import time
+
+    def best(size):
+        made = make(size)
+        runs = []
+        for _ in range(3):
+            start = time.perf_counter()
+            read(made)
+            runs.append(time.perf_counter() - start)
+        return min(runs)
+    return best(4 * n) / best(n)

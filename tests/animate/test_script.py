@@ -8,7 +8,7 @@ import pytest
 from structface.animate.script import parse_script
 from structface.errors import StructfaceError
 
-from conftest import SCRIPT
+from conftest import SCRIPT, growth
 
 
 def test_envelopes_and_channels(model):
@@ -30,20 +30,9 @@ def _events_text(count: int) -> str:
 
 def test_finding_the_events_lines_is_linear_in_their_number():
     """Each event's line was counted from the top of the file: 250,000 events took 20 s.
-    Timed here at n and 4n in one run (the best of three each): linear is about 4x, the old
-    count 16x."""
-    import time
+    Timed at n and 4n: linear is about 4x, the old count 16x."""
     from structface.animate.script import _item_lines
-
-    def best(text):
-        runs = []
-        for _ in range(3):
-            start = time.perf_counter()
-            _item_lines(text, "events")
-            runs.append(time.perf_counter() - start)
-        return min(runs)
-    small, large = _events_text(5000), _events_text(20000)
-    assert best(large) < 8 * best(small)
+    assert growth(lambda text: _item_lines(text, "events"), _events_text, 5000) < 8
 
 
 def test_a_script_of_too_many_events_is_refused(model):

@@ -5,6 +5,8 @@ import pytest
 from structface import exchange
 from structface.errors import StructfaceError
 
+from conftest import growth
+
 
 def test_bml_face_facs(tmp_path, model):
     (tmp_path / "b.xml").write_text(
@@ -17,3 +19,14 @@ def test_bml_face_facs(tmp_path, model):
     (tmp_path / "bad.xml").write_text("<bml><faceFacs au='12' end='x'/></bml>")
     with pytest.raises(StructfaceError, match="must be a number"):
         exchange.read(tmp_path / "bad.xml", "script", catalog=model.aus)
+
+
+def test_reading_bml_is_linear_in_its_events(tmp_path, model):
+    def made(events):
+        body = "".join(f'<faceFacs id="f{i}" au="12" start="{i * 0.1:.2f}" '
+                       f'end="{i * 0.1 + 0.08:.2f}"/>\n' for i in range(events))
+        path = tmp_path / f"b{events}.bml"
+        path.write_text('<bml id="b" xmlns="http://www.bml-initiative.org/bml/bml-1.0">\n'
+                        f"{body}</bml>\n")
+        return path
+    assert growth(lambda p: exchange.read(p, "script", catalog=model.aus), made, 1500) < 8

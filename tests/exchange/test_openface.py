@@ -9,7 +9,7 @@ from structface import exchange
 from structface.animate.script import parse_script
 from structface.animate.timeline import frame_times
 
-from conftest import SCRIPT
+from conftest import SCRIPT, growth
 
 
 def test_openface_csv_round_trip(tmp_path, model):
@@ -70,3 +70,14 @@ def test_openface_pose_columns_follow_openfaces_camera_frame(tmp_path, model):
     assert peaks[52] == pytest.approx(0.5, abs=0.01)          # 25 deg: 52C
     assert peaks[61] == pytest.approx(0.5, abs=0.01)          # 20 deg: 61C
     assert script.duration == pytest.approx(1.0)
+
+
+def test_reading_an_openface_csv_is_linear_in_its_rows(tmp_path, model):
+    def made(rows):
+        body = "\n".join(f"{i + 1},0,{i * 0.033:.3f},0.98,1,0.5,{(i % 50) / 10:.1f}"
+                         for i in range(rows))
+        path = tmp_path / f"o{rows}.csv"
+        path.write_text("frame,face_id,timestamp,confidence,success,AU01_r,AU12_r\n" + body
+                        + "\n")
+        return path
+    assert growth(lambda p: exchange.read(p, "script", catalog=model.aus), made, 6000) < 8

@@ -9,7 +9,7 @@ from structface.cli import EXIT_INPUT, main
 from structface.exchange.wav import write_wav
 from structface.speech.front import from_recording, from_text
 
-from conftest import MFA, quiet_wav, said_from_textgrid, textgrid_of
+from conftest import MFA, growth, quiet_wav, said_from_textgrid, textgrid_of
 
 JULIA = "Julia prefers popcorn."
 
@@ -157,17 +157,10 @@ def _long_grid(path, phones: int) -> float:
 
 def test_reading_a_textgrid_is_linear_in_its_phones(tmp_path):
     """Each phone's word was found by scanning every word: 14,000 phones took 23-29 s. Timed
-    here at n and 4n in one run (the best of three each): linear is about 4x, the scan 16x."""
-    import time
+    at n and 4n: linear is about 4x, the scan 16x."""
     from structface.speech.textgrid import read_textgrid
 
-    def best(phones):
+    def made(phones):
         path = tmp_path / f"g{phones}.TextGrid"
-        end = _long_grid(path, phones)
-        runs = []
-        for _ in range(3):
-            start = time.perf_counter()
-            read_textgrid(path, end + 1.0)
-            runs.append(time.perf_counter() - start)
-        return min(runs)
-    assert best(8000) < 8 * best(2000)
+        return path, _long_grid(path, phones) + 1.0
+    assert growth(lambda grid: read_textgrid(*grid), made, 2000) < 8
