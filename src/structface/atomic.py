@@ -27,6 +27,17 @@ def check_writable(path: Path) -> Path:
     return path
 
 
+def check_folder_writable(folder: Path) -> None:
+    """Refuse, before any work, a folder that cannot be written or made (its nearest existing
+    ancestor not writable): a frames folder, export-data or a batch into a read-only place died
+    with a traceback (the frames after all the work)."""
+    existing = Path(folder)
+    while not existing.exists() and existing != existing.parent:
+        existing = existing.parent
+    if not os.access(existing, os.W_OK):
+        raise StructfaceError("the output folder is not writable", source=str(existing))
+
+
 PART = ".part"
 
 

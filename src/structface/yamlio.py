@@ -74,9 +74,10 @@ def read_text(path: Path, *, max_bytes: int | None = None) -> str:
     """Read a UTF-8 text file, turning OS and encoding failures into :class:`StructfaceError`;
     with ``max_bytes``, a larger file is refused before it is read."""
     try:
-        if max_bytes is not None and Path(path).stat().st_size > max_bytes:
-            raise StructfaceError(f"the file is {Path(path).stat().st_size:,} bytes; a data file "
-                                  f"may have at most {max_bytes:,}", source=str(path))
+        size = Path(path).stat().st_size if max_bytes is not None else 0
+        if max_bytes is not None and size > max_bytes:
+            raise StructfaceError(f"the file is {size:,} bytes; a data file may have at most "
+                                  f"{max_bytes:,}", source=str(path))
         raw = Path(path).read_bytes()
     except FileNotFoundError:
         raise StructfaceError("file not found", source=str(path)) from None

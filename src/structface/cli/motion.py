@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 from typing import Optional
 
@@ -47,6 +46,7 @@ def animate(
       structface animate openface.csv -o frames/ --frames png
     """
     from structface import api, exchange
+    from structface.atomic import check_folder_writable
     from structface.exchange.video import check_fps
 
     check_fps(fps)
@@ -61,8 +61,7 @@ def animate(
         if not output.parent.is_dir():
             raise StructfaceError("the output's parent folder does not exist",
                                   source=str(output.parent))
-        if not os.access(output.parent, os.W_OK):
-            raise StructfaceError("the output folder is not writable", source=str(output.parent))
+        check_folder_writable(output.parent)      # its frames are made in a sibling first
     else:
         chosen = exchange.output(output, ("animation", "script"))
     settings = options.render_settings(size, view, background, chosen) if chosen.renders else None

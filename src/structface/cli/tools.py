@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import contextlib
-import os
 import shutil
 import sys
 from pathlib import Path
@@ -65,6 +64,7 @@ def batch(
     """
     from rich.progress import Progress
 
+    from structface.atomic import check_folder_writable
     from structface.batch.runner import run_batch
     from structface.batch.spec import load_spec
 
@@ -80,7 +80,7 @@ def batch(
     if not output.parent.is_dir():
         raise StructfaceError("the output's parent folder does not exist",
                               source=str(output.parent))
-    _check_folder_writable(output)
+    check_folder_writable(output)
     the_spec = load_spec(spec)
     with Progress(transient=True, disable=quiet or not sys.stderr.isatty()) as bar:
         task = bar.add_task("batch", total=len(the_spec.items))
@@ -108,7 +108,7 @@ def export_data(
     from structface.model.load import DATA_FILES
     from structface.model.landmarks import default_path
 
-    from structface.atomic import atomic_path
+    from structface.atomic import atomic_path, check_folder_writable
 
     if folder.exists() and not folder.is_dir():
         raise StructfaceError("exists and is not a folder", source=str(folder))
@@ -116,7 +116,7 @@ def export_data(
     if clashes and not force:
         raise StructfaceError("would overwrite " + ", ".join(clashes) + " (use --force)",
                               source=str(folder))
-    _check_folder_writable(folder)
+    check_folder_writable(folder)
     made = not folder.exists()
     folder.mkdir(parents=True, exist_ok=True)
     try:
@@ -132,15 +132,5 @@ def export_data(
         raise
     for name in DATA_FILES:
         typer.echo(str(folder / name))
-
-
-def _check_folder_writable(folder: Path) -> None:
-    """Refuse, before any work, a folder that cannot be written or made (its nearest existing
-    ancestor not writable): export-data into a read-only place died with a traceback."""
-    existing = folder
-    while not existing.exists() and existing != existing.parent:
-        existing = existing.parent
-    if not os.access(existing, os.W_OK):
-        raise StructfaceError("the output folder is not writable", source=str(existing))
 
 

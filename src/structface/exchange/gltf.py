@@ -17,8 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from structface.errors import StructfaceError
 from structface.exchange import Format
+from structface.exchange.meshes import refuse_non_finite
 from structface.atomic import atomic_output
 from structface.geometry.mesh import MATERIAL_NAMES, triangle_materials
 
@@ -65,9 +65,7 @@ def write_glb(path: Path, base: np.ndarray, triangles: np.ndarray, colors: np.nd
     own units). ``materials`` (a MATERIAL_* per vertex) splits the mesh into one primitive per
     material (skin, eye, teeth, mouth), each with its finish as the renderer shades it."""
     base = (np.asarray(base, dtype=np.float64) * scale).astype(np.float32)
-    if not np.isfinite(base).all():
-        raise StructfaceError("the mesh to write has coordinates that are not finite numbers",
-                              source=str(path))
+    refuse_non_finite(base, path)
     n = len(base)
     triangles = np.asarray(triangles)
     per_face = np.zeros(len(triangles), dtype=np.int64) if materials is None else \

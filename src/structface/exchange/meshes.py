@@ -88,6 +88,13 @@ def ply_bytes(vertices: np.ndarray, triangles: np.ndarray, colors: np.ndarray | 
     return ("\n".join(header) + "\n").encode("ascii") + vert.tobytes() + face.tobytes()
 
 
+def refuse_non_finite(points: np.ndarray, path: Path) -> None:
+    """Never write NaN or infinity into a mesh file (OBJ, PLY, glTF)."""
+    if not np.isfinite(points).all():
+        raise StructfaceError("the mesh to write has coordinates that are not finite numbers",
+                              source=str(path))
+
+
 def write_mesh(path: Path, vertices, triangles, colors=None, comment: str = "",
                materials=None, library: str | None = None) -> None:
     """An OBJ or PLY file; an OBJ with ``materials`` (per vertex) gets its MTL file beside it,
@@ -96,9 +103,7 @@ def write_mesh(path: Path, vertices, triangles, colors=None, comment: str = "",
     suffix = path.suffix.lower()
     vertices = np.asarray(vertices, dtype=float)
     triangles = np.asarray(triangles, dtype=np.int64)
-    if not np.isfinite(vertices).all():
-        raise StructfaceError("the mesh to write has coordinates that are not finite numbers",
-                              source=str(path))
+    refuse_non_finite(vertices, path)
     mtl = None
     if suffix == ".obj":
         if materials is not None:

@@ -247,10 +247,10 @@ def keep_lids_outside(face: Face, vertices: np.ndarray) -> np.ndarray:
     rest = face.mesh.vertices
     for centre, _, lids, reach in face.eyes:
         lid = out[..., lids, :]
-        travel = rest[lids, 1] - lid[..., 1]
-        lid[..., 1] = rest[lids, 1] - _eased_travel(travel, reach[:, 2])
+        travel = _eased_travel(rest[lids, 1] - lid[..., 1], reach[:, 2])
+        lid[..., 1] = rest[lids, 1] - travel
         far = np.abs(lid - rest[lids]).max(axis=-1)
-        closing = (rest[lids, 1] - lid[..., 1]).max(axis=-1, keepdims=True)
+        closing = travel.max(axis=-1, keepdims=True)
         closing = np.clip((closing - LID_CLOSING[0]) / (LID_CLOSING[1] - LID_CLOSING[0]), 0, 1)
         grow = np.maximum(np.minimum(far / LID_REACH_RAMP, 1.0), closing)
         at_rest, full = reach[:, 0], reach[:, 1]
@@ -284,6 +284,14 @@ def _neck_skin(face: Face, model: Model) -> np.ndarray:
         (face.mesh.material == MATERIAL_SKIN)
 
 
+def _neck_base(face: Face, neck: np.ndarray) -> np.ndarray:
+    """(3,) the centre of the neck's base: on its axis (the mean of its skin's x and z), at
+    the top of its lowest NECK_BASE_MM."""
+    v = face.mesh.vertices
+    x, z = v[neck][:, [0, 2]].mean(axis=0)
+    return np.array([x, v[neck, 1].min() + NECK_BASE_MM, z])
+
+
 def label_shares(labels, model: Model) -> np.ndarray:
     """Each point's share of the head's pose by its region alone: the neck's regions
     NECK_SHARE, the rest all of it (for points that are not a mesh's, such as landmarks)."""
@@ -306,9 +314,8 @@ def _make_head_shares(face: Face, model: Model) -> np.ndarray:
     if not neck.any():
         return share
     v = face.mesh.vertices
-    base = v[neck, 1].min() + NECK_BASE_MM
-    axis = v[neck][:, [0, 2]].mean(axis=0)
-    around = np.arctan2(v[:, 0] - axis[0], v[:, 2] - axis[1])
+    x, base, z = _neck_base(face, neck)
+    around = np.arctan2(v[:, 0] - x, v[:, 2] - z)
     top = _neck_tops(face, neck, around)
     height = np.clip((v[neck, 1] - base) / np.maximum(top[neck] - base, 1e-6), 0.0, 1.0)
     share[neck] = np.round(height * HEAD_SHARE_STEPS) / HEAD_SHARE_STEPS
@@ -374,11 +381,10 @@ def _make_neck_bend(face: Face, model: Model) -> NeckBend:
         skull = np.asarray(face.pivots[HEAD_FIGURE], dtype=float)
         return NeckBend(turned, skull, skull)
     v = face.mesh.vertices
-    x, z = v[neck][:, [0, 2]].mean(axis=0)
+    base = _neck_base(face, neck)
     top = neck & (head_shares(face, model) == 1.0)
     high = v[top, 1].mean() if top.any() else v[neck, 1].max()
-    return NeckBend(turned, np.array([x, v[neck, 1].min() + NECK_BASE_MM, z]),
-                    np.array([x, high, z]))
+    return NeckBend(turned, base, np.array([base[0], high, base[2]]))
 
 
 def _bent(matrix: np.ndarray, offset: np.ndarray, bend: NeckBend) -> tuple:
