@@ -15,7 +15,7 @@ def sides_for(code: int) -> list:
     if info.bilateral:
         sides.append(None)
     if info.unilateral:
-        sides += ["L", "R"]
+        sides += ["L", "R", "U"]            # U: scored one-sided, side unspecified
     if info.lips:
         sides += ["T", "B"]
     return sides

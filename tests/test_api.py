@@ -77,3 +77,31 @@ def test_a_script_alone_writes_in_every_script_format(tmp_path):
 def test_rendering_a_pose_without_a_face_says_how_to_give_one():
     with pytest.raises(StructfaceError, match='face="head-5000"'):
         api.render(api.pose("12"))
+
+
+@pytest.mark.parametrize("facs", ["0", "1+2+5B+26", "6+12E+25", "R12A+L14", "U12E", "4+7+9E",
+                                  "51C+12", "54E+26", "43E", "9+10+17+55C"])
+def test_a_pose_is_the_reference_resolution_and_deformation(facs):
+    """``pose`` runs as one frame of the frames solver; the reference resolver and ``deform``
+    give the same region state, mesh and surface, and the same UAL and checks."""
+    from structface.geometry.face import deform
+    from structface.solve.ual import initialise
+
+    model = api.load_model()
+    face = api.face("head-1200")
+    fast = api.pose(facs, face=face)
+    state, actions, rejected, terms = api.solve(facs, model=model)
+    for field in ("displacement", "own", "carried", "rotation", "translation", "wrinkle",
+                  "line", "furrow", "clipped"):
+        assert np.allclose(getattr(fast.state, field), getattr(state, field), atol=1e-9), field
+    slow = deform(face, state)
+    for field in ("vertices", "wrinkle", "wrinkle_angle", "shade"):
+        assert np.allclose(getattr(fast.deformed, field), getattr(slow, field), atol=1e-9), field
+    assert (fast.actions, fast.rejected, fast.terms) == (actions, rejected, terms)
+    assert fast.checks == tuple(api._check(terms, state, model))
+    for name, vertex in face.mesh.landmarks.items():
+        assert np.array_equal(fast.landmarks[name], fast.deformed.vertices[vertex]), name
+
+
+def test_a_side_left_unspecified_moves_nothing():
+    assert not np.any(api.pose("U12E", face="head-1200").state.displacement)

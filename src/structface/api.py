@@ -14,6 +14,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 from types import MappingProxyType
 from typing import Mapping, Sequence
@@ -38,22 +39,59 @@ FRAME = ("right-handed, millimetres; origin midway between the pupils on the cor
 
 @dataclass(frozen=True)
 class Pose:
-    """A resolved face for one FACS event."""
+    """A resolved face for one FACS event. The UAL, the AU description checks and the
+    landmarks are worked out when first asked for: a live face needs only the deformed mesh."""
 
     model: Model
     terms: tuple[AUTerm, ...]
-    actions: tuple[Action, ...]
-    rejected: tuple[Rejection, ...]
     state: RegionState
-    checks: tuple[Check, ...]
-    landmarks: Mapping[str, np.ndarray]     # world positions (head pose applied), mm
-    ibug68: np.ndarray                      # (68, 3)
     face: object = None                     # the Face deformed, if any
     deformed: object = None                 # its Deformed vertices and surface attributes
 
     @property
     def facs(self) -> str:
         return format_facs(self.terms, self.model.aus)
+
+    @cached_property
+    def _ual(self) -> tuple[tuple[Action, ...], tuple[Rejection, ...]]:
+        m = self.model
+        return initialise(self.terms, regions=m.regions, macros=m.macros, catalog=m.aus)
+
+    @property
+    def actions(self) -> tuple[Action, ...]:
+        """The Unapplied Action List the terms make (every primitive action, scaled)."""
+        return self._ual[0]
+
+    @property
+    def rejected(self) -> tuple[Rejection, ...]:
+        """The actions refused: a primitive the region cannot take."""
+        return self._ual[1]
+
+    @cached_property
+    def checks(self) -> tuple[Check, ...]:
+        """Each AU's description predicates and mandatory clause, checked on the region state
+        in the model's own frame."""
+        homes, pivots = face_frame(self.model)
+        own = self.face is None or _same_homes(self.face.homes, homes)
+        state = self.state if own else _solved(self.terms, self.model, homes, pivots)
+        return tuple(_check(self.terms, state, self.model))
+
+    @cached_property
+    def landmarks(self) -> Mapping[str, np.ndarray]:
+        """World positions (head pose applied), mm: the model's landmarks skinned by the
+        regions, and a face's own landmark vertices where it has them."""
+        homes, pivots = _homes_of(self.face, self.model)
+        names, _, world = _landmarks(self.model, self.state, homes, pivots)
+        named = {n: world[i] for i, n in enumerate(names)}
+        if self.deformed is not None:
+            for name, vertex in self.face.mesh.landmarks.items():
+                named[name] = self.deformed.vertices[vertex]
+        return MappingProxyType(named)
+
+    @cached_property
+    def ibug68(self) -> np.ndarray:
+        """(68, 3): the iBUG 68-point landmarks."""
+        return np.array([self.landmarks[n] for n in self.model.landmarks.ibug68])
 
     def displacement(self, region: str) -> np.ndarray:
         """A region's displacement (mm), or a group's mean (``lower-lip-red-central``: both of
@@ -138,36 +176,47 @@ def pose(expression: str | Sequence[AUTerm], *, model: Model | None = None,
     built-in face's name, a mesh file or a Face, see ``face``) its mesh is deformed too, and
     the landmarks are its vertices. With ``strict=True`` an AU whose description predicates or
     mandatory clause fail on the result raises StructfaceError instead of being reported in
-    ``checks``.
+    ``checks``. The event is solved as one frame of the frames solver (``solve.frames``);
+    ``solve`` gives the reference resolver's answer, which the tests hold it to.
     """
     model = model or load_model()
     if face is not None:
         face = _as_face(face, model=model)
-    state, actions, rejected, terms = solve(expression, model=model)
-    checks = _check(terms, state, model)
+    terms = _terms(expression, model)
+    state, arrays = _solved(terms, model, *_homes_of(face, model), arrays=True)
+    deformed = None
+    if face is not None:
+        from structface.geometry.face import Deformed, deform_sequence
+        one = deform_sequence(face, arrays, model)
+        deformed = Deformed(one.vertices[0], one.wrinkle[0], one.wrinkle_angle[0], one.shade[0])
+    result = Pose(model, terms, state, face, deformed)
     if strict:
-        failed = [c for c in checks if not c.ok]
+        failed = [c for c in result.checks if not c.ok]
         if failed:
             raise StructfaceError("; ".join(_describe_failure(c) for c in failed),
                                   source="AU descriptions " + model.descriptions.source)
-    if face is not None:
-        homes, pivots = dict(face.homes), dict(face.pivots)
-        if face.homes is not None:
-            state = resolve(actions, regions=model.regions, homes=homes, pivots=pivots)
-    else:
-        homes, pivots = face_frame(model)
-    names, points, world = _landmarks(model, state, homes, pivots)
-    named = {n: world[i] for i, n in enumerate(names)}
-    deformed = None
-    if face is not None:
-        from structface.geometry.face import deform
-        deformed = deform(face, state)
-        for name, vertex in face.mesh.landmarks.items():
-            named[name] = deformed.vertices[vertex]
-    named = MappingProxyType(named)
-    ibug = np.array([named[n] for n in model.landmarks.ibug68])
-    return Pose(model, terms, actions, rejected, state, tuple(checks), named, ibug, face,
-                deformed)
+    return result
+
+
+def _homes_of(face, model: Model) -> tuple[dict, dict]:
+    """The region homes and pivots a pose is solved about: the face's, else the model's."""
+    if face is not None and face.homes is not None:
+        return dict(face.homes), dict(face.pivots)
+    return face_frame(model)
+
+
+def _same_homes(a, b) -> bool:
+    return a.keys() == b.keys() and all(np.array_equal(a[k], b[k]) for k in a)
+
+
+def _solved(terms, model: Model, homes, pivots, *, arrays: bool = False):
+    """One event's RegionState as one frame of the frames solver (and its state arrays)."""
+    from structface.solve.frames import solver_for
+
+    solver = solver_for(model, homes, pivots)
+    solved = solver.solve(solver.intensities([terms], model.aus))
+    state = solver.states(solved)[0]
+    return (state, solved) if arrays else state
 
 
 def animate(script, *, face="head-5000", fps: float = 30.0, model: Model | None = None):
@@ -384,14 +433,36 @@ def _check(terms, state, model: Model) -> list[Check]:
 
 
 def _landmarks(model: Model, state: RegionState, homes: dict, pivots: dict):
-    names = model.landmarks.names
-    points = model.landmarks.positions()
-    regions = [landmark_region(model.landmarks.landmarks[n], model.regions.regions) for n in names]
-    binding = bind_points(points, regions, model.regions, homes)
+    from structface.geometry.face import head_pose
+
+    names, points, binding, shares = _landmark_binding(model, homes)
     local = skin(points, binding, state, model.regions, pivots)
-    from structface.geometry.face import head_pose, label_shares
-    labels = np.array([model.regions.names.index(r) for r in regions])
-    return names, local, head_pose(local, label_shares(labels, model), state, model, pivots)
+    return names, local, head_pose(local, shares, state, model, pivots)
+
+
+_LANDMARK_BINDINGS: dict = {}
+
+
+def _landmark_binding(model: Model, homes: dict) -> tuple:
+    """The model's landmark points bound to their regions about ``homes``, with their shares of
+    the head's pose (kept per model and homes: binding costs more than skinning)."""
+    from structface.geometry.face import label_shares
+
+    key = (id(model), tuple(np.round(np.array([homes[n] for n in model.regions.names]), 6)
+                            .ravel()))
+    kept = _LANDMARK_BINDINGS.get(key)
+    if kept is None or kept[0] is not model:
+        names = model.landmarks.names
+        points = model.landmarks.positions()
+        regions = [landmark_region(model.landmarks.landmarks[n], model.regions.regions)
+                   for n in names]
+        binding = bind_points(points, regions, model.regions, homes)
+        labels = np.array([model.regions.names.index(r) for r in regions])
+        kept = (model, (names, points, binding, label_shares(labels, model)))
+        if len(_LANDMARK_BINDINGS) > 8:
+            _LANDMARK_BINDINGS.clear()
+        _LANDMARK_BINDINGS[key] = kept
+    return kept[1]
 
 
 def _num(value: float) -> float:

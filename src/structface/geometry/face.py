@@ -545,9 +545,14 @@ def _head(face: Face, arrays: dict, model: Model, plan: _BatchPlan) -> tuple:
     """(class per point, matrices (F, 2, 3, 3), offsets (F, 2, 3), moving (F,)): the head's pose
     per frame, in full and the neck's share, as the kernels take it."""
     names = model.regions.names
+    frames = np.shape(arrays["rotation"])[0]
     if HEAD_FIGURE not in names:
-        return _still(plan, np.shape(arrays["rotation"])[0])
-    return (plan.head_class,) + _head_moves(plan, names.index(HEAD_FIGURE), *_motions(arrays))
+        return _still(plan, frames)
+    head = names.index(HEAD_FIGURE)
+    rotation, translation = _motions(arrays)
+    if not (rotation[:, head].any() or translation[:, head].any()):
+        return _still(plan, frames)
+    return (plan.head_class,) + _head_moves(plan, head, rotation, translation)
 
 
 def _motions(arrays: dict) -> tuple[np.ndarray, np.ndarray]:

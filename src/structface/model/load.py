@@ -4,7 +4,7 @@ viseme and behaviour tables of the speech and behaviour layers."""
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from pathlib import Path
 from typing import Mapping
 
@@ -29,6 +29,12 @@ class Model:
     aus: AUCatalog
     landmarks: LandmarkSet
     tables: Tables
+
+    @cached_property
+    def canonical_frame(self) -> tuple[Mapping, Mapping]:
+        """The region homes and rigid pivots on the canonical head, worked out once."""
+        positions = {n: np.array(lm.position) for n, lm in self.landmarks.landmarks.items()}
+        return self.regions.homes(positions), self.regions.pivots(positions)
 
     def __repr__(self) -> str:
         return (f"<Model: {len(self.regions.regions)} regions, {len(self.aus.aus)} AUs, "
@@ -69,5 +75,6 @@ def _load(regions, actions, descriptions, aus, landmarks, visemes, behaviour) ->
 def face_frame(model: Model, landmark_positions: Mapping | None = None):
     """Region homes and rigid pivots on a face (the canonical head by default)."""
     if landmark_positions is None:
-        landmark_positions = {n: np.array(lm.position) for n, lm in model.landmarks.landmarks.items()}
+        homes, pivots = model.canonical_frame
+        return dict(homes), dict(pivots)
     return model.regions.homes(landmark_positions), model.regions.pivots(landmark_positions)

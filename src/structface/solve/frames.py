@@ -299,10 +299,13 @@ class FrameSolver:
 
     # ------------------------------------------------------------------------------ solve
     def intensities(self, frames, catalog) -> np.ndarray:
-        """(F, C) channel intensities from frames given as lists of AUTerm."""
+        """(F, C) channel intensities from frames given as lists of AUTerm (a U term, a side
+        left unspecified, moves nothing: ``ual.macro_names``)."""
         out = np.zeros((len(frames), len(self.channels)))
         for f, terms in enumerate(frames):
             for term in terms:
+                if term.side == "U":
+                    continue
                 side = term.side if term.side in ("L", "R", "T", "B") else None
                 out[f, self.channel_index[(term.au, side)]] += term.intensity(catalog)
         return np.minimum(out, 1.0)
