@@ -164,8 +164,17 @@ COARSE_NECK_ASPECT = 3.5
 
 
 def _meridian(theta: float, phi: np.ndarray) -> np.ndarray:
-    d = np.stack([np.cos(phi) * np.sin(theta), np.sin(phi), np.cos(phi) * np.cos(theta)], -1)
-    return shape.CENTRE + shape.raycast(d)[:, None] * d
+    return _meridians(np.array([theta]), phi)[0]
+
+
+def _meridians(theta: np.ndarray, phi: np.ndarray) -> np.ndarray:
+    """(columns, rows, 3): where rays from the skull's centre at each column's azimuth and
+    each elevation meet the skin, all cast at once (column by column, the rays' small arrays
+    made the neck's 600 x columns casts cost 24 s at head-30000)."""
+    t, p = theta[:, None], phi[None, :]
+    d = np.stack([np.cos(p) * np.sin(t), np.broadcast_to(np.sin(p), (len(theta), len(phi))),
+                  np.cos(p) * np.cos(t)], -1)
+    return shape.CENTRE + shape.raycast(d.reshape(-1, 3)).reshape(len(theta), len(phi))[..., None] * d
 
 
 def _neck_row_count(res: Resolution) -> int:
@@ -189,8 +198,8 @@ def _neck_angles(theta: np.ndarray, count: int) -> np.ndarray:
     to the face's band (exclusive)."""
     fine = np.linspace(ROW_RANGE[0], ROW_DENSE[0], 600)
     out = np.empty((count, len(theta)))
-    for c, t in enumerate(theta):
-        y = _meridian(float(t), fine)[:, 1]
+    heights = _meridians(np.asarray(theta, dtype=float), fine)[..., 1]
+    for c, y in enumerate(heights):
         start = max(int(np.flatnonzero(y > y.min() + 0.5)[0]) - 1, 0)
         rising = np.maximum.accumulate(y[start:] + np.arange(len(y) - start) * 1e-9)
         wanted = np.linspace(rising[0], rising[-1], count + 2)[1:-1]

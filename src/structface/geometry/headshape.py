@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from structface.geometry.sdf import capped_cylinder_y, capsule, ellipsoid, smax, smin
+from structface.geometry.sdf import capped_cylinder_y, capsule, ellipsoid, length, smax, smin
 
 CENTRE = np.array([0.0, 8.0, -86.0])
 EYE_CENTRES = np.array([[31.5, 0.0, -12.0], [-31.5, 0.0, -12.0]])
@@ -45,7 +45,7 @@ def skin_sdf(p: np.ndarray) -> np.ndarray:
     # eye sockets, then the lids laid over the eyeballs
     socket = ellipsoid(q, (31.0, 1.0, -2.0), (19.0, 12.5, 11.0))
     d = smax(d, -socket, 8.0)
-    lids = np.linalg.norm(q - np.array([31.5, 0.0, -12.0]), axis=-1) - (EYE_RADIUS + LID_THICKNESS)
+    lids = length(q - np.array([31.5, 0.0, -12.0])) - (EYE_RADIUS + LID_THICKNESS)
     d = smin(d, lids, 4.5)
     # the inner corner: skin sloping from the nose's side down to the lids, where the socket
     # alone left a pit 16 mm deep between the nose and the eyeball
