@@ -120,20 +120,52 @@ SECONDS, MEGABYTES = 20.0, 400      # what one small input may cost a reader, at
 def _bounded(seconds: float, megabytes: float):
     """Fail a read that runs past ``seconds`` (an alarm interrupts it) or whose Python and
     NumPy allocations peak past ``megabytes`` (tracemalloc): exponential or quadratic work
-    from a small file hung or ran out of memory before it was bounded."""
+    from a small file hung or ran out of memory before it was bounded. The process's address
+    space is held to what it has plus twice that while the read runs (``RLIMIT_AS``), so that
+    a runaway allocation fails at once with MemoryError, a failure here, instead of taking
+    the machine's memory before tracemalloc could say so."""
     def late(_signum, _frame):
         raise AssertionError(f"the reader ran past {seconds:g} s")
     previous = signal.signal(signal.SIGALRM, late)
     signal.setitimer(signal.ITIMER_REAL, seconds)
     tracemalloc.start()
     try:
-        yield
+        with _address_space(2 * megabytes):
+            yield
         peak = tracemalloc.get_traced_memory()[1] / 2 ** 20
         assert peak < megabytes, f"the reader's memory peaked at {peak:.0f} MB"
     finally:
         tracemalloc.stop()
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, previous)
+
+
+@contextlib.contextmanager
+def _address_space(extra_megabytes: float):
+    """The soft ``RLIMIT_AS`` at the process's present size plus ``extra_megabytes``, put back
+    after (where the platform has no such limit, nothing is held)."""
+    try:
+        import resource
+        soft, hard = resource.getrlimit(resource.RLIMIT_AS)
+        pages = int(Path("/proc/self/statm").read_text().split()[0])
+    except (ImportError, OSError, ValueError):
+        yield
+        return
+    size = pages * os.sysconf("SC_PAGE_SIZE") + int(extra_megabytes * 2 ** 20)
+    limit = size if hard == resource.RLIM_INFINITY else min(size, hard)
+    resource.setrlimit(resource.RLIMIT_AS, (limit, hard))
+    try:
+        yield
+    finally:
+        resource.setrlimit(resource.RLIMIT_AS, (soft, hard))
+
+
+def test_the_bound_stops_a_runaway_allocation_and_lets_go_after():
+    import numpy as np
+    with pytest.raises(MemoryError):
+        with _bounded(SECONDS, MEGABYTES):
+            np.ones(3 * MEGABYTES * 2 ** 20 // 8)           # three times the bound
+    assert np.ones(3 * MEGABYTES * 2 ** 20 // 8).size        # and outside it, it is fine
 
 
 @pytest.fixture(scope="module", autouse=True)
