@@ -111,7 +111,7 @@ def _setup(sx, sy, depth, tris, cull, tri_material, att, eye, width, height, pla
         bounds[t, 3] = min(int(np.floor(max(x0, max(x1, x2)) - 0.5)), width - 1)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _edges(a, b, c, edges, t, k, ymin, ymax):
     """Edge k of triangle t, whose barycentric a*cx + b*cy + c must not be negative, as where
     it crosses row centre cy: the column alpha + beta*cy, stored as a lower bound on the
@@ -133,7 +133,7 @@ def _edges(a, b, c, edges, t, k, ymin, ymax):
     return ymin, ymax
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _rasterise_band(planes, edges, bounds, wbuf, tid, spans, row0, height, triangles):
     """The nearest triangle per sample, by inverse depth, in sample rows row0 onward (as many
     as ``wbuf`` holds, and below ``height``), into band buffers whose row 0 is row0.
@@ -340,7 +340,7 @@ def _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, mater
                          rim_light) * occlusion
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _cell_hash(x, y, z):
     """A value in [0, 1) for the lattice cell (x, y, z) (whole numbers): sums and products
     of fractions, no sine, so that the studio's shader computes the same in single precision."""
@@ -352,7 +352,7 @@ def _cell_hash(x, y, z):
     return h - np.floor(h)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _pore(x, y, z):
     """The pore of the lattice cell holding (x, y, z) (in cells): a ball of radius PORE_RADIUS
     about a point jittered in the cell, so that it never leaves it and one cell is all a
@@ -369,7 +369,7 @@ def _pore(x, y, z):
     return pit, k * dx, k * dy, k * dz
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _sin_cos_turns(turns):
     """sin and cos of 2 pi x turns, within 2e-5, by polynomials (the wrinkles' ripple needs no
     more, and libm's two calls were most of the cost of a wrinkled sample): the fraction of a
@@ -385,7 +385,7 @@ def _sin_cos_turns(turns):
 EMPTY, ONE_SURFACE, PER_SAMPLE = 0, 1, 2
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _pixel_kind(tid, wbuf, tri_material, s, y, x, merge):
     """What pixel (x, y)'s s x s samples see: nothing; one surface (one triangle, or
     neighbouring triangles of one material within ``merge`` of one inverse depth), shaded once;
@@ -458,7 +458,7 @@ def _draw(planes, edges, bounds, s, tris, att, tri_material, materials, key, fil
                             height * s, order[first[b]:first[b + 1]])
             for y in range(b * band, min(height, (b + 1) * band)):
                 ly = y - b * band               # the pixel row within the band
-                n = 0
+                n = np.int64(0)           # not the literal 0: the callees compile once, for int64
                 lo, hi = band_spans[ly * s, 0], band_spans[ly * s, 1]
                 for dy in range(1, s):
                     lo = min(lo, band_spans[ly * s + dy, 0])
@@ -509,7 +509,7 @@ def _bin_by_band(bounds, rows, bands):
     return first, order
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _write_pixels(n, job_pixel, job_w, rgb, uncovered, background, lut, steps, image, y):
     """Row y's pixels that have jobs: their jobs' weighted colours (a pixel's jobs are
     consecutive) and the background over their uncovered share, encoded."""
