@@ -98,6 +98,9 @@ def test_a_pose_is_the_reference_resolution_and_deformation(facs):
     for field in ("vertices", "wrinkle", "wrinkle_angle", "shade"):
         assert np.allclose(getattr(fast.deformed, field), getattr(slow, field), atol=1e-9), field
     assert (fast.actions, fast.rejected, fast.terms) == (actions, rejected, terms)
+    exact = api.pose(facs, face=face, solver="reference")
+    assert np.array_equal(exact.state.displacement, state.displacement)
+    assert np.array_equal(exact.deformed.vertices, slow.vertices)
     assert fast.checks == tuple(api._check(terms, state, model))
     for name, vertex in face.mesh.landmarks.items():
         assert np.array_equal(fast.landmarks[name], fast.deformed.vertices[vertex]), name
@@ -105,3 +108,8 @@ def test_a_pose_is_the_reference_resolution_and_deformation(facs):
 
 def test_a_side_left_unspecified_moves_nothing():
     assert not np.any(api.pose("U12E", face="head-1200").state.displacement)
+
+
+def test_an_unknown_solver_is_named():
+    with pytest.raises(StructfaceError, match="frames or reference"):
+        api.pose("12", solver="fast")

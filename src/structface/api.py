@@ -71,9 +71,9 @@ class Pose:
     def checks(self) -> tuple[Check, ...]:
         """Each AU's description predicates and mandatory clause, checked on the region state
         in the model's own frame."""
-        homes, pivots = face_frame(self.model)
+        homes, _ = face_frame(self.model)
         own = self.face is None or _same_homes(self.face.homes, homes)
-        state = self.state if own else _solved(self.terms, self.model, homes, pivots)
+        state = self.state if own else solve(self.terms, model=self.model)[0]
         return tuple(_check(self.terms, state, self.model))
 
     @cached_property
@@ -168,27 +168,40 @@ def solve(expression, *, model: Model | None = None) -> tuple[RegionState, tuple
     return state, actions, rejected, terms
 
 
+SOLVERS = ("frames", "reference")
+
+
 def pose(expression: str | Sequence[AUTerm], *, model: Model | None = None,
-         strict: bool = False, face=None) -> Pose:
+         strict: bool = False, face=None, solver: str = "frames") -> Pose:
     """Pose a face for a FACS event (``"0"`` is neutral).
 
     Without ``face`` only the region solve and the landmarks are computed; with a face (a
     built-in face's name, a mesh file or a Face, see ``face``) its mesh is deformed too, and
     the landmarks are its vertices. With ``strict=True`` an AU whose description predicates or
     mandatory clause fail on the result raises StructfaceError instead of being reported in
-    ``checks``. The event is solved as one frame of the frames solver (``solve.frames``);
-    ``solve`` gives the reference resolver's answer, which the tests hold it to.
+    ``checks``. The event is solved as one frame of the frames solver (``solve.frames``,
+    compiled kernels); ``solver="reference"`` runs the paper's resolver and the NumPy
+    deformation instead, the reference the tests hold the frames solver to: the same result
+    within rounding, 30 times slower, but with nothing to compile (a single pose from a fresh
+    install: the command line's ``pose``).
     """
+    if solver not in SOLVERS:
+        raise StructfaceError(f"the solver is {' or '.join(SOLVERS)}", value=solver)
     model = model or load_model()
     if face is not None:
         face = _as_face(face, model=model)
     terms = _terms(expression, model)
-    state, arrays = _solved(terms, model, *_homes_of(face, model), arrays=True)
-    deformed = None
-    if face is not None:
-        from structface.geometry.face import Deformed, deform_sequence
-        one = deform_sequence(face, arrays, model)
-        deformed = Deformed(one.vertices[0], one.wrinkle[0], one.wrinkle_angle[0], one.shade[0])
+    homes, pivots = _homes_of(face, model)
+    if solver == "frames":
+        state, deformed = _posed_by_frames(terms, model, face, homes, pivots)
+    else:
+        actions, _ = initialise(terms, regions=model.regions, macros=model.macros,
+                                catalog=model.aus)
+        state = resolve(actions, regions=model.regions, homes=homes, pivots=pivots)
+        deformed = None
+        if face is not None:
+            from structface.geometry.face import deform
+            deformed = deform(face, state, model)
     result = Pose(model, terms, state, face, deformed)
     if strict:
         failed = [c for c in result.checks if not c.ok]
@@ -196,6 +209,17 @@ def pose(expression: str | Sequence[AUTerm], *, model: Model | None = None,
             raise StructfaceError("; ".join(_describe_failure(c) for c in failed),
                                   source="AU descriptions " + model.descriptions.source)
     return result
+
+
+def _posed_by_frames(terms, model: Model, face, homes, pivots) -> tuple:
+    """(state, deformed face or None) as one frame of the frames solver and the batch
+    deformation."""
+    state, arrays = _solved(terms, model, homes, pivots, arrays=True)
+    if face is None:
+        return state, None
+    from structface.geometry.face import Deformed, deform_sequence
+    one = deform_sequence(face, arrays, model)
+    return state, Deformed(one.vertices[0], one.wrinkle[0], one.wrinkle_angle[0], one.shade[0])
 
 
 def _homes_of(face, model: Model) -> tuple[dict, dict]:

@@ -111,7 +111,9 @@ def pose(
     with options.preparing(face, *groups, quiet=quiet, head=meshed and the_face is None):
         if meshed and the_face is None:
             the_face = get_face(face, model, face_landmarks)
-        result = api.pose(terms, model=model, face=the_face)
+        # one pose: the reference solve costs 20 ms, the frames solver's kernels seconds to
+        # compile on a fresh install
+        result = api.pose(terms, model=model, face=the_face, solver="reference")
         if output is not None:
             api.write(output, result, settings=settings)
     failed = [c for c in result.checks if not c.ok]
