@@ -2,7 +2,11 @@
 
 Report keys (issue 7): `solve` (per face: points, fps_single, fps_batch, blendshape_fps_batch,
 ratio_to_blendshape = our cost per frame / the blendshape's), `scaling_slope`, `render` (points,
-size, fps), `say` (audio_s, wall_s, realtime_factor), `peak_memory_mb`; and `animate`.
+size, fps), `say` (audio_s, wall_s, realtime_factor), `peak_memory_mb`; and `animate`;
+`batch` (`runs` with 1 and 2 workers, `speedup_2_workers`); `pose_ms` (one pose warm on
+head-5000: `points`, FACS string to deformed points; `image`, to a 512x512 image;
+`reference_points`, the reference resolver's); `cold` (`pose_s`, `animate_s`: the README's
+first commands with empty numba and face caches, each with `..._warm_s` and `..._ratio`).
 Each solve, render, say and animate entry has its own `peak_memory_mb` (and the blendshape's
 `blendshape_peak_memory_mb`): the process's peak resident memory while that measurement ran
 (Linux's high-water mark reset before it), beside `..._before_mb`, what the process held as it
@@ -30,6 +34,9 @@ Measured here:
            of the whole MP4 at 512x512.
   batch    items per second of `structface batch` (issue 9) on a 160-item spec of stills, with
            1 and 2 local worker processes.
+  pose_ms  one pose in a warm process, as the studio asks for it.
+  cold     `pose 1+2+5B+26 -o surprise.png` and `animate examples/smile-and-blink.json -o
+           smile.mp4` as fresh processes with empty caches, then warm.
 Each figure is the median of several runs, with min and max, on this machine.
 """
 
@@ -319,6 +326,64 @@ def bench_say(model, face_name="head-5000", repeats=3):
             "peak_memory_mb": max(command_peaks), **memory}
 
 
+COLD_COMMANDS = {
+    "pose": ["pose", "1+2+5B+26", "-o", "{folder}/surprise.png", "-q"],
+    "animate": ["animate", str(Path(__file__).resolve().parents[1] / "examples" /
+                               "smile-and-blink.json"), "-o", "{folder}/smile.mp4", "-q"],
+}
+
+
+def bench_cold(repeats=3):
+    """The README's first commands as a fresh install meets them: each in a fresh process with
+    empty numba and face caches (``pose_s``, ``animate_s``: nothing compiled, no head built),
+    then the same command warm, with both caches made (``..._warm_s``), and the ratio. Python's
+    bytecode is kept, as pip compiles it at install."""
+    import os
+    import tempfile
+
+    out = {}
+    for name, template in COLD_COMMANDS.items():
+        cold, warm = [], []
+        with tempfile.TemporaryDirectory() as folder:
+            args = [sys.executable, "-m", "structface",
+                    *(a.format(folder=folder) for a in template)]
+            for run in range(repeats):
+                caches = Path(folder) / f"caches{run}"
+                env = dict(os.environ, NUMBA_CACHE_DIR=str(caches / "numba"),
+                           STRUCTFACE_CACHE=str(caches / "faces"),
+                           PYTHONPATH=str(Path(__file__).resolve().parents[1] / "src"))
+                env.pop("PYTHONDONTWRITEBYTECODE", None)
+                for into in (cold, warm, warm):
+                    wall, status, _, errors = run_measured(args, env)
+                    if status != 0:
+                        raise SystemExit(f"{name} failed: " + errors.decode(errors="replace"))
+                    into.append(wall)
+        out[f"{name}_s"], out[f"{name}_warm_s"] = _spread(cold), _spread(warm)
+        out[f"{name}_ratio"] = out[f"{name}_s"]["median"] / out[f"{name}_warm_s"]["median"]
+    return out
+
+
+def _spread(values) -> dict:
+    return {"median": float(np.median(values)), "min": float(min(values)),
+            "max": float(max(values)), "runs": len(values)}
+
+
+def bench_pose_ms(model, repeats, face_name="head-5000", size=512):
+    """One pose warm, as the studio makes it: FACS string to deformed points (``api.pose``:
+    the frames solver for one frame and the batch deformation), and to a size x size
+    anti-aliased image."""
+    face = get_face(face_name, model)
+    settings = RenderSettings(width=size, height=size)
+    runs = max(repeats, 50)
+    points = timed(lambda: api.pose(EXPRESSION, model=model, face=face), runs)
+    image = timed(lambda: api.render(api.pose(EXPRESSION, model=model, face=face), settings),
+                  runs)
+    reference = timed(lambda: api.pose(EXPRESSION, model=model, face=face, solver="reference"),
+                      repeats)
+    return {"face": face_name, "points_count": face.mesh.points, "size": size, "points": points,
+            "image": image, "reference_points": reference}
+
+
 BATCH_SPEC = """format: structface-batch/1
 seed: 0
 faces: [head-1200]
@@ -360,6 +425,12 @@ def bench_batch(workers=(1, 2)):
     return rows
 
 
+def batch_speedup(rows) -> float | None:
+    """Items per second with 2 workers over those with 1."""
+    by = {r["workers"]: r["items_per_s"] for r in rows}
+    return by[2] / by[1] if 1 in by and 2 in by else None
+
+
 def peaks(value):
     """Every peak memory figure in a report."""
     if isinstance(value, dict):
@@ -392,6 +463,8 @@ def main(argv=None):
                               repeats)
     spoken = bench_say(model)
     batch = bench_batch()
+    posed = bench_pose_ms(model, repeats)
+    cold = bench_cold(1 if args.quick else 3)
     report = {"machine": platform.processor() or platform.machine(),
               "solve": solve, "scaling_slope": slope(solve, "batch"),
               "render": [{"points": r["points"], "size": r["size"], "fps": r["fps"],
@@ -399,8 +472,9 @@ def main(argv=None):
                           "peak_memory_mb": r["peak_memory_mb"],
                           "peak_memory_before_mb": r["peak_memory_before_mb"]}
                          for r in render],
-              "say": spoken, "skin": skin, "animate": animation, "batch": batch,
-              "expression": EXPRESSION}
+              "say": spoken, "skin": skin, "animate": animation,
+              "batch": {"runs": batch, "speedup_2_workers": batch_speedup(batch)},
+              "pose_ms": posed, "cold": cold, "expression": EXPRESSION}
     report["peak_memory_mb"] = max(peaks(report))
     if args.json:
         print(json.dumps(report, indent=1))
@@ -434,10 +508,19 @@ def main(argv=None):
         print(f"animate {r['face']:<11} {r['frames']} frames: {r['frames_fps']:6.1f} frames/s "
               f"without rendering; MP4 512x512 {r['mp4_512_fps']:.1f} frames/s, "
               f"peak {r['peak_memory_mb']:.0f} MB")
+    print(f"one pose warm on {posed['face']}: {posed['points']['median_ms']:.2f} ms to points "
+          f"({posed['points']['min_ms']:.2f}-{posed['points']['max_ms']:.2f}), "
+          f"{posed['image']['median_ms']:.1f} ms to a {posed['size']}x{posed['size']} image; "
+          f"the reference resolver {posed['reference_points']['median_ms']:.1f} ms")
+    for name in COLD_COMMANDS:
+        c, w = cold[f"{name}_s"], cold[f"{name}_warm_s"]
+        print(f"cold {name}: {c['median']:.1f} s ({c['min']:.1f}-{c['max']:.1f}, empty caches), "
+              f"warm {w['median']:.2f} s, ratio {cold[f'{name}_ratio']:.1f}")
     for r in batch:
         print(f"batch {r['items']} items (PNG 256x256 and OBJ, head-1200), {r['workers']} "
               f"worker{'s' if r['workers'] > 1 else ''}: {r['items_per_s']:.1f} items/s "
               f"({r['wall_s']:.1f} s)")
+    print(f"batch speedup with 2 workers: {report['batch']['speedup_2_workers']:.2f}x")
     print(f"peak memory: {report['peak_memory_mb']:.0f} MB (the largest of the peaks above: "
           f"each the whole process's, with what it held before)")
 
@@ -517,9 +600,25 @@ def markdown(report: dict, repeats: int) -> str:
                     "frames/s to MP4 512 x 512",
                     [[r["face"], str(r["frames"]), f"{r['frames_fps']:.1f}",
                       f"{r['mp4_512_fps']:.1f}"] for r in report["animate"]])
+    batch = report["batch"]
     lines += _table("Stimulus sets (`structface batch`)", "items | workers | items/s | wall s",
                     [[str(r["items"]), str(r["workers"]), f"{r['items_per_s']:.1f}",
-                      f"{r['wall_s']:.1f}"] for r in report["batch"]])
+                      f"{r['wall_s']:.1f}"] for r in batch["runs"]])
+    lines += ["", f"Two workers: {batch['speedup_2_workers']:.2f}x the items per second of one."]
+    posed, cold = report["pose_ms"], report["cold"]
+    lines += _table(f"One pose, warm ({posed['face']}, {posed['points_count']:,} points)",
+                    "from a FACS string to | median ms | min-max ms",
+                    [[label, f"{posed[key]['median_ms']:.2f}",
+                      f"{posed[key]['min_ms']:.2f}-{posed[key]['max_ms']:.2f}"]
+                     for key, label in (("points", "deformed points (frames solver)"),
+                                        ("image", f"a {posed['size']} x {posed['size']} image"),
+                                        ("reference_points", "deformed points (reference)"))])
+    lines += _table("First run (empty numba and face caches) against warm",
+                    "command | cold s (min-max) | warm s | ratio",
+                    [[f"`structface {' '.join(COLD_COMMANDS[n][:2])} ...`",
+                      f"{cold[n + '_s']['median']:.1f} ({cold[n + '_s']['min']:.1f}-"
+                      f"{cold[n + '_s']['max']:.1f})", f"{cold[n + '_warm_s']['median']:.2f}",
+                      f"{cold[n + '_ratio']:.1f}"] for n in COLD_COMMANDS])
     lines += ["", f"Peak memory: {report['peak_memory_mb']:.0f} MB (the largest of the "
               "measurements' peaks, each the whole process's)."]
     return "\n".join(lines) + "\n"

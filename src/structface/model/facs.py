@@ -197,7 +197,10 @@ def _matches(pattern, term: AUTerm, catalog: AUCatalog) -> bool:
 
 
 def _check_exclusive(terms: list[AUTerm], text: str, catalog: AUCatalog) -> None:
+    present = {t.au for t in terms}
     for rule in catalog.exclusions:
+        if rule.first.au not in present or rule.second.au not in present:
+            continue                    # (a rule's patterns match only their own AU)
         firsts = [t for t in terms if _matches(rule.first, t, catalog)]
         seconds = [t for t in terms if _matches(rule.second, t, catalog)]
         for a in firsts:
