@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import importlib
 import os
+import sys
 
 # the modules whose compiled kernels each kind of work needs (disjoint groups)
 POSE = ("structface.geometry.kernels",)
@@ -17,9 +18,9 @@ ANIMATE = ("structface.solve.kernels", "structface.animate.timeline",
 RENDER = ("structface.render.raster",)
 VIDEO = ("structface.exchange._yuv",)
 # seconds to compile each group the first time on the 2-core development machine (a fresh numba
-# cache, head-5000 already built): `pose -o x.obj` 5.3 s against 1.8 warm; then `animate -o
-# x.glb` 29.4 s; then `animate -o x.mp4` 23.9 s against 2.4 warm
-COMPILE_S = {POSE: 4, ANIMATE: 27, RENDER: 20, VIDEO: 2}
+# cache; numba's compile events): the deformation's kernels 2-6 s, the frames solver's and the
+# animation's 12-15 s, the renderer's 19 s, the encoder's 2 s
+COMPILE_S = {POSE: 3, ANIMATE: 14, RENDER: 19, VIDEO: 2}
 
 
 def _compiled(module_name: str) -> bool:
@@ -65,10 +66,47 @@ def notice(face: str | None, *groups: tuple[str, ...], head: bool = True) -> str
     from structface.geometry.head import DEFAULT_FACE
 
     face = face or DEFAULT_FACE
-    compile_s = kernels_to_compile(*groups)
+    beside = [g for g in groups if g in AHEAD] if (os.cpu_count() or 1) >= 2 else []
+    compile_s = kernels_to_compile(*(g for g in groups if g not in beside))
+    ahead_s = kernels_to_compile(*beside)
     head_s = head_to_prepare(face) if head else 0
-    parts = (["the face kernels"] if compile_s else []) + ([face] if head_s else [])
+    parts = (["the face kernels"] if compile_s or ahead_s else []) + ([face] if head_s else [])
     if not parts:
         return None
-    return (f"preparing {' and '.join(parts)} once (about {compile_s + head_s} s); "
+    total = max(compile_s + head_s, ahead_s + 1 if ahead_s else 0)   # the helper's beside it
+    return (f"preparing {' and '.join(parts)} once (about {total} s); "
             f"later runs start in seconds")
+
+
+# kernels a helper process compiles beside the command on a first run (``structface.ahead``)
+AHEAD = {RENDER: "render", VIDEO: "video"}
+
+
+def compile_ahead(*groups: tuple[str, ...]) -> None:
+    """Start the helper for those of ``groups`` it compiles that are not cached yet (nothing
+    on one core, or when all are cached)."""
+    todo = [g for g in groups if g in AHEAD and not all(_compiled(name) for name in g)]
+    if todo and (os.cpu_count() or 1) >= 2:
+        from structface import ahead
+        kinds = [AHEAD[g] for g in todo]
+        ahead.start(kinds, [sys.executable, "-m", "structface.firstrun", *kinds])
+
+
+def _compile(names) -> None:
+    """The helper's work: a small head posed (the reference solve: nothing else to compile)
+    and rendered, and a frame encoded, as the commands do, so that the cache holds the very
+    specialisations they use."""
+    import numpy as np
+
+    from structface import api
+    from structface.render import RenderSettings
+
+    image = api.render(api.pose("12", face="head-400", solver="reference"),
+                       RenderSettings(width=16, height=16))
+    if "video" in names:
+        from structface.exchange._yuv import yuv420
+        yuv420(image, np.empty(16 * 16 * 3 // 2, dtype=np.uint8))
+
+
+if __name__ == "__main__":
+    _compile(sys.argv[1:])

@@ -46,6 +46,22 @@ def test_help_lists_each_command_with_its_whole_summary(capsys, monkeypatch):
 
 
 @pytest.mark.slow
+def test_a_first_run_compiles_the_renderer_in_a_helper_beside_the_command(tmp_path):
+    """With empty caches, a still's renderer kernels come from the helper: the command loads
+    them from numba's cache (NUMBA_DEBUG_CACHE says so) and saves none of its own."""
+    import os
+    env = dict(os.environ, STRUCTFACE_CACHE=str(tmp_path / "faces"),
+               NUMBA_CACHE_DIR=str(tmp_path / "numba"), NUMBA_DEBUG_CACHE="1")
+    done = subprocess.run([sys.executable, "-m", "structface", "pose", "12", "--face",
+                           "head-400", "-o", str(tmp_path / "a.png"), "--size", "32x32"],
+                          capture_output=True, text=True, env=env, timeout=600)
+    assert done.returncode == 0, done.stderr
+    draw = [line for line in done.stdout.splitlines() if "raster._draw" in line]
+    assert any("data loaded" in line for line in draw), done.stdout[-2000:]
+    assert not any("data saved" in line for line in draw)
+
+
+@pytest.mark.slow
 def test_a_first_run_says_what_it_prepares_and_a_second_says_nothing(tmp_path):
     import os
     env = dict(os.environ, STRUCTFACE_CACHE=str(tmp_path / "cache"))
@@ -62,8 +78,13 @@ def test_a_first_run_says_what_it_prepares_and_a_second_says_nothing(tmp_path):
 def test_the_notice_names_the_kernels_while_they_are_not_compiled(monkeypatch):
     from structface import firstrun
     monkeypatch.setattr(firstrun, "_compiled", lambda name: False)
+    monkeypatch.setattr(firstrun.os, "cpu_count", lambda: 1)
     line = firstrun.notice("head-5000", firstrun.POSE, firstrun.ANIMATE, firstrun.RENDER,
                            head=False)
-    assert line.startswith("preparing the face kernels once (about 51 s)")
+    assert line.startswith("preparing the face kernels once (about 36 s)")
+    monkeypatch.setattr(firstrun.os, "cpu_count", lambda: 2)     # the renderer's beside
+    line = firstrun.notice("head-5000", firstrun.POSE, firstrun.ANIMATE, firstrun.RENDER,
+                           head=False)
+    assert line.startswith("preparing the face kernels once (about 20 s)")
     monkeypatch.setattr(firstrun, "_compiled", lambda name: True)
     assert firstrun.notice("head-5000", firstrun.POSE, head=False) is None

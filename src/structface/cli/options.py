@@ -136,8 +136,9 @@ def user_face(face, model, landmarks):
 def preparing(face, *groups, quiet: bool, head: bool = True):
     """Say what a first run prepares (one line on stderr) and, on a terminal, keep a spinner
     with the time going while it does; nothing on later runs."""
-    from structface.firstrun import notice
+    from structface.firstrun import compile_ahead, notice
 
+    compile_ahead(*groups)
     line = None if quiet else notice(face if isinstance(face, str) else None, *groups,
                                      head=head)
     if line is None:

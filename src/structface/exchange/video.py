@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from structface import ahead
 from structface.errors import StructfaceError
 from structface.exchange import Format
 from structface.atomic import atomic_path
@@ -86,29 +87,6 @@ def _command(temp: Path, size: tuple[int, int], fps: float, audio: Path | None,
     return command
 
 
-def _dies_with_parent():
-    """On Linux, a function for the child to run before ffmpeg: it asks the kernel to kill it
-    when its parent dies (PR_SET_PDEATHSIG). Killed outright, a parent left ffmpeg waiting on
-    its frames' pipe whenever another process (a forked worker) still held the pipe open."""
-    if not sys.platform.startswith("linux"):
-        return None
-    import ctypes
-    import ctypes.util
-    import signal
-
-    libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6", use_errno=True)
-    parent = os.getpid()
-
-    def arm() -> None:
-        libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
-        if os.getppid() != parent:          # the parent died before the request took hold
-            os._exit(1)
-    return arm
-
-
-PR_SET_PDEATHSIG = 1
-
-
 def _last_error(log: bytes, fallback: str) -> str:
     lines = [line.strip() for line in log.decode("utf-8", "replace").splitlines() if line.strip()]
     return lines[-1] if lines else fallback
@@ -136,11 +114,12 @@ def write_mp4(path: Path, frames, size: tuple[int, int], fps: float, *,
     if audio is not None and not Path(audio).is_file():
         raise StructfaceError("audio file not found", source=str(audio))
     planes = np.empty(width * height * 3 // 2, dtype=np.uint8)
+    ahead.wait_for("video")           # a first run's helper compiling the encoder
     count = 0
     with atomic_path(path) as temp, tempfile.TemporaryFile() as log:
         process = subprocess.Popen(_command(temp, size, fps, audio, frame_count, audio_offset),
                                    stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=log,
-                                   preexec_fn=_dies_with_parent())
+                                   preexec_fn=ahead.dies_with_parent())
         broken = False
         try:
             for frame in frames:

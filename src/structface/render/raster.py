@@ -17,6 +17,7 @@ import numpy as np
 import numba
 from numba import njit, prange
 
+from structface import ahead
 from structface.geometry.kernels import accumulate_normals
 from structface.geometry.mesh import CULL_LINING, CULL_SKIN, triangle_materials
 from structface.render.base import Renderer, RenderSettings, Scene, view_camera
@@ -576,6 +577,7 @@ class RasterRenderer(Renderer):
         self._local = threading.local()     # work space per thread: renders may overlap
 
     def render(self, scene: Scene, settings: RenderSettings) -> np.ndarray:
+        ahead.wait_for("render")      # a first run's helper compiling the kernels
         settings = settings.checked()
         s = settings.supersample
         width, height = settings.width * s, settings.height * s
