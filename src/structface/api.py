@@ -161,11 +161,15 @@ def solve(expression, *, model: Model | None = None) -> tuple[RegionState, tuple
     """Resolve an event: (state, UAL actions, rejected actions, terms)."""
     model = model or load_model()
     terms = _terms(expression, model)
+    state, actions, rejected = _resolved(terms, model, *face_frame(model))
+    return state, actions, rejected, terms
+
+
+def _resolved(terms, model: Model, homes, pivots) -> tuple:
+    """(state, UAL actions, rejected actions) by the reference resolver about ``homes``."""
     actions, rejected = initialise(terms, regions=model.regions, macros=model.macros,
                                    catalog=model.aus)
-    homes, pivots = face_frame(model)
-    state = resolve(actions, regions=model.regions, homes=homes, pivots=pivots)
-    return state, actions, rejected, terms
+    return resolve(actions, regions=model.regions, homes=homes, pivots=pivots), actions, rejected
 
 
 SOLVERS = ("frames", "reference")
@@ -195,9 +199,7 @@ def pose(expression: str | Sequence[AUTerm], *, model: Model | None = None,
     if solver == "frames":
         state, deformed = _posed_by_frames(terms, model, face, homes, pivots)
     else:
-        actions, _ = initialise(terms, regions=model.regions, macros=model.macros,
-                                catalog=model.aus)
-        state = resolve(actions, regions=model.regions, homes=homes, pivots=pivots)
+        state = _resolved(terms, model, homes, pivots)[0]
         deformed = None
         if face is not None:
             from structface.geometry.face import deform
@@ -214,7 +216,11 @@ def pose(expression: str | Sequence[AUTerm], *, model: Model | None = None,
 def _posed_by_frames(terms, model: Model, face, homes, pivots) -> tuple:
     """(state, deformed face or None) as one frame of the frames solver and the batch
     deformation."""
-    state, arrays = _solved(terms, model, homes, pivots, arrays=True)
+    from structface.solve.frames import solver_for
+
+    solver = solver_for(model, homes, pivots)
+    arrays = solver.solve(solver.intensities([terms], model.aus))
+    state = solver.states(arrays)[0]
     if face is None:
         return state, None
     from structface.geometry.face import Deformed, deform_sequence
@@ -224,23 +230,13 @@ def _posed_by_frames(terms, model: Model, face, homes, pivots) -> tuple:
 
 def _homes_of(face, model: Model) -> tuple[dict, dict]:
     """The region homes and pivots a pose is solved about: the face's, else the model's."""
-    if face is not None and face.homes is not None:
+    if face is not None:
         return dict(face.homes), dict(face.pivots)
     return face_frame(model)
 
 
 def _same_homes(a, b) -> bool:
     return a.keys() == b.keys() and all(np.array_equal(a[k], b[k]) for k in a)
-
-
-def _solved(terms, model: Model, homes, pivots, *, arrays: bool = False):
-    """One event's RegionState as one frame of the frames solver (and its state arrays)."""
-    from structface.solve.frames import solver_for
-
-    solver = solver_for(model, homes, pivots)
-    solved = solver.solve(solver.intensities([terms], model.aus))
-    state = solver.states(solved)[0]
-    return (state, solved) if arrays else state
 
 
 def animate(script, *, face="head-5000", fps: float = 30.0, model: Model | None = None):
@@ -471,9 +467,9 @@ def _landmark_binding(model: Model, homes: dict) -> tuple:
     """The model's landmark points bound to their regions about ``homes``, with their shares of
     the head's pose (kept per model and homes: binding costs more than skinning)."""
     from structface.geometry.face import label_shares
+    from structface.solve.frames import homes_key
 
-    key = (id(model), tuple(np.round(np.array([homes[n] for n in model.regions.names]), 6)
-                            .ravel()))
+    key = homes_key(model, homes)
     kept = _LANDMARK_BINDINGS.get(key)
     if kept is None or kept[0] is not model:
         names = model.landmarks.names

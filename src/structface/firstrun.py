@@ -66,7 +66,7 @@ def notice(face: str | None, *groups: tuple[str, ...], head: bool = True) -> str
     from structface.geometry.head import DEFAULT_FACE
 
     face = face or DEFAULT_FACE
-    beside = [g for g in groups if g in AHEAD] if (os.cpu_count() or 1) >= 2 else []
+    beside = _helped(groups)
     compile_s = kernels_to_compile(*(g for g in groups if g not in beside))
     ahead_s = kernels_to_compile(*beside)
     head_s = head_to_prepare(face) if head else 0
@@ -85,11 +85,16 @@ AHEAD = {RENDER: "render", VIDEO: "video"}
 def compile_ahead(*groups: tuple[str, ...]) -> None:
     """Start the helper for those of ``groups`` it compiles that are not cached yet (nothing
     on one core, or when all are cached)."""
-    todo = [g for g in groups if g in AHEAD and not all(_compiled(name) for name in g)]
-    if todo and (os.cpu_count() or 1) >= 2:
+    todo = [g for g in _helped(groups) if not all(_compiled(name) for name in g)]
+    if todo:
         from structface import ahead
         kinds = [AHEAD[g] for g in todo]
         ahead.start(kinds, [sys.executable, "-m", "structface.firstrun", *kinds])
+
+
+def _helped(groups) -> list:
+    """Those of ``groups`` a helper compiles beside the command (none on one core)."""
+    return [g for g in groups if g in AHEAD] if (os.cpu_count() or 1) >= 2 else []
 
 
 def _compile(names) -> None:

@@ -379,9 +379,15 @@ class FrameSolver:
 _SOLVERS: dict = {}
 
 
+def homes_key(model, homes) -> tuple:
+    """What keeps a face's derived tables apart: the model and the face's region homes."""
+    return (id(model), tuple(np.round(np.array([homes[n] for n in model.regions.names]), 6)
+                             .ravel()))
+
+
 def solver_for(model, homes, pivots) -> FrameSolver:
     """A FrameSolver for a model and a face's homes (kept for reuse)."""
-    key = (id(model), tuple(np.round(np.array([homes[n] for n in model.regions.names]), 6).ravel()))
+    key = homes_key(model, homes)
     solver = _SOLVERS.get(key)
     if solver is None or solver.db is not model.regions:
         solver = FrameSolver(model.regions, model.macros, model.aus, homes, pivots)
