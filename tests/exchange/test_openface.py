@@ -184,3 +184,54 @@ def test_a_late_clip_starts_at_its_first_frame_and_the_lids_ignore_the_noise_flo
     scaled = exchange.read(path, "script", catalog=model.aus, au_scale=10)
     col = header.index("AU01_r")
     assert _curve(scaled, 1, [0.0])[0] == pytest.approx(float(rows[0][col]) / 10, abs=1e-6)
+
+
+FIXTURES = PYFEAT.parent
+
+
+def _animated_curves(tmp_path, model, name, *options):
+    """The CSV through `structface animate` to a script file, read back at 100 Hz."""
+    from structface.cli import main
+    out = tmp_path / "out.csv"
+    assert main(["animate", str(FIXTURES / name), "-o", str(out), "-q", "--fps", "100",
+                 *options]) == 0
+    return exchange.read(out, "script", catalog=model.aus)
+
+
+def test_facsvatar_s_head_test_turns_nods_and_tilts_the_head_when_the_file_does(tmp_path, model):
+    """FACSvatar's head_test.csv (OpenFace rows cleaned to 0-1 intensities, pose and gaze
+    kept): the head at each extreme the file reaches, read through the CLI."""
+    script = _animated_curves(tmp_path, model, "facsvatar_head_test.csv", "--au-scale", "1")
+    extremes = {52: 14.20, 51: 17.20, 54: 9.37, 53: 11.47, 55: 6.67, 56: 3.57,
+                61: 16.50, 62: 14.80}
+    for au, t in extremes.items():
+        opposite = {52: 51, 51: 52, 54: 53, 53: 54, 55: 56, 56: 55, 61: 62, 62: 61}[au]
+        assert _curve(script, au, [t])[0] > 0.3, au
+        assert _curve(script, opposite, [t])[0] == 0.0, au
+    assert _curve(script, 25, [21.20])[0] == pytest.approx(1.0, abs=0.02)   # 1.0 on 0-1: E
+
+
+def test_a_file_rescaled_to_0_1_read_on_openface_s_scale_says_how_to_read_it(tmp_path,
+                                                                            capsys):
+    from structface.cli import main
+    out = tmp_path / "out.csv"
+    assert main(["animate", str(FIXTURES / "facsvatar_head_test.csv"), "-o", str(out)]) == 0
+    assert "give --au-scale 1" in capsys.readouterr().err
+    assert main(["animate", str(PYFEAT), "-o", str(tmp_path / "p.csv")]) == 0
+    assert "--au-scale" not in capsys.readouterr().err
+
+
+def test_greta_s_auparser_example_without_frame_or_success_columns(tmp_path, model):
+    """Greta's AUParser example (OpenFace columns from `timestamp` on, 15 fps): the lids open
+    to 0.9 s, lowered from 0.93 to 2.2 s (deepest at 1.53 s), the smile at 2.4 s, the head
+    turned right throughout."""
+    header = [h.strip() for h in (FIXTURES / "greta_AUParser_example.csv").read_text()
+              .splitlines()[0].split(",")]
+    assert "frame" not in header and "success" not in header
+    script = _animated_curves(tmp_path, model, "greta_AUParser_example.csv")
+    assert _curve(script, 45, [1.533])[0] == pytest.approx(2.32 / 5, abs=0.06)
+    assert _curve(script, 45, [0.4, 0.8]).max() < 0.01
+    assert _curve(script, 45, [1.2])[0] == pytest.approx(2.03 / 5, abs=0.06)
+    assert _curve(script, 12, [2.4])[0] == pytest.approx(1.48 / 5, abs=0.02)
+    assert min(_curve(script, 52, [0.8, 1.8, 2.8])) > 0.0
+    assert _curve(script, 51, [0.8, 1.8, 2.8]).max() == 0.0

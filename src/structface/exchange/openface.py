@@ -200,6 +200,7 @@ def parse_openface(text: str, catalog, *, source: str, on_lost: str = "hold",
     if wanted:
         events += _position_events({n: i for i, n in enumerate(wanted)}, positions,
                                    list(times), catalog)
+    _warn_if_lower_scale(data, tracked, au_scale, source)
     lost = len(tracked) - sum(tracked)
     if lost:
         import warnings
@@ -213,6 +214,28 @@ def parse_openface(text: str, catalog, *, source: str, on_lost: str = "hold",
     # rows at a steady rate animates as N frames at that rate
     step = float(np.median(np.diff(times)))
     return AUScript(tuple(events), float(times[-1]) + step, 0)
+
+
+# a file of this many AU columns or more whose tracked intensities never pass this share of
+# the scale's top, but reach it within 2%, reads as written on a lower scale (FACSvatar's
+# cleaned OpenFace files clip at 1); a hand-made file of a column or two is not suspected
+LOW_SCALE_SHARE = 0.2
+LOW_SCALE_COLUMNS = 5
+
+
+def _warn_if_lower_scale(data: np.ndarray, tracked, au_scale: float, source: str) -> None:
+    """One warning where every AU stays at or under LOW_SCALE_SHARE of the scale and some AU
+    reaches it: most likely a file rescaled to 0-1 read on OpenFace's 0-5."""
+    top = float(data[np.asarray(tracked)].max()) * au_scale
+    low = LOW_SCALE_SHARE * au_scale
+    if data.shape[1] >= LOW_SCALE_COLUMNS and au_scale > 1.0 and \
+            low * 0.98 <= top <= low + 1e-9:
+        import warnings
+
+        from structface.errors import StructfaceWarning
+        warnings.warn(StructfaceWarning(
+            f"{source}: no AU intensity passes {top:g} of the 0-{au_scale:g} scale: if the file "
+            f"holds 0-{top:g} (a rescaled OpenFace file), give --au-scale {top:g}"))
 
 
 def _chosen_face(text: str, columns, face_id, source: str) -> int | None:
