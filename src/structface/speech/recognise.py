@@ -6,7 +6,12 @@ The phones are ARPAbet; their runs between silences stand for words (the behavio
 blinks, brows and nods to words and accents; a recognised phone string has no word
 boundaries of its own). Recognition is approximate: a phone is often a neighbour of the one
 said, which the viseme clusters mostly absorb (the share of 10-ms frames whose mouth shape
-agrees with the aligned transcript's is measured in tests/speech/test_recognise.py).
+agrees with the aligned transcript's is measured in tests/speech/test_recognise.py: 0.72 and
+0.74, Cohen's kappa 0.41 and 0.43). The decoder is not bound to English words, so it serves
+other languages' speech too, less well: on espeak-ng's own German, French and Spanish speech,
+with its phone timings as the truth, kappa 0.21, 0.05 and 0.18 (English 0.36). Rules from
+Praat's intensity and formants alone (closures at intensity dips, rounding at low F2, the
+rest open) scored kappa 0.0-0.11 on the recordings above, and are not used.
 """
 
 from __future__ import annotations
