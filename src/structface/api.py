@@ -303,11 +303,14 @@ class Sound:
     rate: int
 
 
-def bml(path, *, emotion: str = "neutral", seed: int = 0, model: Model | None = None):
+def bml(path, *, emotion: str = "neutral", seed: int = 0, model: Model | None = None,
+        audio=None):
     """(sound, script) of a BML file (AsapRealizer, Greta, SmartBody): its face, head and gaze
     behaviours, and its speech spoken by espeak-ng with the lips and behaviour rules of `say`
     (``emotion``), each at the time its sync references give; the sound is None where nothing
-    is spoken. What is not shown is listed in warnings."""
+    is spoken. With ``audio``, a recording of the file's one speech: its text is the
+    transcript, aligned to the recording, and the marks fall on the recording's words. What
+    is not shown is listed in warnings."""
     from structface.behaviour.rules import script_for
     from structface.exchange.bml import Spoken, read_document, script_from_bml
     from structface.speech import front
@@ -316,12 +319,19 @@ def bml(path, *, emotion: str = "neutral", seed: int = 0, model: Model | None = 
     tables = model.tables
 
     def speak(text, marks):
-        utterance, times = front.from_text_marked(
-            text, marks, **_speaking(tables, emotion, "normal"), tables=tables)
+        if audio is not None:
+            utterance, times = front.from_transcript_marked(Path(audio), text, marks)
+        else:
+            utterance, times = front.from_text_marked(
+                text, marks, **_speaking(tables, emotion, "normal"), tables=tables)
         events = script_for(utterance, emotion=emotion, seed=seed, tables=tables).events
         return Spoken(utterance.duration, times, events, utterance)
 
     document = read_document(Path(path))
+    if audio is not None and len(document.speeches) != 1:
+        said = ", ".join(s.id for s in document.speeches) or "none"
+        raise StructfaceError(f"a recording (audio) stands for a BML file's one speech; this "
+                              f"file has {len(document.speeches)} ({said})", source=str(path))
     script, spoken = script_from_bml(document, model.aus, speak=speak, seed=seed)
     return _mixed(spoken, script.duration), script
 
@@ -341,16 +351,17 @@ def _mixed(spoken: dict, duration: float) -> Sound | None:
 
 
 def load_script(path, *, model: Model | None = None, emotion: str = "neutral",
-                tracker: Mapping | None = None):
-    """(sound or None, AUScript) of a script file: BML speaks (``bml``), the others are read;
-    ``tracker`` holds a tracker CSV's options (OpenFace's ``on_lost``, ``face_id``,
-    ``keep_time``, ``au_scale``; ARKit's ``keep_time``)."""
+                tracker: Mapping | None = None, speech_audio=None):
+    """(sound or None, AUScript) of a script file: BML speaks (``bml``; ``speech_audio``, a
+    recording of its speech), the others are read; ``tracker`` holds a tracker CSV's options
+    (OpenFace's ``on_lost``, ``face_id``, ``keep_time``, ``au_scale``; ARKit's
+    ``keep_time``)."""
     from structface import exchange
 
     model = model or load_model()
     name = exchange.find(path, "script", mode="read").name
     if name == "bml":
-        return bml(path, emotion=emotion, model=model)
+        return bml(path, emotion=emotion, model=model, audio=speech_audio)
     options = dict(tracker or {}) if name == "openface" else {}
     return None, exchange.read(path, "script", catalog=model.aus, **options)
 

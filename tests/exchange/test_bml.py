@@ -134,3 +134,48 @@ def test_a_bml_file_s_speech_is_the_mp4_s_sound_track(tmp_path):
                  "64x64", "--face", "head-400", "-q"]) == 0
     info = probe(out)
     assert info["audio"] and info["frames"] == round(1.27 * 30)
+
+
+def test_a_bml_speech_given_as_a_recording_puts_its_marks_on_the_recording_s_words(tmp_path):
+    """A speech's text aligned to MFA's real recording of it: the brow raise at the mark
+    before "forced" starts where the Montreal Forced Aligner's TextGrid puts that word
+    (0.55 s), the lips move within the recording, and the MP4's sound is the recording."""
+    import json
+
+    from structface.cli import main
+    from structface.exchange.video import probe
+    from structface.exchange.wav import read_wav
+
+    from conftest import MFA
+    path = tmp_path / "michael.bml"
+    path.write_text('<bml id="b" xmlns="http://www.bml-initiative.org/bml/bml-1.0">\n'
+                    '<speech id="s1"><text>montreal <sync id="f"/>forced aligner</text></speech>\n'
+                    '<faceLexeme id="brows" lexeme="RAISE_BROWS" start="s1:f" '
+                    'end="s1:end"/>\n</bml>\n')
+    out = tmp_path / "m.json"
+    recording = MFA / "mfa_michael.flac"
+    assert main(["animate", str(path), "--audio", str(recording), "-o", str(out), "-q"]) == 0
+    events = json.loads(out.read_text())["events"]
+    (brow,) = [e for e in events if e["source"] == "bml:brows" and e["au"] == 1]
+    assert brow["start"] == pytest.approx(0.55, abs=0.08)
+    samples, rate = read_wav(recording)
+    assert brow["end"] == pytest.approx(len(samples) / rate, abs=0.05)
+    lips = [e.get("end") or e["keyframes"][-1][0] for e in events if e["au"] in (25, 26)]
+    assert lips and max(lips) <= len(samples) / rate + 0.4
+    video = tmp_path / "m.mp4"
+    assert main(["animate", str(path), "--audio", str(recording), "-o", str(video), "--size",
+                 "64x64", "--face", "head-400", "-q"]) == 0
+    assert probe(video)["audio"]
+
+
+def test_a_recording_stands_for_one_speech_only(tmp_path, capsys):
+    from structface.cli import main
+
+    from conftest import MFA
+    path = tmp_path / "two.bml"
+    path.write_text('<bml id="b"><speech id="a"><text>one</text></speech>'
+                    '<speech id="c" start="a:end"><text>two</text></speech></bml>')
+    assert main(["animate", str(path), "--audio", str(MFA / "mfa_michael.flac"), "-o",
+                 str(tmp_path / "x.json")]) == 1
+    assert "this file has 2 (a, c)" in capsys.readouterr().err
+    assert not (tmp_path / "x.json").exists()

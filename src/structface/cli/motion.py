@@ -31,7 +31,9 @@ def animate(
     size: str = SizeOpt,
     background: str = BackgroundOpt,
     audio: Optional[Path] = typer.Option(None, "--audio", help="Audio for the MP4 (default: the "
-                                         "script's `audio`).", dir_okay=False),
+                                         "script's `audio`); for a BML file, a recording of "
+                                         "its speech: the lips and marks follow the "
+                                         "recording's words.", dir_okay=False),
     on_lost: str = typer.Option("hold", "--on-lost", help="OpenFace frames the tracker lost "
                                 "(success 0): hold the last tracked frame, or ease to neutral."),
     face_id: Optional[int] = typer.Option(None, "--face-id", help="The face of an OpenFace CSV "
@@ -74,8 +76,12 @@ def animate(
         chosen = exchange.output(output, ("animation", "script"))
     settings = options.render_settings(size, view, background, chosen) if chosen.renders else None
     model = options.data_model(**files)
+    spoken_file = exchange.find(script, "script", mode="read").name == "bml"
     sound, the_script = api.load_script(script, model=model, tracker={
-        "on_lost": on_lost, "face_id": face_id, "keep_time": keep_time, "au_scale": au_scale})
+        "on_lost": on_lost, "face_id": face_id, "keep_time": keep_time, "au_scale": au_scale},
+        speech_audio=audio if spoken_file else None)
+    if spoken_file:
+        audio = None                  # the recording is the speech's, placed where it starts
     if chosen.kind == "script":
         api.write(output, the_script, catalog=model.aus, fps=fps)
         options.done(output, quiet)

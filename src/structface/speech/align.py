@@ -113,6 +113,14 @@ def _band(n: int, m: int) -> int:
 
 def align(transcript: str, audio: np.ndarray, rate: int) -> tuple[list[Phone], list[Word]]:
     """Phones and words of ``transcript`` timed on the recording ``audio``."""
+    phones, words, _ = align_marked(transcript, (), audio, rate)
+    return phones, words
+
+
+def align_marked(transcript: str, marks, audio: np.ndarray, rate: int):
+    """``align``, and the time on the recording of each mark ((name, character offset) in
+    the transcript, as BML's sync points sit between words): the start of the first word at
+    or after the offset, or the recording's end after the last."""
     from structface.speech.espeak import phones_and_words, synthesise
 
     if not transcript or not transcript.strip():
@@ -141,4 +149,8 @@ def align(transcript: str, audio: np.ndarray, rate: int) -> tuple[list[Phone], l
                     for p in phones]
     timed_words = [Word(w.text, warp(w.start), warp(w.end), w.accented, w.punctuation)
                    for w in words]
-    return [p for p in timed_phones if p.end > p.start], timed_words
+    starts = [(position - 1, sample / ref_rate) for sample, kind, position, _ in events
+              if kind == "word"]
+    times = {name: next((warp(t) for position, t in starts if position >= offset), duration)
+             for name, offset in marks}
+    return [p for p in timed_phones if p.end > p.start], timed_words, times

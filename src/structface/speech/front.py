@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from structface.errors import StructfaceError
 from structface.speech import intonation
 from structface.speech.utterance import Utterance, Word
 
@@ -157,9 +158,18 @@ def from_audio(wav: Path, *, rate: str = "normal") -> Utterance:
 
 def from_transcript(wav: Path, transcript: str, *, rate: str = "normal") -> Utterance:
     """A recording and its transcript, aligned offline (``speech.align``)."""
-    from structface.speech.align import align
+    return from_transcript_marked(wav, transcript, (), rate=rate)[0]
+
+
+def from_transcript_marked(wav: Path, transcript: str, marks, *, rate: str = "normal"):
+    """``from_transcript``, and the time of each mark ((name, character offset) in the
+    transcript) on the recording: the start of the first word at or after it."""
+    from structface.speech.align import align_marked
     from structface.exchange.wav import read_wav
 
     audio, sample_rate = read_wav(wav)
-    phones, words = align(transcript, audio, sample_rate)
-    return _finish(phones, words, audio, sample_rate, rate)
+    try:
+        phones, words, times = align_marked(transcript, marks, audio, sample_rate)
+    except StructfaceError as exc:
+        raise exc.at(source=str(wav)) from None
+    return _finish(phones, words, audio, sample_rate, rate), times
