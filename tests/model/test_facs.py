@@ -33,6 +33,9 @@ def lettered_terms(draw):
     ("1+2+5+27", [(1, None, None), (2, None, None), (5, None, None), (27, None, None)]),
     ("12c", [(12, None, "C")]),
     ("au6b+AU12E", [(6, None, "B"), (12, None, "E")]),
+    # DISFA's, BP4D's and OpenFace's 0-5: a whole number is its letter
+    ("6:2+12:4", [(6, None, "B"), (12, None, "D")]),
+    ("AU 12 : 5+R14:1", [(12, None, "E"), (14, "R", "A")]),
 ])
 def test_coder_strings_parse(text, expected):
     terms = parse_facs(text, CAT)
@@ -75,6 +78,9 @@ def test_continuous_intensity_prints_as_its_band_or_its_value():
     ("12@1.2", "from 0 to 1"),
     ("12@nan", "from 0 to 1"),
     ("12@-0.1", "from 0 to 1"),
+    ("12:6", "a number from 0 to 5"),
+    ("12:-1", "a number from 0 to 5"),
+    ("12:nan", "a number from 0 to 5"),
     ("", "empty"),
     ("1++2", "term 2"),
     ("\u0661\u0662", "is not [side]AU[intensity]"),     # Arabic-Indic 12 once posed AU12
@@ -140,3 +146,15 @@ def test_a_dataset_s_supplementary_codes_are_left_out_with_one_warning(text, kep
     assert [t.au for t in terms] == kept
     (warning,) = [w for w in caught if issubclass(w.category, StructfaceWarning)]
     assert named in str(warning.message) and "left out" in str(warning.message)
+
+
+def test_a_fractional_0_5_intensity_runs_between_its_neighbours_letters(capsys):
+    """OpenFace's 2.5 lies halfway between B and C; 0 is none; the CLI prints the canonical
+    form back."""
+    from structface.cli import main
+    (term,) = parse_facs("12:2.5", CAT)
+    assert term.value == pytest.approx((CAT.letters["B"] + CAT.letters["C"]) / 2)
+    assert parse_facs("12:0", CAT)[0].value == 0.0
+    assert main(["pose", "AU6:2+AU12:4", "--json"]) == 0
+    assert '"expression": "6B+12D"' in capsys.readouterr().out
+

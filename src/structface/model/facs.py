@@ -20,14 +20,16 @@ import math
 import re
 from dataclasses import dataclass
 
+import numpy as np
+
 from structface.errors import StructfaceError
 from structface.model.aus import LETTERS, AUCatalog
 
 SIDES = "LRTBUAS"
 # ASCII digits only: \d took Arabic-Indic and other digits, so that "١٢" posed AU12
 _CODE = r"^(?:AU\s*)?(?P<side>[LRTBUAS])?\s*(?:AU\s*)?(?P<au>[0-9]{1,2})"   # AU12, L12, AU 1
-_TERM = re.compile(_CODE + r"(?:\s*(?P<letter>[A-E])|\s*@\s*(?P<value>[-+0-9.eE]+|nan|inf))?$",
-                   re.IGNORECASE)
+_TERM = re.compile(_CODE + r"(?:\s*(?P<letter>[A-E])|\s*@\s*(?P<value>[-+0-9.eE]+|nan|inf)"
+                   r"|\s*:\s*(?P<scaled>[-+0-9.eE]+|nan|inf))?$", re.IGNORECASE)
 _BAD_LETTER = re.compile(_CODE + r"\s*[A-Z]+$", re.IGNORECASE)     # 12F: past E
 SOURCE = "FACS string"
 
@@ -160,8 +162,8 @@ def _parse_term(raw: str, position: int, text: str, catalog: AUCatalog) -> AUTer
                               f"or write @0.35 for a number from 0 to 1", source=SOURCE,
                               value=raw)
     if not match:
-        raise StructfaceError(f"{where} is not [side]AU[intensity], e.g. 12, R12A, 25B, 12@0.4",
-                              source=SOURCE, value=raw)
+        raise StructfaceError(f"{where} is not [side]AU[intensity], e.g. 12, R12A, 25B, 12@0.4, "
+                              "12:3 (0-5)", source=SOURCE, value=raw)
     code = int(match["au"])
     info = catalog.info(code)
     if info is None:
@@ -188,7 +190,26 @@ def _parse_term(raw: str, position: int, text: str, catalog: AUCatalog) -> AUTer
             raise StructfaceError(f"{where}: intensity must be from 0 to 1", source=SOURCE,
                                   value=raw)
     letter = match["letter"].upper() if match["letter"] else None
+    if match["scaled"] is not None:
+        letter, value = _from_five(match["scaled"], where, raw, catalog)
     return AUTerm(code, side, letter, value)
+
+
+def _from_five(number: str, where: str, raw: str, catalog: AUCatalog):
+    """(letter, value) of an intensity on the 0-5 scale of DISFA, BP4D and OpenFace: a whole
+    1-5 is that letter (1 = A ... 5 = E, as those datasets code them), 0 is none, and a number
+    between runs straight between its neighbours' letter values."""
+    try:
+        x = float(number)
+    except ValueError:
+        x = math.nan
+    if not math.isfinite(x) or not 0.0 <= x <= 5.0:
+        raise StructfaceError(f"{where}: intensity after : is a number from 0 to 5 (1 = A ... "
+                              f"5 = E)", source=SOURCE, value=raw)
+    if x == int(x) and x >= 1:
+        return LETTERS[int(x) - 1], None
+    levels = [0.0] + [catalog.letters[k] for k in LETTERS]
+    return None, float(np.interp(x, range(6), levels))
 
 
 def _sides_covered(term: AUTerm) -> set[str]:
