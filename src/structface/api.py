@@ -362,7 +362,8 @@ def load_script(path, *, model: Model | None = None, emotion: str = "neutral",
     name = exchange.find(path, "script", mode="read").name
     if name == "bml":
         return bml(path, emotion=emotion, model=model, audio=speech_audio)
-    options = dict(tracker or {}) if name == "openface" else {}
+    options = dict(tracker or {}) if name == "openface" else \
+        {"keep_time": dict(tracker or {}).get("keep_time", False)} if name == "script" else {}
     return None, exchange.read(path, "script", catalog=model.aus, **options)
 
 

@@ -140,3 +140,136 @@ def _head(rows, lower, times, catalog, source: str) -> list:
                                                        low=None))
               for name, positive, negative in HEAD if name.lower() in lower}
     return signed_events(signed, times, catalog, "arkit")
+
+
+# ------------------------------------------------------------------------ ARKit JSON captures
+# The layouts capture apps and web recorders write (no one standard exists): a list of frames,
+# or {"frames": [...]}, each frame a time (timestamp, timestamp_ms, time, t) and its shapes as
+# {name: value}, as MediaPipe's categories [{categoryName, score}] (also under
+# faceBlendshapes[0].categories, as FaceLandmarker's result holds them), or as the frame's own
+# keys; {time: {name: value}}; or parallel blendShapeKeys/blendShapeValues with timestamps or
+# fps. Frames without times are 1/fps apart (fps default 60, ARKit's rate).
+TIME_KEYS = (("timestamp", 1.0), ("time", 1.0), ("t", 1.0), ("timestamp_ms", 1e-3))
+SHAPE_KEYS = ("blendShapes", "blendshapes", "blend_shapes", "faceBlendshapes", "shapes")
+DEFAULT_FPS = 60.0
+
+
+def is_capture_json(data) -> bool:
+    """Whether parsed JSON is one of the ARKit capture layouts above (and not our script)."""
+    if isinstance(data, dict) and "format" in data:
+        return False
+    try:
+        frames = _json_frames(data, "")
+    except StructfaceError:
+        return False
+    return bool(frames) and len({k.lower() for k in frames[0][1]} & _shape_names()) >= 10
+
+
+def parse_capture_json(text: str, catalog, *, source: str, keep_time: bool = False):
+    """An ARKit JSON capture as an AU script: its frames laid out as Live Link Face's CSV
+    columns and read as one."""
+    from structface.yamlio import load_json
+
+    frames = _json_frames(load_json(text, source=source), source)
+    if len(frames) < 2:
+        raise StructfaceError("a capture needs two frames or more", source=source)
+    names = sorted({k for _, shapes in frames for k in shapes})
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(["timestamp", *names])
+    for number, (t, shapes) in enumerate(frames):
+        row = [repr(float(t))]
+        for name in names:
+            value = shapes.get(name, 0.0)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or \
+                    not math.isfinite(value):
+                raise StructfaceError(f"frame {number}: {name} is not a number", source=source,
+                                      value=value)
+            row.append(repr(float(value)))
+        writer.writerow(row)
+    try:
+        return parse_capture(out.getvalue(), catalog, source=source, keep_time=keep_time)
+    except StructfaceError as exc:        # a table line is frame line - 2
+        frame = None if exc.line is None else exc.line - 2
+        where = f"frame {frame}: " if frame is not None and frame >= 0 else ""
+        raise StructfaceError(where + exc.reason, source=source, value=exc.value) from None
+
+
+def _json_frames(data, source: str) -> list[tuple[float, dict]]:
+    """[(seconds, {shape: value})] of any layout above."""
+    fps = DEFAULT_FPS
+    if isinstance(data, dict):
+        fps = _fps(data.get("fps", data.get("frameRate", DEFAULT_FPS)), source)
+        keys = data.get("blendShapeKeys", data.get("blend_shape_keys"))
+        if keys is not None:
+            return _parallel(data, keys, fps, source)
+        if isinstance(data.get("frames"), list):
+            data = data["frames"]
+        else:
+            try:
+                stamped = sorted((float(k), v) for k, v in data.items())
+            except (TypeError, ValueError):
+                raise StructfaceError("an ARKit JSON capture is a list of frames, "
+                                      "{\"frames\": [...]}, {time: shapes} or blendShapeKeys "
+                                      "with blendShapeValues", source=source) from None
+            return [(t, _shapes(v, i, source)) for i, (t, v) in enumerate(stamped)]
+    if not isinstance(data, list):
+        raise StructfaceError("an ARKit JSON capture is a list of frames", source=source)
+    frames = []
+    for i, frame in enumerate(data):
+        if not isinstance(frame, dict):
+            raise StructfaceError(f"frame {i} is not an object", source=source, value=frame)
+        t = next((frame[k] * scale for k, scale in TIME_KEYS
+                  if isinstance(frame.get(k), (int, float))
+                  and not isinstance(frame.get(k), bool)), i / fps)
+        held = next((frame[k] for k in SHAPE_KEYS if k in frame), None)
+        shapes = _shapes(frame if held is None else held, i, source)
+        frames.append((float(t), shapes))
+    return frames
+
+
+def _shapes(held, i: int, source: str) -> dict:
+    """{name: value} of a frame's shapes in any of the layouts above."""
+    if isinstance(held, list) and held and isinstance(held[0], dict) and "categories" in held[0]:
+        held = held[0]["categories"]              # FaceLandmarker's faceBlendshapes: face 0
+    if isinstance(held, list):
+        out = {}
+        for c in held:
+            name = c.get("categoryName", c.get("name")) if isinstance(c, dict) else None
+            value = c.get("score", c.get("value")) if isinstance(c, dict) else None
+            if not isinstance(name, str):
+                raise StructfaceError(f"frame {i}: a shape without categoryName or name",
+                                      source=source, value=c)
+            out[name] = value
+        return out
+    if isinstance(held, dict):
+        return {k: v for k, v in held.items()
+                if k not in dict(TIME_KEYS) and k.lower() in _shape_names() | _head_names()}
+    raise StructfaceError(f"frame {i}: its shapes are not an object or a list", source=source,
+                          value=held)
+
+
+def _head_names() -> set:
+    return {name.lower() for name, _, _ in HEAD}
+
+
+def _parallel(data: dict, keys, fps: float, source: str) -> list:
+    values = data.get("blendShapeValues", data.get("blend_shape_values"))
+    if not isinstance(keys, list) or not isinstance(values, list):
+        raise StructfaceError("blendShapeKeys and blendShapeValues are lists", source=source)
+    stamps = data.get("timestamps")
+    frames = []
+    for i, row in enumerate(values):
+        if not isinstance(row, list) or len(row) != len(keys):
+            raise StructfaceError(f"frame {i} has {len(row) if isinstance(row, list) else 0} "
+                                  f"values for {len(keys)} keys", source=source)
+        t = stamps[i] if isinstance(stamps, list) and i < len(stamps) else i / fps
+        frames.append((float(t), dict(zip(keys, row))))
+    return frames
+
+
+def _fps(value, source: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or \
+            not math.isfinite(value) or not 1.0 <= value <= 1000.0:
+        raise StructfaceError("fps is a number from 1 to 1000", source=source, value=value)
+    return float(value)
