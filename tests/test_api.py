@@ -85,7 +85,6 @@ def test_a_pose_is_the_reference_resolution_and_deformation(facs):
     """``pose`` runs as one frame of the frames solver; the reference resolver and ``deform``
     give the same region state, mesh and surface, and the same UAL and checks."""
     from structface.geometry.face import deform
-    from structface.solve.ual import initialise
 
     model = api.load_model()
     face = api.face("head-1200")

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -38,7 +37,6 @@ def _encoder_threads() -> int:
     cores one x264 thread encoded the `say` sequence (preset veryfast) in 0.74-0.90 s of CPU
     instead of 1.0-1.3 s with its automatic frame threads, the same stream, and still at
     300-380 frames/s, faster than the frames come."""
-    import os
 
     cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
     return max(1, (cores or 1) // 4)
