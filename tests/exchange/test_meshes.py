@@ -77,29 +77,3 @@ def test_a_posed_head_as_obj_carries_its_materials(tmp_path):
     assert len(primitives) == 4 and len({p["indices"] for p in primitives}) == 4
     assert sum(document["accessors"][p["indices"]]["count"] for p in primitives) == \
         3 * sum(1 for line in text.splitlines() if line.startswith("f "))
-
-
-def _with_uv_seams(path, vertices, triangles):
-    """An OBJ whose texture coordinates are split at a seam down the face's middle (as scanned
-    heads' UV layouts are): vertices at x > 0 take a second `vt` in the triangles on the
-    right."""
-    lines = [f"v {x:.6f} {y:.6f} {z:.6f}" for x, y, z in vertices]
-    lines += [f"vt {0.5 + x:.4f} {0.5 + y:.4f}" for x, y, _ in vertices]
-    lines += [f"vt {0.6 + x:.4f} {0.5 + y:.4f}" for x, y, _ in vertices]
-    n = len(vertices)
-    for tri in triangles:
-        right = vertices[tri, 0].mean() > 0
-        lines.append("f " + " ".join(f"{v + 1}/{v + 1 + (n if right else 0)}" for v in tri))
-    path.write_text("\n".join(lines) + "\n")
-
-
-def test_an_obj_with_uv_seams_keeps_its_vertex_order(tmp_path):
-    """ICT-FaceKit's landmark indices named other points: loading split its 26,719 vertices
-    at UV seams into 28,911 and renumbered them."""
-    mesh = build_head("head-400")
-    path = tmp_path / "seams.obj"
-    _with_uv_seams(path, mesh.vertices, mesh.triangles)
-    vertices, triangles = read_mesh(path)
-    assert len(vertices) == len(mesh.vertices)
-    assert np.allclose(vertices, mesh.vertices, atol=1e-5)
-    assert np.array_equal(triangles, mesh.triangles)

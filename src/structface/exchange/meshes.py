@@ -139,11 +139,7 @@ def read_mesh(path: Path) -> tuple[np.ndarray, np.ndarray]:
     try:
         with warnings.catch_warnings():      # an overflowing float32 warns; it is refused below
             warnings.simplefilter("ignore", RuntimeWarning)
-            # an OBJ's vertices in the file's order: split at UV seams (trimesh's default),
-            # a landmark file's vertex indices named other points (ICT-FaceKit's 26,719 became
-            # 28,911)
-            kept = {"maintain_order": True} if path.suffix.lower() == ".obj" else {}
-            loaded = trimesh.load(str(path), process=False, force="mesh", **kept)
+            loaded = trimesh.load(str(path), process=False, force="mesh")
     except Exception as exc:  # trimesh raises many types for malformed files
         raise StructfaceError(f"cannot read the mesh: {exc}", source=str(path)) from None
     vertices = np.asarray(getattr(loaded, "vertices", np.zeros((0, 3))), dtype=float)
