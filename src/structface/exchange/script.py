@@ -33,5 +33,6 @@ def _write(path: Path, script, **_options) -> None:
         handle.write(json.dumps(script.to_json(), indent=1) + "\n")
 
 
-FORMATS = (Format("script", (".json",), "script", "a structface AU script; read: ARKit JSON captures too", read=_read,
+FORMATS = (Format("script", (".json",), "script",
+                  "a structface AU script; read: ARKit JSON captures too", read=_read,
                   write=_write),)
