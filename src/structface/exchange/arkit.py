@@ -154,23 +154,22 @@ SHAPE_KEYS = ("blendShapes", "blendshapes", "blend_shapes", "faceBlendshapes", "
 DEFAULT_FPS = 60.0
 
 
-def is_capture_json(data) -> bool:
-    """Whether parsed JSON is one of the ARKit capture layouts above (and not our script)."""
+def capture_frames(data, source: str) -> list | None:
+    """The frames of parsed JSON in one of the ARKit capture layouts above, or None where it
+    is not one (our script, say); a frame the layouts cannot place makes it not one."""
     if isinstance(data, dict) and "format" in data:
-        return False
+        return None
     try:
-        frames = _json_frames(data, "")
+        frames = _json_frames(data, source)
     except StructfaceError:
-        return False
-    return bool(frames) and len({k.lower() for k in frames[0][1]} & _shape_names()) >= 10
+        return None
+    return frames if frames and len({k.lower() for k in frames[0][1]} & _shape_names()) >= 10 \
+        else None
 
 
-def parse_capture_json(text: str, catalog, *, source: str, keep_time: bool = False):
-    """An ARKit JSON capture as an AU script: its frames laid out as Live Link Face's CSV
-    columns and read as one."""
-    from structface.yamlio import load_json
-
-    frames = _json_frames(load_json(text, source=source), source)
+def parse_capture_json(frames, catalog, *, source: str, keep_time: bool = False):
+    """An ARKit JSON capture (its ``capture_frames``) as an AU script: the frames laid out
+    as Live Link Face's CSV columns and read as one."""
     if len(frames) < 2:
         raise StructfaceError("a capture needs two frames or more", source=source)
     names = sorted({k for _, shapes in frames for k in shapes})

@@ -22,8 +22,9 @@ def _read(path: Path, *, catalog, keep_time: bool = False, **_tracker):
             data = load_json(text, source=str(path))
         except StructfaceError:
             data = None                    # parse_script says what is wrong with it
-        if data is not None and arkit.is_capture_json(data):
-            return arkit.parse_capture_json(text, catalog, source=str(path),
+        frames = None if data is None else arkit.capture_frames(data, str(path))
+        if frames is not None:
+            return arkit.parse_capture_json(frames, catalog, source=str(path),
                                             keep_time=keep_time)
     return parse_script(text, catalog, source=str(path))
 

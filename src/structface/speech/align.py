@@ -121,7 +121,7 @@ def align_marked(transcript: str, marks, audio: np.ndarray, rate: int):
     """``align``, and the time on the recording of each mark ((name, character offset) in
     the transcript, as BML's sync points sit between words): the start of the first word at
     or after the offset, or the recording's end after the last."""
-    from structface.speech.espeak import phones_and_words, synthesise
+    from structface.speech.espeak import mark_times, phones_and_words, synthesise
 
     if not transcript or not transcript.strip():
         raise StructfaceError("the transcript is empty", value=transcript)
@@ -149,8 +149,5 @@ def align_marked(transcript: str, marks, audio: np.ndarray, rate: int):
                     for p in phones]
     timed_words = [Word(w.text, warp(w.start), warp(w.end), w.accented, w.punctuation)
                    for w in words]
-    starts = [(position - 1, sample / ref_rate) for sample, kind, position, _ in events
-              if kind == "word"]
-    times = {name: next((warp(t) for position, t in starts if position >= offset), duration)
-             for name, offset in marks}
+    times = mark_times(events, ref_rate, marks, duration, warp)
     return [p for p in timed_phones if p.end > p.start], timed_words, times

@@ -180,6 +180,17 @@ PAUSES = ("_", "_:", "_!", "||", "|")
 _WORD_CHARS = re.compile(r"[\w'-]+", re.UNICODE)
 
 
+def mark_times(events, rate: int, marks, end: float, warp=None) -> dict:
+    """Each mark's time ((name, character offset) in the spoken text, as BML's sync points
+    sit between words): the start of the first word espeak-ng began at or after the offset,
+    or ``end`` after the last; ``warp`` carries a time onto another recording."""
+    starts = [(position - 1, sample / rate) for sample, kind, position, _ in events
+              if kind == "word"]
+    carry = warp or (lambda t: t)
+    return {name: next((carry(t) for position, t in starts if position >= offset), end)
+            for name, offset in marks}
+
+
 def phones_and_words(text: str, audio: np.ndarray, rate: int, events,
                      phoneset: str = "espeak") -> tuple[list, list]:
     """espeak's events as Phone and Word values (times in seconds); ``phoneset`` "ipa" where

@@ -67,7 +67,7 @@ def from_text_marked(text: str, marks, *, rate: str | int = "normal", pitch: int
     """``from_text``, and the time of each mark ((name, character offset) in ``text``, as
     BML's sync points and SSML's marks sit between words): the start of the first word
     espeak-ng begins at or after the offset, or the end of the speech after the last."""
-    from structface.speech.espeak import phones_and_words, synthesise
+    from structface.speech.espeak import mark_times, phones_and_words, synthesise
 
     # English voices' phonemes are named in the espeak table; every other voice's come as
     # IPA, which the IPA table shapes whatever the language
@@ -81,13 +81,7 @@ def from_text_marked(text: str, marks, *, rate: str | int = "normal", pitch: int
     label = rate if isinstance(rate, str) else ("slow" if rate < 140 else
                                                  "fast" if rate > 200 else "normal")
     utterance = _finish(phones, words, audio, sample_rate, label)
-    starts = [(position - 1, sample / sample_rate) for sample, kind, position, _ in events
-              if kind == "word"]
-    times = {}
-    for name, offset in marks:
-        times[name] = next((t for position, t in starts if position >= offset),
-                           utterance.duration)
-    return utterance, times
+    return utterance, mark_times(events, sample_rate, marks, utterance.duration)
 
 
 # the scripts each language's voices read (by the first part of the voice's name); a voice
