@@ -418,3 +418,51 @@ def test_the_threads_share_a_frame_as_one_thread_draws_it(model, face1200):
     worker.start()
     worker.join()
     assert sharing.threads() > 1 and np.array_equal(shared, images[0])
+
+
+@pytest.mark.parametrize("expr,view", [("6+12+25+26", "front"), ("27E", "three-quarter"),
+                                       ("20E+25+26", "profile")])
+def test_back_faces_skipped_behind_nearer_tiles_draw_what_drawing_them_all_draws(
+        model, face5000, expr, view):
+    """The rasteriser skips a back face wherever every tile of its box already holds something
+    nearer: band by band, the buffers are those of drawing every back face, and most of the
+    back faces (the skin's inside, the far sides of the eyes and teeth) are skipped."""
+    from structface.render import raster
+    from structface.render.base import Scene
+
+    p = api.pose(expr, model=model, face=face5000)
+    mesh, d = face5000.mesh, p.deformed
+    settings = RenderSettings(width=256, height=256, view=view).checked()
+    s, size = settings.supersample, 256 * settings.supersample
+    camera, _, focal, _ = raster._view(view, size, size)
+    frame = raster.RasterRenderer()._triangles(
+        Scene(d.vertices, mesh.triangles, mesh.colors, mesh.material, d.wrinkle,
+              d.wrinkle_angle, d.shade, mesh.cull_mask()), settings, camera, focal)
+    rows = raster.BAND * s
+    first, backs, order = raster._bin_by_band(frame.bounds, frame.back, rows, size // rows)
+    farthest = np.empty((rows // raster.TILE, size // raster.TILE))
+    skipped = considered = 0
+    for b in range(size // rows):
+        band = order[first[b]:first[b + 1]]
+        assert not frame.back[band[:backs[b] - first[b]]].any()
+        assert frame.back[band[backs[b] - first[b]:]].all()
+        drawn = []
+        for split in (backs[b] - first[b], len(band)):       # skipping, and drawing them all
+            w, t = np.empty((rows, size), np.float32), np.empty((rows, size), np.int32)
+            spans = np.empty((rows, 2), np.int64)
+            spans[:, 0], spans[:, 1] = 0, size - 1
+            raster._rasterise_band(frame.planes, frame.edges, frame.bounds, w, t, spans,
+                                   b * rows, size, band, split, farthest)
+            drawn.append((w.copy(), t.copy()))
+        assert np.array_equal(drawn[0][0], drawn[1][0])
+        assert np.array_equal(drawn[0][1], drawn[1][1])
+        # farthest still holds the tiles after this band's front faces (the skipping pass's)
+        for tri in band[backs[b] - first[b]:]:
+            lo = max(frame.bounds[tri, 0], b * rows)
+            hi = min(frame.bounds[tri, 1], (b + 1) * rows - 1)
+            if lo <= hi:
+                considered += 1
+                skipped += raster._hidden(frame.planes[tri, 9], lo - b * rows, hi - b * rows,
+                                          frame.bounds[tri, 2], frame.bounds[tri, 3], farthest)
+    print(f"{expr} {view}: {skipped} of {considered} back faces skipped")
+    assert considered > 1000 and skipped > 0.5 * considered

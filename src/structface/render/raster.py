@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import functools
 import threading
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -56,14 +57,21 @@ TINY = np.float32(1e-30)
 MERGE_DEPTH = 0.002
 # pixel rows per band: at 512 pixels wide and 2 x 2 samples, a band's buffers take 512 KB
 BAND = 32
+# samples a side of the tiles whose farthest depth tests whether a back face can show at all
+TILE = 8
+# a back face's nearest inverse depth, widened by this fraction before it is compared with a
+# tile's farthest: the rounding of its planes at a sample stays far below it
+NEAR_SLACK = 1e-6
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
 def _setup(start, stop, sx, sy, depth, tris, cull, tri_material, att, eye, width, height,
-           planes, edges, bounds, frame_material):
+           planes, edges, bounds, frame_material, back):
     """Per triangle: three planes over the sample grid, P0 and P1 (the first two barycentrics
     over depth) and W (inverse depth), so that at a sample centre (cx, cy) the perspective-
-    correct barycentrics are P0/W, P1/W and 1 - both; where its edges cross each row
+    correct barycentrics are P0/W, P1/W and 1 - both, and its nearest inverse depth (a
+    vertex's: W is linear over the triangle); whether it faces away from the camera
+    (``back``: the rasteriser draws those last, and only where they can show); where its edges cross each row
     (``_edges``); the sample rows and columns its box covers (empty where it is degenerate or
     reaches behind the camera); and its material this frame: a back face of the closed skin
     whose vertex normals also face away from the eye (``eye``, world) is its inside, drawn dark
@@ -78,6 +86,7 @@ def _setup(start, stop, sx, sy, depth, tris, cull, tri_material, att, eye, width
         area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
         bounds[t, 0], bounds[t, 1] = 0, -1
         frame_material[t] = tri_material[t]
+        back[t] = area > 0.0
         if cull[t] == CULL_LINING and area > 0.0:
             continue
         if cull[t] == CULL_SKIN and area > 0.0:
@@ -99,6 +108,7 @@ def _setup(start, stop, sx, sy, depth, tris, cull, tri_material, att, eye, width
         planes[t, 6] = a0 * (w0 - w2) + a1 * (w1 - w2)
         planes[t, 7] = b0 * (w0 - w2) + b1 * (w1 - w2)
         planes[t, 8] = c0 * (w0 - w2) + c1 * (w1 - w2) + w2
+        planes[t, 9] = max(w0, max(w1, w2))
         # rows and columns whose sample centres (index + 0.5) can lie inside
         ymin = max(int(np.ceil(min(y0, min(y1, y2)) - 0.5)), 0)
         ymax = min(int(np.floor(max(y0, max(y1, y2)) - 0.5)), height - 1)
@@ -133,12 +143,18 @@ def _edges(a, b, c, edges, t, k, ymin, ymax):
 
 
 @njit(cache=True)
-def _rasterise_band(planes, edges, bounds, wbuf, tid, spans, row0, height, triangles):
+def _rasterise_band(planes, edges, bounds, wbuf, tid, spans, row0, height, triangles,
+                    backs_from, farthest):
     """The nearest triangle per sample, by inverse depth, in sample rows row0 onward (as many
     as ``wbuf`` holds, and below ``height``), into band buffers whose row 0 is row0.
     ``spans`` holds, per buffer row, the columns the band drawn there last may have written
     (lo > hi: none): only those are cleared, and the row's new span is kept for the resolve
-    pass and the next band. ``triangles`` lists the triangles that reach the band, in order."""
+    pass and the next band. ``triangles`` lists the triangles that reach the band, the front
+    faces first and then, from ``backs_from`` on, the back faces, each skipped where every
+    tile its box reaches already holds something nearer (``farthest``, per TILE x TILE
+    samples: the skin's inside and the far sides of eyes and teeth, 40% of the samples of a
+    face, are almost all hidden). Skipping draws the same: the depth test would fail at every
+    one of its samples."""
     width = wbuf.shape[1]
     last_row = min(height, row0 + wbuf.shape[0]) - 1
     for row in range(wbuf.shape[0]):
@@ -146,8 +162,15 @@ def _rasterise_band(planes, edges, bounds, wbuf, tid, spans, row0, height, trian
             wbuf[row, px] = 0.0
             tid[row, px] = -1
         spans[row, 0], spans[row, 1] = width, -1
-    for t in triangles:
+    for i in range(len(triangles)):
+        if i == backs_from:
+            _farthest_per_tile(wbuf, spans, farthest)
+        t = triangles[i]
         ymin, ymax = max(bounds[t, 0], row0), min(bounds[t, 1], last_row)
+        if i >= backs_from and ymin <= ymax and _hidden(planes[t, 9], ymin - row0,
+                                                         ymax - row0, bounds[t, 2],
+                                                         bounds[t, 3], farthest):
+            continue
         aw, bw, cw = planes[t, 6], planes[t, 7], planes[t, 8]
         # in locals: the stores below could alias the tables as far as LLVM knows, so it would
         # load them again for every row
@@ -174,6 +197,41 @@ def _rasterise_band(planes, edges, bounds, wbuf, tid, spans, row0, height, trian
                     wbuf[row, px] = w
                     tid[row, px] = t
                 w += aw
+
+
+@njit(cache=True)
+def _farthest_per_tile(wbuf, spans, farthest):
+    """Per TILE x TILE samples of the band buffer, the smallest inverse depth drawn there (0
+    where a sample is empty: only tiles inside every one of their rows' spans can hold
+    more)."""
+    rows, width = wbuf.shape
+    for tr in range(farthest.shape[0]):
+        r0, r1 = tr * TILE, min((tr + 1) * TILE, rows)
+        lo, hi = 0, width - 1
+        for row in range(r0, r1):
+            lo, hi = max(lo, spans[row, 0]), min(hi, spans[row, 1])
+        inside_from, inside_to = (lo + TILE - 1) // TILE, (hi + 1) // TILE
+        for tc in range(farthest.shape[1]):
+            least = 0.0
+            if inside_from <= tc < inside_to:
+                least = 1e30
+                for row in range(r0, r1):
+                    for px in range(tc * TILE, (tc + 1) * TILE):
+                        if wbuf[row, px] < least:
+                            least = wbuf[row, px]
+            farthest[tr, tc] = least
+
+
+@njit(cache=True)
+def _hidden(nearest, row_lo, row_hi, col_lo, col_hi, farthest):
+    """Whether a triangle whose nearest inverse depth is ``nearest`` is behind what every tile
+    of its box (buffer rows and sample columns) holds."""
+    near = nearest * (1.0 + NEAR_SLACK)
+    for tr in range(row_lo // TILE, row_hi // TILE + 1):
+        for tc in range(col_lo // TILE, col_hi // TILE + 1):
+            if near > farthest[tr, tc]:
+                return False
+    return True
 
 
 # per-vertex attribute columns of the shading pass
@@ -422,7 +480,7 @@ def _pixel_kind(tid, wbuf, tri_material, s, y, x, merge):
 
 
 @njit(cache=True, fastmath=True, nogil=True, error_model="numpy")
-def _draw(task, first, order, planes, edges, bounds, s, tris, att, tri_material, materials, key,
+def _draw(task, first, backs, order, planes, edges, bounds, s, tris, att, tri_material, materials, key,
           fill, rim, rays, pixel, background, merge, lut, image, wbuf, tid, spans):
     """The image, band by band of pixel rows: a band's samples rasterised into the task's band
     buffers (``wbuf``, ``tid``, ``spans``: tasks x band rows x sample columns), then resolved
@@ -434,7 +492,7 @@ def _draw(task, first, order, planes, edges, bounds, s, tris, att, tri_material,
     pixels that see nothing keep. The job lists are allocated here, not passed in: LLVM then
     knows that they alias nothing (passed in, the shading loops no longer vectorise: 16 ms a
     frame instead of 11). One task's share: bands task, task + tasks, ... (``_bin_by_band``'s
-    ``first`` and ``order`` list each band's triangles). Threads run the tasks, not numba's
+    ``first``, ``backs`` and ``order`` list each band's triangles). Threads run the tasks, not numba's
     parallel loop: compiled serial, the kernel compiles in a third of the time (7 s instead of
     21 on a fresh install here)."""
     height, width = image.shape[0], image.shape[1]
@@ -453,9 +511,11 @@ def _draw(task, first, order, planes, edges, bounds, s, tris, att, tri_material,
     surface = np.empty((SURFACE_TERMS, cap), np.float32)
     uncovered = np.empty(width)     # per pixel: the share of its samples that see nothing
     band_w, band_t, band_spans = wbuf[task], tid[task], spans[task]
+    farthest = np.empty(((band * s + TILE - 1) // TILE, (width * s + TILE - 1) // TILE))
     for b in range(task, bands, tasks):
         _rasterise_band(planes, edges, bounds, band_w, band_t, band_spans, b * band * s,
-                        height * s, order[first[b]:first[b + 1]])
+                        height * s, order[first[b]:first[b + 1]], backs[b] - first[b],
+                        farthest)
         for y in range(b * band, min(height, (b + 1) * band)):
             ly = y - b * band               # the pixel row within the band
             n = np.int64(0)           # not the literal 0: the callees compile once, for int64
@@ -490,23 +550,28 @@ def _draw(task, first, order, planes, edges, bounds, s, tris, att, tri_material,
 
 
 @njit(cache=True, nogil=True)
-def _bin_by_band(bounds, rows, bands):
-    """The triangles that reach each band of ``rows`` sample rows, band by band and in order
-    within each: band b's are ``order[first[b]:first[b + 1]]``."""
+def _bin_by_band(bounds, back, rows, bands):
+    """The triangles that reach each band of ``rows`` sample rows, band by band, and within
+    each the front faces in order, then the back faces (``back``) in order: band b's are
+    ``order[first[b]:first[b + 1]]``, its back faces from ``order[backs[b]]`` on."""
     count = np.zeros(bands + 1, dtype=np.int64)
+    fronts = np.zeros(bands, dtype=np.int64)
     for t in range(bounds.shape[0]):
         if bounds[t, 0] <= bounds[t, 1]:
             for b in range(bounds[t, 0] // rows, bounds[t, 1] // rows + 1):
                 count[b + 1] += 1
+                fronts[b] += not back[t]
     first = np.cumsum(count)
     order = np.empty(first[-1], dtype=np.int64)
-    filled = first[:-1].copy()
+    backs = first[:-1] + fronts
+    filled_front, filled_back = first[:-1].copy(), backs.copy()
     for t in range(bounds.shape[0]):
         if bounds[t, 0] <= bounds[t, 1]:
+            filled = filled_back if back[t] else filled_front
             for b in range(bounds[t, 0] // rows, bounds[t, 1] // rows + 1):
                 order[filled[b]] = t
                 filled[b] += 1
-    return first, order
+    return first, backs, order
 
 
 @njit(cache=True)
@@ -569,6 +634,20 @@ def _project(verts, rotation, position, focal, width, height, sx, sy, depth):
         sy[i] = height / 2 - focal * cy / safe
 
 
+class _Triangles(NamedTuple):
+    """A frame's triangles as ``_setup`` leaves them (its arguments of the same names), the
+    vertex attributes and depths."""
+
+    tris: np.ndarray
+    att: np.ndarray
+    planes: np.ndarray
+    edges: np.ndarray
+    bounds: np.ndarray
+    material: np.ndarray
+    back: np.ndarray
+    depth: np.ndarray
+
+
 class RasterRenderer(Renderer):
     name = "raster"
 
@@ -581,32 +660,43 @@ class RasterRenderer(Renderer):
         width, height = settings.width * s, settings.height * s
         camera, lights, focal, rays = _view(settings.view, width, height, settings.yaw_deg,
                                             settings.pitch_deg, settings.distance_mm)
-        verts = np.ascontiguousarray(scene.vertices, dtype=np.float64)
-        tris, cull, tri_material = self._topology(scene)
-        work = self._work
-        sx, sy, depth = (work(name, (len(verts),)) for name in ("sx", "sy", "depth"))
-        _project(verts, camera.rotation, camera.position, focal, width, height, sx, sy, depth)
-        planes, edges = work("planes", (len(tris), 9)), work("edges", (len(tris), 12))
-        bounds = work("bounds", (len(tris), 4), np.int32)
-        att = work("attributes", (len(verts), ATTRIBUTES), np.float32)
-        _attributes(scene, verts, tris, att, float(settings.wrinkle_wavelength_mm))
-        frame_material = work("material", (len(tris),), np.int32)
-        sharing.in_ranges(len(tris), lambda start, stop: _setup(
-            start, stop, sx, sy, depth, tris, cull, tri_material, att, camera.position, width,
-            height, planes, edges, bounds, frame_material))
+        frame = self._triangles(scene, settings, camera, focal)
         image = self._backdrop(settings).copy()
         # a task per thread, taking every threads-th band: each makes its own job lists and
         # band buffers (16 tasks on two threads cost 0.5-1 ms a frame in hand-overs)
         tasks = sharing.threads()
         buffers = self._buffers(tasks, BAND * s, width)
-        first, order = _bin_by_band(bounds, BAND * s, (height // s + BAND - 1) // BAND)
-        pixel = _pixel_for_pores(depth, s / focal)
+        first, backs, order = _bin_by_band(frame.bounds, frame.back, BAND * s,
+                                           (height // s + BAND - 1) // BAND)
+        pixel = _pixel_for_pores(frame.depth, s / focal)
         background = _linear_background(tuple(settings.background))
         ahead.wait_for("draw")        # a first run's helper compiling the draw kernel
         sharing.together(lambda task: _draw(
-            task, first, order, planes, edges, bounds, s, tris, att, frame_material, MATERIALS,
-            *lights, rays, pixel, background, MERGE_DEPTH, SRGB, image, *buffers), tasks)
+            task, first, backs, order, frame.planes, frame.edges, frame.bounds, s, frame.tris,
+            frame.att, frame.material, MATERIALS, *lights, rays, pixel, background,
+            MERGE_DEPTH, SRGB, image, *buffers), tasks)
         return image
+
+    def _triangles(self, scene: Scene, settings: RenderSettings, camera, focal: float):
+        """The frame's triangles set up for the rasteriser (``_Triangles``) over the sample
+        grid of ``settings`` (checked) seen by ``camera``."""
+        s = settings.supersample
+        width, height = settings.width * s, settings.height * s
+        verts = np.ascontiguousarray(scene.vertices, dtype=np.float64)
+        tris, cull, tri_material = self._topology(scene)
+        work = self._work
+        sx, sy, depth = (work(name, (len(verts),)) for name in ("sx", "sy", "depth"))
+        _project(verts, camera.rotation, camera.position, focal, width, height, sx, sy, depth)
+        planes, edges = work("planes", (len(tris), 10)), work("edges", (len(tris), 12))
+        bounds = work("bounds", (len(tris), 4), np.int32)
+        att = work("attributes", (len(verts), ATTRIBUTES), np.float32)
+        _attributes(scene, verts, tris, att, float(settings.wrinkle_wavelength_mm))
+        material = work("material", (len(tris),), np.int32)
+        back = work("back", (len(tris),), np.bool_)
+        sharing.in_ranges(len(tris), lambda start, stop: _setup(
+            start, stop, sx, sy, depth, tris, cull, tri_material, att, camera.position, width,
+            height, planes, edges, bounds, material, back))
+        return _Triangles(tris, att, planes, edges, bounds, material, back, depth)
 
     def _topology(self, scene: Scene) -> tuple:
         """The triangles (int32), their cull flags and each triangle's material, kept between
@@ -671,7 +761,8 @@ def compile_draw() -> None:
     spans = np.empty((1, BAND, 2), dtype=np.int64)
     spans[..., 0], spans[..., 1] = 1, -1             # no columns written
     light = np.zeros(3, np.float32)
-    _draw(0, np.zeros(2, np.int64), np.zeros(0, np.int64), np.zeros((0, 9)), np.zeros((0, 12)),
+    _draw(0, np.zeros(2, np.int64), np.zeros(1, np.int64), np.zeros(0, np.int64),
+          np.zeros((0, 10)), np.zeros((0, 12)),
           np.zeros((0, 4), np.int32), 1, tris, np.zeros((0, ATTRIBUTES), np.float32),
           np.zeros(0, np.int32), MATERIALS, light, light, light, np.zeros((3, 3), np.float32),
           np.float32(0.0), np.zeros(3), MERGE_DEPTH, SRGB, np.zeros((1, 1, 3), np.uint8),
