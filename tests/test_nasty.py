@@ -68,7 +68,7 @@ CASES = {
     "speech-longer-than-audio.TextGrid": ("textgrid", "the audio lasts 1.00 s"),
     "mesh-empty.obj": ("mesh", "too few vertices"),
     "mesh-junk.ply": ("mesh", "cannot read the mesh"),
-    "mesh-index-out-of-range.obj": ("mesh", "out of bounds"),
+    "mesh-index-out-of-range.obj": ("mesh", "line 1924: a face names a vertex that is not there"),
     "mesh-nan-vertex.obj": ("mesh", "is not a finite number"),
     "mesh-landmarks-off-the-mesh.obj": ("mesh", "do not fit the mesh"),
     "mesh-landmarks-reversed.obj": ("mesh", "do not fit a face"),

@@ -77,3 +77,85 @@ def test_a_posed_head_as_obj_carries_its_materials(tmp_path):
     assert len(primitives) == 4 and len({p["indices"] for p in primitives}) == 4
     assert sum(document["accessors"][p["indices"]]["count"] for p in primitives) == \
         3 * sum(1 for line in text.splitlines() if line.startswith("f "))
+
+
+def _seamed_obj(path, vertices, triangles):
+    """An OBJ as modelling tools write one with a UV layout: every face corner its own texture
+    coordinate (a seam everywhere), normals, some corners counted back from the end."""
+    lines = [f"v {x!r} {y!r} {z!r}" for x, y, z in vertices.tolist()]
+    lines += [f"vt {k / len(triangles) / 3:.6f} 0.5" for k in range(3 * len(triangles))]
+    lines += ["vn 0 0 1"] * len(vertices)
+    for k, (a, b, c) in enumerate(triangles):
+        if k % 7 == 0:
+            a = a - len(vertices)              # -1 is the last vertex read
+            lines.append(f"f {a}/{3 * k + 1}/1 {b + 1}/{3 * k + 2}/{b + 1} {c + 1}/{3 * k + 3}/{c + 1}")
+        else:
+            lines.append(f"f {a + 1}/{3 * k + 1}/{a + 1} {b + 1}/{3 * k + 2}/{b + 1} "
+                         f"{c + 1}/{3 * k + 3}/{c + 1}")
+    path.write_text("\n".join(lines) + "\n")
+
+
+def test_an_obj_with_uv_seams_and_normals_keeps_its_vertex_order(tmp_path):
+    """ICT-FaceKit's OBJ gave 28,911 vertices for its 26,719 through trimesh (split at the UV
+    seams), so a landmark file's vertex indices named other points."""
+    import trimesh
+    mesh = build_head("head-400")
+    path = tmp_path / "seamed.obj"
+    _seamed_obj(path, mesh.vertices, mesh.triangles)
+    vertices, triangles = read_mesh(path)
+    assert np.allclose(vertices, mesh.vertices, atol=1e-5)
+    assert np.array_equal(triangles, mesh.triangles)
+    assert len(trimesh.load(str(path), process=False, force="mesh").vertices) > len(vertices)
+
+
+def test_an_obj_polygon_is_fanned_into_triangles(tmp_path):
+    path = tmp_path / "quads.obj"
+    grid = [f"v {x} {y} 0" for y in range(6) for x in range(6)]
+    quads = [f"f {y * 6 + x + 1} {y * 6 + x + 2} {y * 6 + x + 8} {y * 6 + x + 7}"
+             for y in range(5) for x in range(5)]
+    path.write_text("\n".join(["# a grid", "o grid", *grid, "usemtl skin", *quads]) + "\n")
+    vertices, triangles = read_mesh(path)
+    assert vertices.shape == (36, 3) and triangles.shape == (50, 3)
+    assert triangles[:2].tolist() == [[0, 1, 7], [0, 7, 6]]
+
+
+def test_a_landmark_file_of_vertex_indices_names_an_obj_s_own_vertices(tmp_path, scan):
+    """The scan as a seamed OBJ with a landmark file of vertex indices poses as the scan does
+    with those vertices' coordinates as its landmarks."""
+    import json
+    import shutil
+    path, vertices = scan
+    _, triangles = read_mesh(path)
+    given = json.loads(path.with_suffix(".landmarks.json").read_text())["ibug68"]
+    nearest = [int(np.argmin(np.linalg.norm(vertices - p, axis=1))) for p in given]
+    obj = tmp_path / "by-index" / "scan.obj"
+    obj.parent.mkdir()
+    _seamed_obj(obj, vertices, triangles)
+    (obj.parent / "scan.landmarks.json").write_text(json.dumps({"ibug68": nearest}))
+    ply = tmp_path / "by-point" / "scan.ply"
+    ply.parent.mkdir()
+    shutil.copy(path, ply)
+    (ply.parent / "scan.landmarks.json").write_text(
+        json.dumps({"ibug68": vertices[nearest].tolist()}))
+    posed = []
+    for mesh in (obj, ply):
+        out = mesh.parent / "posed.ply"
+        assert main(["pose", "12E", "--face", str(mesh), "-o", str(out), "-q"]) == 0
+        posed.append(read_mesh(out)[0])
+    assert len(posed[0]) == len(vertices)
+    assert np.allclose(posed[0], posed[1], rtol=0, atol=1e-9)
+    assert np.abs(posed[0] - vertices).max() > 0.001           # it moved (metres)
+
+
+@pytest.mark.parametrize("line,expected", [
+    ("f 1 2 99", "line 4: a face names a vertex that is not there (3 so far) (got '99')"),
+    ("f 1 0 2", "line 4: a face names a vertex that is not there (3 so far) (got '0')"),
+    ("f 1/1 x/2 3/3", "line 4: a face's vertex must be a whole number (got 'x/2')"),
+    ("f 1 2", "line 4: a face needs three vertices (got 'f 1 2')"),
+    ("v 1.0 nan-ish 2", "line 4: a vertex needs three numbers (got 'v 1.0 nan-ish 2')")])
+def test_a_bad_obj_line_is_named(tmp_path, capsys, line, expected):
+    path = tmp_path / "bad.obj"
+    path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\n" + line + "\n")
+    assert main(["pose", "12", "--face", str(path), "-o", str(tmp_path / "x.png"), "-q"]) == 1
+    assert f"{path}, {expected}" in capsys.readouterr().err
+    assert not (tmp_path / "x.png").exists()

@@ -1,4 +1,5 @@
-"""Mesh files: OBJ and PLY written by structface; OBJ, PLY and glTF read through trimesh."""
+"""Mesh files: OBJ and PLY written by structface; OBJ read as it stands, PLY and glTF through
+trimesh."""
 
 from __future__ import annotations
 
@@ -134,6 +135,8 @@ def read_mesh(path: Path) -> tuple[np.ndarray, np.ndarray]:
                               value=path.suffix)
     if not path.is_file():
         raise StructfaceError("file not found", source=str(path))
+    if path.suffix.lower() == ".obj":
+        return _checked(*read_obj(path), str(path))
     import trimesh
 
     try:
@@ -145,6 +148,55 @@ def read_mesh(path: Path) -> tuple[np.ndarray, np.ndarray]:
     vertices = np.asarray(getattr(loaded, "vertices", np.zeros((0, 3))), dtype=float)
     faces = np.asarray(getattr(loaded, "faces", np.zeros((0, 3))), dtype=np.int64)
     return _checked(vertices, faces, str(path))
+
+
+def read_obj(path: Path) -> tuple[np.ndarray, np.ndarray]:
+    """An OBJ's `v` and `f` lines as they stand: vertices in the file's order, so that a
+    landmark file's vertex indices name the points they were written for (trimesh splits a
+    vertex wherever its texture coordinate or normal changes, at every UV seam: ICT-FaceKit's
+    26,719 vertices read as 28,911), each face's vertex the index before its first `/`
+    (negative ones counted back from the last vertex so far), polygons fanned into
+    triangles. A bad number or index is named with its line."""
+    source = str(path)
+    vertices: list[list[float]] = []
+    faces: list[tuple[int, int, int]] = []
+    text = path.read_bytes().decode("latin-1").replace("\\\r\n", " ").replace("\\\n", " ")
+    for number, line in enumerate(text.splitlines(), 1):
+        fields = line.split()
+        if not fields:
+            continue
+        if fields[0] == "v":
+            try:
+                vertices.append([float(x) for x in fields[1:4]])
+            except ValueError:
+                raise StructfaceError("a vertex needs three numbers", source=source, line=number,
+                                      value=line.strip()) from None
+            if len(vertices[-1]) != 3:
+                raise StructfaceError("a vertex needs three numbers", source=source, line=number,
+                                      value=line.strip())
+        elif fields[0] == "f":
+            corners = [_obj_index(field, len(vertices), source, number) for field in fields[1:]]
+            if len(corners) < 3:
+                raise StructfaceError("a face needs three vertices", source=source, line=number,
+                                      value=line.strip())
+            faces += [(corners[0], corners[k], corners[k + 1]) for k in range(1, len(corners) - 1)]
+    return (np.array(vertices, dtype=float).reshape(-1, 3),
+            np.array(faces, dtype=np.int64).reshape(-1, 3))
+
+
+def _obj_index(field: str, count: int, source: str, line: int) -> int:
+    """A face corner's vertex (0-based) from `v`, `v/vt`, `v//vn` or `v/vt/vn`, where ``count``
+    vertices have been read so far."""
+    try:
+        index = int(field.split("/", 1)[0])
+    except ValueError:
+        raise StructfaceError("a face's vertex must be a whole number", source=source, line=line,
+                              value=field) from None
+    resolved = index - 1 if index > 0 else count + index
+    if index == 0 or not 0 <= resolved < count:
+        raise StructfaceError(f"a face names a vertex that is not there ({count} so far)",
+                              source=source, line=line, value=field)
+    return resolved
 
 
 MAX_COORDINATE = 1e6        # a face in any unit (metres to micrometres) lies well inside this
