@@ -50,12 +50,13 @@ def test_faces_lists_the_faces_and_with_all_the_point_sets(capsys):
     code, out, _ = run(capsys, "faces", "--json")
     listing = json.loads(out)
     assert code == 0
-    assert [f["name"] for f in listing] == ["head-5000", "head-30000", "head-100000"]
+    assert [f["name"] for f in listing] == ["head-5000", "head-30000", "head-100000", "person"]
     assert all(set(f) == {"name", "points", "triangles", "point_set"} for f in listing)
+    assert listing[-1]["points"] == 24591 and listing[-1]["triangles"] == 47672
     code, out, _ = run(capsys, "faces", "--json", "--all")
     listing = json.loads(out)
     assert [f["name"] for f in listing][:2] == ["head-400", "head-1200"]
-    assert [f["point_set"] for f in listing] == [True, True, False, False, False]
+    assert [f["point_set"] for f in listing] == [True, True, False, False, False, False]
 
 
 def test_faces_answers_from_the_stored_counts_without_building_a_head(capsys, monkeypatch):
@@ -67,7 +68,8 @@ def test_faces_answers_from_the_stored_counts_without_building_a_head(capsys, mo
     code, out, err = run(capsys, "faces", "--json", "--all")
     assert code == 0, err
     listed = {f["name"]: f for f in json.loads(out)}
-    assert set(listed) == {"head-400", "head-1200", "head-5000", "head-30000", "head-100000"}
+    assert set(listed) == {"head-400", "head-1200", "head-5000", "head-30000", "head-100000",
+                           "person"}
     assert listed["head-100000"]["points"] > 90000
 
 

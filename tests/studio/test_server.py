@@ -296,7 +296,7 @@ def test_the_studio_in_a_browser(live, tmp_path):
         _status(page, "posed")
         # the picker offers faces, not the paper's coarse point sets
         offered = page.eval_on_selector_all("#face option", "os => os.map(o => o.value)")
-        assert offered == ["head-5000", "head-30000", "head-100000"]
+        assert offered == ["head-5000", "head-30000", "head-100000", "person"]
         before = page.locator("#view").screenshot()
         # move a slider: both sides follow (linked), the FACS string and the face change
         page.eval_on_selector('input[data-key="L12"]',

@@ -15,7 +15,8 @@ POINT_SETS = ("head-400", "head-1200")
 
 
 def face_names() -> tuple[str, ...]:
-    return tuple(RESOLUTIONS)
+    from structface.geometry.scanhead import NAME
+    return tuple(RESOLUTIONS) + (NAME,)
 
 
 def stored_faces() -> dict:
@@ -48,12 +49,16 @@ def describe_faces(*, point_sets: bool = False) -> list[dict]:
             points, triangles = mesh.points, int(len(mesh.triangles))
         out.append({"name": name, "points": points, "triangles": triangles,
                     "default": name == DEFAULT_FACE, "point_set": name in POINT_SETS})
+    from structface.geometry.scanhead import NAME, counts
+    points, triangles = counts()
+    out.append({"name": NAME, "points": points, "triangles": triangles, "default": False,
+                "point_set": False})
     return out
 
 
 def get_face(name: str | None, model, landmarks: Path | None = None):
-    """A built-in head by name (default head-5000), bound to the model's regions
-    (``api.face`` also loads a user's mesh file)."""
+    """A built-in head by name (default head-5000; ``person``: the scan-derived head),
+    bound to the model's regions (``api.face`` also loads a user's mesh file)."""
     name = name or DEFAULT_FACE
     if name in RESOLUTIONS:
         from structface.geometry.face import default_face
@@ -61,5 +66,18 @@ def get_face(name: str | None, model, landmarks: Path | None = None):
             raise StructfaceError("face landmarks are for a mesh file, not a built-in face",
                                   value=name)
         return default_face(name, model)
-    raise StructfaceError(f"unknown face; built-in faces are {', '.join(RESOLUTIONS)}, or give "
-                          f"a mesh file (.obj, .ply, .glb)", value=name)
+    from structface.geometry.scanhead import NAME, scan_face
+    if name == NAME:
+        if landmarks is not None:
+            raise StructfaceError("face landmarks are for a mesh file, not a built-in face",
+                                  value=name)
+        key = (name, id(model))
+        if key not in _SCANS:
+            _SCANS.clear()
+            _SCANS[key] = scan_face(model)
+        return _SCANS[key]
+    raise StructfaceError(f"unknown face; built-in faces are {', '.join(face_names())}, or "
+                          f"give a mesh file (.obj, .ply, .glb)", value=name)
+
+
+_SCANS: dict = {}          # the scan head bound to the last model asked for

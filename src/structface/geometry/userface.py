@@ -76,10 +76,12 @@ def default_landmark_path(mesh_path: Path) -> Path:
 
 
 def user_face(name: str, vertices: np.ndarray, triangles: np.ndarray,
-              given: dict[str, np.ndarray], model: Model, *, source: str) -> Face:
+              given: dict[str, np.ndarray], model: Model, *, source: str,
+              dress=None) -> Face:
     """A user's mesh (``vertices`` and ``triangles`` in its own frame and units) bound to the
     regions in the head frame, from the landmarks ``given`` on it (their file is ``source``,
-    for messages); ``Face.frame`` maps it back."""
+    for messages); ``Face.frame`` maps it back. ``dress(head_vertices)`` gives its colours,
+    materials, parts and part names (default: all skin)."""
     catalogue = model.landmarks
     canonical = {n: np.array(lm.position) for n, lm in catalogue.landmarks.items()}
     names = list(given)
@@ -101,18 +103,20 @@ def user_face(name: str, vertices: np.ndarray, triangles: np.ndarray,
     warped = canonical_array = np.array([canonical[n] for n in others])
     if others:
         warped = canonical_array + warp(canonical_array)
-    for name, point in zip(others, warped):
-        base = name.split("-", 1)[1] if catalogue.landmarks[name].side else name
+    for landmark, point in zip(others, warped):
+        base = landmark.split("-", 1)[1] if catalogue.landmarks[landmark].side else landmark
         if base in INTERIOR:
-            positions[name] = point
+            positions[landmark] = point
             continue
         nearest = int(np.argmin(np.linalg.norm(head_vertices - point, axis=1)))
-        indices[name] = nearest
-        positions[name] = head_vertices[nearest]
-    for name, point in given_head.items():
-        positions[name] = point
-        indices[name] = int(np.argmin(np.linalg.norm(head_vertices - point, axis=1)))
+        indices[landmark] = nearest
+        positions[landmark] = head_vertices[nearest]
+    for landmark, point in given_head.items():
+        positions[landmark] = point
+        indices[landmark] = int(np.argmin(np.linalg.norm(head_vertices - point, axis=1)))
     n = len(head_vertices)
-    mesh = Mesh(name, head_vertices, triangles, np.tile(SKIN, (n, 1)),
-                np.full(n, MATERIAL_SKIN), np.zeros(n, dtype=np.int64), ("skin",), indices)
+    colours, material, part, part_names = (np.tile(SKIN, (n, 1)), np.full(n, MATERIAL_SKIN),
+                                           np.zeros(n, dtype=np.int64), ("skin",)) \
+        if dress is None else dress(head_vertices)
+    mesh = Mesh(name, head_vertices, triangles, colours, material, part, part_names, indices)
     return dataclasses.replace(make_face(mesh, model, positions), frame=frame)

@@ -1,0 +1,140 @@
+"""The scan-derived head: ICT-FaceKit Light's neutral mesh (USC ICT Vision and Graphics Lab, MIT
+licence, data/ict/LICENSE; vendored by tools/vendor_ict.py), a head of 24,591 points registered
+from light-stage scans, with its teeth, gums and tongue and eyeballs.
+
+It is bound to the regions like any mesh with landmarks (``userface.user_face``: its 68 iBUG
+landmarks are the vertex indices its README gives), in the head frame, and dressed here: each
+part its material and colour (skin, lips, sclera, iris and pupil, teeth, gums, the mouth's
+lining), so that nothing but skin is shaded as skin.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+from pathlib import Path
+
+import numpy as np
+
+from structface.geometry import head
+from structface.geometry.mesh import MATERIAL_EYE, MATERIAL_MOUTH, MATERIAL_SKIN, MATERIAL_TEETH
+
+NAME = "person"
+DATA = Path(__file__).parents[1] / "data" / "ict" / "neutral.npz"
+CM = 10.0                                   # the scan's unit, in mm
+# ICT's parts (tools/vendor_ict.py) as the binding's and the renderer's
+MATERIALS = {"skin": MATERIAL_SKIN, "mouth": MATERIAL_MOUTH, "socket": MATERIAL_MOUTH,
+             "gums-and-tongue": MATERIAL_MOUTH, "upper-teeth": MATERIAL_TEETH,
+             "lower-teeth": MATERIAL_TEETH, "eyeball": MATERIAL_EYE}
+COLOURS = {"mouth": head.MOUTH, "socket": head.SOCKET, "gums-and-tongue": head.GUM,
+           "upper-teeth": head.TOOTH, "lower-teeth": head.TOOTH, "eyeball": head.SCLERA}
+# on the inner ball (radius about 14 mm in the scan's units), the iris's and the pupil's
+# half-angles (an iris about 12 mm across, a pupil about 4.5 [recalled]), and the cornea's on
+# the outer shell, cut away [design, judged on renders]
+IRIS_DEGREES, PUPIL_DEGREES, CORNEA_DEGREES = 25.0, 9.0, 38.0
+
+
+@functools.lru_cache(maxsize=1)
+def _arrays() -> dict:
+    with np.load(DATA) as data:
+        return {key: data[key] for key in data.files}
+
+
+def scan_face(model):
+    """The scan head bound to ``model``'s regions, in the head frame (mm)."""
+    from structface.geometry.userface import user_face
+
+    arrays = _arrays()
+    vertices = arrays["vertices"].astype(float) * CM
+    names = model.landmarks.ibug68
+    given = {name: vertices[index] for name, index in zip(names, arrays["ibug68"])}
+    given.update(_eye_landmarks(vertices, arrays))
+    triangles = _open_corneas(vertices, arrays["triangles"].astype(np.int64), arrays)
+    face = user_face(NAME, vertices, triangles, given, model, source=str(DATA),
+                     dress=functools.partial(_dress, arrays=arrays))
+    return dataclasses.replace(face, frame=None)
+
+
+def counts() -> tuple[int, int]:
+    """The scan head's points and triangles (corneas cut), without binding it."""
+    arrays = _arrays()
+    vertices = arrays["vertices"].astype(float) * CM
+    return len(vertices), len(_open_corneas(vertices, arrays["triangles"], arrays))
+
+
+def _dress(head_vertices: np.ndarray, *, arrays: dict) -> tuple:
+    """Colours, materials, parts and part names of the scan's points in the head frame: the
+    eyeballs, sockets and their sides by which side of the face they lie on."""
+    ict_parts = [str(p) for p in arrays["parts"]]
+    part_of = np.asarray(arrays["part"], dtype=np.int64)
+    x = head_vertices[:, 0]
+    names, part = [], np.zeros(len(head_vertices), dtype=np.int64)
+    material = np.zeros(len(head_vertices), dtype=np.int64)
+    colours = np.zeros((len(head_vertices), 3))
+    for code, ict in enumerate(ict_parts):
+        members = part_of == code
+        material[members] = MATERIALS[ict]
+        colours[members] = COLOURS.get(ict, head.SKIN)
+        for side, on_side in (("left", x > 0), ("right", x <= 0)) if ict in ("eyeball", "socket") \
+                else ((None, np.ones(len(x), bool)),):
+            name = ict if side is None else f"{side}-{ict}"
+            names.append(name)
+            part[members & on_side] = len(names) - 1
+    skin = part_of == ict_parts.index("skin")
+    colours[skin] = head._skin_colours(head_vertices[skin])
+    _paint_eyes(head_vertices, colours, arrays)
+    return colours, material, part, tuple(names)
+
+
+def _eyes(vertices: np.ndarray, arrays: dict):
+    """Per eye (x > 0 first): its inner ball (the iris's, a sphere coloured by a texture in
+    ICT's own shading), its outer shell (sclera and a clear cornea), the centre of the inner
+    ball (least squares) and the unit axis through the cornea's apex (its foremost point)."""
+    ball = np.asarray(arrays["part"]) == [str(p) for p in arrays["parts"]].index("eyeball")
+    inner_flag = np.asarray(arrays["iris"], bool)
+    for on_side in (vertices[:, 0] > 0, vertices[:, 0] <= 0):
+        inner, outer = ball & on_side & inner_flag, ball & on_side & ~inner_flag
+        p = vertices[inner]
+        solution = np.linalg.lstsq(np.c_[2 * p, np.ones(len(p))], (p ** 2).sum(axis=1),
+                                   rcond=None)[0]
+        centre = solution[:3]
+        apex = vertices[outer][np.argmax(vertices[outer][:, 2])]     # both frames face +z
+        axis = (apex - centre) / np.linalg.norm(apex - centre)
+        yield inner, outer, centre, axis
+
+
+def _eye_landmarks(vertices: np.ndarray, arrays: dict) -> dict:
+    """Each eyeball's centre and pupil as the scan has them (its +x is the subject's left, as
+    the head frame's): warped from the canonical head they missed ICT's eyeballs by
+    millimetres, and the lids, kept outside a ball about that centre, swelled."""
+    out = {}
+    for side, (inner, _, centre, axis) in zip(("left", "right"), _eyes(vertices, arrays)):
+        radius = np.linalg.norm(vertices[inner] - centre, axis=1).mean()
+        out[f"{side}-eyeball-centre"] = centre
+        out[f"{side}-pupil"] = centre + radius * axis
+    return out
+
+
+def _angle(points: np.ndarray, centre: np.ndarray, axis: np.ndarray) -> np.ndarray:
+    d = points - centre
+    return np.degrees(np.arccos(np.clip(d @ axis / np.linalg.norm(d, axis=1), -1.0, 1.0)))
+
+
+def _open_corneas(vertices: np.ndarray, triangles: np.ndarray, arrays: dict) -> np.ndarray:
+    """The triangles without each eye's cornea (the outer shell within CORNEA_DEGREES of its
+    axis): it is clear, and drawn opaque it hid the iris."""
+    drop = np.zeros(len(vertices), bool)
+    for _, outer, centre, axis in _eyes(vertices, arrays):
+        drop[outer] = _angle(vertices[outer], centre, axis) < CORNEA_DEGREES
+    return triangles[~drop[triangles].all(axis=1)]
+
+
+def _paint_eyes(vertices: np.ndarray, colours: np.ndarray, arrays: dict) -> None:
+    """The inner balls' iris (darker at its rim) and pupil about the axis; the rest sclera."""
+    for inner, _, centre, axis in _eyes(vertices, arrays):
+        angle = _angle(vertices[inner], centre, axis)
+        rim = np.clip((angle - 0.7 * IRIS_DEGREES) / (0.3 * IRIS_DEGREES), 0, 1)[:, None]
+        colour = np.where((angle < IRIS_DEGREES)[:, None],
+                          head.IRIS + rim * (head.IRIS_OUTER - head.IRIS), head.SCLERA)
+        colour[angle < PUPIL_DEGREES] = head.PUPIL
+        colours[inner] = colour

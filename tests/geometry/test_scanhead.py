@@ -1,0 +1,88 @@
+"""The scan-derived head (geometry.scanhead): ICT-FaceKit Light's neutral mesh as `person`."""
+
+import numpy as np
+import pytest
+
+from structface import api
+from structface.cli import main
+from structface.geometry.builtin import get_face
+from structface.geometry.mesh import MATERIAL_EYE, MATERIAL_MOUTH, MATERIAL_SKIN, MATERIAL_TEETH
+from structface.render import RenderSettings
+from structface.render.base import project
+
+
+@pytest.fixture(scope="module")
+def person(model):
+    return get_face("person", model)
+
+
+def test_the_scan_head_is_bound_with_its_parts_and_materials(person):
+    mesh = person.mesh
+    assert mesh.points == 24591 and len(mesh.triangles) == 47672
+    expected = {"skin": MATERIAL_SKIN, "mouth": MATERIAL_MOUTH, "upper-teeth": MATERIAL_TEETH,
+                "lower-teeth": MATERIAL_TEETH, "left-eyeball": MATERIAL_EYE,
+                "right-eyeball": MATERIAL_EYE, "gums-and-tongue": MATERIAL_MOUTH}
+    for part, material in expected.items():
+        members = mesh.part_mask(part)
+        assert members.sum() > 300 and (mesh.material[members] == material).all(), part
+    # the left eye is the subject's left: +x, as the head frame's landmarks have it
+    left = mesh.vertices[mesh.part_mask("left-eyeball")].mean(axis=0)
+    centre = person.landmark_positions["left-eyeball-centre"]
+    assert left[0] > 20 and abs(left - centre)[:2].max() < 1.0 and abs(left - centre)[2] < 4.0
+    assert person.frame is None                    # exports in the head frame, as any head
+
+
+def test_its_68_landmarks_are_ict_s_documented_vertices(person, model):
+    from structface.geometry.scanhead import CM, _arrays
+    arrays = _arrays()
+    names = model.landmarks.ibug68
+    tip, chin = arrays["ibug68"][30], arrays["ibug68"][8]
+    assert person.mesh.landmarks[names[30]] == tip and person.mesh.landmarks[names[8]] == chin
+    # a similarity: distances keep their ratios
+    scan = arrays["vertices"].astype(float) * CM
+    ours = person.mesh.vertices
+    ratio = np.linalg.norm(ours[tip] - ours[chin]) / np.linalg.norm(scan[tip] - scan[chin])
+    other = np.linalg.norm(ours[0] - ours[5000]) / np.linalg.norm(scan[0] - scan[5000])
+    assert ratio == pytest.approx(other, rel=1e-6)
+
+
+def test_a_smile_moves_the_scan_head_as_it_moves_the_generated_one(person, model):
+    """6+12+25: the mouth corners go up and out, the lips part; the teeth and eyeballs keep
+    their shape (rigid parts)."""
+    pose = api.pose("6E+12E+25", model=model, face=person)
+    moved = pose.deformed.vertices - person.mesh.vertices
+    for side, outward in (("left", 1), ("right", -1)):
+        corner = person.mesh.landmarks[f"{side}-mouth-corner"]
+        assert moved[corner, 1] > 2.0 and outward * moved[corner, 0] > 1.0
+    teeth = person.mesh.part_mask("upper-teeth")
+    spread = np.ptp(moved[teeth], axis=0)
+    assert spread.max() < 1e-6                         # the upper teeth move with the skull
+    pose = api.pose("0", model=model, face=person)
+    assert np.abs(pose.deformed.vertices - person.mesh.vertices).max() < 1e-6
+
+
+def test_its_eyes_and_teeth_render_with_their_own_colours(person, model):
+    """Front, 25+26E: a dark pupil (beside the cornea's highlight) inside a brown iris on a
+    light sclera at each pupil landmark, and light teeth between the lips."""
+    settings = RenderSettings(width=512, height=512)
+    pose = api.pose("25+26E", model=model, face=person)
+    image = api.render(pose, settings).astype(int)
+    for side in ("left", "right"):
+        x, y = np.round(project([person.landmark_positions[f"{side}-pupil"]], settings)[0]).astype(int)
+        pupil = image[y - 3:y + 4, x - 3:x + 4].reshape(-1, 3).min(axis=0)
+        iris = image[y - 1:y + 2, x + 5:x + 8].mean(axis=(0, 1))
+        sclera = image[y - 1:y + 2, x + 16:x + 19].mean(axis=(0, 1))
+        assert pupil.mean() < 60, (side, pupil)
+        assert 50 < iris.mean() < 140 and iris[0] > iris[2] + 20, (side, iris)
+        assert sclera.mean() > 150, (side, sclera)
+    lip = pose.deformed.vertices[[person.mesh.landmarks["inner-upper-lip-mid"]]]
+    x, y = np.round(project(lip, settings)[0]).astype(int)
+    teeth = image[y + 1:y + 5, x - 6:x + 7].reshape(-1, 3)
+    assert (teeth.mean(axis=1) > 150).sum() > 10
+
+
+def test_person_is_a_face_everywhere_a_face_is_taken(tmp_path):
+    out = tmp_path / "smile.png"
+    assert main(["pose", "6+12", "--face", "person", "-o", str(out), "--size", "64x64",
+                 "-q"]) == 0
+    assert out.stat().st_size > 1000

@@ -1,0 +1,64 @@
+"""Write data/ict/: ICT-FaceKit Light's neutral head (USC ICT Vision and Graphics Lab, MIT
+licence; github.com/ICT-VGL/ICT-FaceKit, FaceXModel/) as compact arrays, with its licence.
+
+Kept: the face, head and neck, mouth socket, eye sockets, gums and tongue, teeth and
+eyeballs (sclera and iris), by the vertex ranges of its README's topology table; left out:
+the lacrimal fluid, eye blend and eye occlusion meshes, which are transparent overlays for
+Unreal Engine's eye shaders, and the eyelashes, strips drawn through an alpha texture: drawn
+opaque here, each was a band of grey across the lid (seen on renders).
+Quads are fanned into triangles; vertices stay in centimetres, in the file's order (the
+README's landmark indices name them). Run with the repository's FaceXModel folder:
+
+    python tools/vendor_ict.py /path/to/ICT-FaceKit
+"""
+
+import shutil
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from structface.exchange.meshes import read_obj
+
+TARGET = Path(__file__).parents[1] / "src" / "structface" / "data" / "ict"
+# (part, first vertex, last vertex + 1): README, "Face Model Topology"
+KEPT = (("skin", 0, 11248), ("mouth", 11248, 13294), ("socket", 13294, 14062),
+        ("gums-and-tongue", 14062, 17039), ("upper-teeth", 17039, 19247),
+        ("lower-teeth", 19247, 21451), ("eyeball", 21451, 24591))
+# README, "Facial Landmarks": the Multi-PIE 68 points, 0-based
+IBUG68 = (1225, 1888, 1052, 367, 1719, 1722, 2199, 1447, 966, 3661, 4390, 3927, 3924, 2608, 3272,
+          4088, 3443, 268, 493, 1914, 2044, 1401, 3615, 4240, 4114, 2734, 2509, 978, 4527, 4942,
+          4857, 1140, 2075, 1147, 4269, 3360, 1507, 1542, 1537, 1528, 1518, 1511, 3742, 3751,
+          3756, 3721, 3725, 3732, 5708, 5695, 2081, 0, 4275, 6200, 6213, 6346, 6461, 5518,
+          5957, 5841, 5702, 5711, 5533, 6216, 6207, 6470, 5517, 5966)
+# sclera and iris of each eyeball: README, "Eyeball Details"
+IRIS = ((22221, 23021), (23791, 24591))
+
+
+def main(repository: Path) -> None:
+    folder = repository / "FaceXModel"
+    vertices, triangles = read_obj(folder / "generic_neutral_mesh.obj")
+    assert len(vertices) == 26719, len(vertices)
+    keep = np.zeros(len(vertices), bool)
+    part = np.zeros(len(vertices), np.uint8)
+    for code, (_, first, stop) in enumerate(KEPT):
+        keep[first:stop] = True
+        part[first:stop] = code
+    iris = np.zeros(len(vertices), bool)
+    for first, stop in IRIS:
+        iris[first:stop] = True
+    renumber = np.cumsum(keep) - 1
+    kept_triangles = triangles[keep[triangles].all(axis=1)]
+    TARGET.mkdir(parents=True, exist_ok=True)
+    np.savez_compressed(TARGET / "neutral.npz", vertices=vertices[keep].astype(np.float32),
+                        triangles=renumber[kept_triangles].astype(np.int32),
+                        part=part[keep], iris=iris[keep],
+                        parts=np.array([name for name, _, _ in KEPT]),
+                        ibug68=renumber[np.array(IBUG68)].astype(np.int32))
+    shutil.copy(repository / "LICENSE", TARGET / "LICENSE")
+    print(f"{int(keep.sum())} of {len(vertices)} vertices, {len(kept_triangles)} triangles -> "
+          f"{TARGET / 'neutral.npz'} ({(TARGET / 'neutral.npz').stat().st_size / 1e6:.2f} MB)")
+
+
+if __name__ == "__main__":
+    main(Path(sys.argv[1]))
