@@ -88,7 +88,8 @@ def _seamed_obj(path, vertices, triangles):
     for k, (a, b, c) in enumerate(triangles):
         if k % 7 == 0:
             a = a - len(vertices)              # -1 is the last vertex read
-            lines.append(f"f {a}/{3 * k + 1}/1 {b + 1}/{3 * k + 2}/{b + 1} {c + 1}/{3 * k + 3}/{c + 1}")
+            lines.append(f"f {a}/{3 * k + 1}/1 {b + 1}/{3 * k + 2}/{b + 1} "
+                         f"{c + 1}/{3 * k + 3}/{c + 1}")
         else:
             lines.append(f"f {a + 1}/{3 * k + 1}/{a + 1} {b + 1}/{3 * k + 2}/{b + 1} "
                          f"{c + 1}/{3 * k + 3}/{c + 1}")

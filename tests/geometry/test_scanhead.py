@@ -68,7 +68,8 @@ def test_its_eyes_and_teeth_render_with_their_own_colours(person, model):
     pose = api.pose("25+26E", model=model, face=person)
     image = api.render(pose, settings).astype(int)
     for side in ("left", "right"):
-        x, y = np.round(project([person.landmark_positions[f"{side}-pupil"]], settings)[0]).astype(int)
+        pupil_at = person.landmark_positions[f"{side}-pupil"]
+        x, y = np.round(project([pupil_at], settings)[0]).astype(int)
         pupil = image[y - 3:y + 4, x - 3:x + 4].reshape(-1, 3).min(axis=0)
         iris = image[y - 1:y + 2, x + 5:x + 8].mean(axis=(0, 1))
         sclera = image[y - 1:y + 2, x + 16:x + 19].mean(axis=(0, 1))

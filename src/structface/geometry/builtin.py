@@ -60,24 +60,21 @@ def get_face(name: str | None, model, landmarks: Path | None = None):
     """A built-in head by name (default head-5000; ``person``: the scan-derived head),
     bound to the model's regions (``api.face`` also loads a user's mesh file)."""
     name = name or DEFAULT_FACE
+    if name not in face_names():
+        raise StructfaceError(f"unknown face; built-in faces are {', '.join(face_names())}, or "
+                              f"give a mesh file (.obj, .ply, .glb)", value=name)
+    if landmarks is not None:
+        raise StructfaceError("face landmarks are for a mesh file, not a built-in face",
+                              value=name)
     if name in RESOLUTIONS:
         from structface.geometry.face import default_face
-        if landmarks is not None:
-            raise StructfaceError("face landmarks are for a mesh file, not a built-in face",
-                                  value=name)
         return default_face(name, model)
-    from structface.geometry.scanhead import NAME, scan_face
-    if name == NAME:
-        if landmarks is not None:
-            raise StructfaceError("face landmarks are for a mesh file, not a built-in face",
-                                  value=name)
-        key = (name, id(model))
-        if key not in _SCANS:
-            _SCANS.clear()
-            _SCANS[key] = scan_face(model)
-        return _SCANS[key]
-    raise StructfaceError(f"unknown face; built-in faces are {', '.join(face_names())}, or "
-                          f"give a mesh file (.obj, .ply, .glb)", value=name)
+    from structface.geometry.scanhead import scan_face
+    key = (name, id(model))
+    if key not in _SCANS:
+        _SCANS.clear()
+        _SCANS[key] = scan_face(model)
+    return _SCANS[key]
 
 
 _SCANS: dict = {}          # the scan head bound to the last model asked for

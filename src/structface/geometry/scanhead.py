@@ -45,21 +45,26 @@ def scan_face(model):
     from structface.geometry.userface import user_face
 
     arrays = _arrays()
-    vertices = arrays["vertices"].astype(float) * CM
+    vertices, triangles = _scan()
     names = model.landmarks.ibug68
     given = {name: vertices[index] for name, index in zip(names, arrays["ibug68"])}
     given.update(_eye_landmarks(vertices, arrays))
-    triangles = _open_corneas(vertices, arrays["triangles"].astype(np.int64), arrays)
     face = user_face(NAME, vertices, triangles, given, model, source=str(DATA),
                      dress=functools.partial(_dress, arrays=arrays))
     return dataclasses.replace(face, frame=None)
 
 
 def counts() -> tuple[int, int]:
-    """The scan head's points and triangles (corneas cut), without binding it."""
+    """The scan head's points and triangles, without binding it."""
+    vertices, triangles = _scan()
+    return len(vertices), len(triangles)
+
+
+def _scan() -> tuple[np.ndarray, np.ndarray]:
+    """The scan's vertices (mm, its own frame) and triangles, the corneas cut."""
     arrays = _arrays()
     vertices = arrays["vertices"].astype(float) * CM
-    return len(vertices), len(_open_corneas(vertices, arrays["triangles"], arrays))
+    return vertices, _open_corneas(vertices, arrays["triangles"].astype(np.int64), arrays)
 
 
 def _dress(head_vertices: np.ndarray, *, arrays: dict) -> tuple:

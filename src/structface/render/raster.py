@@ -71,8 +71,8 @@ def _setup(start, stop, sx, sy, depth, tris, cull, tri_material, att, eye, width
     over depth) and W (inverse depth), so that at a sample centre (cx, cy) the perspective-
     correct barycentrics are P0/W, P1/W and 1 - both, and its nearest inverse depth (a
     vertex's: W is linear over the triangle); whether it faces away from the camera
-    (``back``: the rasteriser draws those last, and only where they can show); where its edges cross each row
-    (``_edges``); the sample rows and columns its box covers (empty where it is degenerate or
+    (``back``: the rasteriser draws those last, and only where they can show); where its
+    edges cross each row (``_edges``); the sample rows and columns its box covers (empty where it is degenerate or
     reaches behind the camera); and its material this frame: a back face of the closed skin
     whose vertex normals also face away from the eye (``eye``, world) is its inside, drawn dark
     (``INSIDE``) where an opening shows it (past the far corner of an eye or of the open
@@ -480,8 +480,9 @@ def _pixel_kind(tid, wbuf, tri_material, s, y, x, merge):
 
 
 @njit(cache=True, fastmath=True, nogil=True, error_model="numpy")
-def _draw(task, first, backs, order, planes, edges, bounds, s, tris, att, tri_material, materials, key,
-          fill, rim, rays, pixel, background, merge, lut, image, wbuf, tid, spans):
+def _draw(task, first, backs, order, planes, edges, bounds, s, tris, att, tri_material,
+          materials, key, fill, rim, rays, pixel, background, merge, lut, image, wbuf, tid,
+          spans):
     """The image, band by band of pixel rows: a band's samples rasterised into the task's band
     buffers (``wbuf``, ``tid``, ``spans``: tasks x band rows x sample columns), then resolved
     while they are still in cache (whole-frame buffers, 8 MB at 512 x 512 pixels, went out to
@@ -492,8 +493,8 @@ def _draw(task, first, backs, order, planes, edges, bounds, s, tris, att, tri_ma
     pixels that see nothing keep. The job lists are allocated here, not passed in: LLVM then
     knows that they alias nothing (passed in, the shading loops no longer vectorise: 16 ms a
     frame instead of 11). One task's share: bands task, task + tasks, ... (``_bin_by_band``'s
-    ``first``, ``backs`` and ``order`` list each band's triangles). Threads run the tasks, not numba's
-    parallel loop: compiled serial, the kernel compiles in a third of the time (7 s instead of
+    ``first``, ``backs`` and ``order`` list each band's triangles). Threads run the tasks,
+    not numba's parallel loop: compiled serial, the kernel compiles in a third of the time (7 s instead of
     21 on a fresh install here)."""
     height, width = image.shape[0], image.shape[1]
     tasks, band = wbuf.shape[0], wbuf.shape[1] // s
