@@ -262,8 +262,9 @@ def say(text: str | None = None, *, emotion: str = "neutral", rate: str = "norma
     ``textgrid`` or ``transcript``, or alone (its phones recognised offline), with an emotion
     (a name or a blend such as ``happiness:0.6+surprise:0.4``) and a rate (slow, normal,
     fast); the speech (an Utterance: its phones, words, samples) and the timed AU script the
-    behaviour rules make of it, with ``pad`` seconds of rest before and after (default 0.8; the audio and times
-    include them, and a recording begins ``pad`` seconds into the script); ``voice`` is
+    behaviour rules make of it, with ``pad`` seconds of rest before and after (default 0.8;
+    the audio and times include them, and a recording begins ``pad`` seconds into the
+    script); ``voice`` is
     espeak-ng's (``voices()``: de, fr, es, ...; other languages' phones shape the lips through
     the IPA table). The viseme and behaviour tables are the model's."""
     import dataclasses
@@ -362,8 +363,8 @@ def load_script(path, *, model: Model | None = None, emotion: str = "neutral",
     name = exchange.find(path, "script", mode="read").name
     if name == "bml":
         return bml(path, emotion=emotion, model=model, audio=speech_audio)
-    options = dict(tracker or {}) if name == "openface" else \
-        {"keep_time": dict(tracker or {}).get("keep_time", False)} if name == "script" else {}
+    # the tracker readers (OpenFace's CSV, ARKit's JSON through ours) take the options they use
+    options = dict(tracker or {}) if name in ("openface", "script") else {}
     return None, exchange.read(path, "script", catalog=model.aus, **options)
 
 
@@ -403,13 +404,11 @@ def _utterance(text, audio, textgrid, transcript, emotion: str, rate: str, phone
         raise StructfaceError("give text or a recording (audio), not both")
     if textgrid is not None and transcript is not None:
         raise StructfaceError("give a textgrid or a transcript, not both")
+    if phones is not None and textgrid is None:
+        raise StructfaceError("a phone set (phones) goes with a textgrid")
     if transcript is not None:
-        if phones is not None:
-            raise StructfaceError("a phone set (phones) goes with a textgrid")
         return front.from_transcript(Path(audio), transcript, rate=rate)
     if textgrid is None:
-        if phones is not None:
-            raise StructfaceError("a phone set (phones) goes with a textgrid")
         return front.from_audio(Path(audio), rate=rate)     # its phones recognised
     return front.from_recording(Path(audio), Path(textgrid), rate=rate, phones=phones,
                                 tables=tables)

@@ -46,9 +46,10 @@ def is_capture(header) -> bool:
     return "blendshapecount" in names or len(names & _shape_names()) >= 10
 
 
-def _shape_names() -> set:
+@lru_cache(maxsize=1)
+def _shape_names() -> frozenset:
     terms, unmapped = mapping()
-    return {s for shapes in terms.values() for s in shapes} | set(unmapped)
+    return frozenset({s for shapes in terms.values() for s in shapes} | set(unmapped))
 
 
 def parse_capture(text: str, catalog, *, source: str, keep_time: bool = False):
@@ -242,14 +243,15 @@ def _shapes(held, i: int, source: str) -> dict:
             out[name] = value
         return out
     if isinstance(held, dict):
-        return {k: v for k, v in held.items()
-                if k not in dict(TIME_KEYS) and k.lower() in _shape_names() | _head_names()}
+        return {k: v for k, v in held.items() if k.lower() in _frame_keys()}
     raise StructfaceError(f"frame {i}: its shapes are not an object or a list", source=source,
                           value=held)
 
 
-def _head_names() -> set:
-    return {name.lower() for name, _, _ in HEAD}
+@lru_cache(maxsize=1)
+def _frame_keys() -> frozenset:
+    """The keys of a frame object that are its shapes or head angles (lower-cased)."""
+    return _shape_names() | {name.lower() for name, _, _ in HEAD}
 
 
 def _parallel(data: dict, keys, fps: float, source: str) -> list:

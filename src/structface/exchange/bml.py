@@ -149,15 +149,12 @@ def parse_document(data: bytes | str, *, source: str) -> Document:
             ids.add(child.attrib.get("id"))
             if kind == "speech":
                 behaviours.append(_speech(child, block_id, line, lines, unused, source))
-            elif kind in TIMED:
-                behaviours.append(Behaviour(kind, child.attrib.get("id") or
-                                            f"{kind}{len(behaviours) + 1}", block_id,
-                                            _attrs(child), line))
-            else:
-                skipped[kind] += 1
-                behaviours.append(Behaviour(kind, child.attrib.get("id") or
-                                            f"{kind}{len(behaviours) + 1}", block_id,
-                                            _attrs(child), line))
+                continue
+            if kind not in TIMED:
+                skipped[kind] += 1          # kept, so that references to it are timed
+            behaviours.append(Behaviour(kind, child.attrib.get("id") or
+                                        f"{kind}{len(behaviours) + 1}", block_id,
+                                        _attrs(child), line))
         blocks.append(Block(block_id, append, tuple(behaviours)))
     return Document(source, tuple(blocks), dict(skipped), dict(unused))
 
@@ -230,10 +227,10 @@ def _speech(element, block: str, line, lines, unused: Counter, source: str) -> B
         walk(element, True)
     except RecursionError:
         raise StructfaceError("speech nested too deep", source=source, line=line) from None
-    text = re.sub(r"\s+", " ", "".join(pieces))
+    joined = "".join(pieces)
+    text = re.sub(r"\s+", " ", joined)
     # offsets into the text with its runs of white space made single
-    squeezed = [(name, len(re.sub(r"\s+", " ", "".join(pieces)[:offset])))
-                for name, offset in marks]
+    squeezed = [(name, len(re.sub(r"\s+", " ", joined[:offset]))) for name, offset in marks]
     lead = len(text) - len(text.lstrip())
     text = text.strip()
     return Behaviour("speech", element.attrib.get("id") or "speech", block, _attrs(element),
@@ -354,7 +351,7 @@ def _complete(b: Behaviour, known: dict, block_start: float, spoken) -> dict:
     elif b.kind == "wait":
         duration = _number(b, "duration", 1.0)
     elif family == "head":
-        duration *= max(1.0, _number(b, "repetition", _number(b, "repeats", 1.0)))
+        duration *= max(1.0, _repetitions(b))
     if family in ("speech", "wait"):
         default = {"start": 0.0, "end": duration}
     else:
@@ -396,6 +393,11 @@ def _number(b: Behaviour, key: str, default: float) -> float:
         raise StructfaceError(f"{b.kind} {b.id}: {key} must be finite", line=b.line,
                               value=b.attrs[key])
     return value
+
+
+def _repetitions(b: Behaviour) -> float:
+    """A head movement's repetitions: BML's ``repetition``, SmartBody's ``repeats``, or 1."""
+    return _number(b, "repetition", _number(b, "repeats", 1.0))
 
 
 def _first_reference(b: Behaviour):
@@ -488,7 +490,7 @@ def _head(b: Behaviour, t: dict, notes: Counter, end_of_all: float) -> list[dict
         notes[f"head lexeme {lexeme or '(none)'!r}"] += 1
         return []
     amount = _amount(b, notes, HEAD_AMOUNT)
-    repeats = max(1, int(round(_number(b, "repetition", _number(b, "repeats", 1.0)))))
+    repeats = max(1, int(round(_repetitions(b))))
     start, end = t["start"], t["end"]
     steps = repeats * len(moves)
     piece = (end - start) / steps

@@ -16,11 +16,12 @@ from __future__ import annotations
 import csv
 import io
 import math
+import warnings
 from pathlib import Path
 
 import numpy as np
 
-from structface.errors import StructfaceError
+from structface.errors import StructfaceError, StructfaceWarning
 from structface.exchange import Format
 from structface.atomic import atomic_output
 
@@ -203,9 +204,6 @@ def parse_openface(text: str, catalog, *, source: str, on_lost: str = "hold",
     _warn_if_lower_scale(data, tracked, au_scale, source)
     lost = len(tracked) - sum(tracked)
     if lost:
-        import warnings
-
-        from structface.errors import StructfaceWarning
         treated = "held at the last tracked frame" if on_lost == "hold" else \
             "eased to the neutral face"
         warnings.warn(StructfaceWarning(f"{source}: the tracker lost the face in {lost} of "
@@ -230,9 +228,6 @@ def _warn_if_lower_scale(data: np.ndarray, tracked, au_scale: float, source: str
     low = LOW_SCALE_SHARE * au_scale
     if data.shape[1] >= LOW_SCALE_COLUMNS and au_scale > 1.0 and \
             low * 0.98 <= top <= low + 1e-9:
-        import warnings
-
-        from structface.errors import StructfaceWarning
         warnings.warn(StructfaceWarning(
             f"{source}: no AU intensity passes {top:g} of the 0-{au_scale:g} scale: if the file "
             f"holds 0-{top:g} (a rescaled OpenFace file), give --au-scale {top:g}"))

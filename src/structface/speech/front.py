@@ -86,7 +86,8 @@ def from_text_marked(text: str, marks, *, rate: str | int = "normal", pitch: int
 
 # the scripts each language's voices read (by the first part of the voice's name); a voice
 # not listed reads Latin letters
-SCRIPTS = {("ru", "uk", "be", "bg", "mk", "sr", "kk", "ky", "tt", "ba", "cv", "mn"): ("CYRILLIC",),
+SCRIPTS = {("ru", "uk", "be", "bg", "mk", "sr", "kk", "ky", "tt", "ba", "cv", "mn"):
+           ("CYRILLIC",),
            ("el", "grc"): ("GREEK",), ("ar", "fa", "ur", "ps", "sd", "ug"): ("ARABIC",),
            ("he",): ("HEBREW",), ("hi", "mr", "ne", "sa", "kok"): ("DEVANAGARI",),
            ("bn", "as"): ("BENGALI",), ("ta",): ("TAMIL",), ("te",): ("TELUGU",),
@@ -145,7 +146,6 @@ def from_audio(wav: Path, *, rate: str = "normal") -> Utterance:
     audio, sample_rate = read_wav(wav)
     phones, words = recognise(audio, sample_rate)
     if not words:
-        from structface.errors import StructfaceError
         raise StructfaceError("no speech was heard in the recording", source=str(wav))
     return _finish(phones, words, audio, sample_rate, rate)
 
