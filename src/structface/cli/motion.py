@@ -197,8 +197,6 @@ def say(
     options.done(output, quiet)
 
 
-
-
 @app.command()
 def voices():
     """List espeak-ng's voices for `say --voice`: the name to pass, the language, its file."""

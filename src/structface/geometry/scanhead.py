@@ -60,11 +60,16 @@ def counts() -> tuple[int, int]:
     return len(vertices), len(triangles)
 
 
+@functools.lru_cache(maxsize=1)
 def _scan() -> tuple[np.ndarray, np.ndarray]:
-    """The scan's vertices (mm, its own frame) and triangles, the corneas cut."""
+    """The scan's vertices (mm, its own frame) and triangles, the corneas cut (read-only:
+    kept for ``counts`` and the binding alike)."""
     arrays = _arrays()
     vertices = arrays["vertices"].astype(float) * CM
-    return vertices, _open_corneas(vertices, arrays["triangles"].astype(np.int64), arrays)
+    triangles = _open_corneas(vertices, arrays["triangles"].astype(np.int64), arrays)
+    for array in (vertices, triangles):
+        array.setflags(write=False)
+    return vertices, triangles
 
 
 def _dress(head_vertices: np.ndarray, *, arrays: dict) -> tuple:
