@@ -425,7 +425,7 @@ def _utterance(text, audio, textgrid, transcript, emotion: str, rate: str, phone
     if phones is not None and textgrid is None:
         raise StructfaceError("a phone set (phones) goes with a textgrid")
     if transcript is not None:
-        return front.from_transcript(Path(audio), transcript, rate=rate)
+        return front.from_transcript(Path(audio), transcript, rate=rate, voice=voice_name)
     if textgrid is None:
         return front.from_audio(Path(audio), rate=rate)     # its phones recognised
     return front.from_recording(Path(audio), Path(textgrid), rate=rate, phones=phones,

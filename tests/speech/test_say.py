@@ -230,6 +230,43 @@ def test_the_voices_are_listed_and_an_unknown_one_is_refused(tmp_path, capsys):
     assert code == EXIT_INPUT and "no such voice" in capsys.readouterr().err
 
 
+def test_every_listed_voice_speaks_by_the_name_listed(capfd):
+    """`voices` lists what `--voice` takes: espeak-ng itself finds en-gb, fr-fr and
+    chr-US-Qaaa-x-west by none of those names (they were refused), and voices whose
+    dictionary the wheel lacks (fo, kaa, xex) could only print "Can't read dictionary file"."""
+    from structface.speech.espeak import synthesise, voices
+    listed = [name for name, _, _ in voices()]
+    assert {"en-gb", "fr-fr", "en-us", "de"} <= set(listed) and "fo" not in listed
+    for name in listed:
+        audio, _, _ = synthesise("a", voice=name)
+        assert len(audio) > 0, name
+    assert "dictionary" not in capfd.readouterr().err
+
+
+def test_a_word_spoken_in_another_language_is_not_a_phone(tmp_path, capsys):
+    """espeak-ng's French voice says "hello" in English, marking the switch "(en)": that
+    marker is no phone, and nothing warns of it as one."""
+    out = tmp_path / "o.json"
+    assert main(["say", "hello there", "--voice", "fr-fr", "-o", str(out), "-q"]) == 0
+    assert "warning" not in capsys.readouterr().err
+    assert not any("(" in p["symbol"] for p in json.loads(out.read_text())["phones"])
+
+
+def test_a_transcript_is_aligned_in_its_voice_s_language(tmp_path, capsys):
+    """A German recording with its German transcript and `--voice de`: aligned with German
+    phones (IPA), as the German voice speaks them, not English letter-to-sound of German."""
+    text = "Guten Morgen, wie geht es dir?"
+    spoken = from_text(text, voice="de")
+    wav = tmp_path / "de.wav"
+    write_wav(wav, spoken)
+    out = tmp_path / "o.json"
+    assert main(["say", "--audio", str(wav), "--transcript", text, "--voice", "de", "-o",
+                 str(out), "--pad", "0", "-q"]) == 0, capsys.readouterr().err
+    phones = json.loads(out.read_text())["phones"]
+    assert [p["symbol"] for p in phones if p["symbol"] not in ("_", "_:", "_!", "||", "|")] == \
+        [p.symbol for p in spoken.phones if p.symbol not in ("_", "_:", "_!", "||", "|")]
+
+
 def test_say_lip_syncs_a_recording_alone(tmp_path, capsys):
     """No transcript, no TextGrid: the recording's phones are recognised (MFA's FLAC of
     "montreal forced aligner": its m is heard) and the lip rules shape them."""

@@ -201,5 +201,8 @@ def say(
 def voices():
     """List espeak-ng's voices for `say --voice`: the name to pass, the language, its file."""
     from structface import api
-    for name, language, identifier in api.voices():
-        typer.echo(f"{name:<14}{language:<34}{identifier}")
+    listed = api.voices()
+    wide = max(len(name) for name, _, _ in listed) + 2
+    across = max(len(language) for _, language, _ in listed) + 2
+    for name, language, identifier in listed:
+        typer.echo(f"{name:<{wide}}{language:<{across}}{identifier}")

@@ -111,13 +111,16 @@ def _band(n: int, m: int) -> int:
     return max(wanted, -(-m // max(n, 1)) + 1)
 
 
-def align(transcript: str, audio: np.ndarray, rate: int) -> tuple[list[Phone], list[Word]]:
-    """Phones and words of ``transcript`` timed on the recording ``audio``."""
-    phones, words, _ = align_marked(transcript, (), audio, rate)
+def align(transcript: str, audio: np.ndarray, rate: int, voice: str = "en-us"
+          ) -> tuple[list[Phone], list[Word]]:
+    """Phones and words of ``transcript`` timed on the recording ``audio``, spoken for the
+    warping by espeak-ng's ``voice`` (the transcript's language: its phones are that
+    language's, IPA for every voice but English ones, as ``say`` speaks them)."""
+    phones, words, _ = align_marked(transcript, (), audio, rate, voice)
     return phones, words
 
 
-def align_marked(transcript: str, marks, audio: np.ndarray, rate: int):
+def align_marked(transcript: str, marks, audio: np.ndarray, rate: int, voice: str = "en-us"):
     """``align``, and the time on the recording of each mark ((name, character offset) in
     the transcript, as BML's sync points sit between words): the start of the first word at
     or after the offset, or the recording's end after the last."""
@@ -132,8 +135,10 @@ def align_marked(transcript: str, marks, audio: np.ndarray, rate: int):
     if len(transcript) > MAX_TRANSCRIPT_CHARS:
         raise StructfaceError(f"a transcript of {len(transcript):,} characters is too long to "
                               f"align (at most {MAX_TRANSCRIPT_CHARS:,})")
-    reference, ref_rate, events = synthesise(transcript)
-    phones, words = phones_and_words(transcript, reference, ref_rate, events)
+    ipa = not voice.lower().startswith("en")
+    reference, ref_rate, events = synthesise(transcript, voice=voice, ipa=ipa)
+    phones, words = phones_and_words(transcript, reference, ref_rate, events,
+                                     "ipa" if ipa else "espeak")
     a, b = _mel_frames(reference, ref_rate), _mel_frames(audio, rate)
     if len(b) > 12 * len(a) or len(a) > 12 * len(b):
         raise StructfaceError("the recording and the transcript differ too much in length to "

@@ -98,7 +98,14 @@ def _library(ipa: bool = False):
 
 
 def voices() -> list[tuple[str, str, str]]:
-    """espeak-ng's voices: (the language to pass as a voice, the voice's name, its file)."""
+    """espeak-ng's voices that can speak here: (the language to pass as a voice, the voice's
+    name, its file). A voice whose pronunciation dictionary the wheel does not carry (fo, kaa,
+    xex in espeakng-loader 0.2) is left out: it could only say "Can't read dictionary file"."""
+    return [v for v in _listed() if _has_dictionary(v[0], v[2])]
+
+
+@functools.lru_cache(maxsize=1)
+def _listed() -> tuple:
     found = []
     with _LOCK, _library() as (lib, _):
         lib.espeak_ListVoices.restype = ctypes.POINTER(ctypes.POINTER(_Voice))
@@ -113,14 +120,39 @@ def voices() -> list[tuple[str, str, str]]:
                           (v.name or b"").decode("utf-8", "replace"),
                           (v.identifier or b"").decode("utf-8", "replace")))
             i += 1
-    return sorted(found)
+    return tuple(sorted(found))
+
+
+def _has_dictionary(language: str, identifier: str) -> bool:
+    """Whether the voice's dictionary (its file's ``dictionary`` line, else its language's
+    first subtag) is in the data folder; unknown layouts count as present."""
+    try:
+        import espeakng_loader
+        data = Path(espeakng_loader.get_data_path())
+    except (ImportError, OSError):               # pragma: no cover - a dependency
+        return True
+    if not any(data.glob("*_dict")):
+        return True
+    name = language.split("-")[0]
+    voice_file = data / "lang" / identifier
+    if voice_file.is_file():
+        for line in voice_file.read_text(encoding="utf-8", errors="replace").splitlines():
+            words = line.split()
+            if len(words) >= 2 and words[0] == "dictionary":
+                name = words[1]
+    return (data / f"{name}_dict").is_file()
 
 
 @functools.lru_cache(maxsize=1)
-def _voice_names() -> frozenset:
-    """Every name espeak-ng takes for a voice (languages, names, files), lower-cased."""
-    return frozenset(n.lower() for entry in voices() for n in (entry[0], entry[1], entry[2],
-                                                                entry[2].split("/")[-1]))
+def _voice_files() -> dict:
+    """Every name espeak-ng takes for a voice (languages, names, files), lower-cased, to the
+    voice's file, which selects it whatever name it was given (espeak-ng itself finds en-gb,
+    fr-fr and chr-US-Qaaa-x-west by none of their languages)."""
+    files = {}
+    for language, name, identifier in voices():
+        for key in (identifier, identifier.split("/")[-1], name, language):
+            files.setdefault(key.lower(), identifier)
+    return files
 
 
 def synthesise(text: str, *, voice: str = "en-us", rate: int | str = "normal", pitch: int = 50,
@@ -158,10 +190,10 @@ def synthesise(text: str, *, voice: str = "en-us", rate: int | str = "normal", p
 
     keep = _CALLBACK(callback)
     data = text.encode("utf-8") + b"\0"
-    known = isinstance(voice, str) and voice.lower() in _voice_names()   # before the lock
+    voice_file = _voice_files().get(voice.lower()) if isinstance(voice, str) else None
     with _LOCK, _library(ipa) as (lib, sample_rate):
         lib.espeak_SetSynthCallback(keep)
-        if not known or lib.espeak_SetVoiceByName(voice.encode()) != 0:
+        if voice_file is None or lib.espeak_SetVoiceByName(voice_file.encode()) != 0:
             raise StructfaceError("espeak-ng has no such voice (`structface voices` lists them)",
                                   value=voice)
         lib.espeak_SetParameter(RATE, words_per_minute, 0)
@@ -178,6 +210,7 @@ STRESS = {"'": 1, ",": 2}
 IPA_STRESS = {"ˈ": 1, "ˌ": 2}
 PAUSES = ("_", "_:", "_!", "||", "|")
 _WORD_CHARS = re.compile(r"[\w'-]+", re.UNICODE)
+_LANGUAGE_SWITCH = re.compile(r"^\([\w-]+\)$")
 
 
 def mark_times(events, rate: int, marks, end: float, warp=None) -> dict:
@@ -199,8 +232,9 @@ def phones_and_words(text: str, audio: np.ndarray, rate: int, events,
     duration = len(audio) / rate
     words: list[Word] = []
     word_starts = [(s, pos, length) for s, kind, pos, length in events if kind == "word"]
+    # "(en)", "(fr)": espeak-ng switching language for a word it knows as foreign; no phone
     phone_events = [(s, kind[len("phoneme:"):]) for s, kind, _, _ in events
-                    if kind.startswith("phoneme:")]
+                    if kind.startswith("phoneme:") and not _LANGUAGE_SWITCH.match(kind[8:])]
     spans = []
     for i, (sample, pos, length) in enumerate(word_starts):
         start = sample / rate

@@ -150,12 +150,15 @@ def from_audio(wav: Path, *, rate: str = "normal") -> Utterance:
     return _finish(phones, words, audio, sample_rate, rate)
 
 
-def from_transcript(wav: Path, transcript: str, *, rate: str = "normal") -> Utterance:
-    """A recording and its transcript, aligned offline (``speech.align``)."""
-    return from_transcript_marked(wav, transcript, (), rate=rate)[0]
+def from_transcript(wav: Path, transcript: str, *, rate: str = "normal",
+                    voice: str = "en-us") -> Utterance:
+    """A recording and its transcript in ``voice``'s language, aligned offline
+    (``speech.align``)."""
+    return from_transcript_marked(wav, transcript, (), rate=rate, voice=voice)[0]
 
 
-def from_transcript_marked(wav: Path, transcript: str, marks, *, rate: str = "normal"):
+def from_transcript_marked(wav: Path, transcript: str, marks, *, rate: str = "normal",
+                           voice: str = "en-us"):
     """``from_transcript``, and the time of each mark ((name, character offset) in the
     transcript) on the recording: the start of the first word at or after it."""
     from structface.speech.align import align_marked
@@ -163,7 +166,8 @@ def from_transcript_marked(wav: Path, transcript: str, marks, *, rate: str = "no
 
     audio, sample_rate = read_wav(wav)
     try:
-        phones, words, times = align_marked(transcript, marks, audio, sample_rate)
+        phones, words, times = align_marked(speakable(transcript, voice), marks, audio,
+                                            sample_rate, voice)
     except StructfaceError as exc:
         raise exc.at(source=str(wav)) from None
     return _finish(phones, words, audio, sample_rate, rate), times
