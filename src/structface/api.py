@@ -275,7 +275,7 @@ def animate(script, *, face="head-5000", fps: float = 30.0, model: Model | None 
 def say(text: str | None = None, *, emotion: str = "neutral", rate: str = "normal",
         audio=None, textgrid=None, transcript: str | None = None, phones: str | None = None,
         seed: int = 0, pad: float | None = None, model: Model | None = None,
-        voice: str = "en-us"):
+        voice: str = "en-us", recogniser: str | None = None):
     """(speech, script): ``text`` spoken by espeak-ng, or a recording (``audio``) with its
     ``textgrid`` or ``transcript``, or alone (its phones recognised offline), with an emotion
     (a name or a blend such as ``happiness:0.6+surprise:0.4``) and a rate (slow, normal,
@@ -284,7 +284,10 @@ def say(text: str | None = None, *, emotion: str = "neutral", rate: str = "norma
     the audio and times include them, and a recording begins ``pad`` seconds into the
     script); ``voice`` is
     espeak-ng's (``voices()``: de, fr, es, ...; other languages' phones shape the lips through
-    the IPA table). The viseme and behaviour tables are the model's."""
+    the IPA table; a transcript is aligned in it). A recording alone is heard by
+    ``recogniser``: "phones" (the default: PocketSphinx's phones checked by the acoustic
+    classifier) or "acoustic" (the classifier alone, which knows no language). The viseme and
+    behaviour tables are the model's."""
     import dataclasses
     import math
 
@@ -299,7 +302,8 @@ def say(text: str | None = None, *, emotion: str = "neutral", rate: str = "norma
     if isinstance(pad, bool) or not isinstance(pad, (int, float)) or not math.isfinite(pad) \
             or not 0.0 <= pad <= MAX_PAD_S:
         raise StructfaceError(f"the pad is seconds from 0 to {MAX_PAD_S:g}", value=pad)
-    spoken = _utterance(text, audio, textgrid, transcript, emotion, rate, phones, tables, voice)
+    spoken = _utterance(text, audio, textgrid, transcript, emotion, rate, phones, tables, voice,
+                        recogniser)
     speech = padded(spoken, pad, pad)
     name = str(audio) if audio else None
     script = script_for(speech, emotion=emotion, seed=seed, audio=name, tables=tables)
@@ -312,6 +316,12 @@ def voices() -> list[tuple[str, str, str]]:
     """espeak-ng's voices: (the name to pass as ``voice``, the language, its file)."""
     from structface.speech.espeak import voices as listed
     return listed()
+
+
+def voice_variants() -> tuple[str, ...]:
+    """espeak-ng's voice variants, each taken after a voice's name: ``en-us+f3``."""
+    from structface.speech.espeak import variants
+    return variants()
 
 
 @dataclass(frozen=True)
@@ -397,7 +407,7 @@ def _speaking(tables, emotion: str, rate: str) -> dict:
 
 
 def _utterance(text, audio, textgrid, transcript, emotion: str, rate: str, phones, tables,
-               voice_name: str = "en-us"):
+               voice_name: str = "en-us", recogniser: str | None = None):
     """The speech, from text or from a recording with its alignment."""
     import dataclasses
 
@@ -406,6 +416,10 @@ def _utterance(text, audio, textgrid, transcript, emotion: str, rate: str, phone
 
     if rate not in RATES:
         raise StructfaceError(f"the rate is {', '.join(RATES)}", value=rate)
+    if recogniser is not None and (audio is None or textgrid is not None or
+                                   transcript is not None):
+        raise StructfaceError("a recogniser goes with a recording alone (audio without a "
+                              "textgrid or transcript)")
     if audio is None:
         if textgrid is not None or transcript is not None:
             raise StructfaceError("a textgrid or transcript goes with a recording (audio)")
@@ -427,7 +441,8 @@ def _utterance(text, audio, textgrid, transcript, emotion: str, rate: str, phone
     if transcript is not None:
         return front.from_transcript(Path(audio), transcript, rate=rate, voice=voice_name)
     if textgrid is None:
-        return front.from_audio(Path(audio), rate=rate)     # its phones recognised
+        return front.from_audio(Path(audio), rate=rate, recogniser=recogniser or "phones",
+                                tables=tables)              # its phones recognised
     return front.from_recording(Path(audio), Path(textgrid), rate=rate, phones=phones,
                                 tables=tables)
 

@@ -1,26 +1,26 @@
-"""Lip sync from a recording alone (speech.recognise), measured against the aligned
-transcript on MFA's real recordings (tests/fixtures/SOURCES.md)."""
+"""Lip sync from a recording alone (speech.recognise, speech.acoustic), measured against the
+aligned transcript on MFA's real recordings (tests/fixtures/SOURCES.md)."""
+
+import json
 
 import numpy as np
 import pytest
 
-from structface.speech.front import from_audio, from_recording
+from structface.cli import EXIT_INPUT, main
+from structface.errors import StructfaceError
+from structface.exchange.wav import read_wav, write_wav
+from structface.speech import acoustic
+from structface.speech.front import from_audio, from_recording, from_text
+from structface.speech.recognise import recognise
 
 from conftest import MFA
 
-ROUNDED = {"rounded-vowel", "back-rounded-vowel", "rounded-consonant", "postalveolar"}
+CLASSES = np.array(acoustic.CLASSES)
 
 
 def _mouth(phones, times, tables):
     """Each 10-ms frame's mouth: rest, closed (p b m), rounded, or open."""
-    out = np.array(["rest"] * len(times), dtype=object)
-    for p in phones:
-        cluster = tables.cluster_of(p.symbol, p.phoneset)
-        name = tables.cluster_name(p.symbol, p.phoneset) or tables.unknown
-        kind = "rest" if cluster.silence else "closed" if cluster.closure else \
-            "rounded" if name in ROUNDED else "open"
-        out[(times >= p.start) & (times < p.end)] = kind
-    return out
+    return CLASSES[acoustic.frame_classes(phones, len(times), tables)]
 
 
 def _kappa(a, b):
@@ -29,24 +29,111 @@ def _kappa(a, b):
     return (np.mean(a == b) - chance) / (1 - chance)
 
 
-@pytest.mark.parametrize("audio,grid,floor", [
-    ("mfa_michael.flac", "mfa_michael.TextGrid", 0.70),      # measured 0.72, kappa 0.41
-    ("acoustic_corpus.wav", "acoustic_corpus.TextGrid", 0.70),   # measured 0.74, kappa 0.43
-])
-def test_the_heard_phones_give_the_aligned_transcript_s_mouth_most_of_the_time(
-        audio, grid, floor, model):
-    """The share of speech frames whose mouth shape (rest, closed, rounded, open) from the
-    recognised phones is the aligned transcript's. That share is near always answering the
-    commonest shape (0.73, 0.72), so Cohen's kappa is the test that the heard phones carry
-    the mouth: 0.41 and 0.43 (0 is chance). When the speaker speaks and rests it hears well
-    (0.93-0.97 of all frames)."""
-    aligned = from_recording(MFA / audio, MFA / grid, tables=model.tables)
-    heard = from_audio(MFA / audio)
+RECORDINGS = [("mfa_michael.flac", "mfa_michael.TextGrid"),
+              ("acoustic_corpus.wav", "acoustic_corpus.TextGrid")]
+
+
+def _scored(heard_phones, aligned, tables):
     times = np.arange(0.0, aligned.duration, 0.01) + 0.005
-    a = _mouth(aligned.phones, times, model.tables)
-    b = _mouth(heard.phones, times, model.tables)
+    a = _mouth(aligned.phones, times, tables)
+    b = _mouth(heard_phones, times, tables)
     speech = a != "rest"
-    assert np.mean(a[speech] == b[speech]) >= floor
-    assert _kappa(a[speech], b[speech]) >= 0.35
+    return a, b, speech
+
+
+@pytest.mark.parametrize("audio,grid,floor", [
+    (*RECORDINGS[0], 0.60),      # measured kappa 0.68; PocketSphinx's phones alone 0.42
+    (*RECORDINGS[1], 0.38),      # measured 0.44; alone 0.43
+])
+def test_the_heard_phones_give_the_aligned_transcript_s_mouth(audio, grid, floor, model):
+    """The mouth shape (rest, closed, rounded, open) of each speech frame from the recognised
+    phones, checked by the acoustic classifier (`say --audio`'s default), against the aligned
+    transcript's, by Cohen's kappa (0 is chance; the share of agreeing frames is near what
+    always answering "open" gets). When the speaker speaks and rests it hears well."""
+    aligned = from_recording(MFA / audio, MFA / grid, tables=model.tables)
+    heard = from_audio(MFA / audio, tables=model.tables)
+    a, b, speech = _scored(heard.phones, aligned, model.tables)
+    assert _kappa(a[speech], b[speech]) >= floor
     assert np.mean((a != "rest") == (b != "rest")) >= 0.9
     assert heard.words and all(w.end > w.start for w in heard.words)
+
+
+@pytest.mark.parametrize("audio,grid", RECORDINGS)
+def test_the_classifier_s_check_never_loses_to_the_phones_alone(audio, grid, model):
+    """PocketSphinx's phones, and the same phones checked by the classifier: on each real
+    recording the check agrees with the alignment at least as well (michael: 0.42 -> 0.68)."""
+    aligned = from_recording(MFA / audio, MFA / grid, tables=model.tables)
+    samples, rate = read_wav(MFA / audio)
+    alone, _ = recognise(samples, rate)
+    checked = acoustic.refine(alone, samples, rate, model.tables)
+    kappas = []
+    for phones in (alone, checked):
+        a, b, speech = _scored(phones, aligned, model.tables)
+        kappas.append(_kappa(a[speech], b[speech]))
+    assert kappas[1] >= kappas[0] - 0.01
+    # the check changes only the class of speech: never speech into rest or rest into speech
+    assert [p for p in checked if acoustic.mouth_class(p, model.tables) == 0] == \
+        [p for p in alone if acoustic.mouth_class(p, model.tables) == 0]
+
+
+@pytest.mark.parametrize("audio,grid,floor", [
+    (*RECORDINGS[0], 0.5),       # measured 0.63
+    (*RECORDINGS[1], 0.3),       # measured 0.39
+])
+def test_the_acoustic_classifier_alone_hears_the_mouth(audio, grid, floor, model):
+    """`--recogniser acoustic`: no phone decoder, no language; the mouth's classes from the
+    spectral envelope and loudness alone."""
+    aligned = from_recording(MFA / audio, MFA / grid, tables=model.tables)
+    heard = from_audio(MFA / audio, recogniser="acoustic", tables=model.tables)
+    a, b, speech = _scored(heard.phones, aligned, model.tables)
+    assert _kappa(a[speech], b[speech]) >= floor
+    assert {p.phoneset for p in heard.phones} == {"ipa"}
+
+
+@pytest.mark.parametrize("voice,text", [
+    ("de", "Wir treffen uns um acht Uhr vor dem Bahnhof."),            # 0.76; phones 0.34
+    ("fr-fr", "Mon oncle habite une maison bleue près du port."),     # 0.47; phones 0.07
+])
+def test_the_classifier_hears_speech_the_english_decoder_does_not(voice, text, tmp_path,
+                                                                  model):
+    """espeak-ng's German and French, sentences the classifier was not trained on, with
+    espeak-ng's phone timings as the truth: the classifier alone hears their mouths far better
+    than PocketSphinx's English phones."""
+    spoken = from_text(text, voice=voice, tables=model.tables)
+    wav = tmp_path / "x.wav"
+    write_wav(wav, spoken)
+    times = np.arange(0.0, spoken.duration, 0.01) + 0.005
+    truth = _mouth(spoken.phones, times, model.tables)
+    speech = truth != "rest"
+    kappas = [_kappa(truth[speech], _mouth(from_audio(wav, recogniser=r, tables=model.tables)
+                                           .phones, times, model.tables)[speech])
+              for r in ("acoustic", "phones")]
+    assert kappas[0] >= 0.4 and kappas[0] > kappas[1] + 0.2
+
+
+def test_say_with_the_acoustic_recogniser_animates_the_lips(tmp_path, capsys):
+    out = tmp_path / "o.json"
+    assert main(["say", "--audio", str(MFA / "acoustic_corpus.wav"), "--recogniser",
+                 "acoustic", "-o", str(out), "-q"]) == 0, capsys.readouterr().err
+    said = json.loads(out.read_text())
+    assert len(said["words"]) >= 3
+    assert {"m", "u"} <= {p["symbol"] for p in said["phones"]}
+    assert any(e["source"].startswith("rule:lips") for e in said["events"])
+
+
+@pytest.mark.parametrize("args,fragment", [
+    (["--recogniser", "nope"], "the recogniser is phones or acoustic"),
+    (["--recogniser", "acoustic", "--transcript", "montreal"], "goes with a recording alone"),
+])
+def test_a_bad_recogniser_is_refused(args, fragment, tmp_path, capsys):
+    out = tmp_path / "o.json"
+    code = main(["say", "--audio", str(MFA / "mfa_michael.flac"), *args, "-o", str(out)])
+    assert code == EXIT_INPUT and fragment in capsys.readouterr().err and not out.exists()
+
+
+def test_a_damaged_classifier_is_named(tmp_path, monkeypatch):
+    junk = tmp_path / "acoustic_mouth.npz"
+    junk.write_bytes(b"not a model")
+    monkeypatch.setattr(acoustic, "MODEL", junk)
+    with pytest.raises(StructfaceError, match="acoustic lip-sync model"):
+        acoustic.probabilities(np.zeros(16000))

@@ -212,6 +212,21 @@ def test_every_voice_s_phones_shape_the_lips(voice, text, model):
     assert sum(c.vowel for c in clusters) >= 3 and spoken.words
 
 
+@pytest.mark.parametrize("voice", ["en-gb", "en-gb-scotland", "en-029", "en-us-nyc"])
+def test_every_english_voice_s_phones_are_in_the_espeak_table(voice, model):
+    """English voices' phones come as espeak-ng's mnemonics: en-gb's "aa" (father), the
+    Scottish "IR" (thirty) and the Caribbean dental "t[" fell to the unknown cluster."""
+    import warnings
+
+    from structface.speech.front import from_text
+    text = "Father rather bathed at half past nine; thirty-three new shoes, sure of the hour."
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        spoken = from_text(text, voice=voice, tables=model.tables)
+    assert not [str(w.message) for w in caught if "not in the" in str(w.message)]
+    assert {p.phoneset for p in spoken.phones} == {"espeak"}
+
+
 def test_text_a_voice_cannot_read_is_left_out_with_one_warning(tmp_path, capsys):
     out = tmp_path / "o.json"
     assert main(["say", "Hello 你好 world", "-o", str(out), "-q"]) == 0
@@ -241,6 +256,21 @@ def test_every_listed_voice_speaks_by_the_name_listed(capfd):
         audio, _, _ = synthesise("a", voice=name)
         assert len(audio) > 0, name
     assert "dictionary" not in capfd.readouterr().err
+
+
+def test_a_voice_takes_a_variant_after_a_plus(tmp_path, capsys):
+    """`--voice en-us+f3`: espeak-ng's female variant of the voice, with the same words; an
+    unknown variant is refused like an unknown voice."""
+    from structface.speech.espeak import synthesise
+    plain, _, _ = synthesise(JULIA, voice="en-us")
+    female, _, _ = synthesise(JULIA, voice="en-us+f3")
+    assert len(plain) != len(female) or not np.array_equal(plain, female)
+    out = tmp_path / "o.json"
+    assert main(["say", JULIA, "--voice", "en-us+f3", "-o", str(out), "-q"]) == 0
+    assert [w["text"] for w in json.loads(out.read_text())["words"]] == \
+        ["Julia", "prefers", "popcorn"]
+    code = main(["say", JULIA, "--voice", "en-us+nobody", "-o", str(out)])
+    assert code == EXIT_INPUT and "no such voice" in capsys.readouterr().err
 
 
 def test_a_word_spoken_in_another_language_is_not_a_phone(tmp_path, capsys):

@@ -119,8 +119,9 @@ def say(
                                 "disgust), with a weight (sadness:0.4) or a blend such as "
                                 "happiness:0.6+surprise:0.4 (weights 0-1)."),
     rate: str = typer.Option("normal", "--rate", help="slow, normal or fast."),
-    voice: str = typer.Option("en-us", "--voice", help="espeak-ng's voice for the text (de, fr, "
-                              "es, it, pt, nl, ...: `structface voices`)."),
+    voice: str = typer.Option("en-us", "--voice", help="espeak-ng's voice for the text or the "
+                              "transcript's language (de, fr, es, it, pt, nl, ...; a variant "
+                              "such as en-us+f3: `structface voices`)."),
     audio: Optional[Path] = typer.Option(None, "--audio", help="A recording: WAV (8-32 bit), "
                                          "FLAC, OGG, MP3 or AIFF.", dir_okay=False),
     textgrid: Optional[Path] = typer.Option(None, "--textgrid", help="Its Praat TextGrid with "
@@ -129,6 +130,10 @@ def say(
     phones: Optional[str] = typer.Option(None, "--phones", help="The TextGrid's phone set: "
                                          "arpabet, ipa, xsampa or espeak (default: detected "
                                          "from its labels)."),
+    recogniser: Optional[str] = typer.Option(None, "--recogniser", help="How a recording "
+                                             "alone is heard: phones (the default: English "
+                                             "phones checked by the acoustic classifier) or "
+                                             "acoustic (the classifier alone: no language)."),
     script_out: Optional[Path] = typer.Option(None, "--script-out", help="Also write the AU "
                                               "script (.json, or another script format).",
                                               dir_okay=False),
@@ -158,6 +163,8 @@ def say(
 
       structface say --audio x.wav --transcript "Julia prefers popcorn." -o x.mp4
 
+      structface say --audio hola.wav --recogniser acoustic -o hola.mp4
+
       structface say "Guten Morgen, wie geht es dir?" --voice de -o morgen.mp4
     """
     from structface import api, exchange
@@ -171,7 +178,7 @@ def say(
     model = options.data_model(None, None, None, None, None, visemes, behaviour)
     utterance, script = api.say(text, audio=audio, textgrid=textgrid, transcript=transcript,
                                 phones=phones, emotion=emotion, rate=rate, seed=seed, pad=pad,
-                                model=model, voice=voice)
+                                model=model, voice=voice, recogniser=recogniser)
     if script_out is not None:
         api.write(script_out, script, catalog=model.aus, fps=fps)
     if chosen.kind != "animation":
@@ -206,3 +213,5 @@ def voices():
     across = max(len(language) for _, language, _ in listed) + 2
     for name, language, identifier in listed:
         typer.echo(f"{name:<{wide}}{language:<{across}}{identifier}")
+    typer.echo("\nEach voice takes a variant after a +, such as en-us+f3 (f1-f5 female, m1-m8 "
+               "male, klatt): " + ", ".join(api.voice_variants()))

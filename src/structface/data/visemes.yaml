@@ -81,7 +81,7 @@ clusters:
   alveolar:
     rank: 6
     aus: {25: 0.5, 26: 0.25}
-    espeak: [t, d, n, l, "t#", "d#", "l/", "n-"]
+    espeak: [t, d, n, l, "t#", "d#", "t[", "l/", "n-"]
     arpabet: [T, D, N, L, EL, EN, DX, NX]
     ipa: ["t", "d", "n", "l", "ɫ", "ɾ", "ɲ", "ʎ", "ɭ", "ɳ", "ʈ", "ɖ", "ɽ", "ɬ", "ɮ"]
     xsampa: ["t", "d", "n", "l", "5", "4", "J", "L"]
@@ -97,7 +97,7 @@ clusters:
     rank: 7
     vowel: true
     aus: {25: 0.8, 26: 0.7}
-    espeak: [a, "a#", "A:", "A@", aI, aU, "aI@", "aU@", "V"]
+    espeak: [a, "a#", "A:", "A@", aa, aI, aU, "aI@", "aU@", "V"]
     arpabet: [AA, AY, AW, AH]
     ipa: ["a", "ɑ", "ʌ", "ɐ", "aj", "aw", "aɪ", "aʊ"]
     xsampa: ["a", "A", "V", "6", "aI", "aU"]
@@ -137,7 +137,7 @@ clusters:
     rank: 7
     vowel: true
     aus: {22: 0.15, 25: 0.55, 26: 0.25}
-    espeak: ["@", "3", "3:", "@L", "@2", "@5", "a#"]
+    espeak: ["@", "3", "3:", "@L", "@2", "@5", "a#", IR]
     arpabet: [AX, ER, AXR, IX, UX]
     ipa: ["ə", "ɚ", "ɝ", "ɜ", "ɘ", "ɤ", "ɞ"]
     xsampa: ["@", "@`", "3", "3`"]

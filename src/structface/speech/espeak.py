@@ -143,6 +143,33 @@ def _has_dictionary(language: str, identifier: str) -> bool:
     return (data / f"{name}_dict").is_file()
 
 
+def selected_voice(voice) -> str | None:
+    """What espeak-ng selects for ``voice``: a listed voice's name, language or file, with
+    an optional variant (``en-us+f3``: a female voice; ``variants()``), as its file and the
+    variant; None for a voice not listed or a variant not there."""
+    if not isinstance(voice, str):
+        return None
+    name, _, variant = voice.partition("+")
+    found = _voice_files().get(name.strip().lower())
+    if found is None or not variant:
+        return found
+    chosen = {v.lower(): v for v in variants()}.get(variant.strip().lower())
+    return None if chosen is None else f"{found}+{chosen}"
+
+
+@functools.lru_cache(maxsize=1)
+def variants() -> tuple[str, ...]:
+    """espeak-ng's voice variants (``NAME+VARIANT``): f1-f5 female, m1-m8 male, klatt the
+    Klatt synthesiser's, and named ones."""
+    try:
+        import espeakng_loader
+        folder = Path(espeakng_loader.get_data_path()) / "voices" / "!v"
+    except (ImportError, OSError):               # pragma: no cover - a dependency
+        return ()
+    return tuple(sorted((p.name for p in folder.iterdir() if p.is_file()), key=str.lower)) \
+        if folder.is_dir() else ()
+
+
 @functools.lru_cache(maxsize=1)
 def _voice_files() -> dict:
     """Every name espeak-ng takes for a voice (languages, names, files), lower-cased, to the
@@ -190,7 +217,7 @@ def synthesise(text: str, *, voice: str = "en-us", rate: int | str = "normal", p
 
     keep = _CALLBACK(callback)
     data = text.encode("utf-8") + b"\0"
-    voice_file = _voice_files().get(voice.lower()) if isinstance(voice, str) else None
+    voice_file = selected_voice(voice)
     with _LOCK, _library(ipa) as (lib, sample_rate):
         lib.espeak_SetSynthCallback(keep)
         if voice_file is None or lib.espeak_SetVoiceByName(voice_file.encode()) != 0:

@@ -107,7 +107,7 @@ def speakable(text: str, voice: str) -> str:
 
     from structface.errors import StructfaceWarning
 
-    language = voice.lower().split("-")[0].split("/")[-1]
+    language = voice.lower().partition("+")[0].split("-")[0].split("/")[-1]
     scripts = next((v for k, v in SCRIPTS.items() if language in k), ()) + ("LATIN",)
     dropped, kept = [], []
     for c in text:
@@ -138,13 +138,31 @@ def from_recording(wav: Path, textgrid: Path, *, rate: str = "normal",
     return _finish(phones, words, audio, sample_rate, rate)
 
 
-def from_audio(wav: Path, *, rate: str = "normal") -> Utterance:
-    """A recording alone: its phones recognised offline (``speech.recognise``)."""
+# how a recording alone is heard: PocketSphinx's English phones checked by the acoustic
+# classifier, or the classifier alone (no language of its own)
+RECOGNISERS = ("phones", "acoustic")
+
+
+def from_audio(wav: Path, *, rate: str = "normal", recogniser: str = "phones",
+               tables=None) -> Utterance:
+    """A recording alone: its phones recognised offline (``speech.recognise``) and checked
+    against the acoustic classifier (``speech.acoustic.refine``), or with ``recogniser``
+    "acoustic" the mouth's classes from the classifier alone (``speech.acoustic.listen``)."""
     from structface.exchange.wav import read_wav
+    from structface.speech import acoustic
     from structface.speech.recognise import recognise
 
+    if recogniser not in RECOGNISERS:
+        raise StructfaceError(f"the recogniser is {' or '.join(RECOGNISERS)}", value=recogniser)
     audio, sample_rate = read_wav(wav)
-    phones, words = recognise(audio, sample_rate)
+    if recogniser == "acoustic":
+        phones, words = acoustic.listen(audio, sample_rate)
+    else:
+        if tables is None:
+            from structface.model.load import load_model
+            tables = load_model().tables
+        phones, words = recognise(audio, sample_rate)
+        phones = acoustic.refine(phones, audio, sample_rate, tables)
     if not words:
         raise StructfaceError("no speech was heard in the recording", source=str(wav))
     return _finish(phones, words, audio, sample_rate, rate)

@@ -11,7 +11,8 @@ agrees with the aligned transcript's is measured in tests/speech/test_recognise.
 other languages' speech too, less well: on espeak-ng's own German, French and Spanish speech,
 with its phone timings as the truth, kappa 0.21, 0.05 and 0.18 (English 0.36). Rules from
 Praat's intensity and formants alone (closures at intensity dips, rounding at low F2, the
-rest open) scored kappa 0.0-0.11 on the recordings above, and are not used.
+rest open) scored kappa 0.0-0.11 on the recordings above, and are not used; a learned
+classifier of the mouth (``speech.acoustic``) checks these phones instead (``refine``).
 """
 
 from __future__ import annotations
