@@ -337,46 +337,77 @@ def bml(path, *, emotion: str = "neutral", seed: int = 0, model: Model | None = 
     """(sound, script) of a BML file (AsapRealizer, Greta, SmartBody): its face, head and gaze
     behaviours, and its speech spoken by espeak-ng with the lips and behaviour rules of `say`
     (``emotion``), each at the time its sync references give; the sound is None where nothing
-    is spoken. With ``audio``, a recording of the file's one speech: its text is the
-    transcript, aligned to the recording, and the marks fall on the recording's words. What
-    is not shown is listed in warnings."""
+    is spoken. ``audio`` gives recordings of speeches: a path, for a file's one speech, or a
+    mapping of speech ids to paths (the others are spoken by espeak-ng); a recorded speech's
+    text is its transcript, aligned to the recording, and its marks fall on the recording's
+    words. What is not shown is listed in warnings."""
     from structface.behaviour.rules import script_for
     from structface.exchange.bml import Spoken, read_document, script_from_bml
     from structface.speech import front
 
     model = model or load_model()
     tables = model.tables
+    document = read_document(Path(path))
+    recordings = _recordings_of(document, audio, path)
 
-    def speak(text, marks):
-        if audio is not None:
-            utterance, times = front.from_transcript_marked(Path(audio), text, marks)
+    def speak(text, marks, speech_id=None):
+        if speech_id in recordings:
+            utterance, times = front.from_transcript_marked(recordings[speech_id], text, marks)
         else:
             utterance, times = front.from_text_marked(
                 text, marks, **_speaking(tables, emotion, "normal"), tables=tables)
         events = script_for(utterance, emotion=emotion, seed=seed, tables=tables).events
         return Spoken(utterance.duration, times, events, utterance)
 
-    document = read_document(Path(path))
-    if audio is not None and len(document.speeches) != 1:
-        said = ", ".join(s.id for s in document.speeches) or "none"
-        raise StructfaceError(f"a recording (audio) stands for a BML file's one speech; this "
-                              f"file has {len(document.speeches)} ({said})", source=str(path))
     script, spoken = script_from_bml(document, model.aus, speak=speak, seed=seed)
     return _mixed(spoken, script.duration), script
 
 
+def _recordings_of(document, audio, path) -> dict:
+    """Speech id -> recording: ``audio`` a path for the document's one speech, or a mapping
+    of ids (each one of its speeches) to paths."""
+    if audio is None:
+        return {}
+    said = ", ".join(s.id for s in document.speeches) or "none"
+    if not isinstance(audio, Mapping):
+        if len(document.speeches) != 1:
+            raise StructfaceError(
+                f"a recording (audio) stands for a BML file's one speech; this file has "
+                f"{len(document.speeches)} ({said}): give each as ID=FILE", source=str(path))
+        return {document.speeches[0].id: Path(audio)}
+    ids = {s.id for s in document.speeches}
+    for speech_id in audio:
+        if speech_id not in ids:
+            raise StructfaceError(f"a recording names a speech the file does not have (it has "
+                                  f"{said})", source=str(path), value=speech_id)
+    return {k: Path(v) for k, v in audio.items()}
+
+
 def _mixed(spoken: dict, duration: float) -> Sound | None:
-    """The speeches' sounds, each from its start, in one track as long as the script."""
+    """The speeches' sounds, each from its start, in one track as long as the script, at the
+    highest of their sample rates (recordings may differ)."""
     if not spoken:
         return None
-    rate = next(iter(spoken.values()))[0].utterance.rate
+    rate = max(speech.utterance.rate for speech, _ in spoken.values())
     track = np.zeros(int(round(duration * rate)) + 1, dtype=np.int32)
     for speech, start in spoken.values():
-        samples = speech.utterance.audio.astype(np.int32)
+        samples = _at_rate(speech.utterance.audio, speech.utterance.rate, rate).astype(np.int32)
         at = int(round(start * rate))
         end = min(len(track), at + len(samples))
         track[at:end] += samples[:end - at]
     return Sound(np.clip(track, -32768, 32767).astype(np.int16), rate)
+
+
+def _at_rate(samples: np.ndarray, rate: int, target: int) -> np.ndarray:
+    """int16 samples resampled from ``rate`` to ``target`` Hz (polyphase)."""
+    if rate == target:
+        return samples
+    from fractions import Fraction
+
+    from scipy.signal import resample_poly
+    ratio = Fraction(target, rate).limit_denominator(1000)
+    out = resample_poly(samples.astype(float), ratio.numerator, ratio.denominator)
+    return np.clip(np.round(out), -32768, 32767).astype(np.int16)
 
 
 def load_script(path, *, model: Model | None = None, emotion: str = "neutral",

@@ -1,5 +1,6 @@
 """BML (exchange.bml)."""
 
+import numpy as np
 import pytest
 
 from structface import exchange
@@ -177,5 +178,81 @@ def test_a_recording_stands_for_one_speech_only(tmp_path, capsys):
                     '<speech id="c" start="a:end"><text>two</text></speech></bml>')
     assert main(["animate", str(path), "--audio", str(MFA / "mfa_michael.flac"), "-o",
                  str(tmp_path / "x.json")]) == 1
-    assert "this file has 2 (a, c)" in capsys.readouterr().err
+    assert "this file has 2 (a, c): give each as ID=FILE" in capsys.readouterr().err
     assert not (tmp_path / "x.json").exists()
+
+
+TWO_SPEECHES = ('<bml id="b" xmlns="http://www.bml-initiative.org/bml/bml-1.0">\n'
+                '<speech id="s1"><text>montreal forced aligner</text></speech>\n'
+                '<speech id="s2" start="s1:end+0.5"><text>montreal <sync id="f"/>forced '
+                'aligner</text></speech>\n'
+                '<faceLexeme id="brows" lexeme="RAISE_BROWS" start="s2:f" end="s2:end"/>\n'
+                '</bml>\n')
+
+
+def test_each_speech_of_a_bml_file_takes_its_own_recording(tmp_path):
+    """Two speeches, each given MFA's real recording (`--audio s1=... --audio s2=...`): the
+    second starts half a second after the first recording ends, the brow raise at its mark
+    lands where MFA's TextGrid puts "forced" in it (0.55 s in), and the MP4's sound holds both
+    recordings, one after the other."""
+    import json
+
+    from structface.cli import main
+    from structface.exchange.video import probe
+    from structface.exchange.wav import read_wav
+
+    from conftest import MFA
+    path = tmp_path / "two.bml"
+    path.write_text(TWO_SPEECHES)
+    recording = MFA / "mfa_michael.flac"
+    length = len(read_wav(recording)[0]) / read_wav(recording)[1]
+    out = tmp_path / "two.json"
+    given = ["--audio", f"s1={recording}", "--audio", f"s2={recording}"]
+    assert main(["animate", str(path), *given, "-o", str(out), "-q"]) == 0
+    events = json.loads(out.read_text())["events"]
+    (brow,) = [e for e in events if e["source"] == "bml:brows" and e["au"] == 1]
+    second = length + 0.5
+    assert brow["start"] == pytest.approx(second + 0.55, abs=0.08)
+    assert brow["end"] == pytest.approx(second + length, abs=0.05)
+    video = tmp_path / "two.mp4"
+    assert main(["animate", str(path), *given, "-o", str(video), "--size", "64x64", "--face",
+                 "head-400", "-q"]) == 0
+    assert probe(video)["audio"]
+    sound, _ = api.bml(path, audio={"s1": recording, "s2": recording})
+    samples, rate = read_wav(recording)
+    at = int(round(second * sound.rate))
+    assert sound.rate == rate
+    assert np.array_equal(sound.audio[:len(samples)], samples)
+    assert np.array_equal(sound.audio[at:at + len(samples)], samples)
+
+
+def test_a_recording_only_for_some_speeches_leaves_the_rest_synthesised(tmp_path):
+    from conftest import MFA
+    path = tmp_path / "two.bml"
+    path.write_text(TWO_SPEECHES)
+    sound, script = api.bml(path, audio={"s2": MFA / "mfa_michael.flac"})
+    assert sound.rate == 22050          # espeak-ng's rate, the higher: the FLAC is 16 kHz
+    assert script.duration > 2.0
+
+
+@pytest.mark.parametrize("given,fragment", [
+    (["s3=x.wav"], "names a speech the file does not have (it has s1, s2) (got 's3')"),
+    (["s1=a.wav", "s1=b.wav"], "a speech is given two recordings"),
+    (["s1="], "given as --audio ID=FILE"),
+    (["s1=missing.wav"], "audio file not found"),
+])
+def test_bad_speech_recordings_are_refused(given, fragment, tmp_path, capsys):
+    from structface.cli import main
+    path = tmp_path / "two.bml"
+    path.write_text(TWO_SPEECHES)
+    args = [a for g in given for a in ("--audio", g)]
+    assert main(["animate", str(path), *args, "-o", str(tmp_path / "x.json")]) == 1
+    assert fragment in capsys.readouterr().err
+    assert not (tmp_path / "x.json").exists()
+
+
+def test_several_audio_files_for_a_script_are_refused(tmp_path, capsys):
+    from structface.cli import main
+    code = main(["animate", "examples/smile-and-blink.json", "--audio", "a.wav", "--audio",
+                 "b.wav", "-o", str(tmp_path / "x.mp4")])
+    assert code == 1 and "one --audio goes with a script" in capsys.readouterr().err

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Optional
+from typing import List, Optional
 
 import typer
 
@@ -30,10 +30,12 @@ def animate(
     view: str = ViewOpt,
     size: str = SizeOpt,
     background: str = BackgroundOpt,
-    audio: Optional[Path] = typer.Option(None, "--audio", help="Audio for the MP4 (default: the "
-                                         "script's `audio`); for a BML file, a recording of "
-                                         "its speech: the lips and marks follow the "
-                                         "recording's words.", dir_okay=False),
+    audio: Optional[List[str]] = typer.Option(None, "--audio", help="Audio for the MP4 "
+                                              "(default: the script's `audio`); for a BML "
+                                              "file, a recording of its speech, or of each of "
+                                              "its speeches as ID=FILE (again for each; the "
+                                              "rest are synthesised): the lips and marks "
+                                              "follow the recording's words."),
     on_lost: str = typer.Option("hold", "--on-lost", help="OpenFace frames the tracker lost "
                                 "(success 0): hold the last tracked frame, or ease to neutral."),
     face_id: Optional[int] = typer.Option(None, "--face-id", help="The face of an OpenFace CSV "
@@ -77,11 +79,12 @@ def animate(
     settings = options.render_settings(size, view, background, chosen) if chosen.renders else None
     model = options.data_model(**files)
     spoken_file = exchange.find(script, "script", mode="read").name == "bml"
+    recordings = _speech_recordings(audio or [], spoken_file)
     sound, the_script = api.load_script(script, model=model, tracker={
         "on_lost": on_lost, "face_id": face_id, "keep_time": keep_time, "au_scale": au_scale},
-        speech_audio=audio if spoken_file else None)
-    if spoken_file:
-        audio = None                  # the recording is the speech's, placed where it starts
+        speech_audio=recordings if spoken_file else None)
+    # a BML file's recordings are its speeches', each placed where it starts
+    audio = None if spoken_file or not audio else Path(audio[0])
     if chosen.kind == "script":
         api.write(output, the_script, catalog=model.aus, fps=fps)
         options.done(output, quiet)
@@ -100,6 +103,29 @@ def animate(
         api.write(output, animation, settings=settings, frames=frames, audio=audio,
                   audio_offset=the_script.audio_offset)
     options.done(output, quiet)
+
+
+def _speech_recordings(values: list, spoken_file: bool):
+    """``--audio``'s values: one path; or, for a BML file, ID=FILE for each recorded speech
+    (a mapping), or one path for its one speech."""
+    if not values:
+        return None
+    if not spoken_file and len(values) > 1:
+        raise StructfaceError("one --audio goes with a script (several name a BML file's "
+                              "speeches as ID=FILE)", value=" ".join(values))
+    if not spoken_file or len(values) == 1 and ("=" not in values[0] or
+                                                Path(values[0]).exists()):
+        return Path(values[0])
+    recordings = {}
+    for value in values:
+        speech_id, equals, name = value.partition("=")
+        if not equals or not speech_id.strip() or not name.strip():
+            raise StructfaceError("a BML file's recordings are given as --audio ID=FILE, one "
+                                  "for each speech", value=value)
+        if speech_id.strip() in recordings:
+            raise StructfaceError("a speech is given two recordings", value=speech_id)
+        recordings[speech_id.strip()] = Path(name.strip())
+    return recordings
 
 
 def _write_frames(animation, output: Path, chosen, settings, quiet: bool) -> None:

@@ -558,8 +558,8 @@ def _event(au, side, intensity, start, apex, release, end, b: Behaviour) -> dict
 
 def script_from_bml(document: Document, catalog, *, speak: Callable | None = None,
                     seed: int = 0):
-    """(the AU script, each speech's Spoken and start) of a parsed document; ``speak(text)``
-    synthesises a speech (required where the document has one). A document with nothing to
+    """(the AU script, each speech's Spoken and start) of a parsed document; ``speak(text,
+    marks, speech_id)`` synthesises a speech (required where the document has one). A document with nothing to
     show is refused."""
     from structface.animate.script import AUScript, parse_event
 
@@ -571,7 +571,7 @@ def script_from_bml(document: Document, catalog, *, speak: Callable | None = Non
         if not s.text:
             raise StructfaceError(f"speech {s.id} has no words", source=document.source,
                                   line=s.line)
-        spoken[s.id] = speak(s.text, s.marks)
+        spoken[s.id] = speak(s.text, s.marks, s.id)
     try:
         times = schedule(document, spoken)
         notes: Counter = Counter()
