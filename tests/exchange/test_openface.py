@@ -110,15 +110,41 @@ def _written(tmp_path, header, rows, name="x.csv"):
     return path
 
 
+def _letters(x):
+    """An intensity on OpenFace's 0-5 scale as ours: 1-5 the letters A-E (0.1, 0.25, 0.5,
+    0.75, 1), straight between them."""
+    return float(np.interp(x, range(6), [0.0, 0.10, 0.25, 0.50, 0.75, 1.00]))
+
+
 def _curve(script, au, times):
     return script.values(np.asarray(times)).get((au, None), np.zeros(len(times)))
+
+
+def test_openface_s_whole_numbers_read_as_the_facs_letters(tmp_path, model):
+    """OpenFace learnt its 0-5 from DISFA's and BP4D's codes, where 1 is A ... 5 is E: its
+    1-5 read as a FACS string's `12:1` ... `12:5` do (read as x / 5, its 1 was 0.2 where A is
+    0.1, its 3 0.6 where C is 0.5); and our CSVs write the letters back as those numbers."""
+    from structface.model.facs import parse_facs
+    header = ["frame", "timestamp", "success", "AU12_r"]
+    rows = [[i + 1, f"{i * 0.1:.1f}", 1, v] for i, v in enumerate([0, 1, 2, 3, 4, 5])]
+    script = exchange.read(_written(tmp_path, header, rows), "script", catalog=model.aus)
+    read = _curve(script, 12, [0.1, 0.2, 0.3, 0.4, 0.5])
+    coded = [parse_facs(f"12:{n}", model.aus)[0].intensity(model.aus) for n in range(1, 6)]
+    assert np.allclose(read, coded, atol=1e-9) and np.allclose(read, [0.1, 0.25, 0.5, 0.75, 1])
+    out = tmp_path / "back.csv"
+    from structface.exchange.openface import write_openface
+    times = np.array([0.1, 0.2, 0.3, 0.4, 0.5])
+    write_openface(out, times, script.values(times), model.aus)
+    header, *written = [line.split(",") for line in out.read_text().splitlines()]
+    column = header.index("AU12_r")
+    assert [float(r[column]) for r in written] == pytest.approx([1, 2, 3, 4, 5], abs=1e-3)
 
 
 def test_py_feat_s_openface_file_reads_at_its_own_values(model):
     header, rows = _table()
     script = exchange.read(PYFEAT, "script", catalog=model.aus)
     col = header.index("AU01_r")
-    first = float(rows[0][col]) / 5
+    first = _letters(float(rows[0][col]))
     assert _curve(script, 1, [0.0])[0] == pytest.approx(first, abs=1e-6)
     assert script.duration == pytest.approx(0.1, abs=1e-6)        # 100 frames, 1 ms apart
 
@@ -138,7 +164,7 @@ def test_lost_frames_are_held_or_eased_to_neutral_not_played(tmp_path, model):
         held = exchange.read(path, "script", catalog=model.aus)
     assert any("lost the face in 20 of 100 frames" in str(w.message) for w in caught)
     at = _curve(held, 12, times[40:60])
-    assert np.allclose(at, float(rows[39][au12]) / 5, atol=1e-6)       # frame 39's, held
+    assert np.allclose(at, _letters(float(rows[39][au12])), atol=1e-6)   # frame 39's, held
     neutral = exchange.read(path, "script", catalog=model.aus, on_lost="neutral")
     assert np.allclose(_curve(neutral, 12, times[40:60]), 0.0)
 
@@ -178,12 +204,14 @@ def test_a_late_clip_starts_at_its_first_frame_and_the_lids_ignore_the_noise_flo
     script = exchange.read(path, "script", catalog=model.aus)
     assert script.duration == pytest.approx(0.1, abs=1e-6)
     assert _curve(script, 45, [0.01])[0] == pytest.approx(0.0)
-    assert _curve(script, 45, [0.052])[0] == pytest.approx((4.0 - 0.6) / (5 - 0.6), abs=1e-6)
+    assert _curve(script, 45, [0.052])[0] == pytest.approx(_letters(5 * (4.0 - 0.6) / (5 - 0.6)),
+                                                         abs=1e-6)
     kept = exchange.read(path, "script", catalog=model.aus, keep_time=True)
     assert kept.duration == pytest.approx(12.1, abs=1e-3)
     scaled = exchange.read(path, "script", catalog=model.aus, au_scale=10)
     col = header.index("AU01_r")
-    assert _curve(scaled, 1, [0.0])[0] == pytest.approx(float(rows[0][col]) / 10, abs=1e-6)
+    assert _curve(scaled, 1, [0.0])[0] == pytest.approx(_letters(float(rows[0][col]) / 2),
+                                                       abs=1e-6)
 
 
 FIXTURES = PYFEAT.parent
@@ -229,9 +257,9 @@ def test_greta_s_auparser_example_without_frame_or_success_columns(tmp_path, mod
               .splitlines()[0].split(",")]
     assert "frame" not in header and "success" not in header
     script = _animated_curves(tmp_path, model, "greta_AUParser_example.csv")
-    assert _curve(script, 45, [1.533])[0] == pytest.approx(2.32 / 5, abs=0.06)
+    assert _curve(script, 45, [1.533])[0] == pytest.approx(_letters(2.32), abs=0.06)
     assert _curve(script, 45, [0.4, 0.8]).max() < 0.01
-    assert _curve(script, 45, [1.2])[0] == pytest.approx(2.03 / 5, abs=0.06)
-    assert _curve(script, 12, [2.4])[0] == pytest.approx(1.48 / 5, abs=0.02)
+    assert _curve(script, 45, [1.2])[0] == pytest.approx(_letters(2.03), abs=0.06)
+    assert _curve(script, 12, [2.4])[0] == pytest.approx(_letters(1.48), abs=0.02)
     assert min(_curve(script, 52, [0.8, 1.8, 2.8])) > 0.0
     assert _curve(script, 51, [0.8, 1.8, 2.8]).max() == 0.0

@@ -1,5 +1,6 @@
-"""OpenFace 2 CSV: AU intensity curves (``AU01_r`` ... on FACS's 0-5 scale) with timestamps, and
-the head pose and gaze angles as AU51-58 and AU61-64.
+"""OpenFace 2 CSV: AU intensity curves (``AU01_r`` ... on FACS's 0-5 scale, its whole numbers
+the letters A-E: ``on_letters``) with timestamps, and the head pose and gaze angles as AU51-58
+and AU61-64.
 
 OpenFace's pose and gaze live in its camera frame (x to the image's right, y down, z away from
 the camera; rotations in radians, OpenFace wiki, "Output Format"). Seen from the camera the
@@ -24,6 +25,7 @@ import numpy as np
 from structface.errors import StructfaceError, StructfaceWarning
 from structface.exchange import Format
 from structface.atomic import atomic_output
+from structface.model.aus import LETTERS
 
 # the intensity and presence columns OpenFace 2 writes, in its order
 R_AUS = (1, 2, 4, 5, 6, 7, 9, 10, 12, 14, 15, 17, 20, 23, 25, 26, 45)
@@ -114,6 +116,21 @@ ON_LOST = ("hold", "neutral")
 BLINK_DEADBAND = 1.0
 
 
+def on_letters(share: np.ndarray, catalog) -> np.ndarray:
+    """Intensities as shares of the 0-5 scale (0-1) on the catalogue's letter values: a
+    whole 1-5 is that letter (1 = A ... 5 = E, as DISFA and BP4D, whose labels OpenFace learnt
+    from, code them, and as a FACS string's `12:3` reads), straight between neighbours. Read
+    straight as x / 5, OpenFace's 1 was 0.2 where A is 0.1 and its 3 was 0.6 where C is 0.5."""
+    levels = [0.0] + [catalog.letters[k] for k in LETTERS]
+    return np.interp(np.asarray(share) * 5.0, np.arange(6), levels)
+
+
+def on_five(intensity: np.ndarray, catalog) -> np.ndarray:
+    """``on_letters``' inverse: intensities (0-1) on the 0-5 scale, each letter its number."""
+    levels = [0.0] + [catalog.letters[k] for k in LETTERS]
+    return np.interp(np.asarray(intensity), levels, np.arange(6.0))
+
+
 def parse_openface(text: str, catalog, *, source: str, on_lost: str = "hold",
                    face_id: int | None = None, keep_time: bool = False,
                    au_scale: float = SCALE):
@@ -197,7 +214,7 @@ def parse_openface(text: str, catalog, *, source: str, on_lost: str = "hold",
             curve = np.clip((curve - floor) / (1.0 - floor), 0.0, 1.0) if floor < 1 else 0 * curve
         if au not in catalog.aus or not curve.any():
             continue
-        events.append(curve_event(au, None, "openface", times, curve))
+        events.append(curve_event(au, None, "openface", times, on_letters(curve, catalog)))
     if wanted:
         events += _position_events({n: i for i, n in enumerate(wanted)}, positions,
                                    list(times), catalog)
@@ -294,6 +311,7 @@ def write_openface(path: Path, times: np.ndarray, values: dict, catalog) -> None
     header = ["frame", "face_id", "timestamp", "confidence", "success", "gaze_angle_x",
               "gaze_angle_y", "pose_Tx", "pose_Ty", "pose_Tz", "pose_Rx", "pose_Ry", "pose_Rz"]
     header += [f"AU{a:02d}_r" for a in R_AUS] + [f"AU{a:02d}_c" for a in C_AUS]
+    scale = {a: on_five(combined.get(a, zero), catalog) for a in R_AUS}
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\n")
     writer.writerow(header)
@@ -301,7 +319,7 @@ def write_openface(path: Path, times: np.ndarray, values: dict, catalog) -> None
         pose = [f"{angles['gaze_angle_x'][i]:.5f}", f"{angles['gaze_angle_y'][i]:.5f}",
                 "0.0", "0.0", f"{depth[i]:.3f}", f"{angles['pose_Rx'][i]:.5f}",
                 f"{angles['pose_Ry'][i]:.5f}", f"{angles['pose_Rz'][i]:.5f}"]
-        r = [f"{combined.get(a, zero)[i] * SCALE:.3f}" for a in R_AUS]
+        r = [f"{scale[a][i]:.3f}" for a in R_AUS]
         c = [f"{1 if combined.get(a, zero)[i] >= 0.2 else 0}" for a in C_AUS]
         writer.writerow([i + 1, 0, f"{t:.4f}", "0.98", 1, *pose, *r, *c])
     with atomic_output(Path(path), "w") as handle:
