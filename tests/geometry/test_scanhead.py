@@ -21,7 +21,8 @@ def test_the_scan_head_is_bound_with_its_parts_and_materials(person):
     assert mesh.points == 24591 and len(mesh.triangles) == 47672
     expected = {"skin": MATERIAL_SKIN, "mouth": MATERIAL_MOUTH, "upper-teeth": MATERIAL_TEETH,
                 "lower-teeth": MATERIAL_TEETH, "left-eyeball": MATERIAL_EYE,
-                "right-eyeball": MATERIAL_EYE, "gums-and-tongue": MATERIAL_MOUTH}
+                "right-eyeball": MATERIAL_EYE, "upper-gums": MATERIAL_MOUTH,
+                "lower-gums": MATERIAL_MOUTH}
     for part, material in expected.items():
         members = mesh.part_mask(part)
         assert members.sum() > 300 and (mesh.material[members] == material).all(), part
@@ -80,6 +81,68 @@ def test_its_eyes_and_teeth_render_with_their_own_colours(person, model):
     x, y = np.round(project(lip, settings)[0]).astype(int)
     teeth = image[y + 1:y + 5, x - 6:x + 7].reshape(-1, 3)
     assert (teeth.mean(axis=1) > 150).sum() > 10
+
+
+def _luminance(pixels):
+    return np.asarray(pixels, dtype=float).reshape(-1, 3).mean(axis=1)
+
+
+def test_its_lips_meet_at_rest(person, model):
+    """ICT's neutral lips stand 0.8 mm apart and its teeth showed between them as a white
+    line in every neutral face (blue channel up to 202 about the stomion, where the lips'
+    pinks reach 140); sealed, the line between the lips is the lips' own crease."""
+    settings = RenderSettings(width=512, height=512)
+    image = api.render(api.pose("0", model=model, face=person), settings).astype(int)
+    marks = person.mesh.landmarks
+    stomion = person.mesh.vertices[[marks["inner-upper-lip-mid"], marks["inner-lower-lip-mid"]]]
+    x, y = np.round(project(stomion, settings).mean(axis=0)).astype(int)
+    between = image[y - 2:y + 3, x - 15:x + 16].reshape(-1, 3)
+    assert between[:, 2].max() < 160, between[:, 2].max()
+
+
+def test_no_nostril_is_painted_on_its_upper_lip(person, model):
+    """The generated head's painted nostrils, warped onto the scan, lay as two dark smudges
+    on the upper lip under its own nostrils (the darkest skin there was 0.45 of the cheeks')."""
+    marks, v = person.mesh.landmarks, person.mesh.vertices
+    base, lip = v[marks[model.landmarks.ibug68[33]]], v[marks[model.landmarks.ibug68[51]]]
+    skin = person.mesh.part_mask("skin")
+    below = skin & (np.abs(v[:, 0]) < 12) & (v[:, 1] < base[1] - 1) & (v[:, 1] > lip[1] + 2) \
+        & (v[:, 2] > lip[2] - 6)
+    colours = person.mesh.colors
+    assert _luminance(colours[below]).min() > 0.8 * np.median(_luminance(colours[skin]))
+
+
+def test_its_open_mouth_shows_the_lower_teeth_and_the_gums_follow_them(person, model):
+    """ICT's gums and tongue are one part: grown into the lips' regions as skin they stood
+    before the lower teeth as a pink slab whenever the mouth opened. Each gum point follows
+    its nearest teeth now, the lower with the jaw: at 25+27 the lower teeth show."""
+    from scipy.spatial import cKDTree
+
+    from structface.geometry.scanhead import _arrays
+    arrays = _arrays()
+    parts = [str(p) for p in arrays["parts"]]
+    of = np.asarray(arrays["part"])
+    v = person.mesh.vertices
+    gums = np.flatnonzero(of == parts.index("gums-and-tongue"))
+    lower, upper = (np.flatnonzero(of == parts.index(f"{k}-teeth")) for k in ("lower", "upper"))
+    nearer_lower = cKDTree(v[lower]).query(v[gums])[0] < cKDTree(v[upper]).query(v[gums])[0]
+    posed = api.pose("26E", model=model, face=person).deformed.vertices
+    assert (v[lower, 1] - posed[lower, 1]).mean() > 3.0
+    # the lower gums move as the lower teeth's rigid figure does, the upper not at all
+    a, b = v[lower] - v[lower].mean(axis=0), posed[lower] - posed[lower].mean(axis=0)
+    u, _, wt = np.linalg.svd(a.T @ b)
+    turn = (u @ wt).T
+    moved = (v[gums[nearer_lower]] - v[lower].mean(axis=0)) @ turn.T + posed[lower].mean(axis=0)
+    assert np.abs(moved - posed[gums[nearer_lower]]).max() < 1e-3
+    assert np.abs(posed[gums[~nearer_lower]] - v[gums[~nearer_lower]]).max() < 1e-6
+    settings = RenderSettings(width=512, height=512)
+    pose = api.pose("25+27", model=model, face=person)
+    image = api.render(pose, settings)
+    teeth = pose.deformed.vertices[person.mesh.part_mask("lower-teeth")]
+    front = teeth[teeth[:, 2] > np.percentile(teeth[:, 2], 97)]
+    at = np.round(project(front, settings)).astype(int)
+    seen = _luminance(image[at[:, 1], at[:, 0]])
+    assert np.median(seen) > 150, np.median(seen)
 
 
 def test_person_is_a_face_everywhere_a_face_is_taken(tmp_path):

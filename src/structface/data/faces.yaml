@@ -6,25 +6,25 @@ faces:
   head-400:
     points: 482
     triangles: 838
-    source_key: 2098c39f197fb1757750
-    prepare_s: 2
+    source_key: 126367beb8e14619079a
+    prepare_s: 1
   head-1200:
     points: 1194
     triangles: 2211
-    source_key: 79dcba87ac2891f400d2
-    prepare_s: 2
+    source_key: 8d47b99816a56403b81a
+    prepare_s: 1
   head-5000:
     points: 10475
     triangles: 15708
-    source_key: e4a96e561c03a1d0b968
-    prepare_s: 5
+    source_key: 55367a10159b3cf1e3d8
+    prepare_s: 3
   head-30000:
     points: 40331
     triangles: 75004
-    source_key: 11f6e8a44df533ce3c63
-    prepare_s: 14
+    source_key: c3ce4ba931afa5376347
+    prepare_s: 10
   head-100000:
     points: 116967
     triangles: 227876
-    source_key: 9b78efa0c8b67fd4d25b
-    prepare_s: 37
+    source_key: 59be5c6504a3e463b767
+    prepare_s: 28

@@ -25,7 +25,8 @@ from structface.model.regions import RegionDB
 RIGID_PARTS = {"left-eyeball": "left-eyeball", "right-eyeball": "right-eyeball",
                "left-caruncle": "skull", "right-caruncle": "skull",
                "left-socket": "skull", "right-socket": "skull",
-               "upper-teeth": "skull", "lower-teeth": "jaw", "tongue": "tongue"}
+               "upper-teeth": "skull", "lower-teeth": "jaw", "tongue": "tongue",
+               "upper-gums": "skull", "lower-gums": "jaw"}
 
 
 @dataclass(frozen=True)

@@ -603,9 +603,10 @@ def _mottle(v: np.ndarray) -> np.ndarray:
 
 
 def _skin_colours(v: np.ndarray, skin: np.ndarray | None = None,
-                  hair: np.ndarray | None = None) -> np.ndarray:
+                  hair: np.ndarray | None = None, nostrils: bool = True) -> np.ndarray:
     """The skin's colour at points ``v`` (head frame): the SKIN, CHEEK, LIP, BROW, HAIR and
-    NOSTRIL palette, or one made from another ``skin`` and ``hair`` colour (people)."""
+    NOSTRIL palette, or one made from another ``skin`` and ``hair`` colour (people); the
+    nostrils' openings painted dark unless ``nostrils`` is False (a scan has its own)."""
     skin_, cheek_, lip_, brow_, hair_, nostril_ = _palette(skin, hair)
     x, y, z = v[:, 0], v[:, 1], v[:, 2]
     ax = np.abs(x)
@@ -648,6 +649,8 @@ def _skin_colours(v: np.ndarray, skin: np.ndarray | None = None,
     side = np.clip((y - edge) / 4.0, 0, 1) * (z < -40)
     hair = np.clip(np.maximum(front, side), 0, 1)
     colour += (hair ** 0.8)[:, None] * (hair_ - colour)
+    if not nostrils:
+        return colour
     # nostrils: two dark openings under the nose
     nostril = np.exp(-(((ax - 6.9) / 3.2) ** 2 + ((y + 44.5) / 2.0) ** 2 + ((z - 11.5) / 4.5) ** 2))
     colour += np.clip(1.6 * nostril, 0, 1)[:, None] * (nostril_ - colour)

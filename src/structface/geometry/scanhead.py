@@ -115,7 +115,7 @@ def _scan() -> tuple[np.ndarray, np.ndarray]:
     """The scan's vertices (mm, its own frame) and triangles, the corneas cut (read-only:
     kept for ``counts`` and the binding alike)."""
     arrays = _arrays()
-    vertices = arrays["vertices"].astype(float) * CM
+    vertices = _sealed_lips(arrays["vertices"].astype(float) * CM, arrays)
     triangles = _open_corneas(vertices, arrays["triangles"].astype(np.int64), arrays)
     for array in (vertices, triangles):
         array.setflags(write=False)
@@ -136,8 +136,42 @@ def _identity_scan(weights: tuple) -> tuple[np.ndarray, np.ndarray]:
     if len(weights) > len(steps):
         raise ValueError(f"people.yaml draws {len(weights)} modes; {MODES} holds {len(steps)}")
     offsets = np.tensordot(weights * scales[:len(weights)], steps[:len(weights)], axes=1)
-    vertices = (arrays["vertices"].astype(float) + offsets) * CM
+    vertices = _sealed_lips((arrays["vertices"].astype(float) + offsets) * CM, arrays)
     return vertices, _open_corneas(vertices, arrays["triangles"].astype(np.int64), arrays)
+
+
+# ICT's neutral lips stand apart (0.8 mm between their inner edges at the midline), and the
+# teeth behind showed as a white line in every neutral face: each lip's inner edge is moved
+# half the gap and LIP_OVERLAP / 2 more toward the other, the move fading over LIP_FALLOFF
+# (mm) up the upper lip and down the lower, and over LIP_DEPTH into the mouth
+LIP_OVERLAP, LIP_FALLOFF, LIP_DEPTH = 0.2, 3.0, 6.0
+UPPER_INNER, LOWER_INNER = (60, 61, 62, 63, 64), (60, 67, 66, 65, 64)     # iBUG 68
+
+
+def _sealed_lips(vertices: np.ndarray, arrays: dict) -> np.ndarray:
+    """The scan (mm, its own frame: y up, z forward) with its lips closed at rest (the
+    inner-lip landmarks' gap, LIP_OVERLAP, LIP_FALLOFF, LIP_DEPTH); points of the skin and the
+    mouth's lining only, between the mouth's corners."""
+    ict_parts = [str(p) for p in arrays["parts"]]
+    part = np.asarray(arrays["part"])
+    lips = np.isin(part, [ict_parts.index("skin"), ict_parts.index("mouth")])
+    marks = vertices[np.asarray(arrays["ibug68"])]
+    upper, lower = marks[list(UPPER_INNER)], marks[list(LOWER_INNER)]
+    x = vertices[:, 0]
+    inside = lips & (x > upper[0, 0]) & (x < upper[-1, 0])
+    y_up = np.interp(x, upper[:, 0], upper[:, 1])
+    y_low = np.interp(x, lower[:, 0], lower[:, 1])
+    front = np.interp(x, upper[:, 0], upper[:, 2])
+    half = np.clip(y_up - y_low, 0.0, None) / 2 + LIP_OVERLAP / 2
+    middle = (y_up + y_low) / 2
+    y, z = vertices[:, 1], vertices[:, 2]
+    depth = np.clip(1.0 - (front - z - LIP_DEPTH / 2) / (LIP_DEPTH / 2), 0.0, 1.0)
+    above = np.clip(1.0 - (y - y_up) / LIP_FALLOFF, 0.0, 1.0) * (y >= middle)
+    below = np.clip(1.0 - (y_low - y) / LIP_FALLOFF, 0.0, 1.0) * (y < middle)
+    move = half * (below - above) * depth * inside
+    out = vertices.copy()
+    out[:, 1] += move
+    return out
 
 
 @functools.lru_cache(maxsize=1)
@@ -162,19 +196,59 @@ def _dress(head_vertices: np.ndarray, *, arrays: dict, looks: person.Looks, cata
         members = part_of == code
         material[members] = MATERIALS[ict]
         colours[members] = COLOURS.get(ict, head.SKIN)
+        if ict == "gums-and-tongue":             # parted by _mouth_parts
+            continue
         for side, on_side in (("left", x > 0), ("right", x <= 0)) if ict in ("eyeball", "socket") \
                 else ((None, np.ones(len(x), bool)),):
             name = ict if side is None else f"{side}-{PART_NAMES.get(ict, ict)}"
             names.append(name)
             part[members & on_side] = len(names) - 1
+    _mouth_parts(head_vertices, arrays, part, names)
     skin = part_of == ict_parts.index("skin")
     painted = _paint_coordinates(head_vertices, arrays, catalogue)
-    colours[skin] = head._skin_colours(painted[skin], looks.skin, looks.hair)
+    # no painted nostrils: the scan's own are hollows the shading darkens, and the paint,
+    # warped from the generated head, lay on the upper lip below them
+    colours[skin] = head._skin_colours(painted[skin], looks.skin, looks.hair, nostrils=False)
     head._line_lashes(painted, colours, _lid_margins(head_vertices, arrays), np.zeros(0, int))
     if looks.photo is not None:                  # a fitted face: its skin as photographed
         colours[skin] = looks.photo[skin]
     _paint_eyes(head_vertices, colours, arrays, looks)
     return colours, material, part, tuple(names)
+
+
+# ICT's mouth lining starts at the lips' inner edges: within LIP_LINING_MM of the inner-lip
+# landmarks' line it is the lips' own. Its gums and tongue, one part, grew into the lips'
+# regions as skin, and stood as a pink slab before the lower teeth in an open mouth (bound as
+# the mouth, split at a height, the lower gums' upper edge stayed with the skull): now each
+# point of them goes with the teeth nearest it, upper (the skull) or lower (the jaw).
+LIP_LINING_MM = 6.0
+INNER_LIP = (60, 61, 62, 63, 64, 65, 66, 67, 60)            # iBUG 68, round the mouth
+
+
+def _mouth_parts(head_vertices: np.ndarray, arrays: dict, part: np.ndarray, names: list
+                 ) -> None:
+    """Re-part the mouth (LIP_LINING_MM): the lining near the lips as "lip-lining", the
+    gums and tongue as "upper-gums" or "lower-gums" by their nearest teeth; ``part`` and
+    ``names`` in place."""
+    from scipy.spatial import cKDTree
+
+    from structface.geometry.binding import _segment_distance
+
+    ict_parts = [str(p) for p in arrays["parts"]]
+    part_of = np.asarray(arrays["part"], dtype=np.int64)
+    lining = part_of == ict_parts.index("mouth")
+    contour = head_vertices[np.asarray(arrays["ibug68"])[list(INNER_LIP)]]
+    near = lining & (_segment_distance(head_vertices, contour) <= LIP_LINING_MM)
+    names.append("lip-lining")
+    part[near] = len(names) - 1
+    gums = np.flatnonzero(part_of == ict_parts.index("gums-and-tongue"))
+    upper = np.flatnonzero(part_of == ict_parts.index("upper-teeth"))
+    lower = np.flatnonzero(part_of == ict_parts.index("lower-teeth"))
+    to_upper = cKDTree(head_vertices[upper]).query(head_vertices[gums])[0]
+    to_lower = cKDTree(head_vertices[lower]).query(head_vertices[gums])[0]
+    names.extend(["upper-gums", "lower-gums"])
+    part[gums[to_upper < to_lower]] = len(names) - 2
+    part[gums[to_upper >= to_lower]] = len(names) - 1
 
 
 LASH_RINGS = 3          # rings of skin points from the socket: the margin round to its front
