@@ -8,6 +8,7 @@ import shutil
 import socket
 import threading
 import time
+from pathlib import Path
 from urllib.parse import quote
 
 import numpy as np
@@ -129,6 +130,50 @@ def test_a_person_is_a_face_the_studio_serves_and_poses(client):
     assert bad.status_code == 400 and "Monk scale" in bad.json()["error"]
     unknown = client.post("/api/pose", json={"facs": "6", "face": "persona"})
     assert unknown.status_code == 422 and "person:SEED" in unknown.json()["error"]
+
+
+def _fitted_folder(folder):
+    """A fitted face's folder as `structface fit` writes one: here person 5's shape, in the
+    colours person 5 wears (the fit needs MediaPipe, which this environment lacks)."""
+    from structface.geometry import person, scanhead
+    from structface.model.load import load_model
+    folder.mkdir()
+    who = person.parse("person:5")
+    (folder / "face.json").write_text(json.dumps({
+        "format": "structface-face/1", "identity": [float(w) for w in person.weights_of(who)],
+        "skin": "a07e56", "eyes": "green", "hair": "3b2a20"}))
+    model = load_model()
+    from structface.geometry.builtin import get_face
+    colours = scanhead.colours_for(get_face("person:5", model), who, model)
+    np.savez(folder / "colours.npz", colours=colours.astype(np.float32))
+    return folder
+
+
+def test_a_fitted_face_given_to_the_studio_is_in_its_picker(tmp_path):
+    """`structface serve --face astronaut.face`: the picker lists it by its folder's name, its
+    mesh is served and it poses; a folder it was not given is not read, and a folder that is
+    no fitted face is refused at the start."""
+    folder = _fitted_folder(tmp_path / "sitter.face")
+    app = create_app(output=tmp_path / "out", faces=[folder])
+    client = TestClient(app, base_url="http://127.0.0.1:8765")
+    listed = {f["name"]: f for f in client.get("/api/model").json()["faces"]}
+    assert listed["sitter.face"]["points"] == 24591
+    assert listed["sitter.face"]["fitted"] == str(folder)
+    face = client.get("/api/face/sitter.face")
+    assert face.status_code == 200 and face.json()["points"] == 24591
+    posed = client.post("/api/pose", json={"facs": "6+12", "face": "sitter.face"})
+    assert posed.status_code == 200
+    import tempfile
+    short = Path(tempfile.mkdtemp(prefix="f", dir="/tmp"))      # a path the request may carry
+    try:
+        other = _fitted_folder(short / "o.face")
+        refused = client.post("/api/pose", json={"facs": "6", "face": str(other)})
+        assert refused.status_code == 422 and "sitter.face" in refused.json()["error"]
+    finally:
+        shutil.rmtree(short)
+    from structface.errors import StructfaceError
+    with pytest.raises(StructfaceError, match="not a fitted face"):
+        create_app(output=tmp_path / "out2", faces=[tmp_path])
 
 
 def test_pose_comes_from_the_library(client):

@@ -6,7 +6,7 @@ import contextlib
 import shutil
 import sys
 from pathlib import Path
-from typing import Optional
+from typing import List, Optional
 
 import typer
 
@@ -21,12 +21,17 @@ def serve(
     port: int = typer.Option(8765, "--port", help="Port."),
     output: Optional[Path] = typer.Option(None, "--output", help="Folder for downloads (default: "
                                           "a new temporary folder).", file_okay=False),
+    face: Optional[List[Path]] = typer.Option(None, "--face", help="A fitted face's folder "
+                                              "(`structface fit`) for the face picker; again "
+                                              "for more."),
 ):
     """Start the local web studio and print its address.
 
-    Example:
+    Examples:
 
       structface serve --port 8765
+
+      structface serve --face astronaut.face
     """
     if not 1 <= port <= 65535:
         raise StructfaceError("--port must be 1-65535", value=port)
@@ -36,7 +41,7 @@ def serve(
     if line:
         typer.echo(line.replace("later runs start in seconds", "the page's first pose and "
                                 "animation wait for it"), err=True)
-    run_server(host, port, output=output,
+    run_server(host, port, output=output, faces=face or (),
                ready=lambda url: typer.echo(f"structface studio: {url}", nl=True) or sys.stdout.flush())
 
 

@@ -118,12 +118,33 @@ def sweep_outputs(folder: Path, *, max_age: float = OUTPUT_MAX_AGE_S,
     return removed
 
 
-def create_app(*, output: Path | None = None, host: str = "127.0.0.1"):
+def _fitted_faces(folders) -> dict:
+    """The studio's name (the folder's own: ``astronaut.face``) of each fitted face given
+    (``structface fit``'s NAME.face/ folders), each read first: a damaged one is named."""
+    from structface.geometry.builtin import face_names
+    from structface.geometry.fitted import is_fitted, read_face
+
+    named = {}
+    for folder in folders:
+        folder = Path(folder)
+        if not is_fitted(str(folder)):
+            raise StructfaceError("not a fitted face (a folder with face.json, from "
+                                  "`structface fit`)", source=str(folder))
+        read_face(folder)
+        if folder.name in named or folder.name in face_names():
+            raise StructfaceError("two faces have this name in the studio; rename a folder",
+                                  source=str(folder), value=folder.name)
+        named[folder.name] = folder
+    return named
+
+
+def create_app(*, output: Path | None = None, host: str = "127.0.0.1", faces=()):
     """The studio's ASGI app, answering to ``host`` (the address it is served on) and
-    localhost."""
+    localhost; ``faces``: fitted faces' folders, offered in its picker by their names."""
     from structface.animate.animation import animate
     from structface.animate.script import parse_script
     from structface.geometry.builtin import describe_faces, get_face, is_builtin
+    from structface.geometry.fitted import is_fitted
     from structface.geometry.person import how_to, is_person
     from structface.model.load import load_model
     from structface.render import RenderSettings
@@ -134,7 +155,13 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1"):
     out_dir.mkdir(parents=True, exist_ok=True)
     speech_lock = threading.Lock()       # espeak keeps global state: one synthesis at a time
     budget = JobBudget(MAX_JOBS_BYTES)
+    fitted = _fitted_faces(faces)
     points_of = {f["name"]: f["points"] for f in describe_faces(point_sets=True)}
+    listed = describe_faces() + [{"name": name, "points": points_of["person"],
+                                  "triangles": next(f["triangles"] for f in describe_faces()
+                                                    if f["name"] == "person"),
+                                  "default": False, "point_set": False, "fitted": str(folder)}
+                                 for name, folder in fitted.items()]
     app = FastAPI(title="structface studio", version=__version__, docs_url=None, redoc_url=None)
     app.add_middleware(Guard, bound=host)
 
@@ -156,14 +183,18 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1"):
                             headers=getattr(exc, "headers", None))
 
     def known(name) -> str:
-        """A built-in face's name (a malformed person: StructfaceError, answered 400)."""
-        if not isinstance(name, str) or not is_builtin(name):
-            raise HTTPException(422, f"unknown face {name!r}; faces: {', '.join(points_of)} "
-                                     f"or person:SEED")
+        """A face the studio offers, as the library names it: a built-in face's name or a
+        fitted face's folder (a malformed person: StructfaceError, answered 400). A folder
+        it was not given is not read."""
+        if isinstance(name, str) and name in fitted:
+            return str(fitted[name])
+        if not isinstance(name, str) or is_fitted(name) or not is_builtin(name):
+            raise HTTPException(422, f"unknown face {name!r}; faces: "
+                                     f"{', '.join([*points_of, *fitted])} or person:SEED")
         return name
 
     def points_in(name: str) -> int:
-        return points_of.get("person" if is_person(name) else name, 0)
+        return points_of.get("person" if is_person(name) or name in fitted else name, 0)
 
     def face_of(name: str):
         return get_face(known(name), model)
@@ -207,7 +238,7 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1"):
             "prototypes": {name: _display(name, model) for name in tables().emotions},
             # what an animation can be downloaded as (the format registry's suffixes)
             "animation_formats": list(_names(("animation", "script"))),
-            "faces": describe_faces(),
+            "faces": listed,
             "people": how_to(),
             "regions": [{"name": n, "type": r.type, "side": r.side,
                          "max_motion": dict(r.max_motion), "furrow": r.is_furrow,
@@ -412,7 +443,7 @@ def _tree(regions) -> dict:
 
 
 def serve(host: str = "127.0.0.1", port: int = 8765, *, output: Path | None = None,
-          ready=None) -> None:
+          ready=None, faces=()) -> None:
     import socket
 
     import uvicorn
@@ -425,7 +456,7 @@ def serve(host: str = "127.0.0.1", port: int = 8765, *, output: Path | None = No
                                   value=port) from None
     from structface.studio.guard import GuardedH11
 
-    app = create_app(output=output, host=host)
+    app = create_app(output=output, host=host, faces=faces)
     config = uvicorn.Config(app, host=host, port=port, log_level="warning", http=GuardedH11,
                             timeout_keep_alive=5)
     url = f"http://{host}:{port}/"
