@@ -87,6 +87,19 @@ def _luminance(pixels):
     return np.asarray(pixels, dtype=float).reshape(-1, 3).mean(axis=1)
 
 
+def test_its_pupils_are_dark_through_and_through(person, model):
+    """ICT's iris has a hole at the pupil: the inner ball's far side, painted sclera, showed
+    through it as a white disc in a dark ring in every eye (its centre's pixels about 230 at
+    1024 px). Its far half is the pupil's dark now."""
+    settings = RenderSettings(width=1024, height=1024)
+    image = api.render(api.pose("0", model=model, face=person), settings)
+    for side in ("left", "right"):
+        x, y = np.round(project([person.landmark_positions[f"{side}-pupil"]],
+                                settings)[0]).astype(int)
+        centre = _luminance(image[y - 2:y + 3, x - 2:x + 3])
+        assert centre.mean() < 70, (side, centre.mean())
+
+
 def test_its_lips_meet_at_rest(person, model):
     """ICT's neutral lips stand 0.8 mm apart and its teeth showed between them as a white
     line in every neutral face (blue channel up to 202 about the stomion, where the lips'

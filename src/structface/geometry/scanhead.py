@@ -37,6 +37,7 @@ PART_NAMES = {"socket": "lid-lining"}
 # half-angles (an iris about 12 mm across, a pupil about 4.5 [recalled]), and the cornea's on
 # the outer shell, cut away [design, judged on renders]
 IRIS_DEGREES, PUPIL_DEGREES, CORNEA_DEGREES = 25.0, 9.0, 38.0
+BACK_DEGREES = 90.0         # the inner ball's far half, seen only through the pupil
 
 
 @functools.lru_cache(maxsize=1)
@@ -337,7 +338,9 @@ def _open_corneas(vertices: np.ndarray, triangles: np.ndarray, arrays: dict) -> 
 
 def _paint_eyes(vertices: np.ndarray, colours: np.ndarray, arrays: dict,
                 looks: person.Looks) -> None:
-    """The inner balls' iris (darker at its rim) and pupil about the axis; the rest sclera."""
+    """The inner balls' iris (darker at its rim) and pupil about the axis, their backs (past
+    BACK_DEGREES) the pupil's dark (ICT's iris has a hole at the pupil, through which the
+    ball's far side showed as a white disc in every eye); the rest sclera."""
     iris = head.IRIS if looks.iris is None else looks.iris
     outer = head.IRIS_OUTER if looks.rim is None else looks.rim
     for inner, _, centre, axis in _eyes(vertices, arrays):
@@ -345,5 +348,5 @@ def _paint_eyes(vertices: np.ndarray, colours: np.ndarray, arrays: dict,
         rim = np.clip((angle - 0.7 * IRIS_DEGREES) / (0.3 * IRIS_DEGREES), 0, 1)[:, None]
         colour = np.where((angle < IRIS_DEGREES)[:, None], iris + rim * (outer - iris),
                           head.SCLERA)
-        colour[angle < PUPIL_DEGREES] = head.PUPIL
+        colour[(angle < PUPIL_DEGREES) | (angle > BACK_DEGREES)] = head.PUPIL
         colours[inner] = colour
