@@ -53,6 +53,7 @@ F0, F1 = np.float32(0.0), np.float32(1.0)
 AMBIENT, KEY_GAIN, FILL_GAIN = np.float32(0.22), np.float32(0.95), np.float32(0.32)
 FILL_SPECULAR, RIM_OFFSET, OCCLUSION = np.float32(0.35), np.float32(0.3), np.float32(0.6)
 TINY = np.float32(1e-30)
+LOBE_EIGHTH = np.float32(0.125)
 # neighbouring samples whose inverse depths differ by less than this fraction (about 1.4 mm at
 # the standard camera distance) and that share a material belong to one smooth surface
 MERGE_DEPTH = 0.002
@@ -378,10 +379,20 @@ def _shade_jobs(n, job_tri, job_x, job_y, planes, tris, att, tri_material, mater
         df = max(F0, (nx * fill[0] + ny * fill[1] + nz * fill[2] + wrap) * unwrap)
         hx, hy, hz = key[0] + vx, key[1] + vy, key[2] + vz
         x = max(F0, (nx * hx + ny * hy + nz * hz) / np.sqrt(hx * hx + hy * hy + hz * hz))
-        sp = spec * x / (expo - expo * x + x)          # Schlick's cheap stand-in for x ** expo
+        # x ** expo as (Schlick's stand-in for x ** (expo / 8)) ** 8: Schlick's own for the
+        # whole exponent has far too broad a tail (at x = 0.9 and 24: 0.27 against 0.08),
+        # a white sheen over all the skin that greyed dark skin; this one gives 0.10
+        eighth = expo * LOBE_EIGHTH
+        q = x / (eighth - eighth * x + x)
+        q *= q
+        q *= q
+        sp = spec * q * q
         hx, hy, hz = fill[0] + vx, fill[1] + vy, fill[2] + vz
         x = max(F0, (nx * hx + ny * hy + nz * hz) / np.sqrt(hx * hx + hy * hy + hz * hz))
-        sp += FILL_SPECULAR * spec * x / (expo - expo * x + x)
+        q = x / (eighth - eighth * x + x)
+        q *= q
+        q *= q
+        sp += FILL_SPECULAR * spec * q * q
         grazing = F1 - max(F0, nx * vx + ny * vy + nz * vz)
         rim_light = rim_k * grazing * grazing * grazing * \
             max(F0, nx * rim[0] + ny * rim[1] + nz * rim[2] + RIM_OFFSET)

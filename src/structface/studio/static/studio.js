@@ -48,6 +48,9 @@ uniform vec4 matA[5]; uniform vec3 matB[5]; uniform vec3 crease; uniform float i
 uniform vec4 scatter;
 float cellHash(vec3 c){ vec3 h = fract(c*vec3(0.1031, 0.1030, 0.0973)); h += dot(h, h.yzx + 33.33);
  return fract((h.x + h.y)*h.z); }
+// x^n as the renderer takes it: Schlick's stand-in for x^(n/8), to the eighth
+float lobe(float x, float n){ float m = 0.125*n; float q = x/(m - m*x + x); q *= q; q *= q;
+ return q*q; }
 void main(){
  vec3 v = normalize(-vp); vec3 nrm = normalize(vn);
  float mi = floor(vm + 0.5);
@@ -76,8 +79,8 @@ void main(){
   shade += crease.z*depth*g;
  }
  float dk = max(0.0, (dot(nrm, key) + A.x)*A.y); float df = max(0.0, (dot(nrm, fill) + A.x)*A.y);
- vec3 h = key + v; float x = max(0.0, dot(nrm, h)/length(h)); float sp = A.z*x/(A.w - A.w*x + x);
- h = fill + v; x = max(0.0, dot(nrm, h)/length(h)); sp += lighting.w*A.z*x/(A.w - A.w*x + x);
+ vec3 h = key + v; float x = max(0.0, dot(nrm, h)/length(h)); float sp = A.z*lobe(x, A.w);
+ h = fill + v; x = max(0.0, dot(nrm, h)/length(h)); sp += lighting.w*A.z*lobe(x, A.w);
  float gr = 1.0 - max(0.0, dot(nrm, v));
  float rl = B.x*gr*gr*gr*max(0.0, dot(nrm, rimLight) + rimOcc.x);
  float light = lighting.x + lighting.y*dk + lighting.z*df;
