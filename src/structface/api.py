@@ -386,28 +386,19 @@ def _recordings_of(document, audio, path) -> dict:
 def _mixed(spoken: dict, duration: float) -> Sound | None:
     """The speeches' sounds, each from its start, in one track as long as the script, at the
     highest of their sample rates (recordings may differ)."""
+    from structface.exchange.wav import resampled_int16
+
     if not spoken:
         return None
     rate = max(speech.utterance.rate for speech, _ in spoken.values())
     track = np.zeros(int(round(duration * rate)) + 1, dtype=np.int32)
     for speech, start in spoken.values():
-        samples = _at_rate(speech.utterance.audio, speech.utterance.rate, rate).astype(np.int32)
+        samples = resampled_int16(speech.utterance.audio, speech.utterance.rate,
+                                  rate).astype(np.int32)
         at = int(round(start * rate))
         end = min(len(track), at + len(samples))
         track[at:end] += samples[:end - at]
     return Sound(np.clip(track, -32768, 32767).astype(np.int16), rate)
-
-
-def _at_rate(samples: np.ndarray, rate: int, target: int) -> np.ndarray:
-    """int16 samples resampled from ``rate`` to ``target`` Hz (polyphase)."""
-    if rate == target:
-        return samples
-    from fractions import Fraction
-
-    from scipy.signal import resample_poly
-    ratio = Fraction(target, rate).limit_denominator(1000)
-    out = resample_poly(samples.astype(float), ratio.numerator, ratio.denominator)
-    return np.clip(np.round(out), -32768, 32767).astype(np.int16)
 
 
 def load_script(path, *, model: Model | None = None, emotion: str = "neutral",

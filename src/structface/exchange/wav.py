@@ -49,6 +49,26 @@ def read_wav(path: Path) -> tuple[np.ndarray, int]:
     return np.clip(np.round(mono * 32768.0), -32768, 32767).astype(np.int16), int(rate)
 
 
+def resampled(samples: np.ndarray, rate: int, target: int) -> np.ndarray:
+    """Samples at ``rate`` Hz as float samples at ``target`` Hz, on the same scale (polyphase,
+    by the rates' exact ratio)."""
+    samples = np.asarray(samples, dtype=float)
+    if rate == target:
+        return samples
+    from math import gcd
+
+    from scipy.signal import resample_poly
+    k = gcd(int(target), int(rate))
+    return resample_poly(samples, int(target) // k, int(rate) // k)
+
+
+def resampled_int16(samples: np.ndarray, rate: int, target: int) -> np.ndarray:
+    """``resampled``, rounded to int16."""
+    if rate == target:
+        return np.asarray(samples, dtype=np.int16)
+    return np.clip(np.round(resampled(samples, rate, target)), -32768, 32767).astype(np.int16)
+
+
 def write_wav(path: Path, sound) -> None:
     """16-bit mono PCM from ``sound.audio`` (int16 samples) at ``sound.rate`` Hz."""
     with atomic_output(Path(path)) as handle:

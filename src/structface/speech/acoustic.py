@@ -3,12 +3,12 @@ closed, rounded or open) read from the sound's spectral envelope and loudness by
 learned classifier, with no phone recogniser and no language of its own (Rhubarb Lip Sync's
 "phonetic" recogniser plays the same part beside its English one).
 
-Features: 26 log-mel bands of 25-ms windows every 10 ms and the frame's loudness, both
-against the recording's own (its loud frames' mean spectrum and its 95th-percentile
-loudness: a channel, a level and a speaker change them least), stacked over a window of
-frames 80 ms either side. A one-hidden-layer network gives each frame the four classes'
-probabilities; the most probable path through them, where changing class costs
-``SWITCH_COST``, gives the segments. ``tools/train_acoustic.py`` trains the network on
+Features: the first 13 cepstra of 26 log-mel bands of 25-ms windows every 10 ms, and the
+frame's loudness, both against the recording's own (its loud frames' mean spectrum and its
+95th-percentile loudness: a channel, a level and a speaker change them least), stacked over
+a window of frames 80 ms either side. An ensemble of five one-hidden-layer networks gives
+each frame the four classes' probabilities; the most probable path through them, where
+changing class costs ``SWITCH_COST``, gives the segments. ``tools/train_acoustic.py`` trains the network on
 espeak-ng's speech in many languages (its phone timings are the truth) and on real
 recordings aligned to their transcripts, and writes ``data/acoustic_mouth.npz`` with the
 report of what it scored on speech it did not see.
@@ -39,16 +39,9 @@ MODEL = Path(__file__).resolve().parents[1] / "data" / "acoustic_mouth.npz"
 
 
 def resampled(audio: np.ndarray, rate: int) -> np.ndarray:
-    """float samples at RATE (polyphase resampling)."""
-    from fractions import Fraction
-
-    from scipy.signal import resample_poly
-
-    signal = np.asarray(audio, dtype=float) / 32768.0
-    if rate == RATE:
-        return signal
-    ratio = Fraction(RATE, int(rate)).limit_denominator(1000)
-    return resample_poly(signal, ratio.numerator, ratio.denominator)
+    """int16 samples at ``rate`` Hz as float samples (-1 to 1) at RATE."""
+    from structface.exchange.wav import resampled as at_rate
+    return at_rate(np.asarray(audio, dtype=float) / 32768.0, rate, RATE)
 
 
 def _mel_bank(n_fft: int, warp: float = 1.0) -> np.ndarray:
@@ -107,7 +100,14 @@ def _load(path: Path | None = None) -> dict:
 def probabilities(signal: np.ndarray, net: dict | None = None) -> np.ndarray:
     """(frames, len(CLASSES)) class probabilities of float samples at RATE: the mean of the
     ensemble's networks (their weights stacked on a first axis)."""
-    return ensemble_probabilities(stacked(frame_features(signal)), net or _load())
+    return _heard(signal, net)[0]
+
+
+def _heard(signal: np.ndarray, net: dict | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """``probabilities`` and each frame's loudness in dB under the recording's 95th
+    percentile."""
+    features = frame_features(signal)
+    return ensemble_probabilities(stacked(features), net or _load()), -10.0 * features[:, -1]
 
 
 def ensemble_probabilities(x: np.ndarray, net: dict) -> np.ndarray:
@@ -172,9 +172,8 @@ def listen(audio: np.ndarray, rate: int) -> tuple[list[Phone], list[Word]]:
     """Phones standing for the mouth's classes in int16 mono ``audio`` at ``rate`` Hz, from
     the classifier alone (IPA: m closed, u rounded, a or ə open), and the runs of them
     between rests as words."""
-    signal = resampled(audio, rate)
-    path = best_path(probabilities(signal))
-    under = _under_loudest(signal, len(path))
+    p, under = _heard(resampled(audio, rate))
+    path = best_path(p)
     segments = []
     start = 0
     for t in range(1, len(path) + 1):
@@ -193,12 +192,10 @@ def refine(phones, audio: np.ndarray, rate: int, tables) -> list[Phone]:
     where a phone is heard as speech and the path gives another class of speech, that
     stretch of it becomes the path's class (its symbol in SYMBOLS). Pauses and the phones'
     speech and rest stay as recognised."""
-    signal = resampled(audio, rate)
-    p = probabilities(signal)
+    p, under = _heard(resampled(audio, rate))
     heard = frame_classes(phones, len(p), tables)
     sure = PHONE_SURE * np.eye(len(CLASSES))[heard] + (1 - PHONE_SURE) / len(CLASSES)
     path = best_path((1 - PHONE_WEIGHT) * p + PHONE_WEIGHT * sure)
-    under = _under_loudest(signal, len(path))
     out = []
     for phone in phones:
         own = mouth_class(phone, tables)
@@ -239,11 +236,6 @@ def _mid(under: np.ndarray) -> bool:
     """Whether an open stretch is a mid vowel: even its loudest quarter is MID_BELOW_DB
     under the recording's loud speech."""
     return len(under) > 0 and float(np.percentile(under, 25)) > MID_BELOW_DB
-
-
-def _under_loudest(signal: np.ndarray, count: int) -> np.ndarray:
-    """Each frame's loudness in dB under the recording's 95th percentile."""
-    return -10.0 * frame_features(signal)[:count, -1]
 
 
 def _phones_and_words(segments) -> tuple[list[Phone], list[Word]]:

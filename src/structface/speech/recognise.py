@@ -58,14 +58,8 @@ def recognise(audio: np.ndarray, rate: int) -> tuple[list[Phone], list[Word]]:
 
 def _at_model_rate(audio: np.ndarray, rate: int) -> np.ndarray:
     """The samples resampled to the acoustic model's 16 kHz."""
-    if rate == RATE:
-        return np.asarray(audio, dtype=np.int16)
-    from math import gcd
-
-    from scipy.signal import resample_poly
-    k = gcd(RATE, rate)
-    out = resample_poly(np.asarray(audio, dtype=float), RATE // k, rate // k)
-    return np.clip(np.round(out), -32768, 32767).astype(np.int16)
+    from structface.exchange.wav import resampled_int16
+    return resampled_int16(audio, rate, RATE)
 
 
 def _phones_and_words(segments) -> tuple[list[Phone], list[Word]]:
