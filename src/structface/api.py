@@ -133,6 +133,8 @@ def face(spec=None, *, landmarks=None, model: Model | None = None):
 
 def _user_face(path: Path, landmarks, model: Model):
     """A user's mesh file with its landmark file, bound to the regions."""
+    import dataclasses
+
     from structface import exchange
     from structface.exchange.landmarkfile import read_landmark_file
     from structface.geometry.meshparts import dress_for, mesh_parts, without_overlays
@@ -140,10 +142,11 @@ def _user_face(path: Path, landmarks, model: Model):
 
     mesh = exchange.read(path, "mesh")
     vertices, triangles, colours = mesh.vertices, mesh.triangles, mesh.colours
-    materials = mesh.triangle_material
+    materials, appearance = mesh.triangle_material, mesh.appearance
     if mesh.material_names:
-        triangles, materials = without_overlays(triangles, materials, mesh.material_names,
-                                                str(path))
+        keep = without_overlays(triangles, materials, mesh.material_names, str(path))
+        triangles, materials = triangles[keep], materials[keep]
+        appearance = appearance.kept(keep) if appearance is not None else None
     landmark_path = Path(landmarks) if landmarks else default_landmark_path(path)
     if landmarks is None and not landmark_path.exists():
         from structface.fit.autolandmarks import find_landmarks
@@ -158,7 +161,8 @@ def _user_face(path: Path, landmarks, model: Model):
     if parts is not None:                  # eyes, teeth and mouth named by its materials
         given, triangles = {**parts.landmarks, **given}, parts.triangles
         dress = dress_for(parts, colours)
-    return user_face(path.stem, vertices, triangles, given, model, source=source, dress=dress)
+    face = user_face(path.stem, vertices, triangles, given, model, source=source, dress=dress)
+    return dataclasses.replace(face, appearance=appearance)
 
 
 _as_face = face          # for functions whose ``face`` parameter hides the function
@@ -495,7 +499,8 @@ def surface(p: Pose, *, materials: bool = True):
     vertices = p.face.own(p.deformed.vertices)
     return Surface(vertices, mesh.triangles, mesh.colors,
                    mesh.material if materials else None,
-                   f"structface {p.facs} on {mesh.name}")
+                   f"structface {p.facs} on {mesh.name}",
+                   p.face.appearance if materials else None)
 
 
 def write(path, result, *, settings=None, **options) -> None:

@@ -135,6 +135,42 @@ def test_a_coloured_user_mesh_renders_in_its_colours_and_exports_them(tmp_path, 
     assert np.abs(back - BLUE).max() < 0.01
 
 
+def test_a_textured_obj_is_exported_with_its_own_uvs_materials_and_texture(tmp_path, head,
+                                                                           model):
+    """An animator's textured OBJ (per-corner texture coordinates, its own material and
+    texture) posed and written as an OBJ: the posed file has its `vt` and `usemtl`, and its
+    MTL names the user's texture by a path from the output's folder, so that reading it back
+    gives the same corners' coordinates and the same sampled colours; the vertices moved."""
+    source = tmp_path / "in"
+    source.mkdir()
+    pixels = np.zeros((32, 32, 3), np.uint8)
+    pixels[:, :16], pixels[:, 16:] = (200, 60, 40), (40, 60, 200)
+    Image.fromarray(pixels).save(source / "skin.png")
+    (source / "t.mtl").write_text("newmtl skin_mat\nKd 0.9 0.9 0.9\nmap_Kd skin.png\n")
+    v = head.vertices
+    uv = np.column_stack([(v[:, 0] - v[:, 0].min()) / np.ptp(v[:, 0]),
+                          (v[:, 1] - v[:, 1].min()) / np.ptp(v[:, 1])])
+    write_obj(source / "t.obj", v, head.triangles, header="mtllib t.mtl", uv=uv,
+              material_of=["skin_mat"] * len(head.triangles))
+    ibug = [list(model.landmarks.landmarks[n].position) for n in model.landmarks.ibug68]
+    (source / "t.landmarks.json").write_text(json.dumps({"ibug68": ibug}))
+    out = tmp_path / "out" / "posed.obj"
+    out.parent.mkdir()
+    assert main(["pose", "12E", "--face", str(source / "t.obj"), "-q", "-o", str(out)]) == 0
+    text = out.read_text()
+    assert "usemtl skin_mat" in text and "\nvt " in text and "/" in text.split("\nf ")[1]
+    library = (tmp_path / "out" / "posed.mtl").read_text()
+    assert "newmtl skin_mat" in library and "map_Kd ../in/skin.png" in library
+    from structface.exchange.meshes import parse_obj
+    given, posed = parse_obj(source / "t.obj"), parse_obj(out)
+    assert np.allclose(posed.corner_uv, given.corner_uv, atol=1e-6)
+    assert posed.material_names == ("skin_mat",) and (posed.triangle_material == 0).all()
+    assert np.abs(posed.vertices - v).max() > 1.0          # the smile moved it
+    _, _, before = read_coloured_mesh(source / "t.obj")
+    _, _, after = read_coloured_mesh(out)
+    assert np.abs(after - before).max() < 0.01
+
+
 def test_a_mesh_s_material_names_give_its_eyes_teeth_and_mouth_their_parts(tmp_path, model):
     """ICT-FaceKit's head written as an OBJ with materials named as ICT names them, and a lash
     card, with its documented landmark vertices: the lash card is left out (said), the

@@ -67,6 +67,7 @@ class Surface:
     colors: np.ndarray | None = None
     materials: np.ndarray | None = None
     comment: str = ""
+    appearance: object = None        # a user OBJ's own look (materials.Appearance), for an OBJ
 
 
 @functools.lru_cache(maxsize=1)

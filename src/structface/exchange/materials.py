@@ -27,9 +27,35 @@ class Material(NamedTuple):
     line: int
 
 
-def obj_colours(path: Path, obj) -> np.ndarray | None:
+class Appearance(NamedTuple):
+    """An OBJ's own look, written back when the face is exported as an OBJ: each triangle's
+    corners' texture coordinates (NaN where none), its material (an index into ``names``, -1
+    for none) and the materials its libraries give (name: Material)."""
+
+    corner_uv: np.ndarray
+    triangle_material: np.ndarray
+    names: tuple[str, ...]
+    library: dict
+
+    def kept(self, rows: np.ndarray) -> "Appearance":
+        """The look of the triangles ``rows`` (a mask or indices) alone, in their order."""
+        return self._replace(corner_uv=self.corner_uv[rows],
+                             triangle_material=self.triangle_material[rows])
+
+
+def obj_look(path: Path, obj) -> tuple[np.ndarray | None, Appearance | None]:
+    """``obj``'s (meshes.ObjFile, read from ``path``) per-vertex linear colours and its
+    Appearance, each None where the file gives none; its libraries read once."""
+    library = _libraries(path, obj.libraries) if obj.material_names else {}
+    has_uv = not np.isnan(obj.corner_uv).all()
+    appearance = Appearance(obj.corner_uv, obj.triangle_material, obj.material_names,
+                            library) if obj.material_names or has_uv else None
+    return obj_colours(path, obj, library), appearance
+
+
+def obj_colours(path: Path, obj, library: dict | None = None) -> np.ndarray | None:
     """Per-vertex linear colours of ``obj`` (meshes.ObjFile, read from ``path``), or None when
-    the file gives none."""
+    the file gives none; ``library``, its materials where already read."""
     if obj.vertex_colours is not None:
         colours = obj.vertex_colours
         if colours.max() > 1.0:                     # written 0-255
@@ -37,7 +63,7 @@ def obj_colours(path: Path, obj) -> np.ndarray | None:
         return _linear(np.clip(colours, 0.0, 1.0))
     if not obj.material_names:
         return None
-    library = _libraries(path, obj.libraries)
+    library = _libraries(path, obj.libraries) if library is None else library
     missing = [n for n in obj.material_names if n not in library]
     if missing:
         _warn(path, f"materials not in its libraries, drawn in skin colour: {', '.join(missing)}")

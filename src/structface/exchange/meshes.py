@@ -150,6 +150,7 @@ class MeshFile(NamedTuple):
     colours: np.ndarray | None
     triangle_material: np.ndarray | None = None
     material_names: tuple[str, ...] = ()
+    appearance: object = None          # an OBJ's texture coordinates and materials (materials.Appearance)
 
 
 def read_mesh_file(path: Path, *, colours: bool = True) -> MeshFile:
@@ -165,9 +166,10 @@ def read_mesh_file(path: Path, *, colours: bool = True) -> MeshFile:
     if path.suffix.lower() == ".obj":
         parsed = parse_obj(path)
         vertices, triangles = _checked(parsed.vertices, parsed.triangles, str(path))
-        return MeshFile(vertices, triangles,
-                        materials.obj_colours(path, parsed) if colours else None,
-                        parsed.triangle_material, parsed.material_names)
+        vertex_colours, appearance = materials.obj_look(path, parsed) if colours else \
+            (None, None)
+        return MeshFile(vertices, triangles, vertex_colours, parsed.triangle_material,
+                        parsed.material_names, appearance)
     import trimesh
 
     try:
@@ -327,8 +329,76 @@ def _checked(vertices: np.ndarray, faces: np.ndarray, source: str) -> tuple:
 
 def _write_surface(path: Path, surface: Surface, *, library: str | None = None,
                    **_options) -> None:
+    if surface.appearance is not None and Path(path).suffix.lower() == ".obj":
+        write_obj_look(path, surface, library)
+        return
     write_mesh(path, surface.vertices, surface.triangles, surface.colors, surface.comment,
                surface.materials, library)
+
+
+def write_obj_look(path: Path, surface: Surface, library: str | None = None) -> None:
+    """A posed user OBJ with its own look written back (``surface.appearance``): its texture
+    coordinates (`vt`, each face's corners as the file gave them), its faces grouped by its own
+    materials (`usemtl`), and an MTL beside it (named after it or ``library``) with their `Kd`
+    and their texture maps' paths from the OBJ's folder; vertex colours too, for tools that
+    read no textures."""
+    import os
+
+    path = Path(path)
+    look = surface.appearance
+    vertices = np.asarray(surface.vertices, dtype=float)
+    refuse_non_finite(vertices, path)
+    mtl = path.parent / library if library else path.with_suffix(".mtl")
+    out = io.StringIO()
+    if surface.comment:
+        out.write(f"# {surface.comment}\n")
+    out.write(f"mtllib {mtl.name}\n")
+    if surface.colors is not None:
+        np.savetxt(out, np.column_stack([vertices, _srgb8(surface.colors) / 255.0]),
+                   fmt="v %.5f %.5f %.5f %.4f %.4f %.4f")
+    else:
+        np.savetxt(out, vertices, fmt="v %.5f %.5f %.5f")
+    corner = look.corner_uv.reshape(-1, 2)
+    known = ~np.isnan(corner).any(axis=1)
+    uv, uv_index = np.unique(corner[known], axis=0, return_inverse=True)
+    np.savetxt(out, uv, fmt="vt %.6f %.6f")
+    index = np.full(len(corner), -1, dtype=np.int64)
+    index[known] = uv_index.ravel()
+    index = index.reshape(-1, 3)
+    triangles = np.asarray(surface.triangles, dtype=np.int64) + 1
+    used = []
+    for material in np.unique(look.triangle_material):
+        faces = np.flatnonzero(look.triangle_material == material)
+        if material >= 0:
+            used.append(look.names[material])
+            out.write(f"usemtl {look.names[material]}\n")
+        for t in faces:
+            a, b, c = triangles[t]
+            if (index[t] >= 0).all():
+                ta, tb, tc = index[t] + 1
+                out.write(f"f {a}/{ta} {b}/{tb} {c}/{tc}\n")
+            else:
+                out.write(f"f {a} {b} {c}\n")
+    lines = ["# structface: the materials of the mesh posed, as its own library gave them"]
+    for name in used:
+        lines.append(f"newmtl {name}")
+        material = look.library.get(name)
+        if material is not None:
+            lines.append("Kd " + " ".join(f"{c:.4f}" for c in material.diffuse))
+            if material.texture is not None:
+                relative = os.path.relpath(Path(material.texture).resolve(),
+                                           path.parent.resolve())
+                lines.append(f"map_Kd {Path(relative).as_posix()}")
+        lines.append("")
+    with atomic_output(mtl) as handle:
+        handle.write("\n".join(lines).encode("utf-8"))
+    try:
+        with atomic_output(path) as handle:
+            handle.write(out.getvalue().encode("utf-8"))
+    except BaseException:
+        if not library:
+            mtl.unlink(missing_ok=True)
+        raise
 
 
 def _read(path: Path) -> MeshFile:

@@ -36,20 +36,19 @@ def kind_of(material_name: str) -> str:
 
 
 def without_overlays(triangles: np.ndarray, triangle_material: np.ndarray,
-                     material_names: tuple, source: str) -> tuple[np.ndarray, np.ndarray]:
-    """The triangles and their materials but the transparent overlays and alpha-textured
+                     material_names: tuple, source: str) -> np.ndarray:
+    """Which triangles to keep (a mask): all but the transparent overlays and alpha-textured
     cards (one warning names them): drawn opaque they are bands over the eyes, in the renders
     landmarks are found in as well as in ours."""
     kinds = [kind_of(n) for n in material_names]
     dropped = sorted({n for n, k in zip(material_names, kinds) if k == "left-out"})
     if not dropped:
-        return triangles, triangle_material
+        return np.ones(len(triangles), dtype=bool)
     warnings.warn(StructfaceWarning(f"{source}: materials left out (transparent or "
                                     f"alpha-textured, drawn as opaque bands): "
                                     f"{', '.join(dropped)}"), stacklevel=2)
     out = np.array([k == "left-out" for k in kinds] + [False])
-    keep = ~out[np.where(triangle_material < 0, len(material_names), triangle_material)]
-    return triangles[keep], triangle_material[keep]
+    return ~out[np.where(triangle_material < 0, len(material_names), triangle_material)]
 
 
 def mesh_parts(vertices: np.ndarray, triangles: np.ndarray, triangle_material: np.ndarray,
