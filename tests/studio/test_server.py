@@ -347,6 +347,9 @@ def test_the_studio_in_a_browser(live, tmp_path):
             "--disable-background-networking", "--disable-component-update", "--disable-sync",
             "--no-first-run", "--autoplay-policy=no-user-gesture-required"])
         page = browser.new_page(viewport={"width": 1400, "height": 860})
+        # software WebGL on a busy 2-core machine can hold the page for tens of seconds while
+        # it draws a 24,591-point person: a query waits for it rather than fail at 30 s
+        page.set_default_timeout(90000)
         errors = []
         page.on("pageerror", lambda e: errors.append(str(e)))
         page.goto(live)
