@@ -25,6 +25,26 @@ def head():
     return build_head("head-1200")
 
 
+def _uv_by_xy(v):
+    """Texture coordinates 0-1 across the mesh's x and up its y."""
+    return np.column_stack([(v[:, 0] - v[:, 0].min()) / np.ptp(v[:, 0]),
+                            (v[:, 1] - v[:, 1].min()) / np.ptp(v[:, 1])])
+
+
+def _textured_obj(folder, head, material, mtl, left, right, top=None):
+    """t.obj in ``folder``: ``head`` with texture coordinates by x and y (``_uv_by_xy``), all
+    of ``material`` from t.mtl (``mtl``, the material's lines), whose skin.png is ``left`` on
+    its left half and ``right`` on its right (``top`` along its top rows)."""
+    pixels = np.zeros((64, 64, 3), np.uint8)
+    pixels[:, :32], pixels[:, 32:] = left, right
+    if top is not None:
+        pixels[:4] = top
+    Image.fromarray(pixels).save(folder / "skin.png")
+    (folder / "t.mtl").write_text(f"newmtl {material}\n{mtl}\n")
+    write_obj(folder / "t.obj", head.vertices, head.triangles, header="mtllib t.mtl",
+              uv=_uv_by_xy(head.vertices), material_of=[material] * len(head.triangles))
+
+
 def _linear(srgb):
     srgb = np.asarray(srgb, dtype=float)
     return np.where(srgb <= 0.04045, srgb / 12.92, ((srgb + 0.055) / 1.055) ** 2.4)
@@ -55,17 +75,9 @@ def test_mtl_colours_paint_their_faces_and_a_shared_vertex_takes_the_mean(tmp_pa
 def test_a_texture_is_sampled_at_the_corners_texture_coordinates(tmp_path, head):
     """A texture left half red, right half green, mapped by x: the left of the face reads red,
     the right green (v up, as OBJ has it: the top row of pixels is the top of the face)."""
-    pixels = np.zeros((64, 64, 3), np.uint8)
-    pixels[:, :32] = (200, 20, 20)
-    pixels[:, 32:] = (20, 200, 20)
-    pixels[:4] = (20, 20, 200)                         # a blue band along the top
-    Image.fromarray(pixels).save(tmp_path / "skin.png")
-    (tmp_path / "t.mtl").write_text("newmtl skin\nKd 1 1 1\nmap_Kd -s 1 1 1 skin.png\n")
-    v = head.vertices
-    uv = np.column_stack([(v[:, 0] - v[:, 0].min()) / np.ptp(v[:, 0]),
-                          (v[:, 1] - v[:, 1].min()) / np.ptp(v[:, 1])])
-    write_obj(tmp_path / "t.obj", v, head.triangles, header="mtllib t.mtl", uv=uv,
-               material_of=["skin"] * len(head.triangles))
+    uv = _uv_by_xy(head.vertices)
+    _textured_obj(tmp_path, head, "skin", "Kd 1 1 1\nmap_Kd -s 1 1 1 skin.png",
+                  (200, 20, 20), (20, 200, 20), top=(20, 20, 200))   # a blue band along the top
     _, _, colours = read_coloured_mesh(tmp_path / "t.obj")
     red, green = _linear(np.array([200, 20, 20]) / 255), _linear(np.array([20, 200, 20]) / 255)
     middle = (uv[:, 1] > 0.1) & (uv[:, 1] < 0.9)
@@ -143,15 +155,9 @@ def test_a_textured_obj_is_exported_with_its_own_uvs_materials_and_texture(tmp_p
     gives the same corners' coordinates and the same sampled colours; the vertices moved."""
     source = tmp_path / "in"
     source.mkdir()
-    pixels = np.zeros((32, 32, 3), np.uint8)
-    pixels[:, :16], pixels[:, 16:] = (200, 60, 40), (40, 60, 200)
-    Image.fromarray(pixels).save(source / "skin.png")
-    (source / "t.mtl").write_text("newmtl skin_mat\nKd 0.9 0.9 0.9\nmap_Kd skin.png\n")
     v = head.vertices
-    uv = np.column_stack([(v[:, 0] - v[:, 0].min()) / np.ptp(v[:, 0]),
-                          (v[:, 1] - v[:, 1].min()) / np.ptp(v[:, 1])])
-    write_obj(source / "t.obj", v, head.triangles, header="mtllib t.mtl", uv=uv,
-              material_of=["skin_mat"] * len(head.triangles))
+    _textured_obj(source, head, "skin_mat", "Kd 0.9 0.9 0.9\nmap_Kd skin.png", (200, 60, 40),
+                  (40, 60, 200))
     ibug = [list(model.landmarks.landmarks[n].position) for n in model.landmarks.ibug68]
     (source / "t.landmarks.json").write_text(json.dumps({"ibug68": ibug}))
     out = tmp_path / "out" / "posed.obj"

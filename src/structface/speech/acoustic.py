@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from structface.errors import StructfaceError
-from structface.speech.utterance import Phone, Word
+from structface.speech.utterance import Phone, Word, heard_words
 
 RATE = 16_000
 HOP_S, WINDOW_S = 0.010, 0.025
@@ -183,7 +183,8 @@ def listen(audio: np.ndarray, rate: int) -> tuple[list[Phone], list[Word]]:
                 name = "open-mid"
             segments.append((name, start * HOP_S, t * HOP_S))
             start = t
-    return _phones_and_words(segments)
+    return heard_words(segments, silent=lambda name: name == "rest", phoneset="ipa", rest="_",
+                       symbol=SYMBOLS.get, min_gap=MIN_WORD_GAP_S)
 
 
 def refine(phones, audio: np.ndarray, rate: int, tables) -> list[Phone]:
@@ -236,27 +237,3 @@ def _mid(under: np.ndarray) -> bool:
     """Whether an open stretch is a mid vowel: even its loudest quarter is MID_BELOW_DB
     under the recording's loud speech."""
     return len(under) > 0 and float(np.percentile(under, 25)) > MID_BELOW_DB
-
-
-def _phones_and_words(segments) -> tuple[list[Phone], list[Word]]:
-    words, phones, run = [], [], []
-
-    def close_run():
-        if run:
-            words.append(Word("·", run[0][1], run[-1][2]))
-            for name, start, end in run:
-                phones.append(Phone(SYMBOLS[name], start, end, 0, len(words) - 1, "ipa"))
-            run.clear()
-
-    for name, start, end in segments:
-        if name == "rest":
-            if end - start >= MIN_WORD_GAP_S:
-                close_run()
-            if run:                         # a short rest inside a word: a stop's gap
-                continue
-            phones.append(Phone("_", start, end, 0, -1, "ipa"))
-        else:
-            run.append((name, start, end))
-    close_run()
-    phones.sort(key=lambda p: p.start)
-    return phones, words

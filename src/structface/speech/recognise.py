@@ -22,7 +22,7 @@ import os
 import numpy as np
 
 from structface.errors import StructfaceError
-from structface.speech.utterance import Phone, Word
+from structface.speech.utterance import Phone, Word, heard_words
 
 RATE = 16_000                     # the acoustic model's sample rate
 FRAME_S = 0.01
@@ -53,36 +53,11 @@ def recognise(audio: np.ndarray, rate: int) -> tuple[list[Phone], list[Word]]:
     decoder.end_utt()
     segments = [(s.word, s.start_frame * FRAME_S, (s.end_frame + 1) * FRAME_S)
                 for s in decoder.seg()]
-    return _phones_and_words(segments)
+    return heard_words(segments, silent=lambda label: label in SILENT, phoneset="arpabet",
+                       rest="sil", min_gap=MIN_WORD_GAP_S)
 
 
 def _at_model_rate(audio: np.ndarray, rate: int) -> np.ndarray:
     """The samples resampled to the acoustic model's 16 kHz."""
     from structface.exchange.wav import resampled_int16
     return resampled_int16(audio, rate, RATE)
-
-
-def _phones_and_words(segments) -> tuple[list[Phone], list[Word]]:
-    words, phones, run = [], [], []
-
-    def close_run():
-        if run:
-            words.append(Word("·", run[0][1], run[-1][2]))
-            for label, start, end in run:
-                phones.append(Phone(label, start, end, 0, len(words) - 1, "arpabet"))
-            run.clear()
-
-    for label, start, end in segments:
-        if end <= start:
-            continue
-        if label in SILENT:
-            if end - start >= MIN_WORD_GAP_S:
-                close_run()
-            if run:                         # a short gap inside a word: its closure
-                continue
-            phones.append(Phone("sil", start, end, 0, -1, "arpabet"))
-        else:
-            run.append((label, start, end))
-    close_run()
-    phones.sort(key=lambda p: p.start)
-    return phones, words

@@ -100,3 +100,36 @@ def padded(utterance: Utterance, lead: float, tail: float) -> Utterance:
     pauses = tuple((shift(a), shift(b)) for a, b in utterance.pauses)
     return dataclasses.replace(utterance, phones=tuple(phones), words=words, duration=duration,
                                audio=audio, f0_times=f0_times, f0=f0, pauses=pauses)
+
+
+def heard_words(segments, *, silent, phoneset: str, rest: str, symbol=None,
+                min_gap: float = 0.12) -> tuple[list[Phone], list[Word]]:
+    """Phones and pseudo-words of what a recogniser heard, ``segments`` of (label, start,
+    end): runs of labels between silences (``silent(label)``) of ``min_gap`` seconds or more
+    are words (written "·"); a shorter silence inside a run is a stop's gap and dropped, one
+    between runs a pause phone ``rest``; each label becomes its ``symbol(label)`` (default: as
+    it is) in ``phoneset``."""
+    symbol = symbol or (lambda label: label)
+    words, phones, run = [], [], []
+
+    def close_run():
+        if run:
+            words.append(Word("·", run[0][1], run[-1][2]))
+            for label, start, end in run:
+                phones.append(Phone(symbol(label), start, end, 0, len(words) - 1, phoneset))
+            run.clear()
+
+    for label, start, end in segments:
+        if end <= start:
+            continue
+        if silent(label):
+            if end - start >= min_gap:
+                close_run()
+            if run:
+                continue
+            phones.append(Phone(rest, start, end, 0, -1, phoneset))
+        else:
+            run.append((label, start, end))
+    close_run()
+    phones.sort(key=lambda p: p.start)
+    return phones, words
