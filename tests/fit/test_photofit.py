@@ -115,6 +115,19 @@ def test_a_photo_without_a_usable_face_is_refused(case, says, tmp_path, capsys):
 
 
 @mediapipe
+def test_a_fit_in_a_fresh_process_says_only_what_is_ours(tmp_path):
+    """MediaPipe's C++ and TensorFlow Lite wrote four lines to stderr as its graphs started
+    (a delegate made, absl's note, its feedback manager twice): caught and dropped now."""
+    import subprocess
+    import sys
+    done = subprocess.run([sys.executable, "-m", "structface", "fit", str(PHOTO), "-o",
+                           str(tmp_path / "a.face")], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    said = [line for line in (done.stderr + done.stdout).splitlines() if line.strip()]
+    assert [line.split()[0] for line in said] == ["fitted", "wrote"], said
+
+
+@mediapipe
 def test_of_several_faces_the_largest_is_fitted_and_said(tmp_path, capsys):
     big = Image.open(PHOTO).convert("RGB")
     pair = Image.new("RGB", (256 + 180, 256), (200, 200, 200))

@@ -47,14 +47,42 @@ def detect_all(image: np.ndarray) -> list[np.ndarray]:
             for f in (getattr(found, "multi_face_landmarks", None) or ())]
 
 
+# MediaPipe's C++ and TensorFlow Lite write these to the process's stderr as its graphs start
+# (four lines on a first search: the delegate made, absl's note, the feedback manager twice)
+NOISE = ("INFO: Created TensorFlow Lite", "WARNING: All log messages before absl::",
+         "inference_feedback_manager.cc")
+
+
 @contextlib.contextmanager
 def _quiet():
-    """Protobuf's deprecation warning, which MediaPipe sets off on every image, unsaid (its
-    C++ log lines, written to the process's stderr when its graphs start, are not ours to
-    silence: four lines on a first search)."""
+    """MediaPipe's noise unsaid: protobuf's deprecation warning, which it sets off on every
+    image, and its C++ log lines (NOISE), caught at the process's stderr while it works; any
+    other line written there meanwhile is passed on after."""
+    import os
+    import sys
+    import tempfile
+
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message=".*GetPrototype", category=UserWarning)
-        yield
+        try:
+            sys.stderr.flush()
+            saved = os.dup(2)
+        except (OSError, ValueError):          # no stderr to catch
+            yield
+            return
+        with tempfile.TemporaryFile() as caught:
+            os.dup2(caught.fileno(), 2)
+            try:
+                yield
+            finally:
+                sys.stderr.flush()
+                os.dup2(saved, 2)
+                os.close(saved)
+                caught.seek(0)
+                kept = [line for line in caught.read().decode("utf-8", "replace").splitlines()
+                        if line.strip() and not any(n in line for n in NOISE)]
+                if kept:
+                    print("\n".join(kept), file=sys.stderr)
 
 
 @functools.lru_cache(maxsize=1)
