@@ -293,6 +293,36 @@ def test_frame_parallel_rendering_gives_the_serial_frames_in_order(model, face12
     assert len({a.tobytes() for a in together}) == len(scenes)
 
 
+@pytest.mark.parametrize("threads", [1, 2])
+def test_a_frame_like_the_one_before_is_not_drawn_again(model, face1200, monkeypatch, threads):
+    """A face at rest for a few frames (and copies of a scene's arrays): each is the image the
+    frame before had, drawn once; the sequence equals drawing every frame."""
+    import dataclasses
+
+    from structface import sharing
+    from structface.render import get_renderer
+    from structface.render import base
+    from structface.render.raster import RasterRenderer
+    settings = RenderSettings(width=64, height=64)
+    rest, smile = (api.pose(e, model=model, face=face1200) for e in ("0", "6+12E"))
+    scene = lambda p: base.Scene(p.deformed.vertices, face1200.mesh.triangles,
+                                 face1200.mesh.colors, face1200.mesh.material,
+                                 p.deformed.wrinkle, p.deformed.wrinkle_angle, p.deformed.shade,
+                                 face1200.mesh.cull_mask())
+    a, b = scene(rest), scene(smile)
+    copied = dataclasses.replace(b, vertices=b.vertices.copy())
+    scenes = [a, a, b, copied, a, b]
+    drawn = []
+    render = RasterRenderer.render
+    monkeypatch.setattr(RasterRenderer, "render",
+                        lambda self, s, st: drawn.append(1) or render(self, s, st))
+    monkeypatch.setattr(sharing._LOCAL, "threads", threads, raising=False)
+    images = list(base.render_sequence(scenes, len(scenes), settings))
+    assert len(drawn) == 4                               # a, b, a, b: the repeats not drawn
+    expected = [get_renderer().render(s, settings) for s in scenes]
+    assert all(np.array_equal(x, y) for x, y in zip(images, expected))
+
+
 def test_a_renderer_reused_between_frames_leaves_nothing_behind(model, face1200):
     """The rasteriser clears only what the previous frame wrote: a profile then a front view
     through one renderer must equal the front view from a fresh one."""

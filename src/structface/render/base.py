@@ -160,11 +160,16 @@ def render_sequence(scenes, count: int, settings: RenderSettings, *, name: str =
     first = next(scenes, None)
     if first is None:
         return
-    yield get_renderer(name).render(first, settings)
+    image = get_renderer(name).render(first, settings)
+    yield image
     workers = min(sharing.threads(), count - 1)
     if workers < 2:
+        previous = first
         for scene in scenes:
-            yield get_renderer(name).render(scene, settings)
+            if not same_scene(scene, previous):
+                image = get_renderer(name).render(scene, settings)
+            previous = scene
+            yield image
         return
     local = threading.local()
 
@@ -177,15 +182,35 @@ def render_sequence(scenes, count: int, settings: RenderSettings, *, name: str =
 
     pool = ThreadPoolExecutor(workers, initializer=start, thread_name_prefix="render")
     try:
-        pending = deque()
+        # a frame whose scene is the one before's is that frame's image again (a face at
+        # rest: 18 of the 347 frames of the benchmark's `say`), not drawn twice
+        pending, previous, drawn = deque(), first, None
         for scene in scenes:
-            pending.append(pool.submit(frame, scene))
+            if not same_scene(scene, previous):
+                drawn = pool.submit(frame, scene)
+            previous = scene
+            pending.append(drawn)
             if len(pending) > 2 * workers:
-                yield pending.popleft().result()
+                yield _image(pending.popleft(), image)
         while pending:
-            yield pending.popleft().result()
+            yield _image(pending.popleft(), image)
     finally:
         pool.shutdown(cancel_futures=True)
+
+
+def _image(future, first: np.ndarray) -> np.ndarray:
+    """A pending frame's image (None: the first frame's)."""
+    return first if future is None else future.result()
+
+
+def same_scene(a: Scene, b: Scene) -> bool:
+    """Whether two scenes draw the same image: the same arrays or equal ones."""
+    return all(x is y or (x is not None and y is not None and np.array_equal(x, y))
+               for x, y in ((a.vertices, b.vertices), (a.wrinkle, b.wrinkle),
+                            (a.wrinkle_angle, b.wrinkle_angle), (a.shade, b.shade),
+                            (a.triangles, b.triangles), (a.colors, b.colors),
+                            (a.material, b.material), (a.cull, b.cull),
+                            (a.creases, b.creases)))
 
 
 def project(points, settings: RenderSettings) -> np.ndarray:
