@@ -100,6 +100,21 @@ def test_its_pupils_are_dark_through_and_through(person, model):
         assert centre.mean() < 70, (side, centre.mean())
 
 
+def test_its_hair_edge_behind_the_temples_is_soft_not_stairs(model):
+    """Behind the temples the scan's points lie 8-12 mm apart and the painted hair's edge,
+    sharp over 4 mm, drew stairs of whole triangles (black hair on light skin: across 1% of
+    the edges there the colour jumped by 0.74 of its range); averaged with its neighbours'
+    it fades (0.23)."""
+    face = get_face("person:4?skin=3&hair=black", model)
+    v, t, colours = face.mesh.vertices, face.mesh.triangles, face.mesh.colors
+    skin = face.mesh.part_mask("skin")
+    edges = np.vstack([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]])
+    edges = edges[skin[edges].all(axis=1)]
+    behind = (v[edges, 2] < -45).all(axis=1) & (v[edges, 1] > 0).all(axis=1)
+    jump = np.abs(colours[edges[behind, 0]] - colours[edges[behind, 1]]).max(axis=1)
+    assert behind.sum() > 1000 and np.percentile(jump, 99) < 0.4
+
+
 def test_its_lips_meet_at_rest(person, model):
     """ICT's neutral lips stand 0.8 mm apart and its teeth showed between them as a white
     line in every neutral face (blue channel up to 202 about the stomion, where the lips'

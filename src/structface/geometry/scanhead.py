@@ -210,11 +210,36 @@ def _dress(head_vertices: np.ndarray, *, arrays: dict, looks: person.Looks, cata
     # no painted nostrils: the scan's own are hollows the shading darkens, and the paint,
     # warped from the generated head, lay on the upper lip below them
     colours[skin] = head._skin_colours(painted[skin], looks.skin, looks.hair, nostrils=False)
+    _soften_behind(colours, painted, arrays, skin)
     head._line_lashes(painted, colours, _lid_margins(head_vertices, arrays), np.zeros(0, int))
     if looks.photo is not None:                  # a fitted face: its skin as photographed
         colours[skin] = looks.photo[skin]
     _paint_eyes(head_vertices, colours, arrays, looks)
     return colours, material, part, tuple(names)
+
+
+# Behind the temples the scan's points lie 8-12 mm apart, and the hair's painted edge, sharp
+# over 4 mm, came out as stairs of whole triangles: its colours there are averaged with their
+# neighbours' SOFTEN_PASSES times (painted z below SOFTEN_BEHIND mm: the face keeps its own)
+SOFTEN_BEHIND, SOFTEN_PASSES = -45.0, 3
+
+
+def _soften_behind(colours: np.ndarray, painted: np.ndarray, arrays: dict,
+                   skin: np.ndarray) -> None:
+    """``colours`` of the skin behind the temples averaged with their skin neighbours' (in
+    place; SOFTEN_BEHIND, SOFTEN_PASSES)."""
+    import scipy.sparse as sp
+
+    triangles = arrays["triangles"].astype(np.int64)
+    n = len(colours)
+    edges = np.vstack([triangles[:, [0, 1]], triangles[:, [1, 2]], triangles[:, [2, 0]]])
+    edges = edges[skin[edges].all(axis=1)]
+    graph = sp.coo_matrix((np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(n, n))
+    graph = ((graph + graph.T) > 0).astype(float) + sp.identity(n)
+    mean = sp.diags(1.0 / np.asarray(graph.sum(axis=1)).ravel()) @ graph
+    behind = skin & (painted[:, 2] < SOFTEN_BEHIND)
+    for _ in range(SOFTEN_PASSES):
+        colours[behind] = (mean @ colours)[behind]
 
 
 # ICT's mouth lining starts at the lips' inner edges: within LIP_LINING_MM of the inner-lip
