@@ -628,8 +628,10 @@ def deform_sequence(face: Face, arrays: dict, model: Model) -> Deformed:
     wrinkles, angles, groove, shade = _surface_sequence(face, arrays, model)
     flat = buffer.reshape(face.mesh.points, -1)
     patch = _groove_patch(face, model)
-    sharing.together(lambda task: cut_grooves(task, GROOVE_TASKS, flat, *patch, groove, 0.6),
-                     GROOVE_TASKS)
+    # no more tasks than frames: one pose's eight hand-overs to the pool took a third of its
+    # 1.2 ms
+    tasks = max(1, min(GROOVE_TASKS, np.shape(arrays["displacement"])[0]))
+    sharing.together(lambda task: cut_grooves(task, tasks, flat, *patch, groove, 0.6), tasks)
     head = _head(face, arrays, model, _batch_plan(face, model))
     if head[3].any():
         pose_points(flat, *head)
