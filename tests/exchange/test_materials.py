@@ -205,3 +205,37 @@ def test_a_mesh_s_material_names_give_its_eyes_teeth_and_mouth_their_parts(tmp_p
     smile = api.pose("6E+12E+25", model=model, face=face).deformed.vertices
     corner = face.mesh.landmarks["left-mouth-corner"]
     assert smile[corner, 1] - face.mesh.vertices[corner, 1] > 2.0
+
+
+def test_a_gltf_s_material_names_give_its_parts_too(tmp_path, model):
+    """ICT-FaceKit's head as a glTF of one primitive per material, named as ICT names them
+    (trimesh merged the primitives and lost their names): its eyeballs and teeth are found by
+    them and bound as the OBJ's are; the landmark file gives positions."""
+    import trimesh
+
+    from structface.geometry.scanhead import _arrays, _scan
+    arrays = _arrays()
+    vertices, triangles = _scan()
+    names = [str(p) for p in arrays["parts"]]
+    kind = np.array(names)[arrays["part"]][triangles[:, 0]]
+    material = np.select([kind == "eyeball", kind == "upper-teeth", kind == "lower-teeth",
+                          kind == "gums-and-tongue"],
+                         ["M_ScleraLeft", "M_Teeth", "M_Teeth", "M_GumsTongue"], "M_Face")
+    scene = trimesh.Scene()
+    for name in ("M_Face", "M_ScleraLeft", "M_Teeth", "M_GumsTongue"):
+        piece = trimesh.Trimesh(vertices / 10.0, triangles[material == name], process=False)
+        piece.remove_unreferenced_vertices()
+        piece.visual = trimesh.visual.TextureVisuals(
+            material=trimesh.visual.material.PBRMaterial(name=name,
+                                                         baseColorFactor=[150, 150, 150, 255]))
+        scene.add_geometry(piece, node_name=name)
+    scene.export(tmp_path / "ict.glb")
+    marks = vertices[np.asarray(arrays["ibug68"])] / 10.0
+    (tmp_path / "ict.landmarks.json").write_text(json.dumps({"ibug68": marks.tolist()}))
+    face = api.face(tmp_path / "ict.glb", model=model)
+    assert {"left-eyeball", "right-eyeball", "upper-teeth", "lower-teeth"} <= \
+        set(face.mesh.part_names)
+    opened = api.pose("26E", model=model, face=face).deformed.vertices - face.mesh.vertices
+    assert np.ptp(opened[face.mesh.part_mask("upper-teeth")], axis=0).max() < 1e-6
+    assert opened[face.mesh.part_mask("lower-teeth"), 1].mean() < -2.0
+

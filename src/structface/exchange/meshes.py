@@ -172,16 +172,52 @@ def read_mesh_file(path: Path, *, colours: bool = True) -> MeshFile:
                         parsed.material_names, appearance)
     import trimesh
 
+    gltf = path.suffix.lower() in (".glb", ".gltf")
     try:
         with warnings.catch_warnings():      # an overflowing float32 warns; it is refused below
             warnings.simplefilter("ignore", RuntimeWarning)
-            loaded = trimesh.load(str(path), process=False, force="mesh")
+            loaded = trimesh.load(str(path), process=False, force="scene" if gltf else "mesh")
     except Exception as exc:  # trimesh raises many types for malformed files
         raise StructfaceError(f"cannot read the mesh: {exc}", source=str(path)) from None
+    if gltf:
+        return _gltf_mesh(loaded, path, colours)
     vertices = np.asarray(getattr(loaded, "vertices", np.zeros((0, 3))), dtype=float)
     faces = np.asarray(getattr(loaded, "faces", np.zeros((0, 3))), dtype=np.int64)
     vertices, faces = _checked(vertices, faces, str(path))
     return MeshFile(vertices, faces, materials.trimesh_colours(loaded) if colours else None)
+
+
+def _gltf_mesh(scene, path: Path, colours: bool) -> MeshFile:
+    """A glTF scene's primitives as one mesh, in trimesh's order (its merged mesh's, so that a
+    landmark file's vertex indices mean what they meant): each triangle's material by its
+    primitive's material name (which names its parts, as an OBJ's `usemtl` does), each
+    primitive's colours (those without: the skin's)."""
+    import trimesh
+
+    from structface.exchange import materials
+    from structface.geometry.head import SKIN
+
+    pieces = [g for g in scene.dump() if isinstance(g, trimesh.Trimesh)]
+    sizes = [len(p.vertices) for p in pieces]
+    vertices = np.concatenate([np.asarray(p.vertices, dtype=float) for p in pieces]) \
+        if pieces else np.zeros((0, 3))
+    offsets = np.cumsum([0] + sizes[:-1])
+    faces = np.concatenate([np.asarray(p.faces, dtype=np.int64) + o
+                            for p, o in zip(pieces, offsets)]) if pieces else \
+        np.zeros((0, 3), dtype=np.int64)
+    vertices, faces = _checked(vertices, faces, str(path))
+    named = [getattr(getattr(getattr(p, "visual", None), "material", None), "name", None)
+             for p in pieces]
+    names = tuple(dict.fromkeys(n for n in named if n))
+    triangle_material = np.concatenate([np.full(len(p.faces), names.index(n) if n else -1)
+                                        for p, n in zip(pieces, named)]) if pieces else \
+        np.zeros(0, dtype=np.int64)
+    found = [materials.trimesh_colours(p) for p in pieces] if colours else []
+    vertex_colours = None
+    if any(c is not None for c in found):
+        vertex_colours = np.concatenate([c if c is not None else np.tile(SKIN, (n, 1))
+                                         for c, n in zip(found, sizes)])
+    return MeshFile(vertices, faces, vertex_colours, triangle_material.astype(np.int64), names)
 
 
 class ObjFile(NamedTuple):
