@@ -197,6 +197,27 @@ def test_bad_requests_get_clear_4xx_and_the_server_keeps_serving(client):
     assert client.post("/api/pose", json={"facs": "12"}).status_code == 200
 
 
+def test_the_say_box_speaks_in_the_voice_chosen(client):
+    """The studio's say box offers espeak-ng's voices; German text in the German voice is
+    spoken with its phones (the script's words are the text's), a voice not there is 400."""
+    import urllib.parse
+    model = client.get("/api/model").json()
+    names = [name for name, _ in model["voices"]]
+    assert {"en-us", "de", "fr-fr", "en-gb"} <= set(names)
+    said = client.post("/api/say", json={"text": "Guten Morgen, wie geht es dir?",
+                                          "voice": "de", "face": "head-400"})
+    assert said.status_code == 200, said.text
+    script = client.get(urllib.parse.urlparse(said.json()["files"]["json"]).path).json()
+    assert [w["text"] for w in script["words"]][:2] == ["Guten", "Morgen"]
+    german = [p["symbol"] for p in script["phones"]]
+    english = client.post("/api/say", json={"text": "Guten Morgen, wie geht es dir?",
+                                            "face": "head-400"})
+    script = client.get(urllib.parse.urlparse(english.json()["files"]["json"]).path).json()
+    assert german != [p["symbol"] for p in script["phones"]]
+    refused = client.post("/api/say", json={"text": "hallo", "voice": "xx-none"})
+    assert refused.status_code == 400 and "no such voice" in refused.json()["error"]
+
+
 def test_a_nul_in_a_file_name_or_the_audio_is_refused_not_a_server_error(client):
     """A NUL in a /files/ name, or in the audio an export names, made the path unusable: HTTP
     500. An audio that is not a file the studio wrote was silently left out."""

@@ -58,6 +58,7 @@ class SayRequest(BaseModel):
     text: str = Field(..., min_length=1, max_length=MAX_TEXT)
     emotion: str = Field("neutral", max_length=80)
     rate: str = Field("normal", max_length=10)
+    voice: str = Field("en-us", max_length=60)
     face: str = Field("head-5000", max_length=40)
     seed: int = Field(0, ge=0, le=2 ** 31)
     fps: float = Field(30.0, ge=1, le=60)
@@ -239,6 +240,8 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1", faces=())
             # what an animation can be downloaded as (the format registry's suffixes)
             "animation_formats": list(_names(("animation", "script"))),
             "faces": listed,
+            # espeak-ng's voices for the say box: the name it takes, the language
+            "voices": [[name, language] for name, language, _ in api.voices()],
             "people": how_to(),
             "regions": [{"name": n, "type": r.type, "side": r.side,
                          "max_motion": dict(r.max_motion), "furrow": r.is_furrow,
@@ -306,7 +309,8 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1", faces=())
         with budget.reserve(nbytes):
             with speech_lock:
                 utterance, script = say(text=request.text, emotion=request.emotion,
-                                        rate=request.rate, seed=request.seed)
+                                        rate=request.rate, seed=request.seed,
+                                        voice=request.voice)
             actual = check_size(request.face, script.duration, request.fps, "utterances")
             with budget.reserve(max(0, actual - nbytes)):     # the speech ran longer
                 animation = animate(script, model=model, face=face_of(request.face),

@@ -473,7 +473,7 @@ $("timeline").addEventListener("input", () => { state.playing = false; $("audio"
 $("say").addEventListener("click", async () => {
   status("speaking");
   try {
-    const data = await call("/api/say", { text: $("say-text").value, emotion: $("say-emotion").value, rate: $("say-rate").value, face: state.face });
+    const data = await call("/api/say", { text: $("say-text").value, emotion: $("say-emotion").value, rate: $("say-rate").value, voice: $("say-voice").value || "en-us", face: state.face });
     loadFrames(data); state.label = `"${$("say-text").value}"`; play();
   } catch (err) { status(err.message); }
 });
@@ -519,6 +519,7 @@ function buildAnimationDownloads() {
   state.model = await call("/api/model");
   for (const f of state.model.faces) { const o = document.createElement("option"); o.value = f.name; o.textContent = `${f.name} (${f.points})`; if (f.name === "head-5000") o.selected = true; $("face").appendChild(o); }
   $("person").title = state.model.people;
+  for (const [name, language] of state.model.voices) { const o = document.createElement("option"); o.value = name; o.textContent = `${name}: ${language}`; if (name === "en-us") o.selected = true; $("say-voice").appendChild(o); }
   buildSliders(); buildEmotions(); buildTree(); buildAnimationDownloads();
   await loadFace("head-5000");
   document.body.dataset.ready = "1";
