@@ -149,6 +149,7 @@ def test_pose_takes_a_person_and_faces_says_how(tmp_path, capsys):
     assert main(["faces"]) == 0
     listing = capsys.readouterr().out
     assert "person:SEED" in listing and "skin=1-10" in listing and "person:1-40" in listing
+    assert "structface fit PHOTO" in listing and "--face-landmarks" in listing
     assert main(["pose", "6+12", "--face", "person:4?skin=11", "-o",
                  str(tmp_path / "x.png")]) == 1
     error = capsys.readouterr().err

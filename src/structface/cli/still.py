@@ -38,6 +38,10 @@ def faces(as_json: bool = typer.Option(False, "--json", help="Print a JSON list.
         typer.echo(f"{f['name']:<13} {f['points']:>7} points {f['triangles']:>7} triangles{mark}")
     from structface.geometry.person import how_to
     typer.echo(f"\npeople: {how_to()}")
+    typer.echo("\nyour own: --face NAME.face/, a face fitted to a photo (structface fit PHOTO "
+               "-o NAME.face/;\n  it needs pip install 'structface[fit]'), or --face "
+               "MESH.obj|.ply|.glb, its landmarks given\n  (--face-landmarks, or "
+               "MESH.landmarks.json beside it) or, with the fit extra, found")
 
 
 @app.command()
