@@ -5,7 +5,8 @@ ratio_to_blendshape = our cost per frame / the blendshape's), `scaling_slope`, `
 size, fps), `say` (audio_s, wall_s, realtime_factor), `peak_memory_mb`; and `animate`;
 `batch` (`runs` with 1 and 2 workers, `speedup_2_workers`); `pose_ms` (one pose warm on
 head-5000: `points`, FACS string to deformed points; `image`, to a 512x512 image;
-`reference_points`, the reference resolver's); `cold` (`pose_s`, `animate_s`: the README's
+`reference_points`, the reference resolver's); `studio_ms` (`round_trip`: the studio's POST
+/api/pose on 127.0.0.1, as a slider makes it); `cold` (`pose_s`, `animate_s`: the README's
 first commands with empty numba and face caches, each with `..._warm_s` and `..._ratio`).
 Each solve, render, say and animate entry has its own `peak_memory_mb` (and the blendshape's
 `blendshape_peak_memory_mb`): the process's peak resident memory while that measurement ran
@@ -384,6 +385,48 @@ def bench_pose_ms(model, repeats, face_name="head-5000", size=512):
             "image": image, "reference_points": reference}
 
 
+def bench_studio(repeats: int, face_name: str = "head-5000") -> dict:
+    """The studio's slider-to-pose round trip as the page makes it: POST /api/pose with a FACS
+    string to a live server on 127.0.0.1 (HTTP, the pose, its vertices encoded for WebGL and
+    sent back), over one kept-alive connection; the page's draw after it is not counted."""
+    import http.client
+    import socket
+    import threading
+
+    import uvicorn
+
+    from structface.studio.guard import GuardedH11
+    from structface.studio.server import create_app
+
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        port = probe.getsockname()[1]
+    server = uvicorn.Server(uvicorn.Config(create_app(), host="127.0.0.1", port=port,
+                                           log_level="warning", http=GuardedH11))
+    thread = threading.Thread(target=server.run, daemon=True)
+    thread.start()
+    while not server.started:
+        time.sleep(0.05)
+    body = json.dumps({"facs": EXPRESSION, "face": face_name})
+    connection = http.client.HTTPConnection("127.0.0.1", port, timeout=60)
+
+    def ask() -> None:
+        connection.request("POST", "/api/pose", body=body,
+                           headers={"Content-Type": "application/json"})
+        answer = connection.getresponse()
+        answer.read()
+        if answer.status != 200:
+            raise SystemExit(f"the studio did not pose ({answer.status})")
+
+    try:
+        round_trip = timed(ask, max(repeats, 50))
+    finally:
+        connection.close()
+        server.should_exit = True
+        thread.join(timeout=10)
+    return {"face": face_name, "round_trip": round_trip}
+
+
 BATCH_SPEC = """format: structface-batch/1
 seed: 0
 faces: [head-1200]
@@ -464,6 +507,7 @@ def main(argv=None):
     spoken = bench_say(model)
     batch = bench_batch()
     posed = bench_pose_ms(model, repeats)
+    studio = bench_studio(repeats)
     cold = bench_cold(1 if args.quick else 3)
     report = {"machine": platform.processor() or platform.machine(),
               "solve": solve, "scaling_slope": slope(solve, "batch"),
@@ -474,7 +518,7 @@ def main(argv=None):
                          for r in render],
               "say": spoken, "skin": skin, "animate": animation,
               "batch": {"runs": batch, "speedup_2_workers": batch_speedup(batch)},
-              "pose_ms": posed, "cold": cold, "expression": EXPRESSION}
+              "pose_ms": posed, "studio_ms": studio, "cold": cold, "expression": EXPRESSION}
     report["peak_memory_mb"] = max(peaks(report))
     if args.json:
         print(json.dumps(report, indent=1))
@@ -512,6 +556,9 @@ def main(argv=None):
           f"({posed['points']['min_ms']:.2f}-{posed['points']['max_ms']:.2f}), "
           f"{posed['image']['median_ms']:.1f} ms to a {posed['size']}x{posed['size']} image; "
           f"the reference resolver {posed['reference_points']['median_ms']:.1f} ms")
+    trip = studio["round_trip"]
+    print(f"studio slider to pose on {studio['face']} (HTTP on 127.0.0.1): "
+          f"{trip['median_ms']:.1f} ms ({trip['min_ms']:.1f}-{trip['max_ms']:.1f})")
     for name in COLD_COMMANDS:
         c, w = cold[f"{name}_s"], cold[f"{name}_warm_s"]
         print(f"cold {name}: {c['median']:.1f} s ({c['min']:.1f}-{c['max']:.1f}, empty caches), "
@@ -613,6 +660,12 @@ def markdown(report: dict, repeats: int) -> str:
                      for key, label in (("points", "deformed points (frames solver)"),
                                         ("image", f"a {posed['size']} x {posed['size']} image"),
                                         ("reference_points", "deformed points (reference)"))])
+    trip = report["studio_ms"]["round_trip"]
+    lines += _table("The studio's slider to pose (POST /api/pose on 127.0.0.1, the vertices "
+                    "sent back; the page's draw not counted)",
+                    "face | median ms | min-max ms",
+                    [[report["studio_ms"]["face"], f"{trip['median_ms']:.1f}",
+                      f"{trip['min_ms']:.1f}-{trip['max_ms']:.1f}"]])
     lines += _table("First run (empty numba and face caches) against warm",
                     "command | cold s (min-max) | warm s | ratio",
                     [[f"`structface {' '.join(COLD_COMMANDS[n][:2])} ...`",
