@@ -193,10 +193,12 @@ def write_obj(path, vertices, triangles, *, header="", uv=None, material_of=None
     path.write_text("\n".join(lines) + "\n")
 
 
-def ict_with_materials(path):
-    """ICT-FaceKit's head (as vendored) written as an OBJ at ``path`` in its own units (cm),
-    its faces under materials named as ICT names them, with a lash card (two triangles under
-    M_EyeLashes) and their MTL beside it; its triangles without the card."""
+ICT_MATERIALS = ("M_Face", "M_ScleraLeft", "M_Teeth", "M_GumsTongue")
+
+
+def ict_materials():
+    """ICT-FaceKit's head (as vendored: its vertices in mm, its triangles) and each triangle's
+    material, named as ICT names them (ICT_MATERIALS)."""
     from structface.geometry.scanhead import _arrays, _scan
     arrays = _arrays()
     vertices, triangles = _scan()
@@ -205,11 +207,20 @@ def ict_with_materials(path):
     material = np.select([kind == "eyeball", kind == "upper-teeth", kind == "lower-teeth",
                           kind == "gums-and-tongue"],
                          ["M_ScleraLeft", "M_Teeth", "M_Teeth", "M_GumsTongue"], "M_Face")
+    return vertices, triangles, material
+
+
+def ict_with_materials(path):
+    """ICT-FaceKit's head (as vendored) written as an OBJ at ``path`` in its own units (cm),
+    its faces under materials named as ICT names them, with a lash card (two triangles under
+    M_EyeLashes) and their MTL beside it; its triangles without the card."""
+    from structface.geometry.scanhead import _arrays
+    arrays = _arrays()
+    vertices, triangles, material = ict_materials()
     lash = np.array([[0, 1, 2], [1, 2, 3]]) + len(vertices)
     card = vertices[arrays["ibug68"][[37, 38, 43, 44]]] + [0.0, 1.0, 2.0]
     path.with_suffix(".mtl").write_text("".join(f"newmtl {m}\nKd 0.6 0.6 0.6\n" for m in
-                                                ("M_Face", "M_ScleraLeft", "M_Teeth",
-                                                 "M_GumsTongue", "M_EyeLashes")))
+                                                ICT_MATERIALS + ("M_EyeLashes",)))
     write_obj(path, np.vstack([vertices, card]) / 10.0, np.vstack([triangles, lash]),
               header=f"mtllib {path.with_suffix('.mtl').name}",
               material_of=list(material) + ["M_EyeLashes"] * 2)

@@ -15,7 +15,7 @@ from structface.exchange.meshes import read_coloured_mesh, write_mesh
 from structface.geometry.head import build_head
 from structface.render.base import project
 
-from conftest import ict_with_materials, write_obj
+from conftest import ICT_MATERIALS, ict_materials, ict_with_materials, write_obj
 
 RED, BLUE = np.array([0.8, 0.05, 0.05]), np.array([0.05, 0.1, 0.8])
 
@@ -213,16 +213,11 @@ def test_a_gltf_s_material_names_give_its_parts_too(tmp_path, model):
     them and bound as the OBJ's are; the landmark file gives positions."""
     import trimesh
 
-    from structface.geometry.scanhead import _arrays, _scan
+    from structface.geometry.scanhead import _arrays
     arrays = _arrays()
-    vertices, triangles = _scan()
-    names = [str(p) for p in arrays["parts"]]
-    kind = np.array(names)[arrays["part"]][triangles[:, 0]]
-    material = np.select([kind == "eyeball", kind == "upper-teeth", kind == "lower-teeth",
-                          kind == "gums-and-tongue"],
-                         ["M_ScleraLeft", "M_Teeth", "M_Teeth", "M_GumsTongue"], "M_Face")
+    vertices, triangles, material = ict_materials()
     scene = trimesh.Scene()
-    for name in ("M_Face", "M_ScleraLeft", "M_Teeth", "M_GumsTongue"):
+    for name in ICT_MATERIALS:
         piece = trimesh.Trimesh(vertices / 10.0, triangles[material == name], process=False)
         piece.remove_unreferenced_vertices()
         piece.visual = trimesh.visual.TextureVisuals(
