@@ -28,17 +28,7 @@ def obj_text(vertices: np.ndarray, triangles: np.ndarray, colors: np.ndarray | N
     """Wavefront OBJ with per-vertex colours (the common `v x y z r g b` extension); with
     ``materials`` (a MATERIAL_* per vertex), the faces grouped by material (`usemtl`), from
     the MTL file ``library``."""
-    out = io.StringIO()
-    if comment:
-        out.write(f"# {comment}\n")
-    if library:
-        out.write(f"mtllib {library}\n")
-    if colors is not None:
-        srgb = _srgb8(colors) / 255.0
-        rows = np.column_stack([vertices, srgb])
-        np.savetxt(out, rows, fmt="v %.5f %.5f %.5f %.4f %.4f %.4f")
-    else:
-        np.savetxt(out, vertices, fmt="v %.5f %.5f %.5f")
+    out = _obj_head(vertices, colors, comment, library)
     if materials is None:
         np.savetxt(out, triangles + 1, fmt="f %d %d %d")
         return out.getvalue()
@@ -96,6 +86,38 @@ def refuse_non_finite(points: np.ndarray, path: Path) -> None:
                               source=str(path))
 
 
+def _obj_head(vertices: np.ndarray, colors, comment: str, library: str) -> io.StringIO:
+    """An OBJ's comment, `mtllib` (where ``library``) and `v` lines (with sRGB colours where
+    ``colors``), to go on with its faces."""
+    out = io.StringIO()
+    if comment:
+        out.write(f"# {comment}\n")
+    if library:
+        out.write(f"mtllib {library}\n")
+    if colors is not None:
+        np.savetxt(out, np.column_stack([vertices, _srgb8(colors) / 255.0]),
+                   fmt="v %.5f %.5f %.5f %.4f %.4f %.4f")
+    else:
+        np.savetxt(out, vertices, fmt="v %.5f %.5f %.5f")
+    return out
+
+
+def _write_with_library(path: Path, data: bytes, mtl: Path | None, library_text: str,
+                        shared: bool) -> None:
+    """A mesh file and its MTL (where ``mtl``), each whole or not at all: the MTL first, and
+    taken back if the mesh cannot be written, unless it is ``shared`` by other files."""
+    if mtl is not None:
+        with atomic_output(mtl) as handle:
+            handle.write(library_text.encode("utf-8"))
+    try:
+        with atomic_output(path) as handle:
+            handle.write(data)
+    except BaseException:
+        if mtl is not None and not shared:      # the file's own library, not a shared one
+            mtl.unlink(missing_ok=True)
+        raise
+
+
 def write_mesh(path: Path, vertices, triangles, colors=None, comment: str = "",
                materials=None, library: str | None = None) -> None:
     """An OBJ or PLY file; an OBJ with ``materials`` (per vertex) gets its MTL file beside it,
@@ -115,16 +137,8 @@ def write_mesh(path: Path, vertices, triangles, colors=None, comment: str = "",
         data = ply_bytes(vertices, triangles, colors, comment)
     else:
         raise StructfaceError(f"cannot write meshes as {suffix}", source=str(path))
-    if mtl is not None:
-        with atomic_output(mtl) as handle:
-            handle.write(mtl_text(triangle_materials(materials, triangles)).encode("utf-8"))
-    try:
-        with atomic_output(path) as handle:
-            handle.write(data)
-    except BaseException:
-        if mtl is not None and not library:    # the OBJ's own library, not a shared one
-            mtl.unlink(missing_ok=True)
-        raise
+    library_text = mtl_text(triangle_materials(materials, triangles)) if mtl else ""
+    _write_with_library(path, data, mtl, library_text, bool(library))
 
 
 def read_mesh(path: Path) -> tuple[np.ndarray, np.ndarray]:
@@ -378,22 +392,12 @@ def write_obj_look(path: Path, surface: Surface, library: str | None = None) -> 
     materials (`usemtl`), and an MTL beside it (named after it or ``library``) with their `Kd`
     and their texture maps' paths from the OBJ's folder; vertex colours too, for tools that
     read no textures."""
-    import os
-
     path = Path(path)
     look = surface.appearance
     vertices = np.asarray(surface.vertices, dtype=float)
     refuse_non_finite(vertices, path)
     mtl = path.parent / library if library else path.with_suffix(".mtl")
-    out = io.StringIO()
-    if surface.comment:
-        out.write(f"# {surface.comment}\n")
-    out.write(f"mtllib {mtl.name}\n")
-    if surface.colors is not None:
-        np.savetxt(out, np.column_stack([vertices, _srgb8(surface.colors) / 255.0]),
-                   fmt="v %.5f %.5f %.5f %.4f %.4f %.4f")
-    else:
-        np.savetxt(out, vertices, fmt="v %.5f %.5f %.5f")
+    out = _obj_head(vertices, surface.colors, surface.comment, mtl.name)
     corner = look.corner_uv.reshape(-1, 2)
     known = ~np.isnan(corner).any(axis=1)
     uv, uv_index = np.unique(corner[known], axis=0, return_inverse=True)
@@ -404,37 +408,36 @@ def write_obj_look(path: Path, surface: Surface, library: str | None = None) -> 
     triangles = np.asarray(surface.triangles, dtype=np.int64) + 1
     used = []
     for material in np.unique(look.triangle_material):
-        faces = np.flatnonzero(look.triangle_material == material)
         if material >= 0:
             used.append(look.names[material])
             out.write(f"usemtl {look.names[material]}\n")
-        for t in faces:
+        for t in np.flatnonzero(look.triangle_material == material):
             a, b, c = triangles[t]
             if (index[t] >= 0).all():
                 ta, tb, tc = index[t] + 1
                 out.write(f"f {a}/{ta} {b}/{tb} {c}/{tc}\n")
             else:
                 out.write(f"f {a} {b} {c}\n")
+    _write_with_library(path, out.getvalue().encode("utf-8"), mtl,
+                        _library_text(used, look.library, path.parent), bool(library))
+
+
+def _library_text(names, library: dict, folder: Path) -> str:
+    """An MTL of the materials ``names`` as ``library`` (name: Material) gives them, their
+    texture maps by paths from ``folder``."""
+    import os
+
     lines = ["# structface: the materials of the mesh posed, as its own library gave them"]
-    for name in used:
+    for name in names:
         lines.append(f"newmtl {name}")
-        material = look.library.get(name)
+        material = library.get(name)
         if material is not None:
             lines.append("Kd " + " ".join(f"{c:.4f}" for c in material.diffuse))
             if material.texture is not None:
-                relative = os.path.relpath(Path(material.texture).resolve(),
-                                           path.parent.resolve())
+                relative = os.path.relpath(Path(material.texture).resolve(), folder.resolve())
                 lines.append(f"map_Kd {Path(relative).as_posix()}")
         lines.append("")
-    with atomic_output(mtl) as handle:
-        handle.write("\n".join(lines).encode("utf-8"))
-    try:
-        with atomic_output(path) as handle:
-            handle.write(out.getvalue().encode("utf-8"))
-    except BaseException:
-        if not library:
-            mtl.unlink(missing_ok=True)
-        raise
+    return "\n".join(lines)
 
 
 def _read(path: Path) -> MeshFile:
