@@ -168,7 +168,7 @@ def _made_basis(model) -> _Basis:
     scan, _ = scanhead._scan()
     frame = umeyama(scan, face.mesh.vertices)            # the scan's frame to the head frame
     steps, scales = scanhead._modes()
-    count = int(person._tables()["modes"])
+    count = person.mode_count()
     linear = frame.scale * frame.rotation
     modes = np.einsum("kij,lj->kil", steps[:count] * (scales[:count, None, None] * scanhead.CM),
                       linear)
@@ -219,7 +219,7 @@ def _colours(image, target, weights, expression, model):
                      face.mesh.triangles) * skin
     photo = linear(image.astype(float) / 255.0)
     sampled = _bilinear(photo, projected[:, 0], -projected[:, 1])
-    lit_gain = float(person._tables()["skin"]["lit_gain"])
+    lit_gain = person.lit_gain()
     well = (seen > 0.9) & _face_region(target[:, :2], projected[:, :2], above=0.0).astype(bool)
     median = np.median(sampled[well], axis=0) if well.any() else person.skin_albedo(5) * lit_gain
     hex_colour = _hex(median)

@@ -206,7 +206,18 @@ def skin_albedo(tone: int | str) -> np.ndarray:
     skin = _tables()["skin"]
     digits = skin["tones"][tone - 1].lstrip("#") if isinstance(tone, int) else tone
     swatch = np.array([int(digits[i:i + 2], 16) for i in (0, 2, 4)]) / 255.0
-    return linear(swatch) / float(skin["lit_gain"])
+    return linear(swatch) / lit_gain()
+
+
+def lit_gain() -> float:
+    """The ratio of the rendered to the albedo colour on a front render's lit face
+    (people.yaml): a colour seen lit, over it, is the albedo that shows it."""
+    return float(_tables()["skin"]["lit_gain"])
+
+
+def mode_count() -> int:
+    """How many of the scan head's identity modes a person is drawn from (people.yaml)."""
+    return int(_tables()["modes"])
 
 
 def _hair_albedo(hair: str) -> np.ndarray:
