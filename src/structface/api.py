@@ -28,7 +28,7 @@ from structface.model.load import Model, face_frame, load_model
 from structface.model.descriptions import Check, check_au
 from structface.model.facs import AUTerm, format_facs, parse_facs, validate_terms
 from structface.model.regions import landmark_region
-from structface.solve.ual import Action, RegionState, Rejection, initialise, resolve
+from structface.solve.ual import Action, RegionState, Rejection, initialise, resolve_terms
 
 __all__ = ["Pose", "face", "pose", "solve", "render", "animate", "say", "surface", "write",
            "write_frames", "face_frame", "load_model", "FRAME"]
@@ -189,9 +189,7 @@ def solve(expression, *, model: Model | None = None) -> tuple[RegionState, tuple
 
 def _resolved(terms, model: Model, homes, pivots) -> tuple:
     """(state, UAL actions, rejected actions) by the reference resolver about ``homes``."""
-    actions, rejected = initialise(terms, regions=model.regions, macros=model.macros,
-                                   catalog=model.aus)
-    return resolve(actions, regions=model.regions, homes=homes, pivots=pivots), actions, rejected
+    return resolve_terms(terms, model, homes, pivots)
 
 
 SOLVERS = ("frames", "reference")

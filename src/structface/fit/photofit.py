@@ -285,12 +285,10 @@ def _posed(face, facs: str, model) -> np.ndarray:
     """``face``'s vertices posed for the FACS string ``facs`` (the reference resolver)."""
     from structface.geometry.face import deform
     from structface.model.facs import parse_facs
-    from structface.solve.ual import initialise, resolve
+    from structface.solve.ual import resolve_terms
 
-    actions, _ = initialise(parse_facs(facs, model.aus), regions=model.regions,
-                            macros=model.macros, catalog=model.aus)
-    state = resolve(actions, regions=model.regions, homes=dict(face.homes),
-                    pivots=dict(face.pivots))
+    state = resolve_terms(parse_facs(facs, model.aus), model, dict(face.homes),
+                          dict(face.pivots))[0]
     return deform(face, state, model).vertices
 
 

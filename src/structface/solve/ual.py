@@ -283,6 +283,15 @@ def _graph(regions: RegionDB, homes: dict, pivots: dict) -> _Graph:
     return graph
 
 
+def resolve_terms(terms, model, homes: dict, pivots: dict) -> tuple:
+    """(state, UAL actions, rejected actions) of FACS ``terms`` by the reference resolver,
+    with ``model``'s regions, macros and AU catalogue, about ``homes`` and ``pivots``."""
+    actions, rejected = initialise(terms, regions=model.regions, macros=model.macros,
+                                   catalog=model.aus)
+    state = resolve(actions, regions=model.regions, homes=homes, pivots=pivots)
+    return state, actions, rejected
+
+
 def resolve(actions, *, regions: RegionDB, homes: dict, pivots: dict) -> RegionState:
     """Apply a UAL as one concurrent step from the neutral face and propagate until it is empty."""
     g = _graph(regions, homes, pivots)
