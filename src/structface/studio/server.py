@@ -157,12 +157,11 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1", faces=())
     speech_lock = threading.Lock()       # espeak keeps global state: one synthesis at a time
     budget = JobBudget(MAX_JOBS_BYTES)
     fitted = _fitted_faces(faces)
-    points_of = {f["name"]: f["points"] for f in describe_faces(point_sets=True)}
-    listed = describe_faces() + [{"name": name, "points": points_of["person"],
-                                  "triangles": next(f["triangles"] for f in describe_faces()
-                                                    if f["name"] == "person"),
-                                  "default": False, "point_set": False, "fitted": str(folder)}
-                                 for name, folder in fitted.items()]
+    described = describe_faces(point_sets=True)
+    points_of = {f["name"]: f["points"] for f in described}
+    scan = next(f for f in described if f["name"] == "person")
+    listed = [f for f in described if not f["point_set"]] + \
+        [{**scan, "name": name, "fitted": str(folder)} for name, folder in fitted.items()]
     app = FastAPI(title="structface studio", version=__version__, docs_url=None, redoc_url=None)
     app.add_middleware(Guard, bound=host)
 
