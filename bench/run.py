@@ -7,7 +7,9 @@ size, fps), `say` (audio_s, wall_s, realtime_factor), `peak_memory_mb`; and `ani
 head-5000: `points`, FACS string to deformed points; `image`, to a 512x512 image;
 `reference_points`, the reference resolver's); `studio_ms` (`round_trip`: the studio's POST
 /api/pose on 127.0.0.1, as a slider makes it); `cold` (`pose_s`, `animate_s`: the README's
-first commands with empty numba and face caches, each with `..._warm_s` and `..._ratio`).
+first commands after a fresh install of the wheel built here, its kernels compiled ahead, with
+an empty face cache, each with `..._warm_s` and `..._ratio`; `..._uncompiled_s` and its ratio:
+with nothing compiled ahead, an empty numba cache; `wheel_build_s`).
 Each solve, render, say and animate entry has its own `peak_memory_mb` (and the blendshape's
 `blendshape_peak_memory_mb`): the process's peak resident memory while that measurement ran
 (Linux's high-water mark reset before it), beside `..._before_mb`, what the process held as it
@@ -37,7 +39,8 @@ Measured here:
            1 and 2 local worker processes.
   pose_ms  one pose in a warm process, as the studio asks for it.
   cold     `pose 1+2+5B+26 -o surprise.png` and `animate examples/smile-and-blink.json -o
-           smile.mp4` as fresh processes with empty caches, then warm.
+           smile.mp4` as fresh processes after a fresh install (and with nothing compiled
+           ahead), then warm.
 Each figure is the median of several runs, with min and max, on this machine.
 """
 
@@ -47,6 +50,7 @@ import argparse
 import contextlib
 import json
 import platform
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -335,33 +339,74 @@ COLD_COMMANDS = {
 
 
 def bench_cold(repeats=3):
-    """The README's first commands as a fresh install meets them: each in a fresh process with
-    empty numba and face caches (``pose_s``, ``animate_s``: nothing compiled, no head built),
-    then the same command warm, with both caches made (``..._warm_s``), and the ratio. Python's
-    bytecode is kept, as pip compiles it at install."""
-    import os
+    """The README's first commands as a fresh install meets them. A wheel is built from this
+    checkout as ``pip install .`` builds it (its kernels compiled ahead: ``wheel_build_s``);
+    for each run it is unpacked afresh (as pip installs it, bytecode compiled) and each command
+    runs in a fresh process with an empty face cache (``pose_s``, ``animate_s``), then the same
+    command warm, with the face cache made (``..._warm_s``), and the ratio. ``..._uncompiled_s``
+    and its ratio: the same from the source tree with an empty numba cache (a wheel built
+    elsewhere, or with STRUCTFACE_PRECOMPILE=0: nothing compiled ahead)."""
     import tempfile
 
+    root = Path(__file__).resolve().parents[1]
     out = {}
-    for name, template in COLD_COMMANDS.items():
-        cold, warm = [], []
-        with tempfile.TemporaryDirectory() as folder:
+    with tempfile.TemporaryDirectory() as folder:
+        start = time.perf_counter()
+        built = subprocess.run([sys.executable, "-m", "pip", "wheel", str(root), "--no-deps",
+                                "-q", "-w", folder], capture_output=True, text=True)
+        if built.returncode != 0:
+            raise SystemExit("wheel build failed: " + built.stderr)
+        out["wheel_build_s"] = time.perf_counter() - start
+        wheel = next(Path(folder).glob("structface-*.whl"))
+        for name, template in COLD_COMMANDS.items():
             args = [sys.executable, "-m", "structface",
                     *(a.format(folder=folder) for a in template)]
+            cold, warm, uncompiled, warm_uncompiled = [], [], [], []
             for run in range(repeats):
-                caches = Path(folder) / f"caches{run}"
-                env = dict(os.environ, NUMBA_CACHE_DIR=str(caches / "numba"),
-                           STRUCTFACE_CACHE=str(caches / "faces"),
-                           PYTHONPATH=str(Path(__file__).resolve().parents[1] / "src"))
-                env.pop("PYTHONDONTWRITEBYTECODE", None)
+                caches = Path(folder) / f"{name}{run}"
+                env = _cold_env(STRUCTFACE_CACHE=str(caches / "faces"),
+                                PYTHONPATH=str(_installed(wheel, caches / "site")))
                 for into in (cold, warm, warm):
-                    wall, status, _, errors = run_measured(args, env)
-                    if status != 0:
-                        raise SystemExit(f"{name} failed: " + errors.decode(errors="replace"))
-                    into.append(wall)
-        out[f"{name}_s"], out[f"{name}_warm_s"] = _spread(cold), _spread(warm)
-        out[f"{name}_ratio"] = out[f"{name}_s"]["median"] / out[f"{name}_warm_s"]["median"]
+                    into.append(_run_ok(name, args, env))
+                env = _cold_env(NUMBA_CACHE_DIR=str(caches / "numba"),
+                                STRUCTFACE_CACHE=str(caches / "faces-uncompiled"),
+                                PYTHONPATH=str(root / "src"))
+                for into in (uncompiled, warm_uncompiled, warm_uncompiled):
+                    into.append(_run_ok(name, args, env))
+            for key, values in ((f"{name}_s", cold), (f"{name}_warm_s", warm),
+                                (f"{name}_uncompiled_s", uncompiled),
+                                (f"{name}_uncompiled_warm_s", warm_uncompiled)):
+                out[key] = _spread(values)
+            out[f"{name}_ratio"] = out[f"{name}_s"]["median"] / out[f"{name}_warm_s"]["median"]
+            out[f"{name}_uncompiled_ratio"] = (out[f"{name}_uncompiled_s"]["median"] /
+                                               out[f"{name}_uncompiled_warm_s"]["median"])
     return out
+
+
+def _cold_env(**values) -> dict:
+    """This process's environment for a cold run: Python's bytecode kept (pip compiles it at
+    install), no numba cache folder but the one given."""
+    import os
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("PYTHONDONTWRITEBYTECODE", "NUMBA_CACHE_DIR")}
+    return {**env, **values}
+
+
+def _installed(wheel: Path, folder: Path) -> Path:
+    """The wheel unpacked into ``folder`` with its bytecode compiled, as pip installs it."""
+    import compileall
+    import zipfile
+    with zipfile.ZipFile(wheel) as archive:
+        archive.extractall(folder)
+    compileall.compile_dir(str(folder / "structface"), quiet=1)
+    return folder
+
+
+def _run_ok(name: str, args: list, env: dict) -> float:
+    wall, status, _, errors = run_measured(args, env)
+    if status != 0:
+        raise SystemExit(f"{name} failed: " + errors.decode(errors="replace"))
+    return wall
 
 
 def _spread(values) -> dict:
@@ -559,10 +604,12 @@ def main(argv=None):
     trip = studio["round_trip"]
     print(f"studio slider to pose on {studio['face']} (HTTP on 127.0.0.1): "
           f"{trip['median_ms']:.1f} ms ({trip['min_ms']:.1f}-{trip['max_ms']:.1f})")
+    print(f"wheel built with its kernels compiled ahead in {cold['wheel_build_s']:.0f} s")
     for name in COLD_COMMANDS:
-        c, w = cold[f"{name}_s"], cold[f"{name}_warm_s"]
-        print(f"cold {name}: {c['median']:.1f} s ({c['min']:.1f}-{c['max']:.1f}, empty caches), "
-              f"warm {w['median']:.2f} s, ratio {cold[f'{name}_ratio']:.1f}")
+        for kind, label in (("", "fresh install"), ("_uncompiled", "nothing compiled ahead")):
+            c, w = cold[f"{name}{kind}_s"], cold[f"{name}{kind}_warm_s"]
+            print(f"cold {name} ({label}): {c['median']:.1f} s ({c['min']:.1f}-{c['max']:.1f}), "
+                  f"warm {w['median']:.2f} s, ratio {cold[f'{name}{kind}_ratio']:.1f}")
     for r in batch:
         print(f"batch {r['items']} items (PNG 256x256 and OBJ, head-1200), {r['workers']} "
               f"worker{'s' if r['workers'] > 1 else ''}: {r['items_per_s']:.1f} items/s "
@@ -666,12 +713,19 @@ def markdown(report: dict, repeats: int) -> str:
                     "face | median ms | min-max ms",
                     [[report["studio_ms"]["face"], f"{trip['median_ms']:.1f}",
                       f"{trip['min_ms']:.1f}-{trip['max_ms']:.1f}"]])
-    lines += _table("First run (empty numba and face caches) against warm",
-                    "command | cold s (min-max) | warm s | ratio",
-                    [[f"`structface {' '.join(COLD_COMMANDS[n][:2])} ...`",
-                      f"{cold[n + '_s']['median']:.1f} ({cold[n + '_s']['min']:.1f}-"
-                      f"{cold[n + '_s']['max']:.1f})", f"{cold[n + '_warm_s']['median']:.2f}",
-                      f"{cold[n + '_ratio']:.1f}"] for n in COLD_COMMANDS])
+    lines += _table("First run (a fresh install: an empty face cache; the kernels compiled "
+                    "ahead into the wheel, or with nothing compiled ahead) against warm",
+                    "command | install | cold s (min-max) | warm s | ratio",
+                    [[f"`structface {' '.join(COLD_COMMANDS[n][:2])} ...`", label,
+                      f"{cold[n + k + '_s']['median']:.1f} ({cold[n + k + '_s']['min']:.1f}-"
+                      f"{cold[n + k + '_s']['max']:.1f})",
+                      f"{cold[n + k + '_warm_s']['median']:.2f}", f"{cold[n + k + '_ratio']:.1f}"]
+                     for n in COLD_COMMANDS
+                     for k, label in (("", "kernels compiled ahead"),
+                                      ("_uncompiled", "nothing compiled ahead"))])
+    lines += ["", f"The wheel with its kernels compiled ahead built in "
+              f"{cold['wheel_build_s']:.0f} s (`pip wheel .`: its build environment and the "
+              "compiling)."]
     lines += ["", f"Peak memory: {report['peak_memory_mb']:.0f} MB (the largest of the "
               "measurements' peaks, each the whole process's)."]
     return "\n".join(lines) + "\n"

@@ -6,7 +6,8 @@ line, studio and batch, and each stage without the stages after it.
         <- api
         <- cli, studio, batch
 
-(``errors``, ``validate``, ``yamlio``, ``atomic``, ``ahead``, ``sharing`` and ``colour`` are below them all.) ``KNOWN`` lists the imports that still cross a
+(``errors``, ``validate``, ``yamlio``, ``atomic``, ``ahead``, ``sharing``, ``compiled`` and
+``colour`` are below them all; ``precompile`` runs the commands, above them all.) ``KNOWN`` lists the imports that still cross a
 layer, each with why; the test fails on a new one, and on a listed one that is gone (strike it).
 """
 
@@ -16,9 +17,10 @@ import ast
 from pathlib import Path
 
 SOURCE = Path(__file__).resolve().parents[1] / "src" / "structface"
-LAYERS = (("errors", "validate", "yamlio", "atomic", "ahead", "sharing", "colour", "structface"), ("model",), ("solve",), ("geometry",), ("animate",),
+LAYERS = (("errors", "validate", "yamlio", "atomic", "ahead", "sharing", "compiled", "colour",
+           "structface"), ("model",), ("solve",), ("geometry",), ("animate",),
           ("render",), ("exchange",), ("speech",), ("behaviour",), ("fit",), ("api",),
-          ("cli", "studio", "batch", "firstrun", "__main__"))
+          ("cli", "studio", "batch", "firstrun", "__main__"), ("precompile",))
 RANK = {name: rank for rank, names in enumerate(LAYERS) for name in names}
 KNOWN: dict[tuple[str, str], str] = {}
 

@@ -2,7 +2,10 @@
 
 Two things are made once and kept: the compiled kernels (numba's cache, beside the installed
 modules) and each built-in head with its binding to the regions (``geometry.meshcache``). A
-fresh install makes them on its first command; without a word that looked like a hang.
+wheel built on this machine carries the kernels compiled (``structface.precompile``) and the
+usual heads come built; what is still missing (a wheel built elsewhere, another NumPy, a head
+not shipped) is made on the first command that needs it, and said, since without a word that
+looked like a hang.
 """
 
 from __future__ import annotations

@@ -6,7 +6,7 @@ point (hundreds of thousands of columns), where SciPy's general version spends s
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from structface.compiled import njit
 
 from structface import sharing
 

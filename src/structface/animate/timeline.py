@@ -24,7 +24,7 @@ from types import MappingProxyType
 from typing import Mapping
 
 import numpy as np
-from numba import njit
+from structface.compiled import njit
 
 from structface.animate.script import AUScript
 from structface import sharing

@@ -4,7 +4,7 @@ when a video is written, so that listing the formats does not load numba)."""
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from structface.compiled import njit
 
 # BT.601, limited range, in 16.16 fixed point over 0-255 inputs: luma, then Cb and Cr (whose
 # inputs are the sums of four pixels, hence the further division by 4)

@@ -5,7 +5,7 @@ cut along area-weighted vertex normals (which the renderer shades with too)."""
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from structface.compiled import njit
 
 from structface.solve.kernels import motion_offset
 

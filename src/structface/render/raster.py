@@ -15,7 +15,7 @@ import threading
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
+from structface.compiled import njit
 
 from structface import ahead, sharing
 from structface.colour import linear, srgb

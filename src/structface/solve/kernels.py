@@ -9,7 +9,7 @@ of the summed motion at every region's limits. The operators are plain arrays bu
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from structface.compiled import njit
 
 
 @njit(cache=True, nogil=True)

@@ -10,7 +10,7 @@ lips, blinks and brows are timed to them, and long pauses in the recording are f
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from structface.compiled import njit
 
 from structface.errors import StructfaceError
 from structface.speech.utterance import Phone, Word
