@@ -2,7 +2,8 @@
 
 Report keys (issue 7): `solve` (per face: points, fps_single, fps_batch, blendshape_fps_batch,
 ratio_to_blendshape = our cost per frame / the blendshape's), `scaling_slope`, `render` (points,
-size, fps), `say` (audio_s, wall_s, realtime_factor), `peak_memory_mb`; and `animate`;
+size, fps), `say` (audio_s, wall_s, realtime_factor; `long`, a minute of speech, with its
+`peak_memory_mb`), `peak_memory_mb`; and `animate` (with `mp4_512_cores_busy`);
 `batch` (`runs` with 1 and 2 workers, `speedup_2_workers`); `pose_ms` (one pose warm on
 head-5000: `points`, FACS string to deformed points; `image`, to a 512x512 image;
 `reference_points`, the reference resolver's); `studio_ms` (`round_trip`: the studio's POST
@@ -249,6 +250,14 @@ def bench_render(model, faces, sizes, repeats):
     return rows
 
 
+def _cpu_seconds() -> float:
+    """CPU seconds used so far by this process and its finished children (ffmpeg)."""
+    import resource
+    own, children = (resource.getrusage(who) for who in (resource.RUSAGE_SELF,
+                                                          resource.RUSAGE_CHILDREN))
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
 def bench_animate(model, faces, repeats):
     import tempfile
 
@@ -271,12 +280,13 @@ def bench_animate(model, faces, repeats):
         settings = RenderSettings(width=512, height=512)
         memory = {}
         with tempfile.TemporaryDirectory() as folder, memory_peak(memory):
-            start = time.perf_counter()
+            start, cpu = time.perf_counter(), _cpu_seconds()
             write_mp4(Path(folder) / "a.mp4", rendered_frames(anim, settings), (512, 512), 30)
-            video = time.perf_counter() - start
+            video, cpu = time.perf_counter() - start, _cpu_seconds() - cpu
         rows.append({"face": name, "points": face.mesh.points, "frames": frames,
                      "frames_fps": frames / (t["median_ms"] / 1000), **t,
-                     "mp4_512_seconds": video, "mp4_512_fps": frames / video, **memory})
+                     "mp4_512_seconds": video, "mp4_512_fps": frames / video,
+                     "mp4_512_cores_busy": cpu / video, **memory})
     return rows
 
 
@@ -323,12 +333,20 @@ def bench_say(model, face_name="head-5000", repeats=3):
             if run["peak_memory_in_process_mb"] > memory.get("peak_memory_in_process_mb", 0.0):
                 memory = run
         audio = json.loads(script.read_text())["duration"]
+        # the long utterance (the text six times, about a minute), once, as a command
+        long_args = [*command_line[:4], " ".join([SAY_TEXT] * 6), *command_line[5:]]
+        long_wall, status, long_peak, errors = run_measured(long_args, env)
+        if status != 0:
+            raise SystemExit("say failed: " + errors.decode(errors="replace"))
+        long_audio = json.loads(script.read_text())["duration"]
     wall, warm_wall = float(np.median(command)), float(np.median(warm))
     return {"face": face_name, "audio_s": audio, "wall_s": wall, "realtime_factor": audio / wall,
             "wall_s_min": min(command), "wall_s_max": max(command),
             "wall_s_in_process": warm_wall, "realtime_factor_in_process": audio / warm_wall,
             "wall_s_in_process_min": min(warm), "wall_s_in_process_max": max(warm),
-            "peak_memory_mb": max(command_peaks), **memory}
+            "peak_memory_mb": max(command_peaks), **memory,
+            "long": {"audio_s": long_audio, "wall_s": long_wall,
+                     "realtime_factor": long_audio / long_wall, "peak_memory_mb": long_peak}}
 
 
 COLD_COMMANDS = {
@@ -407,6 +425,13 @@ def _run_ok(name: str, args: list, env: dict) -> float:
     if status != 0:
         raise SystemExit(f"{name} failed: " + errors.decode(errors="replace"))
     return wall
+
+
+def _shown(args) -> str:
+    """Command words as the README gives them: paths from the checkout's root."""
+    root = Path(__file__).resolve().parents[1]
+    return " ".join(str(Path(a).relative_to(root)) if a.startswith(str(root)) else a
+                    for a in args)
 
 
 def _spread(values) -> dict:
@@ -593,10 +618,13 @@ def main(argv=None):
           f"{spoken['wall_s_in_process']:.2f} s in a warm process "
           f"({spoken['realtime_factor_in_process']:.2f}x); peak {spoken['peak_memory_mb']:.0f} MB "
           f"as a command, {spoken['peak_memory_in_process_mb']:.0f} MB warm")
+    long = spoken["long"]
+    print(f"say {long['audio_s']:.1f} s of speech as a command: {long['wall_s']:.2f} s "
+          f"({long['realtime_factor']:.2f}x), peak {long['peak_memory_mb']:.0f} MB")
     for r in animation:
         print(f"animate {r['face']:<11} {r['frames']} frames: {r['frames_fps']:6.1f} frames/s "
               f"without rendering; MP4 512x512 {r['mp4_512_fps']:.1f} frames/s, "
-              f"peak {r['peak_memory_mb']:.0f} MB")
+              f"{r['mp4_512_cores_busy']:.2f} cores busy, peak {r['peak_memory_mb']:.0f} MB")
     print(f"one pose warm on {posed['face']}: {posed['points']['median_ms']:.2f} ms to points "
           f"({posed['points']['min_ms']:.2f}-{posed['points']['max_ms']:.2f}), "
           f"{posed['image']['median_ms']:.1f} ms to a {posed['size']}x{posed['size']} image; "
@@ -689,11 +717,16 @@ def markdown(report: dict, repeats: int) -> str:
               f"{spoken['face']}: {spoken['wall_s']:.2f} s as a command "
               f"({spoken['wall_s_min']:.2f}-{spoken['wall_s_max']:.2f}; "
               f"{spoken['realtime_factor']:.2f}x real time), {spoken['wall_s_in_process']:.2f} s "
-              f"in a warm process ({spoken['realtime_factor_in_process']:.2f}x)."]
+              f"in a warm process ({spoken['realtime_factor_in_process']:.2f}x); peak memory "
+              f"{spoken['peak_memory_mb']:.0f} MB as a command. A long utterance, "
+              f"{spoken['long']['audio_s']:.1f} s of speech: {spoken['long']['wall_s']:.2f} s "
+              f"({spoken['long']['realtime_factor']:.2f}x), peak memory "
+              f"{spoken['long']['peak_memory_mb']:.0f} MB."]
     lines += _table("Animation", "face | frames | frames/s without rendering | "
-                    "frames/s to MP4 512 x 512",
+                    "frames/s to MP4 512 x 512 | cores busy (CPU s / wall s, ffmpeg's counted)",
                     [[r["face"], str(r["frames"]), f"{r['frames_fps']:.1f}",
-                      f"{r['mp4_512_fps']:.1f}"] for r in report["animate"]])
+                      f"{r['mp4_512_fps']:.1f}", f"{r['mp4_512_cores_busy']:.2f}"]
+                     for r in report["animate"]])
     batch = report["batch"]
     lines += _table("Stimulus sets (`structface batch`)", "items | workers | items/s | wall s",
                     [[str(r["items"]), str(r["workers"]), f"{r['items_per_s']:.1f}",
@@ -716,7 +749,7 @@ def markdown(report: dict, repeats: int) -> str:
     lines += _table("First run (a fresh install: an empty face cache; the kernels compiled "
                     "ahead into the wheel, or with nothing compiled ahead) against warm",
                     "command | install | cold s (min-max) | warm s | ratio",
-                    [[f"`structface {' '.join(COLD_COMMANDS[n][:2])} ...`", label,
+                    [[f"`structface {_shown(COLD_COMMANDS[n][:2])} ...`", label,
                       f"{cold[n + k + '_s']['median']:.1f} ({cold[n + k + '_s']['min']:.1f}-"
                       f"{cold[n + k + '_s']['max']:.1f})",
                       f"{cold[n + k + '_warm_s']['median']:.2f}", f"{cold[n + k + '_ratio']:.1f}"]
