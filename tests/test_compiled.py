@@ -86,7 +86,9 @@ def test_after_precompiling_the_first_commands_compile_nothing(tmp_path):
     assert {str(p.parent.parent / p.name.split(".")[0]) for p in before} >= set(KERNEL_MODULES)
     commands = [["pose", "1+2+5B+26", "-o", "surprise.png"],
                 ["animate", str(EXAMPLE), "-o", "smile.mp4"],
-                ["say", "Good morning, how are you?", "--emotion", "happiness", "-o", "s.mp4"]]
+                ["say", "Good morning, how are you?", "--emotion", "happiness", "-o", "s.mp4"],
+                ["pose", "6+12+25", "--face", "person:3", "-o", "p3.png"],
+                ["animate", str(EXAMPLE), "--face", "head-5000", "-o", "generated.mp4"]]
     for command in commands:
         run = subprocess.run([sys.executable, "-m", "structface", *command], env=env,
                              cwd=tmp_path, capture_output=True, text=True)

@@ -17,7 +17,8 @@ import yaml
 
 from structface.geometry import meshcache
 from structface.geometry.face import default_face
-from structface.geometry.head import DEFAULT_FACE, RESOLUTIONS, build_head
+from structface.geometry.builtin import DEFAULT_FACE
+from structface.geometry.head import RESOLUTIONS, build_head
 from structface.model.load import load_model
 
 TARGET = Path(__file__).parents[1] / "src" / "structface" / "data" / "faces.yaml"

@@ -23,6 +23,7 @@ import numpy as np
 
 from structface import __version__
 from structface.errors import StructfaceError
+from structface.geometry.builtin import DEFAULT_FACE
 from structface.geometry.skin import bind_points, skin
 from structface.model.load import Model, face_frame, load_model
 from structface.model.descriptions import Check, check_au
@@ -114,7 +115,7 @@ class Pose:
 
 
 def face(spec=None, *, landmarks=None, model: Model | None = None):
-    """A built-in face by name (``structface faces``; default head-5000) or a user's mesh file
+    """A built-in face by name (``structface faces``; default DEFAULT_FACE, ``person``) or a user's mesh file
     (.obj, .ply, .glb) with its landmark file (``landmarks``, default MESH.landmarks.json
     beside it), bound to the model's regions; a user's mesh keeps its own frame and units for
     exports. A Face passes through."""
@@ -259,7 +260,7 @@ def _same_homes(a, b) -> bool:
     return a.keys() == b.keys() and all(np.array_equal(a[k], b[k]) for k in a)
 
 
-def animate(script, *, face="head-5000", fps: float = 30.0, model: Model | None = None):
+def animate(script, *, face=DEFAULT_FACE, fps: float = 30.0, model: Model | None = None):
     """An Animation of an AU script (an AUScript, or a script file: .json, OpenFace .csv, BML)
     on a face (a name, a mesh file or a Face; None for the region states alone) at ``fps``:
     keyframes resolved by the region solve; frames made, smoothed and in-betweened as they

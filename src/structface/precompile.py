@@ -43,7 +43,7 @@ def _commands(folder: Path) -> list[list[str]]:
         ["animate", str(script), "-o", str(folder / "animate.glb")],
         ["pose", "1+2+5B+26", "-o", str(folder / "pose.png")],
         ["animate", str(script), "-o", str(folder / "animate.mp4")],
-        ["pose", "6+12", "--face", "person:1", "-o", str(folder / "person.png")],
+        ["pose", "6+12", "--face", "head-5000", "-o", str(folder / "generated.png")],
     ]
 
 

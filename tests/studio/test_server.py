@@ -159,6 +159,8 @@ def test_a_fitted_face_given_to_the_studio_is_in_its_picker(tmp_path):
     listed = {f["name"]: f for f in client.get("/api/model").json()["faces"]}
     assert listed["sitter.face"]["points"] == 24591
     assert listed["sitter.face"]["fitted"] == str(folder)
+    # the page opens on the one face marked default: the scan head, not a fitted copy of it
+    assert [name for name, f in listed.items() if f["default"]] == ["person"]
     face = client.get("/api/face/sitter.face")
     assert face.status_code == 200 and face.json()["points"] == 24591
     posed = client.post("/api/pose", json={"facs": "6+12", "face": "sitter.face"})
@@ -379,6 +381,7 @@ def test_the_studio_in_a_browser(live, tmp_path):
         # the picker offers faces, not the paper's coarse point sets
         offered = page.eval_on_selector_all("#face option", "os => os.map(o => o.value)")
         assert offered == ["head-5000", "head-30000", "head-100000", "person"]
+        assert page.input_value("#face") == "person"              # it opens on the default
         before = page.locator("#view").screenshot()
         # move a slider: both sides follow (linked), the FACS string and the face change
         page.eval_on_selector('input[data-key="L12"]',

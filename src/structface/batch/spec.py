@@ -36,6 +36,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from structface.errors import StructfaceError
+from structface.geometry.builtin import DEFAULT_FACE
 from structface.yamlio import load_yaml, read_text
 
 FORMAT = "structface-batch/1"
@@ -119,7 +120,7 @@ def load_spec(path: Path) -> BatchSpec:
                               line=data.line_of("seed"), value=seed)
     where = _Where(source, data)
     expressions = _expressions(data.get("expressions"), where)
-    faces = _faces(_names(data.get("faces", ["head-5000"]), "faces", where), where)
+    faces = _faces(_names(data.get("faces", [DEFAULT_FACE]), "faces", where), where)
     intensities = _intensities(data.get("intensities", [1.0]), where)
     views = _names(data.get("views", ["front"]), "views", where)
     sizes = _names(data.get("sizes", ["512x512"]), "sizes", where)
@@ -301,7 +302,7 @@ def _listed(raw, expressions: dict, seed: int, where: _Where) -> list[Item]:
             raise where.error("the item's expression is not in `expressions`", value=name,
                               line=line)
         intensity = _intensities([entry.get("intensity", 1.0)], where)[0]
-        combos.append((str(entry.get("face", "head-5000")), expressions[name], intensity,
+        combos.append((str(entry.get("face", DEFAULT_FACE)), expressions[name], intensity,
                        str(entry.get("view", "front")), str(entry.get("size", "512x512")),
                        str(entry.get("format", "png"))))
     return _items(combos, seed, where)

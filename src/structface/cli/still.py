@@ -29,7 +29,8 @@ def faces(as_json: bool = typer.Option(False, "--json", help="Print a JSON list.
 
     listing = describe_faces(point_sets=all_sets)
     if as_json:
-        typer.echo(json.dumps([{k: f[k] for k in ("name", "points", "triangles", "point_set")}
+        typer.echo(json.dumps([{k: f[k] for k in ("name", "points", "triangles", "point_set",
+                                                  "default")}
                                for f in listing], indent=1))
         return
     for f in listing:
@@ -105,12 +106,10 @@ def pose(
             settings = options.render_settings(size, view, background, chosen)
     model = options.data_model(**files)
     from structface import firstrun
-    from structface.geometry.builtin import STILL_FACE, get_face
+    from structface.geometry.builtin import get_face
     from structface.model.facs import parse_facs
 
     terms = parse_facs(expression, model.aus)     # mistakes first, before anything is prepared
-    if face is None and settings is not None:
-        face = STILL_FACE                        # stills get the fine head; meshes the default
     meshed = face is not None or output is not None
     the_face = options.user_face(face, model, face_landmarks) if meshed else None
     groups = ((firstrun.POSE,) if meshed else ()) + \

@@ -5,9 +5,13 @@ from __future__ import annotations
 from pathlib import Path
 
 from structface.errors import StructfaceError
-from structface.geometry.head import DEFAULT_FACE, RESOLUTIONS, build_head
+from structface.geometry.head import RESOLUTIONS, build_head
 
-STILL_FACE = "head-30000"      # `pose -o x.png` without --face: the fine head
+# the face a command takes when none is named: the scan-derived head (geometry/scanhead.py),
+# which reads as a person where the generated heads read as a model of one; those stay for
+# their resolutions and the paper's 400 -> 1,200 point swap
+DEFAULT_FACE = "person"
+
 # The paper's point sets for the 400 -> 1,200 swap: bound and solved like any face (the API,
 # the tests and the benchmarks use them), but too coarse to be looked at as faces (their eyes
 # and mouth are a few triangles cut from the grid), so not offered as faces
@@ -51,8 +55,8 @@ def describe_faces(*, point_sets: bool = False) -> list[dict]:
                     "default": name == DEFAULT_FACE, "point_set": name in POINT_SETS})
     from structface.geometry.scanhead import NAME, counts
     points, triangles = counts()
-    out.append({"name": NAME, "points": points, "triangles": triangles, "default": False,
-                "point_set": False})
+    out.append({"name": NAME, "points": points, "triangles": triangles,
+                "default": NAME == DEFAULT_FACE, "point_set": False})
     return out
 
 
@@ -74,7 +78,7 @@ def unknown_face(name: str) -> StructfaceError:
 
 
 def get_face(name: str | None, model, landmarks: Path | None = None):
-    """A built-in head by name (default head-5000; ``person``: the scan-derived head;
+    """A built-in head by name (default DEFAULT_FACE, ``person``: the scan-derived head;
     ``person:SEED...``: a person drawn from it, geometry/person.py), bound to the model's
     regions (``api.face`` also loads a user's mesh file)."""
     from structface.geometry import person

@@ -48,7 +48,6 @@ RESOLUTIONS = {
     "head-30000": Resolution(224, 118, (20, 32), 40, 2, slit=True, prefilter=True),
     "head-100000": Resolution(412, 218, (28, 44), 64, 2, slit=True, prefilter=True),
 }
-DEFAULT_FACE = "head-5000"
 
 # linear-RGB colours
 SKIN = np.array([0.76, 0.45, 0.33])
@@ -886,8 +885,8 @@ def _ellipsoid(centre, radii, rows: int, cols: int):
 
 
 @lru_cache(maxsize=8)
-def build_head(name: str = DEFAULT_FACE) -> Mesh:
-    """The default head at one of RESOLUTIONS (generated once, then kept in the disk cache)."""
+def build_head(name: str = "head-5000") -> Mesh:
+    """The generated head at one of RESOLUTIONS (generated once, then kept in the disk cache)."""
     if name not in RESOLUTIONS:
         raise StructfaceError(f"unknown face; built-in faces are {', '.join(RESOLUTIONS)}",
                               value=name)

@@ -28,6 +28,7 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from structface import __version__, api, exchange
 from structface.errors import StructfaceError
+from structface.geometry.builtin import DEFAULT_FACE
 from structface.model.tables import tables
 from structface.render.base import DISTANCE_RANGE, PITCH_RANGE, YAW_RANGE
 from structface.studio.guard import Guard
@@ -37,9 +38,10 @@ MAX_TEXT = 600
 MAX_SCRIPT_BYTES = 512 * 1024
 MAX_DURATION = 30.0
 MAX_IMAGE = 2048
-# frames x points one request may make: 96 MB of float32 points (head-5000: 42 s at 30 fps;
-# head-30000: 8.4 s; head-100000: 2.7 s). One GLB of 30 s on head-100000 once took 9.8 GB.
-MAX_FRAME_POINTS = 8_000_000
+# frames x points one request may make: 288 MB of float32 points, so that the default face
+# (person, 24,591 points) animates for the whole MAX_DURATION at 30 fps (head-30000: 19.8 s;
+# head-100000: 6.8 s). One GLB of 30 s on head-100000 once took 9.8 GB.
+MAX_FRAME_POINTS = 24_000_000
 MAX_JOBS_BYTES = 1536 * 1024 * 1024   # what all running long jobs together may hold
 BYTES_PER_FRAME_POINT = 60            # an animation answer per frame and point, estimated:
                                       # float32 points (12), their base64 (16), its copies in
@@ -51,7 +53,7 @@ OUTPUT_MAX_BYTES = 512 * 1024 * 1024
 
 class PoseRequest(BaseModel):
     facs: str = Field("0", max_length=400)
-    face: str = Field("head-5000", max_length=40)
+    face: str = Field(DEFAULT_FACE, max_length=40)
 
 
 class SayRequest(BaseModel):
@@ -59,7 +61,7 @@ class SayRequest(BaseModel):
     emotion: str = Field("neutral", max_length=80)
     rate: str = Field("normal", max_length=10)
     voice: str = Field("en-us", max_length=60)
-    face: str = Field("head-5000", max_length=40)
+    face: str = Field(DEFAULT_FACE, max_length=40)
     seed: int = Field(0, ge=0, le=2 ** 31)
     fps: float = Field(30.0, ge=1, le=60)
 
@@ -161,7 +163,8 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1", faces=())
     points_of = {f["name"]: f["points"] for f in described}
     scan = next(f for f in described if f["name"] == "person")
     listed = [f for f in described if not f["point_set"]] + \
-        [{**scan, "name": name, "fitted": str(folder)} for name, folder in fitted.items()]
+        [{**scan, "name": name, "fitted": str(folder), "default": False}
+         for name, folder in fitted.items()]
     app = FastAPI(title="structface studio", version=__version__, docs_url=None, redoc_url=None)
     app.add_middleware(Guard, bound=host)
 
@@ -327,7 +330,7 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1", faces=())
         raw = await request.body()
         if len(raw) > MAX_SCRIPT_BYTES:
             raise HTTPException(413, "scripts are limited to 512 KB")
-        name = known(request.query_params.get("face", "head-5000"))
+        name = known(request.query_params.get("face", DEFAULT_FACE))
         script = parse_script(raw.decode("utf-8", "replace"), model.aus, source="uploaded script")
         nbytes = check_size(name, script.duration, 30.0, "animations")
         from starlette.concurrency import run_in_threadpool
@@ -367,7 +370,7 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1", faces=())
             raise HTTPException(422, f"kind is {', '.join(kinds)}")
         chosen = exchange.find(f"anim.{kind}", ("animation", "script"))
         raw = json.dumps(body.get("script", {}))
-        face_name = known(body.get("face", "head-5000"))
+        face_name = known(body.get("face", DEFAULT_FACE))
         script = parse_script(raw, model.aus, source="studio script")
         nbytes = check_size(face_name, script.duration, 30.0, "animations")
         name = f"anim-{uuid.uuid4().hex[:12]}.{kind}"

@@ -1,7 +1,7 @@
 // structface studio: draws what the library computes. No third-party code.
 "use strict";
 const $ = (id) => document.getElementById(id);
-const state = { model: null, face: "head-5000", mesh: null, base: null, vertices: null,
+const state = { model: null, face: null, mesh: null, base: null, vertices: null,
   labels: null, colors: null, highlight: -1, yaw: 0, pitch: 0, distance: 720, frames: null,
   frame: 0, playing: false, script: null, audioUrl: null, regions: {} };
 const LETTERS = [["A", 0.1], ["B", 0.25], ["C", 0.5], ["D", 0.75], ["E", 1.0]];
@@ -517,10 +517,11 @@ function buildAnimationDownloads() {
 // ---------------------------------------------------------------- start
 (async () => {
   state.model = await call("/api/model");
-  for (const f of state.model.faces) { const o = document.createElement("option"); o.value = f.name; o.textContent = `${f.name} (${f.points})`; if (f.name === "head-5000") o.selected = true; $("face").appendChild(o); }
+  const opening = (state.model.faces.find((f) => f.default) || state.model.faces[0]).name;
+  for (const f of state.model.faces) { const o = document.createElement("option"); o.value = f.name; o.textContent = `${f.name} (${f.points})`; if (f.name === opening) o.selected = true; $("face").appendChild(o); }
   $("person").title = state.model.people;
   for (const [name, language] of state.model.voices) { const o = document.createElement("option"); o.value = name; o.textContent = `${name}: ${language}`; if (name === "en-us") o.selected = true; $("say-voice").appendChild(o); }
   buildSliders(); buildEmotions(); buildTree(); buildAnimationDownloads();
-  await loadFace("head-5000");
+  await loadFace(opening);
   document.body.dataset.ready = "1";
 })();
