@@ -756,7 +756,9 @@ def markdown(report: dict, repeats: int) -> str:
                      for n in COLD_COMMANDS
                      for k, label in (("", "kernels compiled ahead"),
                                       ("_uncompiled", "nothing compiled ahead"))])
-    lines += ["", f"The wheel with its kernels compiled ahead built in "
+    from structface.geometry.builtin import DEFAULT_FACE
+    lines += ["", f"Both commands on the default face ({DEFAULT_FACE}). "
+              f"The wheel with its kernels compiled ahead built in "
               f"{cold['wheel_build_s']:.0f} s (`pip wheel .`: its build environment and the "
               "compiling)."]
     lines += ["", f"Peak memory: {report['peak_memory_mb']:.0f} MB (the largest of the "
