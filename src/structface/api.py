@@ -115,10 +115,10 @@ class Pose:
 
 
 def face(spec=None, *, landmarks=None, model: Model | None = None):
-    """A built-in face by name (``structface faces``; default DEFAULT_FACE, ``person``) or a user's mesh file
-    (.obj, .ply, .glb) with its landmark file (``landmarks``, default MESH.landmarks.json
-    beside it), bound to the model's regions; a user's mesh keeps its own frame and units for
-    exports. A Face passes through."""
+    """A built-in face by name (``structface faces``; default DEFAULT_FACE, ``person``) or a
+    user's mesh file (.obj, .ply, .glb) with its landmark file (``landmarks``, default
+    MESH.landmarks.json beside it), bound to the model's regions; a user's mesh keeps its own
+    frame and units for exports. A Face passes through."""
     from structface import exchange
     from structface.geometry.face import Face
     from structface.geometry.builtin import get_face, is_builtin

@@ -56,8 +56,7 @@ def kernels_to_compile(*groups: tuple[str, ...]) -> int:
 
 def head_to_prepare(name: str | None) -> int:
     """Estimated seconds of building and binding a built-in head that is not cached yet."""
-    from structface.geometry.builtin import stored_faces
-    from structface.geometry.builtin import DEFAULT_FACE
+    from structface.geometry.builtin import DEFAULT_FACE, stored_faces
     from structface.geometry.head import RESOLUTIONS
     from structface.geometry.meshcache import mesh_stored
 
@@ -69,7 +68,7 @@ def head_to_prepare(name: str | None) -> int:
 
 def notice(face: str | None, *groups: tuple[str, ...], head: bool = True) -> str | None:
     """One line saying what a first run prepares and for about how long, or None. ``face`` is
-    the face the command uses (None: the default head); ``head=False`` for work without one."""
+    the face the command uses (None: the default face); ``head=False`` for work without one."""
     from structface.geometry.builtin import DEFAULT_FACE
 
     face = face or DEFAULT_FACE
