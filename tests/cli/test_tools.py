@@ -82,6 +82,8 @@ def test_the_scan_head_is_the_default_face_for_stills_meshes_and_videos(tmp_path
 
     code, out, _ = run(capsys, "faces", "--json", "--all")
     assert [f["name"] for f in json.loads(out) if f["default"]] == ["person"] == [DEFAULT_FACE]
+    from structface.cli.options import FaceOpt
+    assert f"default {DEFAULT_FACE}," in FaceOpt.help
     assert run(capsys, "pose", "6+12", "-o", str(tmp_path / "smile.obj"), "-q")[0] == 0
     text = (tmp_path / "smile.obj").read_text()
     assert sum(line.startswith("v ") for line in text.splitlines()) == 24591

@@ -60,8 +60,11 @@ def data_model(regions, actions, descriptions, aus, landmarks, visemes=None, beh
                       landmarks=landmarks, visemes=visemes, behaviour=behaviour)
 
 
-FaceOpt = typer.Option(None, "--face", help="A built-in face (see `structface faces`) or a mesh "
-                       "file (.obj, .ply, .glb) with a landmark file.")
+# the default face is named in the help by hand: importing it would load the head generator
+# (NumPy) for `--help` and `--version` (tests/cli/test_tools.py holds the two to one name)
+FaceOpt = typer.Option(None, "--face", help="A built-in face (see `structface faces`; default "
+                       "person, the scan head) or a mesh file (.obj, .ply, .glb) with a "
+                       "landmark file.")
 FaceLandmarksOpt = typer.Option(None, "--face-landmarks", help="Landmark file (JSON) for a --face "
                                 "mesh; default: MESH.landmarks.json beside it.", dir_okay=False)
 
