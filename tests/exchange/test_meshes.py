@@ -54,7 +54,8 @@ def test_an_animated_scan_as_frame_files_is_in_its_own_units_and_frame(tmp_path,
 
 
 def test_a_posed_head_as_obj_carries_its_materials(tmp_path):
-    """Skin, eyes, teeth and the mouth's inside each get their finish, in an MTL beside the OBJ
+    """Skin, eyes, teeth, the mouth's inside and hair (the lashes, the brows) each get their
+    finish, in an MTL beside the OBJ
     and as glTF materials (one primitive each), as the renderer shades them."""
     import json
     import struct
@@ -62,19 +63,20 @@ def test_a_posed_head_as_obj_carries_its_materials(tmp_path):
     assert main(["pose", "6E+12E+25", "-o", str(out), "-q"]) == 0
     mtl = (tmp_path / "smile.mtl").read_text()
     names = [line.split()[1] for line in mtl.splitlines() if line.startswith("newmtl")]
-    assert names == ["skin", "eye", "teeth", "mouth"]
+    assert names == ["skin", "eye", "teeth", "mouth", "hair"]
     text = out.read_text()
-    assert "mtllib smile.mtl" in text and text.count("usemtl ") == 4
+    assert "mtllib smile.mtl" in text and text.count("usemtl ") == 5
     glb = tmp_path / "smile.glb"
     assert main(["animate", str(EXAMPLE), "-o", str(glb), "--fps", "2", "-q"]) == 0
     raw = glb.read_bytes()
     document = json.loads(raw[20:20 + struct.unpack("<I", raw[12:16])[0]])
     materials = {m["name"]: m["pbrMetallicRoughness"]["roughnessFactor"]
                  for m in document["materials"]}
-    assert set(materials) == {"skin", "eye", "teeth", "mouth"}
-    assert materials["eye"] < materials["teeth"] < materials["skin"] < materials["mouth"]
+    assert set(materials) == {"skin", "eye", "teeth", "mouth", "hair"}
+    assert materials["eye"] < materials["teeth"] < materials["hair"] < materials["skin"] < \
+        materials["mouth"]
     primitives = document["meshes"][0]["primitives"]
-    assert len(primitives) == 4 and len({p["indices"] for p in primitives}) == 4
+    assert len(primitives) == 5 and len({p["indices"] for p in primitives}) == 5
     assert sum(document["accessors"][p["indices"]]["count"] for p in primitives) == \
         3 * sum(1 for line in text.splitlines() if line.startswith("f "))
 

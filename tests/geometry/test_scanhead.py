@@ -6,7 +6,8 @@ import pytest
 from structface import api
 from structface.cli import main
 from structface.geometry.builtin import get_face
-from structface.geometry.mesh import MATERIAL_EYE, MATERIAL_MOUTH, MATERIAL_SKIN, MATERIAL_TEETH
+from structface.geometry.mesh import (MATERIAL_EYE, MATERIAL_HAIR, MATERIAL_MOUTH, MATERIAL_SKIN,
+                                      MATERIAL_TEETH)
 from structface.render import RenderSettings
 from structface.render.base import project
 
@@ -18,11 +19,14 @@ def person(model):
 
 def test_the_scan_head_is_bound_with_its_parts_and_materials(person):
     mesh = person.mesh
-    assert mesh.points == 24591 and len(mesh.triangles) == 47672
+    # the scan's 24,591 points and their triangles, its corneas cut, then the hairs grown on it
+    scan = mesh.part_mask("lashes") | mesh.part_mask("brow-hairs")
+    assert (~scan).sum() == 24591 and not scan[:24591].any()
+    assert mesh.points == 27807 and len(mesh.triangles) == 49356
     expected = {"skin": MATERIAL_SKIN, "mouth": MATERIAL_MOUTH, "upper-teeth": MATERIAL_TEETH,
                 "lower-teeth": MATERIAL_TEETH, "left-eyeball": MATERIAL_EYE,
                 "right-eyeball": MATERIAL_EYE, "upper-gums": MATERIAL_MOUTH,
-                "lower-gums": MATERIAL_MOUTH}
+                "lower-gums": MATERIAL_MOUTH, "lashes": MATERIAL_HAIR, "brow-hairs": MATERIAL_HAIR}
     for part, material in expected.items():
         members = mesh.part_mask(part)
         assert members.sum() > 300 and (mesh.material[members] == material).all(), part
@@ -178,3 +182,44 @@ def test_person_is_a_face_everywhere_a_face_is_taken(tmp_path):
     assert main(["pose", "6+12", "--face", "person", "-o", str(out), "--size", "64x64",
                  "-q"]) == 0
     assert out.stat().st_size > 1000
+
+
+def _strand_roots(mesh, part, corners):
+    """The first point of each strand of ``part`` (strands of ``corners`` points)."""
+    return np.flatnonzero(mesh.part_mask(part))[::corners]
+
+
+def test_its_lashes_grow_on_the_lids_edges_and_its_brows_hairs_on_the_brows(person, model):
+    """ICT's lash cards are left out (alpha-textured); the scan grows strands as the generated
+    heads do: the upper lashes rooted along the lid's edge (its landmarks' line), the brows'
+    hairs on the skin over the brows; the lashes go down with the closing lid and the hairs
+    up with the raised brow."""
+    from structface.geometry.binding import _segment_distance
+    from structface.geometry.head import LASH_CORNERS
+
+    mesh, marks = person.mesh, person.landmark_positions
+    roots = _strand_roots(mesh, "lashes", LASH_CORNERS)
+    assert len(roots) == 2 * (70 + 32)
+    lid = np.array([marks[f"left-{m}"] for m in ("eye-inner-corner", "upper-lid-inner",
+                                                  "upper-lid-mid", "upper-lid-outer",
+                                                  "eye-outer-corner")])
+    upper_left = roots[:70]                        # the left eye's upper lid's come first
+    assert _segment_distance(mesh.vertices[upper_left], lid).max() < 2.0
+    spread = mesh.vertices[upper_left, 0]
+    assert spread.min() < lid[1, 0] and spread.max() > lid[3, 0]    # corner to corner
+    hairs = mesh.part_mask("brow-hairs")
+    left_hairs = mesh.vertices[hairs & (mesh.vertices[:, 0] > 0)]
+    brow = np.array([marks[f"left-brow-{m}"] for m in ("head", "inner-mid", "peak",
+                                                        "outer-mid", "tail")])
+    assert np.median(_segment_distance(left_hairs, brow)) < 4.0
+    closed = api.pose("43E", model=model, face=person).deformed.vertices
+    fall = (mesh.vertices[upper_left] - closed[upper_left])[:, 1]
+    assert np.median(fall) > 4.0
+    raised = api.pose("1E+2E", model=model, face=person).deformed.vertices
+    rise = (raised - mesh.vertices)[:, 1]
+    skin_at_brow = np.flatnonzero(mesh.part_mask("skin"))[
+        _segment_distance(mesh.vertices[mesh.part_mask("skin")], brow) < 3.0]
+    skin_at_brow = skin_at_brow[mesh.vertices[skin_at_brow, 0] > 0]
+    assert np.median(rise[hairs & (mesh.vertices[:, 0] > 0)]) == \
+        pytest.approx(np.median(rise[skin_at_brow]), abs=1.0)
+    assert np.median(rise[skin_at_brow]) > 3.0

@@ -166,7 +166,7 @@ def _made_basis(model) -> _Basis:
 
     face = get_face("person", model)
     scan, _ = scanhead._scan()
-    frame = umeyama(scan, face.mesh.vertices)            # the scan's frame to the head frame
+    frame = umeyama(scan, face.mesh.vertices[:len(scan)])    # the scan's frame to the head frame
     steps, scales = scanhead._modes()
     count = person.mode_count()
     linear = frame.scale * frame.rotation
@@ -197,7 +197,7 @@ def _colours(image, target, weights, expression, model):
     """The photo's colours on the fitted face as posed, each vertex's weight of them, the seen
     skin's median (hex), and the fitted landmarks' RMS distance from the photo's (px)."""
     from structface.geometry import person
-    from structface.geometry.scanhead import colours_for, scan_face
+    from structface.geometry.scanhead import colours_for, scan_face, scan_points
     from structface.geometry.userface import umeyama
     from structface.colour import linear
 
@@ -228,7 +228,8 @@ def _colours(image, target, weights, expression, model):
                                            skin=hex_colour, hair=hair), model)
     colours = np.where(skin[:, None], seen[:, None] * sampled / lit_gain +
                        (1 - seen[:, None]) * base, base)
-    return colours, seen, hex_colour, hair, rms
+    own = scan_points()                 # the scan's points: its grown hairs are dressed anew
+    return colours[:own], seen[:own], hex_colour, hair, rms
 
 
 def _hair(sampled: np.ndarray, seen: np.ndarray, projected: np.ndarray, target: np.ndarray

@@ -35,9 +35,9 @@ def read_face(folder: Path) -> tuple[dict, np.ndarray]:
             not all(isinstance(w, (int, float)) for w in data["identity"]):
         raise StructfaceError(f"expected `format: {FORMAT}` and an identity (numbers)",
                               source=source)
-    from structface.geometry.scanhead import counts
-    if colours.shape != (counts()[0], 3):
+    from structface.geometry.scanhead import scan_points
+    if colours.shape != (scan_points(), 3):
         raise StructfaceError(f"its colours are for another mesh ({colours.shape[0]} points, "
-                              f"the scan head has {counts()[0]})",
+                              f"the scan head has {scan_points()})",
                               source=str(folder / "colours.npz"))
     return data, colours

@@ -20,7 +20,7 @@ import numpy as np
 
 from structface.errors import StructfaceError
 from structface.geometry import headshape as shape
-from structface.geometry.mesh import (MATERIAL_EYE, MATERIAL_MOUTH, MATERIAL_SKIN, MATERIAL_TEETH,
+from structface.geometry.mesh import (MATERIAL_EYE, MATERIAL_HAIR, MATERIAL_MOUTH, MATERIAL_SKIN, MATERIAL_TEETH,
                                       Mesh, MeshBuilder, grid_triangles, uv_sphere)
 
 
@@ -277,37 +277,54 @@ LASH_SEED = 4242
 
 
 def _lashes(builder: MeshBuilder, vertices: np.ndarray, margins: dict) -> None:
+    verts, tris = lash_strands(vertices, margins)
+    if len(verts):
+        builder.add("lashes", verts, tris, np.tile(LASH, (len(verts), 1)), MATERIAL_HAIR)
+
+
+def lash_strands(vertices: np.ndarray, margins: dict, ordered: bool = False
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """The lashes (LASHES) rooted along each lid's margin (``margins``: "left-upper-lid" and
+    the like, vertex ids of ``vertices``, in the head frame; ``ordered``: each from the inner
+    corner out, else taken in that order by x), deterministic: their corners and triangles
+    (each strand's root first, as the binding attaches it)."""
     rng = np.random.default_rng(LASH_SEED)
     params = {lid: (rng.uniform(0.06, 0.97, count), rng.uniform(0.8, 1.15, count),
                     rng.normal(0.0, 0.08, count)) for lid, (count, _, _) in LASHES.items()}
     verts, tris = [], []
     for side, prefix in ((1, "left"), (-1, "right")):
-        centre = shape.EYE_CENTRES[0 if side > 0 else 1]
         for lid, (count, length, curl) in LASHES.items():
             ids = np.array(margins.get(f"{prefix}-{lid}-lid", []), dtype=np.int64)
             if len(ids) < 2:
                 continue
-            margin = vertices[ids[np.argsort(side * vertices[ids, 0])]]
+            margin = vertices[ids if ordered else ids[np.argsort(side * vertices[ids, 0])]]
             along = np.r_[0, np.cumsum(np.linalg.norm(np.diff(margin, axis=0), axis=1))]
             t, scale, spread = params[lid]
             size = scale * length * (0.45 + 0.55 * np.sin(np.pi * np.clip(t * 1.1, 0, 1)))
             for i in range(count):
                 at = t[i] * along[-1]
                 root = np.array([np.interp(at, along, margin[:, k]) for k in range(3)])
-                strip = _lash_strip(root, centre, side, t[i] + spread[i], size[i], curl, lid)
+                strip = _lash_strip(root, side, t[i] + spread[i], size[i], curl, lid)
                 faces = _LASH_TRIANGLES if side > 0 else _LASH_TRIANGLES[:, ::-1]
                 tris.append(faces + len(strip) * len(verts))
                 verts.append(strip)
-    if verts:
-        builder.add("lashes", np.concatenate(verts), np.concatenate(tris),
-                    np.tile(LASH, (sum(len(v) for v in verts), 1)), MATERIAL_SKIN)
+    if not verts:
+        return np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int64)
+    return np.concatenate(verts), np.concatenate(tris)
+
+
+def lash_count() -> tuple[int, int]:
+    """The points and triangles of a head's lashes (both eyes, both lids)."""
+    strands = 2 * sum(count for count, _, _ in LASHES.values())
+    return strands * LASH_CORNERS, strands * len(_LASH_TRIANGLES)
 
 
 # two crossed strips sharing the tip (a flat one is edge-on, unseen, from some side)
 _LASH_TRIANGLES = np.array([[0, 1, 2], [2, 1, 3], [2, 3, 8], [4, 5, 6], [6, 5, 7], [6, 7, 8]])
+LASH_CORNERS = 9
 
 
-def _lash_strip(root, centre, side, t, length, curl, lid) -> np.ndarray:
+def _lash_strip(root, side, t, length, curl, lid) -> np.ndarray:
     """Nine corners of a lash, two crossed strips: each its root's two and the middle's two,
     then the tip they share; out from the eye (``side``: +1 left), forward, the outer ones
     leaning toward the outer corner."""
@@ -693,6 +710,22 @@ def _brow_course(s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 def _brow_hairs(builder: MeshBuilder, skin_vertices: np.ndarray) -> None:
     from scipy.interpolate import LinearNDInterpolator
 
+    near = (skin_vertices[:, 0] > 8) & (skin_vertices[:, 0] < 66) & \
+        (np.abs(skin_vertices[:, 1] - 25) < 15) & (skin_vertices[:, 2] > -40)
+    height = LinearNDInterpolator(skin_vertices[near, :2], skin_vertices[near, 2])
+
+    def surface(xy: np.ndarray) -> np.ndarray:      # the left brow's, mirrored to the right
+        return np.column_stack([xy, height(np.abs(xy[:, 0]), xy[:, 1])])
+
+    verts, tris, shades = brow_hair_strands(surface)
+    builder.add("brow-hairs", verts, tris, BROW * shades[:, None], MATERIAL_HAIR)
+
+
+def brow_hair_strands(surface) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The brows' hairs (BROW_HAIRS a brow), laid out over the canonical head's brows and
+    placed by ``surface`` ((k, 2) canonical x, y, the right brow's x negative, to (k, 3) points
+    on the skin there): their corners lifted off the skin, triangles and a shade per corner
+    (of the brows' colour); deterministic."""
     rng = np.random.default_rng(BROW_HAIR_SEED)
     s = rng.beta(1.6, 1.3, BROW_HAIRS)                     # crowded a little past the middle
     x, centre, half = _brow_course(s)
@@ -705,39 +738,46 @@ def _brow_hairs(builder: MeshBuilder, skin_vertices: np.ndarray) -> None:
     length = (4.0 + 3.5 * np.sin(np.pi * np.clip(s * 1.2, 0, 1))) * rng.uniform(0.8, 1.15,
                                                                                BROW_HAIRS)
     tip = root + length[:, None] * np.column_stack([np.cos(angle), np.sin(angle)])
-    near = (skin_vertices[:, 0] > 8) & (skin_vertices[:, 0] < 66) & \
-        (np.abs(skin_vertices[:, 1] - 25) < 15) & (skin_vertices[:, 2] > -40)
-    surface = LinearNDInterpolator(skin_vertices[near, :2], skin_vertices[near, 2])
-    verts, tris, colours = [], [], []
+    verts, tris, shades = [], [], []
     for side in (1, -1):
+        mirror = np.array([side, 1.0])
+        corners = [_hair_strip(root[i] * mirror, tip[i] * mirror, side) for i in
+                   range(BROW_HAIRS)]
+        placed = _lifted(np.concatenate(corners), surface)
         for i in range(BROW_HAIRS):
-            strip = _hair_strip(root[i], tip[i], surface)
-            strip[:, 0] *= side
             base = len(verts) * 3
-            verts.append(strip)
+            verts.append(placed[3 * i:3 * i + 3])
             tris.append(np.array([[0, 1, 2]]) + base if side > 0 else
                         np.array([[0, 2, 1]]) + base)
-            shade = 0.75 + 0.5 * rng.uniform()
-            colours.append(np.tile(BROW * shade, (3, 1)))
-    builder.add("brow-hairs", np.concatenate(verts), np.concatenate(tris),
-                np.concatenate(colours), MATERIAL_SKIN)
+            shades.append(np.full(3, 0.75 + 0.5 * rng.uniform()))
+    return np.concatenate(verts), np.concatenate(tris), np.concatenate(shades)
 
 
-def _hair_strip(root: np.ndarray, tip: np.ndarray, surface) -> np.ndarray:
-    """Three corners of a hair lying on the skin: the root's two and the tip, lifted off the
-    surface along its normal."""
+def brow_hair_count() -> tuple[int, int]:
+    """The points and triangles of a head's brows' hairs."""
+    return 2 * BROW_HAIRS * 3, 2 * BROW_HAIRS
+
+
+def _hair_strip(root: np.ndarray, tip: np.ndarray, side: int) -> np.ndarray:
+    """Three corners of a hair on the canonical brow (x, y), each with its lift off the skin
+    (a third column): the root's two and the tip; the right brow's (``side`` -1) mirrored."""
     direction = (tip - root) / max(np.linalg.norm(tip - root), 1e-9)
-    side = np.array([-direction[1], direction[0]])
-    out = []
-    for at, offset, lift in ((root, -0.5, BROW_HAIR_LIFT[0]), (root, 0.5, BROW_HAIR_LIFT[0]),
-                             (tip, 0.0, BROW_HAIR_LIFT[1])):
-        xy = at + offset * BROW_HAIR_WIDTH * side
-        z = float(surface(*xy))
-        dx = float(surface(xy[0] + 0.5, xy[1])) - float(surface(xy[0] - 0.5, xy[1]))
-        dy = float(surface(xy[0], xy[1] + 0.5)) - float(surface(xy[0], xy[1] - 0.5))
-        normal = np.array([-dx, -dy, 1.0])
-        out.append(np.array([xy[0], xy[1], z]) + lift * normal / np.linalg.norm(normal))
-    return np.array(out)
+    across = side * np.array([-direction[1], direction[0]])
+    return np.array([[*(at + offset * BROW_HAIR_WIDTH * across), lift]
+                     for at, offset, lift in ((root, -0.5, BROW_HAIR_LIFT[0]),
+                                              (root, 0.5, BROW_HAIR_LIFT[0]),
+                                              (tip, 0.0, BROW_HAIR_LIFT[1]))])
+
+
+def _lifted(corners: np.ndarray, surface) -> np.ndarray:
+    """``corners`` (x, y, lift) placed on ``surface`` and lifted along its normal there (from
+    the surface half a millimetre to each side)."""
+    xy, lift = corners[:, :2], corners[:, 2]
+    step = lambda dx, dy: surface(xy + np.array([dx, dy]))
+    along_x, along_y = step(0.5, 0.0) - step(-0.5, 0.0), step(0.0, 0.5) - step(0.0, -0.5)
+    normal = np.cross(along_x, along_y)
+    normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+    return surface(xy) + lift[:, None] * normal
 
 
 # the eyeball's rows: this many over the cornea (within CORNEA_DEG of its pole), the rest over the

@@ -8,8 +8,8 @@ from typing import Mapping
 
 import numpy as np
 
-MATERIAL_SKIN, MATERIAL_EYE, MATERIAL_TEETH, MATERIAL_MOUTH = 0, 1, 2, 3
-MATERIAL_NAMES = ("skin", "eye", "teeth", "mouth")
+MATERIAL_SKIN, MATERIAL_EYE, MATERIAL_TEETH, MATERIAL_MOUTH, MATERIAL_HAIR = 0, 1, 2, 3, 4
+MATERIAL_NAMES = ("skin", "eye", "teeth", "mouth", "hair")
 
 
 def triangle_materials(materials, triangles) -> np.ndarray:

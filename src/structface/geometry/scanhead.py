@@ -17,7 +17,8 @@ from pathlib import Path
 import numpy as np
 
 from structface.geometry import head, person
-from structface.geometry.mesh import MATERIAL_EYE, MATERIAL_MOUTH, MATERIAL_SKIN, MATERIAL_TEETH
+from structface.geometry.mesh import (MATERIAL_EYE, MATERIAL_HAIR, MATERIAL_MOUTH, MATERIAL_SKIN,
+                                      MATERIAL_TEETH)
 
 NAME = "person"
 DATA = Path(__file__).parents[1] / "data" / "ict" / "neutral.npz"
@@ -100,15 +101,26 @@ def _lid_edges_whole(face):
 
 def colours_for(face, who: person.Person, model) -> np.ndarray:
     """The colours person ``who`` wears on ``face``, the scan head bound as a person of the
-    same shape (without binding it again)."""
-    return _dress(face.mesh.vertices, arrays=_arrays(), looks=person.looks(who),
-                  catalogue=model.landmarks)[0]
+    same shape (without binding it again), its grown hairs' included."""
+    dressed = _dress(face.mesh.vertices[:scan_points()], arrays=_arrays(),
+                     looks=person.looks(who), catalogue=model.landmarks)
+    return np.concatenate([dressed[0], *(tint for _, _, _, tint, _ in dressed[4])])
 
 
 def counts() -> tuple[int, int]:
-    """The scan head's points and triangles, without binding it."""
+    """The scan head's points and triangles, its lashes and brows' hairs counted, without
+    binding it."""
     vertices, triangles = _scan()
-    return len(vertices), len(triangles)
+    (lash_points, lash_triangles), (brow_points, brow_triangles) = \
+        head.lash_count(), head.brow_hair_count()
+    return (len(vertices) + lash_points + brow_points,
+            len(triangles) + lash_triangles + brow_triangles)
+
+
+def scan_points() -> int:
+    """The scan's own points (before the hairs grown on it): what a fitted face's colours
+    cover."""
+    return len(_arrays()["vertices"])
 
 
 @functools.lru_cache(maxsize=1)
@@ -184,9 +196,9 @@ def _modes() -> tuple[np.ndarray, np.ndarray]:
 
 def _dress(head_vertices: np.ndarray, *, arrays: dict, looks: person.Looks, catalogue
            ) -> tuple:
-    """Colours, materials, parts and part names of the scan's points in the head frame: the
+    """Colours, materials, parts and part names of the scan's points in the head frame (the
     eyeballs, sockets and their sides by which side of the face they lie on; skin, hair and
-    irises as ``looks`` has them."""
+    irises as ``looks`` has them), and the hairs grown on it (``_hairs``)."""
     ict_parts = [str(p) for p in arrays["parts"]]
     part_of = np.asarray(arrays["part"], dtype=np.int64)
     x = head_vertices[:, 0]
@@ -215,7 +227,76 @@ def _dress(head_vertices: np.ndarray, *, arrays: dict, looks: person.Looks, cata
     if looks.photo is not None:                  # a fitted face: its skin as photographed
         colours[skin] = looks.photo[skin]
     _paint_eyes(head_vertices, colours, arrays, looks)
-    return colours, material, part, tuple(names)
+    return colours, material, part, tuple(names), _hairs(head_vertices, arrays, painted, looks,
+                                                         colours)
+
+
+# ICT's lashes are cards cut out by an alpha texture, left out (tools/vendor_ict.py): without
+# lashes the scan's eyes stared from bare lids, and its brows, paint alone, read as pencil
+# lines. Both are grown as the generated heads grow theirs, their strands on the scan's skin.
+# a fitted face's brows' hairs take the photo's colour under them, this much darker (a pixel
+# of a photographed brow is hair and skin between the hairs) [design, judged on the astronaut]
+PHOTO_BROW_SHADE = 0.75
+
+
+def _hairs(head_vertices: np.ndarray, arrays: dict, painted: np.ndarray,
+           looks: person.Looks, colours: np.ndarray) -> tuple:
+    """The lashes along the lids' edges and the brows' hairs over the brows the paint lays
+    (painted where the canonical head has them), in the brows' colour for ``looks`` (a fitted
+    face's: the photo's under each hair, ``colours``, so that they show where its brows are),
+    as ``userface.user_face`` grows parts."""
+    from scipy.spatial import cKDTree
+
+    lashes, lash_triangles = head.lash_strands(head_vertices, _lid_edges(head_vertices, arrays),
+                                               ordered=True)
+    skin = np.asarray(arrays["part"]) == [str(p) for p in arrays["parts"]].index("skin")
+    brows, brow_triangles, shades = head.brow_hair_strands(
+        _brow_surface(head_vertices, painted, skin))
+    if looks.photo is None:
+        brow = head._palette(looks.skin, looks.hair)[3] * shades[:, None]
+    else:
+        under = cKDTree(head_vertices[skin]).query(brows)[1]
+        brow = colours[np.flatnonzero(skin)[under]] * (PHOTO_BROW_SHADE * shades[:, None])
+    return (("lashes", lashes, lash_triangles, np.tile(head.LASH, (len(lashes), 1)),
+             MATERIAL_HAIR),
+            ("brow-hairs", brows, brow_triangles, brow, MATERIAL_HAIR))
+
+
+def _lid_edges(vertices: np.ndarray, arrays: dict) -> dict:
+    """Each lid's edge, where its lashes grow, from its inner corner out: the second ring of
+    skin points from the eye socket (the first lies on the lid's inner rim, 2.5 mm up behind
+    the edge and hidden: lashes rooted there came through the lid's skin above it), parted
+    into the upper lid's and the lower's by the line between the eye's corners and taken in
+    turn round the opening (by x, the corners' points, one above another, zigzagged)."""
+    inner, both = _lid_margins(vertices, arrays, rings=1), _lid_margins(vertices, arrays, rings=2)
+    ring = {side: np.array([v for lid in ("upper", "lower") for v in both[f"{side}-{lid}-lid"]
+                            if v not in set(inner[f"{side}-{lid}-lid"])], dtype=np.int64)
+            for side in ("left", "right")}
+    out = {}
+    for side, points in ring.items():
+        xy = vertices[points, :2]
+        outward = 1.0 if side == "left" else -1.0
+        first, last = xy[np.argmin(outward * xy[:, 0])], xy[np.argmax(outward * xy[:, 0])]
+        axis = (last - first) / np.linalg.norm(last - first)
+        centre = (first + last) / 2
+        along, up = (xy - centre) @ axis, (xy - centre) @ np.array([-axis[1], axis[0]])
+        up *= outward                                   # up the face on either side
+        angle = np.arctan2(up, along)                   # 0 at the outer corner
+        upper = up >= 0
+        out[f"{side}-upper-lid"] = list(points[upper][np.argsort(-angle[upper])])
+        out[f"{side}-lower-lid"] = list(points[~upper][np.argsort(angle[~upper])])
+    return out
+
+
+def _brow_surface(head_vertices: np.ndarray, painted: np.ndarray, skin: np.ndarray):
+    """The scan's skin about the brows as a function of the canonical head's x, y (``painted``:
+    where each point is painted): (k, 2) to (k, 3) head-frame points, linear over the
+    triangulation of the painted coordinates."""
+    from scipy.interpolate import LinearNDInterpolator
+
+    x, y, z = painted.T
+    near = skin & (np.abs(x) > 4) & (np.abs(x) < 76) & (np.abs(y - 25) < 22) & (z > -40)
+    return LinearNDInterpolator(painted[near, :2], head_vertices[near])
 
 
 # Behind the temples the scan's points lie 8-12 mm apart, and the hair's painted edge, sharp
@@ -280,17 +361,17 @@ def _mouth_parts(head_vertices: np.ndarray, arrays: dict, part: np.ndarray, name
 LASH_RINGS = 3          # rings of skin points from the socket: the margin round to its front
 
 
-def _lid_margins(vertices: np.ndarray, arrays: dict) -> dict:
+def _lid_margins(vertices: np.ndarray, arrays: dict, rings: int = LASH_RINGS) -> dict:
     """Each lid's margin, as head._line_lashes darkens it: the skin points of the triangles
-    that meet the eye socket (which lines the lids' inner edges) and the ring of skin points
-    in front of them, by side and by lid (above or below its eyeball's centre). Its lash
+    that meet the eye socket (which lines the lids' inner edges) and the ``rings`` - 1 rings
+    of skin points in front of them, by side and by lid (above or below its eyeball's centre). Its lash
     cards left out (alpha-textured), the scan's lids were bare pink rims and its eyes stared."""
     parts = [str(p) for p in arrays["parts"]]
     part = np.asarray(arrays["part"])
     triangles = np.asarray(arrays["triangles"], dtype=np.int64)
     skin, socket = part == parts.index("skin"), part == parts.index("socket")
     ring = socket.copy()
-    for _ in range(LASH_RINGS):
+    for _ in range(rings):
         grown = np.zeros(len(part), bool)
         grown[triangles[ring[triangles].any(axis=1)]] = True
         ring = grown

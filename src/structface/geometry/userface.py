@@ -113,13 +113,30 @@ def _nearest_on(vertices: np.ndarray, skin: np.ndarray, catalogue):
 OFF_SKIN = ("eyeball",)          # landmarks.yaml regions whose landmarks are not on the skin
 
 
+def _with_grown(vertices, triangles, colours, material, part, part_names, grown=()):
+    """The mesh's arrays with the parts ``dress`` grew on it appended (``grown``: name, head-
+    frame points, triangles over them, colours and material, each)."""
+    part_names = tuple(part_names)
+    for name, points, faces, tint, kind in grown:
+        if not len(points):
+            continue
+        triangles = np.concatenate([triangles, np.asarray(faces) + len(vertices)])
+        vertices = np.concatenate([vertices, points])
+        colours = np.concatenate([colours, tint])
+        material = np.concatenate([material, np.full(len(points), kind)])
+        part = np.concatenate([part, np.full(len(points), len(part_names))])
+        part_names += (name,)
+    return vertices, triangles, colours, material, part, part_names
+
+
 def user_face(name: str, vertices: np.ndarray, triangles: np.ndarray,
               given: dict[str, np.ndarray], model: Model, *, source: str,
               dress=None) -> Face:
     """A user's mesh (``vertices`` and ``triangles`` in its own frame and units) bound to the
     regions in the head frame, from the landmarks ``given`` on it (their file is ``source``,
     for messages); ``Face.frame`` maps it back. ``dress(head_vertices)`` gives its colours,
-    materials, parts and part names (default: all skin)."""
+    materials, parts and part names (default: all skin), and optionally the parts it grows on
+    the skin (``_with_grown``: the scan head's lashes and brows' hairs)."""
     catalogue = model.landmarks
     canonical = {n: np.array(lm.position) for n, lm in catalogue.landmarks.items()}
     names = list(given)
@@ -136,9 +153,10 @@ def user_face(name: str, vertices: np.ndarray, triangles: np.ndarray,
                            np.array([given_head[n] - canonical[n] for n in names]),
                            kernel="thin_plate_spline", smoothing=1.0)
     n = len(head_vertices)
-    colours, material, part, part_names = (np.tile(SKIN, (n, 1)), np.full(n, MATERIAL_SKIN),
-                                           np.zeros(n, dtype=np.int64), ("skin",)) \
-        if dress is None else dress(head_vertices)
+    dressed = (np.tile(SKIN, (n, 1)), np.full(n, MATERIAL_SKIN), np.zeros(n, dtype=np.int64),
+               ("skin",)) if dress is None else dress(head_vertices)
+    head_vertices, triangles, colours, material, part, part_names = \
+        _with_grown(head_vertices, triangles, *dressed)
     positions: dict[str, np.ndarray] = {}
     indices: dict[str, int] = {}
     others = [n for n in canonical if n not in given_head]

@@ -36,12 +36,16 @@ _SURFACES = np.array([
     [0.05, 1.20, 400.0, 0.05, 1.0, 0.0],    # eye (glossy cornea)
     [0.20, 0.35, 60.0, 0.05, 1.0, 0.0],     # teeth
     [0.00, 0.02, 8.0, 0.00, 1.0, 0.0],      # mouth interior
+    # hair (the lashes, the brows' hairs): a narrow wrap and no light scattered under it (as
+    # skin, the lashes took the skin's reddened glow past the terminator: brown, not black),
+    # a sheen along it
+    [0.10, 0.30, 36.0, 0.12, 1.0, 0.0],
     [0.00, 0.00, 8.0, 0.00, 0.06, 0.0],     # the skin's inside, seen through an opening
 ], dtype=np.float64)
 # the scattered light's extra wrap past the skin's own, and its tint
 SCATTER_WRAP = np.float32(0.6)
 SCATTER_TINT = np.array([1.0, 0.32, 0.16], dtype=np.float32)
-INSIDE = 4
+INSIDE = len(_SURFACES) - 1
 # as the shading pass reads them: wrap, 1 / (1 + wrap), specular strength and exponent, rim,
 # albedo scale, scatter
 MATERIALS = np.column_stack([_SURFACES[:, 0], 1.0 / (1.0 + _SURFACES[:, 0]),

@@ -44,7 +44,7 @@ varying vec3 vn; varying vec3 vc; varying vec3 vp; varying vec3 vq; varying floa
 varying vec2 vs; varying float vm; varying float vclosed; varying vec4 vr;
 uniform mat3 rot; uniform vec4 pore; uniform vec2 poreView; uniform mat3 poreAxes;
 uniform vec3 key; uniform vec3 fill; uniform vec3 rimLight; uniform vec4 lighting; uniform vec2 rimOcc;
-uniform vec4 matA[5]; uniform vec3 matB[5]; uniform vec3 crease; uniform float inside;
+uniform vec4 matA[6]; uniform vec3 matB[6]; uniform vec3 crease; uniform float inside;
 uniform vec4 scatter;
 float cellHash(vec3 c){ vec3 h = fract(c*vec3(0.1031, 0.1030, 0.0973)); h += dot(h, h.yzx + 33.33);
  return fract((h.x + h.y)*h.z); }
@@ -57,7 +57,7 @@ void main(){
  if (!gl_FrontFacing && vclosed > 0.5 && dot(nrm, v) < 0.0) mi = inside;
  if (dot(nrm, v) < 0.0) nrm = -nrm;
  vec4 A = matA[0]; vec3 B = matB[0];
- for (int k = 1; k < 5; k++) { if (float(k) == mi) { A = matA[k]; B = matB[k]; } }
+ for (int k = 1; k < 6; k++) { if (float(k) == mi) { A = matA[k]; B = matB[k]; } }
  float shade = vs.y;
  float depth = vr.w*clamp(pore.x/(-vp.z/poreView.y*poreView.x) - 1.0, 0.0, 1.0);
  if (mi == 0.0 && depth > 1e-3) {      // pores: a pit in most cells of a turned lattice
