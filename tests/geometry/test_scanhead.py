@@ -223,3 +223,27 @@ def test_its_lashes_grow_on_the_lids_edges_and_its_brows_hairs_on_the_brows(pers
     assert np.median(rise[hairs & (mesh.vertices[:, 0] > 0)]) == \
         pytest.approx(np.median(rise[skin_at_brow]), abs=1.0)
     assert np.median(rise[skin_at_brow]) > 3.0
+
+
+def test_inside_its_mouth_the_light_falls_off(person):
+    """Drawn as lit as the lips, the palate and throat stood as a lit pink wall behind an open
+    mouth's teeth, and the lips' inner faces (they touch at rest; the mouth's corners stretch
+    them into view as it opens) as pink curtains beside the teeth: the lips are darker toward
+    the line where they meet, and the mouth's inside by its depth."""
+    from structface.geometry import head
+    from structface.geometry.scanhead import UPPER_INNER, _arrays
+
+    mesh = person.mesh
+    marks = mesh.vertices[np.asarray(_arrays()["ibug68"])]
+    upper = marks[list(UPPER_INNER)]
+    x, y, z = mesh.vertices.T
+    seam_y = np.interp(x, upper[:, 0], upper[:, 1])
+    depth = np.interp(x, upper[:, 0], upper[:, 2]) - z
+    skin = mesh.part_mask("skin") & (np.abs(x) < 0.7 * marks[54, 0])
+    red = mesh.colors[:, 0]
+    on_seam = skin & (np.abs(y - seam_y) < 0.4) & (depth > -2)
+    lip_front = skin & (y - seam_y > 4) & (y - seam_y < 6) & (depth < -1)
+    assert on_seam.sum() > 20 and lip_front.sum() > 20
+    assert np.median(red[on_seam]) < 0.5 * np.median(red[lip_front])
+    throat = mesh.part_mask("upper-gums") & (depth > 20)
+    assert throat.sum() > 100 and np.median(red[throat]) < 0.35 * head.GUM[0]

@@ -20,8 +20,9 @@ import numpy as np
 
 from structface.errors import StructfaceError
 from structface.geometry import headshape as shape
-from structface.geometry.mesh import (MATERIAL_EYE, MATERIAL_HAIR, MATERIAL_MOUTH, MATERIAL_SKIN, MATERIAL_TEETH,
-                                      Mesh, MeshBuilder, grid_triangles, uv_sphere)
+from structface.geometry.mesh import (MATERIAL_EYE, MATERIAL_HAIR, MATERIAL_MOUTH, MATERIAL_SKIN,
+                                      MATERIAL_TEETH, Mesh, MeshBuilder, grid_triangles,
+                                      uv_sphere)
 
 
 @dataclass(frozen=True)

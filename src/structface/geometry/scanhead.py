@@ -223,6 +223,7 @@ def _dress(head_vertices: np.ndarray, *, arrays: dict, looks: person.Looks, cata
     # warped from the generated head, lay on the upper lip below them
     colours[skin] = head._skin_colours(painted[skin], looks.skin, looks.hair, nostrils=False)
     _soften_behind(colours, painted, arrays, skin)
+    colours *= _mouth_shade(head_vertices, arrays)[:, None]
     head._line_lashes(painted, colours, _lid_margins(head_vertices, arrays), np.zeros(0, int))
     if looks.photo is not None:                  # a fitted face: its skin as photographed
         colours[skin] = looks.photo[skin]
@@ -305,6 +306,45 @@ def _brow_surface(head_vertices: np.ndarray, painted: np.ndarray, skin: np.ndarr
 SOFTEN_BEHIND, SOFTEN_PASSES = -45.0, 3
 
 
+# Inside the mouth the light falls off: the lips, cheeks and teeth shade it. Drawn as lit as
+# the lips, the palate and throat stood as a lit pink wall behind the teeth of an open mouth,
+# and the lips' inner faces, which touch at rest and stretch into view at the corners as the
+# mouth opens, as pink curtains beside the teeth. The mouth's lining, gums and tongue are
+# darkened by their depth behind the inner lips' line at rest, fully lit to MOUTH_LIT mm and
+# down to MOUTH_DEEP of their colour from MOUTH_DARK mm; the lips' skin by its height from
+# the line where they meet, down to SEAM_DEEP of its colour on the line, fully lit from
+# SEAM_MM (hidden at rest, it shades only what an opening shows) [design, judged on renders
+# of 25+27 and 6+12+25+26]
+MOUTH_LIT, MOUTH_DARK, MOUTH_DEEP = 1.5, 9.0, 0.3
+SEAM_MM, SEAM_DEEP = 3.0, 0.35
+INSIDE_MOUTH = ("mouth", "gums-and-tongue")
+
+
+def _mouth_shade(vertices: np.ndarray, arrays: dict) -> np.ndarray:
+    """Per point, the share of its colour the mouth's shade leaves it (``MOUTH_*``, ``SEAM_*``)."""
+    parts = [str(p) for p in arrays["parts"]]
+    part = np.asarray(arrays["part"])
+    marks = vertices[np.asarray(arrays["ibug68"])]
+    upper = marks[list(UPPER_INNER)]
+    x, y, z = vertices.T
+    depth = np.interp(x, upper[:, 0], upper[:, 2]) - z
+    shade = np.ones(len(vertices))
+    inside = np.isin(part, [parts.index(name) for name in INSIDE_MOUTH])
+    shade[inside] = 1.0 - (1.0 - MOUTH_DEEP) * _smooth((depth[inside] - MOUTH_LIT) /
+                                                       (MOUTH_DARK - MOUTH_LIT))
+    corners = marks[[48, 54], 0]                         # iBUG 68: the mouth's corners
+    lips = (part == parts.index("skin")) & (x > corners.min() - 2.0) & \
+        (x < corners.max() + 2.0) & (depth > -2.0)
+    height = np.abs(y[lips] - np.interp(x[lips], upper[:, 0], upper[:, 1]))
+    shade[lips] = 1.0 - (1.0 - SEAM_DEEP) * (1.0 - _smooth(height / SEAM_MM))
+    return shade
+
+
+def _smooth(t: np.ndarray) -> np.ndarray:
+    t = np.clip(t, 0.0, 1.0)
+    return t * t * (3.0 - 2.0 * t)
+
+
 def _soften_behind(colours: np.ndarray, painted: np.ndarray, arrays: dict,
                    skin: np.ndarray) -> None:
     """``colours`` of the skin behind the temples averaged with their skin neighbours' (in
@@ -364,8 +404,9 @@ LASH_RINGS = 3          # rings of skin points from the socket: the margin round
 def _lid_margins(vertices: np.ndarray, arrays: dict, rings: int = LASH_RINGS) -> dict:
     """Each lid's margin, as head._line_lashes darkens it: the skin points of the triangles
     that meet the eye socket (which lines the lids' inner edges) and the ``rings`` - 1 rings
-    of skin points in front of them, by side and by lid (above or below its eyeball's centre). Its lash
-    cards left out (alpha-textured), the scan's lids were bare pink rims and its eyes stared."""
+    of skin points in front of them, by side and by lid (above or below its eyeball's
+    centre). Its lash cards left out (alpha-textured), the scan's lids were bare pink rims and
+    its eyes stared."""
     parts = [str(p) for p in arrays["parts"]]
     part = np.asarray(arrays["part"])
     triangles = np.asarray(arrays["triangles"], dtype=np.int64)
