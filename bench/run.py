@@ -316,12 +316,10 @@ def bench_say(model, face_name="head-5000", repeats=3):
         # without it, every run compiles structface's sources again, 0.4-0.5 s here)
         env.pop("PYTHONDONTWRITEBYTECODE", None)
         command_line = [sys.executable, "-m", "structface", *args]
-        run_measured(command_line, env)
+        _run_ok("say", command_line, env)
         command, warm, command_peaks, memory = [], [], [], {}
         for _ in range(repeats):
-            wall, status, peak, errors = run_measured(command_line, env)
-            if status != 0:
-                raise SystemExit("say failed: " + errors.decode(errors="replace"))
+            wall, peak = _run_ok("say", command_line, env)
             command.append(wall)
             command_peaks.append(peak)
             run = {}
@@ -335,9 +333,7 @@ def bench_say(model, face_name="head-5000", repeats=3):
         audio = json.loads(script.read_text())["duration"]
         # the long utterance (the text six times, about a minute), once, as a command
         long_args = [*command_line[:4], " ".join([SAY_TEXT] * 6), *command_line[5:]]
-        long_wall, status, long_peak, errors = run_measured(long_args, env)
-        if status != 0:
-            raise SystemExit("say failed: " + errors.decode(errors="replace"))
+        long_wall, long_peak = _run_ok("say", long_args, env)
         long_audio = json.loads(script.read_text())["duration"]
     wall, warm_wall = float(np.median(command)), float(np.median(warm))
     return {"face": face_name, "audio_s": audio, "wall_s": wall, "realtime_factor": audio / wall,
@@ -385,12 +381,12 @@ def bench_cold(repeats=3):
                 env = _cold_env(STRUCTFACE_CACHE=str(caches / "faces"),
                                 PYTHONPATH=str(_installed(wheel, caches / "site")))
                 for into in (cold, warm, warm):
-                    into.append(_run_ok(name, args, env))
+                    into.append(_run_ok(name, args, env)[0])
                 env = _cold_env(NUMBA_CACHE_DIR=str(caches / "numba"),
                                 STRUCTFACE_CACHE=str(caches / "faces-uncompiled"),
                                 PYTHONPATH=str(root / "src"))
                 for into in (uncompiled, warm_uncompiled, warm_uncompiled):
-                    into.append(_run_ok(name, args, env))
+                    into.append(_run_ok(name, args, env)[0])
             for key, values in ((f"{name}_s", cold), (f"{name}_warm_s", warm),
                                 (f"{name}_uncompiled_s", uncompiled),
                                 (f"{name}_uncompiled_warm_s", warm_uncompiled)):
@@ -420,11 +416,12 @@ def _installed(wheel: Path, folder: Path) -> Path:
     return folder
 
 
-def _run_ok(name: str, args: list, env: dict) -> float:
-    wall, status, _, errors = run_measured(args, env)
+def _run_ok(name: str, args: list, env: dict) -> tuple[float, float]:
+    """``run_measured``'s wall seconds and peak memory of a command that must succeed."""
+    wall, status, peak, errors = run_measured(args, env)
     if status != 0:
         raise SystemExit(f"{name} failed: " + errors.decode(errors="replace"))
-    return wall
+    return wall, peak
 
 
 def _shown(args) -> str:

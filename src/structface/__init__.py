@@ -1,11 +1,17 @@
 """structface: structure-based animation of the human face (after Platt et al., 1991)."""
 
 import os
+from pathlib import Path
 
 # The compiled kernels run on numba's OpenMP threads. GNU OpenMP keeps idle threads spinning
 # by default, and between frames they would take the cores that ffmpeg encodes on (2 s of CPU
 # in a 9 s `say` here); passive threads sleep instead. A value the user has set is kept.
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+
+
+def user_cache_folder() -> Path:
+    """The user's cache folder: XDG_CACHE_HOME, else ~/.cache."""
+    return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
 
 
 def _numba_cache() -> None:
@@ -15,11 +21,10 @@ def _numba_cache() -> None:
     serves, said in one line."""
     import sys
     import tempfile
-    from pathlib import Path
 
     if "NUMBA_CACHE_DIR" in os.environ:
         return
-    user = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "numba"
+    user = user_cache_folder() / "numba"
     if any(_can_write(place) for place in (Path(__file__).parent / "__pycache__", user)):
         return
     owner = os.getuid() if hasattr(os, "getuid") else os.environ.get("USERNAME", "user")

@@ -184,13 +184,8 @@ def solve(expression, *, model: Model | None = None) -> tuple[RegionState, tuple
     """Resolve an event: (state, UAL actions, rejected actions, terms)."""
     model = model or load_model()
     terms = _terms(expression, model)
-    state, actions, rejected = _resolved(terms, model, *face_frame(model))
+    state, actions, rejected = resolve_terms(terms, model, *face_frame(model))
     return state, actions, rejected, terms
-
-
-def _resolved(terms, model: Model, homes, pivots) -> tuple:
-    """(state, UAL actions, rejected actions) by the reference resolver about ``homes``."""
-    return resolve_terms(terms, model, homes, pivots)
 
 
 SOLVERS = ("frames", "reference")
@@ -220,7 +215,7 @@ def pose(expression: str | Sequence[AUTerm], *, model: Model | None = None,
     if solver == "frames":
         state, deformed = _posed_by_frames(terms, model, face, homes, pivots)
     else:
-        state = _resolved(terms, model, homes, pivots)[0]
+        state = resolve_terms(terms, model, homes, pivots)[0]
         deformed = None
         if face is not None:
             from structface.geometry.face import deform

@@ -9,11 +9,12 @@ kernels are passed over for a cache of their own under the user's cache folder.
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import numpy
 from numba import config, njit
+
+from structface import user_cache_folder
 
 STAMP = Path(__file__).with_name("compiled-kernels.txt")
 
@@ -31,8 +32,8 @@ def _pass_over_stale() -> None:
     except OSError:
         return
     if not fresh:
-        home = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
-        config.CACHE_DIR = str(home / "structface-numba" / f"numpy-{numpy.__version__}")
+        config.CACHE_DIR = str(user_cache_folder() / "structface-numba" /
+                               f"numpy-{numpy.__version__}")
 
 
 _pass_over_stale()

@@ -47,6 +47,13 @@ def _arrays() -> dict:
         return {key: data[key] for key in data.files}
 
 
+def _in_parts(arrays: dict, *names: str) -> np.ndarray:
+    """Which of the scan's points lie in ICT's parts ``names`` (as tools/vendor_ict.py names
+    them)."""
+    kept = [str(p) for p in arrays["parts"]]
+    return np.isin(np.asarray(arrays["part"]), [kept.index(name) for name in names])
+
+
 def scan_face(model, who: person.Person = person.Person()):
     """The scan head as person ``who`` (default: its own neutral head) bound to ``model``'s
     regions, in the head frame (mm)."""
@@ -165,9 +172,7 @@ def _sealed_lips(vertices: np.ndarray, arrays: dict) -> np.ndarray:
     """The scan (mm, its own frame: y up, z forward) with its lips closed at rest (the
     inner-lip landmarks' gap, LIP_OVERLAP, LIP_FALLOFF, LIP_DEPTH); points of the skin and the
     mouth's lining only, between the mouth's corners."""
-    ict_parts = [str(p) for p in arrays["parts"]]
-    part = np.asarray(arrays["part"])
-    lips = np.isin(part, [ict_parts.index("skin"), ict_parts.index("mouth")])
+    lips = _in_parts(arrays, "skin", "mouth")
     marks = vertices[np.asarray(arrays["ibug68"])]
     upper, lower = marks[list(UPPER_INNER)], marks[list(LOWER_INNER)]
     x = vertices[:, 0]
@@ -217,7 +222,7 @@ def _dress(head_vertices: np.ndarray, *, arrays: dict, looks: person.Looks, cata
             names.append(name)
             part[members & on_side] = len(names) - 1
     _mouth_parts(head_vertices, arrays, part, names)
-    skin = part_of == ict_parts.index("skin")
+    skin = _in_parts(arrays, "skin")
     painted = _paint_coordinates(head_vertices, arrays, catalogue)
     # no painted nostrils: the scan's own are hollows the shading darkens, and the paint,
     # warped from the generated head, lay on the upper lip below them
@@ -232,12 +237,14 @@ def _dress(head_vertices: np.ndarray, *, arrays: dict, looks: person.Looks, cata
                                                          colours)
 
 
-# ICT's lashes are cards cut out by an alpha texture, left out (tools/vendor_ict.py): without
-# lashes the scan's eyes stared from bare lids, and its brows, paint alone, read as pencil
-# lines. Both are grown as the generated heads grow theirs, their strands on the scan's skin.
 # a fitted face's brows' hairs take the photo's colour under them, this much darker (a pixel
 # of a photographed brow is hair and skin between the hairs) [design, judged on the astronaut]
 PHOTO_BROW_SHADE = 0.75
+
+
+# ICT's lashes are cards cut out by an alpha texture, left out (tools/vendor_ict.py): without
+# lashes the scan's eyes stared from bare lids, and its brows, paint alone, read as pencil
+# lines. Both are grown as the generated heads grow theirs, their strands on the scan's skin.
 
 
 def _hairs(head_vertices: np.ndarray, arrays: dict, painted: np.ndarray,
@@ -250,7 +257,7 @@ def _hairs(head_vertices: np.ndarray, arrays: dict, painted: np.ndarray,
 
     lashes, lash_triangles = head.lash_strands(head_vertices, _lid_edges(head_vertices, arrays),
                                                ordered=True)
-    skin = np.asarray(arrays["part"]) == [str(p) for p in arrays["parts"]].index("skin")
+    skin = _in_parts(arrays, "skin")
     brows, brow_triangles, shades = head.brow_hair_strands(
         _brow_surface(head_vertices, painted, skin))
     if looks.photo is None:
@@ -269,12 +276,10 @@ def _lid_edges(vertices: np.ndarray, arrays: dict) -> dict:
     the edge and hidden: lashes rooted there came through the lid's skin above it), parted
     into the upper lid's and the lower's by the line between the eye's corners and taken in
     turn round the opening (by x, the corners' points, one above another, zigzagged)."""
-    inner, both = _lid_margins(vertices, arrays, rings=1), _lid_margins(vertices, arrays, rings=2)
-    ring = {side: np.array([v for lid in ("upper", "lower") for v in both[f"{side}-{lid}-lid"]
-                            if v not in set(inner[f"{side}-{lid}-lid"])], dtype=np.int64)
-            for side in ("left", "right")}
+    edge = np.flatnonzero(_about_socket(arrays, 2) & ~_about_socket(arrays, 1))
     out = {}
-    for side, points in ring.items():
+    for side in ("left", "right"):
+        points = edge[(vertices[edge, 0] > 0) == (side == "left")]
         xy = vertices[points, :2]
         outward = 1.0 if side == "left" else -1.0
         first, last = xy[np.argmin(outward * xy[:, 0])], xy[np.argmax(outward * xy[:, 0])]
@@ -321,19 +326,18 @@ INSIDE_MOUTH = ("mouth", "gums-and-tongue")
 
 
 def _mouth_shade(vertices: np.ndarray, arrays: dict) -> np.ndarray:
-    """Per point, the share of its colour the mouth's shade leaves it (``MOUTH_*``, ``SEAM_*``)."""
-    parts = [str(p) for p in arrays["parts"]]
-    part = np.asarray(arrays["part"])
+    """Per point, the share of its colour the mouth's shade leaves it (``MOUTH_*``,
+    ``SEAM_*``)."""
     marks = vertices[np.asarray(arrays["ibug68"])]
     upper = marks[list(UPPER_INNER)]
     x, y, z = vertices.T
     depth = np.interp(x, upper[:, 0], upper[:, 2]) - z
     shade = np.ones(len(vertices))
-    inside = np.isin(part, [parts.index(name) for name in INSIDE_MOUTH])
+    inside = _in_parts(arrays, *INSIDE_MOUTH)
     shade[inside] = 1.0 - (1.0 - MOUTH_DEEP) * _smooth((depth[inside] - MOUTH_LIT) /
                                                        (MOUTH_DARK - MOUTH_LIT))
     corners = marks[[48, 54], 0]                         # iBUG 68: the mouth's corners
-    lips = (part == parts.index("skin")) & (x > corners.min() - 2.0) & \
+    lips = _in_parts(arrays, "skin") & (x > corners.min() - 2.0) & \
         (x < corners.max() + 2.0) & (depth > -2.0)
     height = np.abs(y[lips] - np.interp(x[lips], upper[:, 0], upper[:, 1]))
     shade[lips] = 1.0 - (1.0 - SEAM_DEEP) * (1.0 - _smooth(height / SEAM_MM))
@@ -341,6 +345,7 @@ def _mouth_shade(vertices: np.ndarray, arrays: dict) -> np.ndarray:
 
 
 def _smooth(t: np.ndarray) -> np.ndarray:
+    """Smoothstep on [0, 1] (animate.script.ease's; geometry is the layer below animate)."""
     t = np.clip(t, 0.0, 1.0)
     return t * t * (3.0 - 2.0 * t)
 
@@ -381,16 +386,14 @@ def _mouth_parts(head_vertices: np.ndarray, arrays: dict, part: np.ndarray, name
 
     from structface.geometry.binding import _segment_distance
 
-    ict_parts = [str(p) for p in arrays["parts"]]
-    part_of = np.asarray(arrays["part"], dtype=np.int64)
-    lining = part_of == ict_parts.index("mouth")
+    lining = _in_parts(arrays, "mouth")
     contour = head_vertices[np.asarray(arrays["ibug68"])[list(INNER_LIP)]]
     near = lining & (_segment_distance(head_vertices, contour) <= LIP_LINING_MM)
     names.append("lip-lining")
     part[near] = len(names) - 1
-    gums = np.flatnonzero(part_of == ict_parts.index("gums-and-tongue"))
-    upper = np.flatnonzero(part_of == ict_parts.index("upper-teeth"))
-    lower = np.flatnonzero(part_of == ict_parts.index("lower-teeth"))
+    gums = np.flatnonzero(_in_parts(arrays, "gums-and-tongue"))
+    upper = np.flatnonzero(_in_parts(arrays, "upper-teeth"))
+    lower = np.flatnonzero(_in_parts(arrays, "lower-teeth"))
     to_upper = cKDTree(head_vertices[upper]).query(head_vertices[gums])[0]
     to_lower = cKDTree(head_vertices[lower]).query(head_vertices[gums])[0]
     names.extend(["upper-gums", "lower-gums"])
@@ -401,22 +404,24 @@ def _mouth_parts(head_vertices: np.ndarray, arrays: dict, part: np.ndarray, name
 LASH_RINGS = 3          # rings of skin points from the socket: the margin round to its front
 
 
-def _lid_margins(vertices: np.ndarray, arrays: dict, rings: int = LASH_RINGS) -> dict:
-    """Each lid's margin, as head._line_lashes darkens it: the skin points of the triangles
-    that meet the eye socket (which lines the lids' inner edges) and the ``rings`` - 1 rings
-    of skin points in front of them, by side and by lid (above or below its eyeball's
-    centre). Its lash cards left out (alpha-textured), the scan's lids were bare pink rims and
-    its eyes stared."""
-    parts = [str(p) for p in arrays["parts"]]
-    part = np.asarray(arrays["part"])
+def _about_socket(arrays: dict, rings: int) -> np.ndarray:
+    """Which skin points lie within ``rings`` rings of the eye socket (which lines the lids'
+    inner edges): 1, those of the triangles that meet it; each more, the next ring out."""
     triangles = np.asarray(arrays["triangles"], dtype=np.int64)
-    skin, socket = part == parts.index("skin"), part == parts.index("socket")
-    ring = socket.copy()
+    ring = _in_parts(arrays, "socket")
     for _ in range(rings):
-        grown = np.zeros(len(part), bool)
+        grown = np.zeros(len(ring), bool)
         grown[triangles[ring[triangles].any(axis=1)]] = True
         ring = grown
-    margin = np.flatnonzero(ring & skin)
+    return ring & _in_parts(arrays, "skin")
+
+
+def _lid_margins(vertices: np.ndarray, arrays: dict) -> dict:
+    """Each lid's margin, as head._line_lashes darkens it: the skin points within LASH_RINGS
+    of the eye socket (``_about_socket``), by side and by lid (above or below its eyeball's
+    centre). Its lash cards left out (alpha-textured), the scan's lids were bare pink rims and
+    its eyes stared."""
+    margin = np.flatnonzero(_about_socket(arrays, LASH_RINGS))
     out = {}
     for side, (_, _, centre, _) in zip(("left", "right"), _eyes(vertices, arrays)):
         ours = margin[(vertices[margin, 0] > 0) == (side == "left")]
@@ -444,7 +449,7 @@ def _eyes(vertices: np.ndarray, arrays: dict):
     """Per eye (x > 0 first): its inner ball (the iris's, a sphere coloured by a texture in
     ICT's own shading), its outer shell (sclera and a clear cornea), the centre of the inner
     ball (least squares) and the unit axis through the cornea's apex (its foremost point)."""
-    ball = np.asarray(arrays["part"]) == [str(p) for p in arrays["parts"]].index("eyeball")
+    ball = _in_parts(arrays, "eyeball")
     inner_flag = np.asarray(arrays["iris"], bool)
     for on_side in (vertices[:, 0] > 0, vertices[:, 0] <= 0):
         inner, outer = ball & on_side & inner_flag, ball & on_side & ~inner_flag

@@ -150,6 +150,7 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1", faces=())
     from structface.geometry.builtin import describe_faces, get_face, is_builtin
     from structface.geometry.fitted import is_fitted
     from structface.geometry.person import how_to, is_person
+    from structface.geometry.scanhead import NAME as SCAN_HEAD
     from structface.model.load import load_model
     from structface.render import RenderSettings
     from structface.api import say
@@ -162,7 +163,7 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1", faces=())
     fitted = _fitted_faces(faces)
     described = describe_faces(point_sets=True)
     points_of = {f["name"]: f["points"] for f in described}
-    scan = next(f for f in described if f["name"] == "person")
+    scan = next(f for f in described if f["name"] == SCAN_HEAD)
     listed = [f for f in described if not f["point_set"]] + \
         [{**scan, "name": name, "fitted": str(folder), "default": False}
          for name, folder in fitted.items()]
@@ -198,7 +199,7 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1", faces=())
         return name
 
     def points_in(name: str) -> int:
-        return points_of.get("person" if is_person(name) or name in fitted else name, 0)
+        return points_of.get(SCAN_HEAD if is_person(name) or name in fitted else name, 0)
 
     def face_of(name: str):
         return get_face(known(name), model)
