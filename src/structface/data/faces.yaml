@@ -6,25 +6,25 @@ faces:
   head-400:
     points: 482
     triangles: 838
-    source_key: 51789f02eba5d5e1b06c
+    source_key: 0d933cd8dce9bcdc05fc
     prepare_s: 1
   head-1200:
     points: 1194
     triangles: 2211
-    source_key: 9467adb51c80cdfaec65
+    source_key: 65453c88522baeb33327
     prepare_s: 1
   head-5000:
     points: 10475
     triangles: 15708
-    source_key: 5974479fdaa2e8e2bc7d
+    source_key: 88576ad09c0cda0104fd
     prepare_s: 3
   head-30000:
     points: 40331
     triangles: 75004
-    source_key: 924bc0ba9a65a39ac621
-    prepare_s: 10
+    source_key: 2b0029236e51c328ae12
+    prepare_s: 9
   head-100000:
     points: 116967
     triangles: 227876
-    source_key: 956e2948f7739c77bf8f
-    prepare_s: 29
+    source_key: b8281ccc440ab838244a
+    prepare_s: 24

@@ -273,7 +273,11 @@ def _line_lashes(vertices, colours, margins, rims) -> None:
 # longest past the middle toward the outer corner [design: lashes 8-12 mm on the upper lid,
 # 6-8 on the lower, the upper about twice as many]
 LASHES = {"upper": (70, 8.5, 0.7), "lower": (32, 5.0, -0.4)}    # count, length mm, curl
-LASH_WIDTH = 0.12                     # mm at the root
+# mm at the root: a lash is about 0.1 mm across, but the renderer samples a strip that thin at
+# 512 pixels (a quarter of a pixel) in some columns and not others: the scan head's fringe came
+# out as specks with one whole line standing over each iris; twice as wide, it reads as a
+# fringe at 512 and at 1024 [judged on 1+2+5B+26 renders]
+LASH_WIDTH = 0.22
 LASH_SEED = 4242
 
 
