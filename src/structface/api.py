@@ -494,7 +494,7 @@ def surface(p: Pose, *, materials: bool = True):
     return Surface(vertices, mesh.triangles, mesh.colors,
                    mesh.material if materials else None,
                    f"structface {p.facs} on {mesh.name}",
-                   p.face.appearance if materials else None)
+                   p.face.appearance if materials else None, p.face.frame is None)
 
 
 def write(path, result, *, settings=None, **options) -> None:
@@ -554,7 +554,8 @@ def write_frames(folder, animation, suffix: str = ".obj", *, settings=None,
                     own = animation.face.own(vertices)
                     chosen.write(temp / f"frame_{i:05d}{suffix}", Surface(
                         own, mesh.triangles, mesh.colors, mesh.material,
-                        f"structface frame {i} t={animation.times[i]:.3f}s"),
+                        f"structface frame {i} t={animation.times[i]:.3f}s",
+                        animation.face.appearance, animation.face.frame is None),
                         library="materials.mtl")
         if folder.exists():
             folder.rmdir()

@@ -122,7 +122,7 @@ def test_ply_vertex_colours_and_gltf_materials_are_read(tmp_path, head):
     mesh.export(tmp_path / "m.glb")
     vertices, _, read = read_coloured_mesh(tmp_path / "m.glb")
     assert len(vertices) == head.points
-    assert np.abs(read - _linear(np.array([51, 153, 204]) / 255)).max() < 0.01
+    assert np.abs(read - np.array([51, 153, 204]) / 255).max() < 0.01    # glTF's are linear
 
 
 def test_a_coloured_user_mesh_renders_in_its_colours_and_exports_them(tmp_path, head, model):
@@ -234,3 +234,167 @@ def test_a_gltf_s_material_names_give_its_parts_too(tmp_path, model):
     assert np.ptp(opened[face.mesh.part_mask("upper-teeth")], axis=0).max() < 1e-6
     assert opened[face.mesh.part_mask("lower-teeth"), 1].mean() < -2.0
 
+
+
+def _glb(path):
+    """A GLB's document and binary chunk (pygltflib)."""
+    import pygltflib
+    gltf = pygltflib.GLTF2().load(str(path))
+    return gltf, gltf.binary_blob()
+
+
+def _accessor(gltf, blob, index, width, dtype=np.float32):
+    accessor = gltf.accessors[index]
+    view = gltf.bufferViews[accessor.bufferView]
+    start = view.byteOffset + (accessor.byteOffset or 0)
+    return np.frombuffer(blob, dtype, accessor.count * width, start).reshape(-1, width)
+
+
+def _landmarks_beside(mesh_path, model):
+    ibug = [list(model.landmarks.landmarks[n].position) for n in model.landmarks.ibug68]
+    mesh_path.with_suffix(".landmarks.json").write_text(json.dumps({"ibug68": ibug}))
+
+
+def test_a_textured_obj_posed_as_gltf_keeps_its_uvs_material_and_texture(tmp_path, head,
+                                                                          model):
+    """The animator's textured OBJ posed and written as a .glb: one primitive of its own
+    material, its texture (the user's PNG, byte for byte) embedded as the base colour with Kd
+    as its factor, its corners' texture coordinates (v flipped, as glTF has it) and no vertex
+    colours to darken the texture twice; read back, the same corners' coordinates and the
+    same sampled colours, and the smile's motion."""
+    source = tmp_path / "in"
+    source.mkdir()
+    _textured_obj(source, head, "skin_mat", "Kd 0.9 0.8 0.7\nmap_Kd skin.png", (200, 60, 40),
+                  (40, 60, 200))
+    _landmarks_beside(source / "t.obj", model)
+    out = tmp_path / "posed.glb"
+    assert main(["pose", "12E", "--face", str(source / "t.obj"), "-q", "-o", str(out)]) == 0
+    gltf, blob = _glb(out)
+    assert [m.name for m in gltf.materials] == ["skin_mat"]
+    pbr = gltf.materials[0].pbrMetallicRoughness
+    assert np.allclose(pbr.baseColorFactor, [0.9, 0.8, 0.7, 1.0])
+    image = gltf.images[gltf.textures[pbr.baseColorTexture.index].source]
+    view = gltf.bufferViews[image.bufferView]
+    assert blob[view.byteOffset:view.byteOffset + view.byteLength] == \
+        (source / "skin.png").read_bytes()
+    primitive = gltf.meshes[0].primitives[0]
+    assert primitive.attributes.COLOR_0 is None and primitive.attributes.TEXCOORD_0 is not None
+    uv = _accessor(gltf, blob, primitive.attributes.TEXCOORD_0, 2)
+    corners = _accessor(gltf, blob, primitive.indices, 1, np.uint32).reshape(-1, 3)
+    given = _uv_by_xy(head.vertices)[head.triangles]
+    assert np.abs(uv[corners] - given * [1, -1] - [0, 1]).max() < 1e-5
+    from structface.exchange.meshes import read_mesh_file
+    back = read_mesh_file(out)
+    assert back.appearance.names == ("skin_mat",)
+    assert np.abs(back.appearance.corner_uv - given).max() < 1e-5
+    _, _, before = read_coloured_mesh(source / "t.obj")
+    assert np.abs(back.colours[back.triangles] - before[head.triangles]).max() < 0.02
+    moved = np.linalg.norm(back.vertices[back.triangles] - head.vertices[head.triangles], axis=2)
+    assert moved.max() > 1.0
+
+
+def test_a_seam_splits_a_vertex_in_the_gltf_and_keeps_its_motion(tmp_path):
+    """Two triangles sharing an edge whose corners have different texture coordinates on
+    each side (a UV seam): the glTF has the seam's two vertices twice, each copy with its own
+    coordinate and the same morph target."""
+    from structface.exchange.gltf import write_glb
+    from structface.exchange.materials import Appearance, Material
+    base = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]], float)
+    triangles = np.array([[0, 1, 2], [1, 3, 2]])
+    corner_uv = np.array([[[0, 0], [0.5, 0], [0, 1]], [[0.6, 0], [1, 1], [0.6, 1]]])
+    Image.fromarray(np.full((4, 4, 3), 128, np.uint8)).save(tmp_path / "t.png")
+    look = Appearance(corner_uv, np.array([0, 0]), ("m",),
+                      {"m": Material(np.ones(3), tmp_path / "t.png", 1)})
+    moved = base + [0.0, 0.0, 2.0]
+    write_glb(tmp_path / "s.glb", base, triangles, np.ones((4, 3)), moved[None], np.zeros(1),
+              scale=1.0, look=look)
+    gltf, blob = _glb(tmp_path / "s.glb")
+    primitive = gltf.meshes[0].primitives[0]
+    positions = _accessor(gltf, blob, primitive.attributes.POSITION, 3)
+    uv = _accessor(gltf, blob, primitive.attributes.TEXCOORD_0, 2)
+    corners = _accessor(gltf, blob, primitive.indices, 1, np.uint32).reshape(-1, 3)
+    assert len(positions) == 6
+    assert np.allclose(positions[corners], base[triangles])
+    assert np.allclose(uv[corners], corner_uv * [1, -1] + [0, 1])
+    target = _accessor(gltf, blob, primitive.targets[0]["POSITION"], 3)
+    assert np.allclose(target, [0, 0, 2])
+
+
+def _textured_glb(path, head, colour):
+    """``head`` as a glTF of one primitive, material "face", its texture ``colour`` on the
+    left half and blue on the right, texture coordinates by x and y."""
+    import trimesh
+    pixels = np.zeros((64, 64, 3), np.uint8)
+    pixels[:, :32], pixels[:, 32:] = colour, (40, 60, 200)
+    mesh = trimesh.Trimesh(head.vertices, head.triangles, process=False)
+    mesh.visual = trimesh.visual.TextureVisuals(
+        uv=_uv_by_xy(head.vertices), material=trimesh.visual.material.PBRMaterial(
+            name="face", baseColorTexture=Image.fromarray(pixels)))
+    mesh.export(path)
+    return pixels
+
+
+def test_a_textured_gltf_is_exported_with_its_texture_as_obj_and_as_gltf(tmp_path, head,
+                                                                          model):
+    """A glTF whose texture is embedded in it, posed: as an OBJ its texture is written as a
+    PNG beside the MTL that names it, so that reading the OBJ gives the glTF's colours; as a
+    .gltf (one JSON file) the texture is embedded again, with the coordinates."""
+    pixels = _textured_glb(tmp_path / "g.glb", head, (200, 60, 40))
+    _landmarks_beside(tmp_path / "g.glb", model)
+    _, _, before = read_coloured_mesh(tmp_path / "g.glb")
+    out = tmp_path / "out" / "posed.obj"
+    out.parent.mkdir()
+    assert main(["pose", "12E", "--face", str(tmp_path / "g.glb"), "-q", "-o", str(out)]) == 0
+    library = (out.parent / "posed.mtl").read_text()
+    assert "newmtl face" in library and "map_Kd posed_face.png" in library
+    assert (np.asarray(Image.open(out.parent / "posed_face.png"))[..., :3] == pixels).all()
+    _, _, after = read_coloured_mesh(out)
+    assert np.abs(after - before).max() < 0.02
+    assert np.abs(before[:, 0] - before[:, 2]).max() > 0.3      # red and blue halves
+    text = tmp_path / "posed.gltf"
+    assert main(["pose", "12E", "--face", str(tmp_path / "g.glb"), "-q", "-o", str(text)]) == 0
+    document = json.loads(text.read_text())
+    assert document["buffers"][0]["uri"].startswith("data:application/octet-stream;base64,")
+    assert document["materials"][0]["name"] == "face" and len(document["images"]) == 1
+    from structface.exchange.meshes import read_mesh_file
+    again = read_mesh_file(text)
+    assert np.abs(again.colours[again.triangles] - before[head.triangles]).max() < 0.02
+
+
+def test_a_textured_mesh_s_frames_and_animation_keep_its_look(tmp_path, head, model):
+    """Animated, the textured OBJ's .glb has its texture coordinates and a morph target per
+    frame; its OBJ frames each keep `vt`, `usemtl` and the one shared library."""
+    from conftest import EXAMPLE
+    _textured_obj(tmp_path, head, "skin_mat", "Kd 1 1 1\nmap_Kd skin.png", (200, 60, 40),
+                  (40, 60, 200))
+    _landmarks_beside(tmp_path / "t.obj", model)
+    out = tmp_path / "a.glb"
+    assert main(["animate", str(EXAMPLE), "--face", str(tmp_path / "t.obj"), "--fps", "4",
+                 "-q", "-o", str(out)]) == 0
+    gltf, _ = _glb(out)
+    primitive = gltf.meshes[0].primitives[0]
+    assert primitive.attributes.TEXCOORD_0 is not None and len(primitive.targets) == 12
+    frames = tmp_path / "frames"
+    assert main(["animate", str(EXAMPLE), "--face", str(tmp_path / "t.obj"), "--fps", "2",
+                 "-q", "-o", str(frames), "--frames", "obj"]) == 0
+    first = (frames / "frame_00000.obj").read_text()
+    assert "mtllib materials.mtl" in first and "usemtl skin_mat" in first and "\nvt " in first
+    assert "map_Kd ../skin.png" in (frames / "materials.mtl").read_text()
+
+
+def test_a_built_in_head_posed_as_gltf_is_in_metres_with_its_materials(tmp_path):
+    out = tmp_path / "smile.glb"
+    assert main(["pose", "6E+12E", "--face", "head-1200", "-q", "-o", str(out)]) == 0
+    gltf, blob = _glb(out)
+    names = {m.name for m in gltf.materials}
+    assert {"skin", "eye", "teeth"} <= names
+    attributes = gltf.meshes[0].primitives[0].attributes
+    positions = _accessor(gltf, blob, attributes.POSITION, 3)
+    assert 0.1 < np.ptp(positions[:, 1]) < 0.4                      # a head, in metres
+    normals = _accessor(gltf, blob, attributes.NORMAL, 3)           # smooth, not flat facets
+    assert np.allclose(np.linalg.norm(normals, axis=1), 1.0, atol=1e-4)
+    skin = gltf.meshes[0].primitives[[m.name for m in gltf.materials].index("skin")]
+    corners = np.unique(_accessor(gltf, blob, skin.indices, 1, np.uint32))
+    outward = np.einsum("ij,ij->i", normals[corners], positions[corners] - positions.mean(0))
+    assert np.mean(outward > 0) > 0.9
+    assert gltf.animations == [] and gltf.meshes[0].primitives[0].targets == []

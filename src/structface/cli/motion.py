@@ -26,7 +26,7 @@ def animate(
     face: Optional[str] = FaceOpt,
     face_landmarks: Optional[Path] = FaceLandmarksOpt,
     frames_format: str = typer.Option("obj", "--frames", help="Frame files for a folder output: "
-                                      "obj, ply or png."),
+                                      "obj, ply, glb, gltf or png."),
     view: str = ViewOpt,
     size: str = SizeOpt,
     background: str = BackgroundOpt,

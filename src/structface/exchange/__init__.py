@@ -60,14 +60,16 @@ class Format:
 class Surface:
     """A posed mesh as a file holds it: vertices in the mesh's own frame and units, triangles,
     linear RGB colours per vertex, each vertex's material (geometry.mesh.MATERIAL_NAMES; None
-    for none) and a comment for the file's header."""
+    for none), a comment for the file's header, a user mesh's own texture coordinates and
+    materials, and whether the units are a built-in head's millimetres."""
 
     vertices: np.ndarray
     triangles: np.ndarray
     colors: np.ndarray | None = None
     materials: np.ndarray | None = None
     comment: str = ""
-    appearance: object = None        # a user OBJ's own look (materials.Appearance), for an OBJ
+    appearance: object = None        # a user mesh's own look (materials.Appearance)
+    millimetres: bool = False        # a built-in head's (glTF is written in metres)
 
 
 @functools.lru_cache(maxsize=1)

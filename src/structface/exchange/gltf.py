@@ -14,11 +14,12 @@ from __future__ import annotations
 import json
 import struct
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
 from structface.exchange import Format
-from structface.exchange.meshes import refuse_non_finite
+from structface.exchange.meshes import read_mesh_file, refuse_non_finite
 from structface.atomic import atomic_output
 from structface.geometry.mesh import MATERIAL_NAMES, triangle_materials
 
@@ -56,106 +57,296 @@ class _Layout:
         return len(self.accessors) - 1
 
 
-def write_glb(path: Path, base: np.ndarray, triangles: np.ndarray, colors: np.ndarray,
-              frames, times: np.ndarray, *, scale: float = MM,
-              name: str = "structface", materials: np.ndarray | None = None) -> None:
-    """Write the mesh ``base`` (n, 3) with one morph target per frame of ``frames`` ((F, n, 3),
-    or an iterable of (B, n, 3) blocks of F frames in all), keyed at ``times`` (F,). Coordinates
-    are multiplied by ``scale`` (MM for millimetres to glTF's metres; 1 to keep a user mesh's
-    own units). ``materials`` (a MATERIAL_* per vertex) splits the mesh into one primitive per
-    material (skin, eye, teeth, mouth), each with its finish as the renderer shades it."""
-    base = (np.asarray(base, dtype=np.float64) * scale).astype(np.float32)
-    refuse_non_finite(base, path)
-    n = len(base)
-    triangles = np.asarray(triangles)
-    per_face = np.zeros(len(triangles), dtype=np.int64) if materials is None else \
+class _Primitives(NamedTuple):
+    """The mesh as glTF lays it out: its vertices (``source``: the mesh vertex each one is),
+    their texture coordinates (glTF's, v down; None without), the triangles in their groups'
+    order, and each group's glTF material and triangle count."""
+
+    source: np.ndarray
+    uv: np.ndarray | None
+    indices: np.ndarray
+    groups: list
+
+
+def _primitives(points: int, triangles: np.ndarray, materials, look,
+                images: "_Images") -> _Primitives:
+    """One group of triangles per material: the user's own (``look``, an Appearance: its
+    base colour, its texture embedded) where it has one, else structface's (MATERIAL_*, from
+    ``materials`` per vertex); the user's first, in their order. Where ``look`` has texture
+    coordinates a vertex is split at every seam, as glTF keeps one coordinate per vertex;
+    without, the ``points`` vertices stay as they are."""
+    count = len(triangles)
+    ours = np.zeros(count, dtype=np.int64) if materials is None else \
         triangle_materials(materials, triangles)
-    order = np.argsort(per_face, kind="stable")
-    groups = np.unique(per_face)
-    counts = [int(np.count_nonzero(per_face == g)) for g in groups]
-    indices = np.ascontiguousarray(triangles[order], dtype=np.uint32).reshape(-1)
-    color = np.column_stack([colors, np.ones(len(colors))]).astype(np.float32)
-    key_times = np.ascontiguousarray(times, dtype=np.float32)
+    own = np.full(count, -1, dtype=np.int64)
+    corner_uv, names = None, ()
+    if look is not None:
+        names, given = look.names, min(count, len(look.triangle_material))
+        own[:given] = look.triangle_material[:given]
+        corner_uv = np.full((count, 3, 2), np.nan)
+        corner_uv[:given] = look.corner_uv[:given]
+        if np.isnan(corner_uv).all():
+            corner_uv = None
+    rank = np.where(own >= 0, own, len(names) + ours)
+    order = np.argsort(rank, kind="stable")
+    groups = []
+    for value in np.unique(rank):
+        chosen = int(np.count_nonzero(rank == value))
+        if value < len(names):
+            name = names[value]
+            groups.append((_own_material(name, look.library.get(name), images), chosen))
+        else:
+            groups.append((_material(int(value) - len(names)), chosen))
+    ordered = np.asarray(triangles, dtype=np.int64)[order]
+    if corner_uv is None:
+        return _Primitives(np.arange(points), None, ordered.reshape(-1).astype(np.uint32),
+                           groups)
+    corners = corner_uv[order].reshape(-1, 2)
+    known = ~np.isnan(corners).any(axis=1)
+    keys = np.column_stack([ordered.reshape(-1), np.where(known[:, None], corners, np.inf)])
+    unique, inverse = np.unique(keys, axis=0, return_inverse=True)
+    uv = np.where(np.isfinite(unique[:, 1:]), unique[:, 1:], 0.0)
+    uv[:, 1] = 1.0 - uv[:, 1]                     # glTF's v runs down the image
+    return _Primitives(unique[:, 0].astype(np.int64), uv.astype(np.float32),
+                       inverse.reshape(-1).astype(np.uint32), groups)
+
+
+class _Images:
+    """The textures embedded in the file: each distinct image once, as PNG or JPEG bytes."""
+
+    def __init__(self):
+        self.blobs, self.known = [], {}
+
+    def index(self, material, name: str) -> int | None:
+        """The texture index of ``material``'s texture (a Material), or None where it has
+        none or it cannot be read (said once)."""
+        where = material.texture if material.image is None else id(material.image)
+        if where is None:
+            return None
+        if where not in self.known:
+            self.known[where] = self._add(material, name)
+        return self.known[where]
+
+    def _add(self, material, name: str) -> int | None:
+        import io
+        import warnings
+
+        from PIL import Image
+
+        from structface.errors import StructfaceWarning
+        try:
+            if material.image is not None:
+                image = material.image
+            else:
+                suffix = Path(material.texture).suffix.lower()
+                if suffix in _MIME:
+                    data = Path(material.texture).read_bytes()
+                    self.blobs.append((data, _MIME[suffix]))
+                    return len(self.blobs) - 1
+                image = Image.open(material.texture)
+            out = io.BytesIO()
+            image.save(out, format="PNG")
+        except (OSError, ValueError) as exc:
+            warnings.warn(StructfaceWarning(
+                f"material {name}'s texture cannot be read ({exc}); its colours are written "
+                f"per vertex"), stacklevel=4)
+            return None
+        self.blobs.append((out.getvalue(), "image/png"))
+        return len(self.blobs) - 1
+
+
+_MIME = {".png": "image/png", ".jpg": "image/jpeg", ".jpeg": "image/jpeg"}
+
+
+def _own_material(name: str, material, images: _Images) -> dict:
+    """A user's material as glTF has it: its base colour (and texture, embedded), not metal,
+    skin's roughness. Without a texture its colour is the vertex colours' (``COLOR_0``)."""
+    from structface.render.raster import surface_finish
+
+    out = {"name": name, "pbrMetallicRoughness": {
+        "baseColorFactor": [1.0, 1.0, 1.0, 1.0], "metallicFactor": 0.0,
+        "roughnessFactor": round(surface_finish(0)["roughness"], 3)}}
+    texture = None if material is None else images.index(material, name)
+    if texture is not None:
+        pbr = out["pbrMetallicRoughness"]
+        pbr["baseColorFactor"] = [float(c) for c in material.diffuse] + [1.0]
+        pbr["baseColorTexture"] = {"index": texture}
+    return out
+
+
+def _textured(material: dict) -> bool:
+    return "baseColorTexture" in material.get("pbrMetallicRoughness", {})
+
+
+def write_glb(path: Path, base: np.ndarray, triangles: np.ndarray, colors: np.ndarray,
+              frames, times: np.ndarray | None, *, scale: float = MM,
+              name: str = "structface", materials: np.ndarray | None = None,
+              look=None) -> None:
+    """Write the mesh ``base`` (n, 3) with one morph target per frame of ``frames`` ((F, n, 3),
+    or an iterable of (B, n, 3) blocks of F frames in all), keyed at ``times`` (F,); with
+    ``frames`` None, the mesh alone. Coordinates are multiplied by ``scale`` (MM for
+    millimetres to glTF's metres; 1 to keep a user mesh's own units). ``materials`` (a
+    MATERIAL_* per vertex) splits the mesh into one primitive per material (skin, eye, teeth,
+    mouth), each with its finish as the renderer shades it; ``look`` (a user mesh's
+    materials.Appearance) gives its triangles their own materials, texture coordinates and
+    textures (embedded). A path ending .gltf gets the JSON form, its buffer embedded."""
+    base = (np.asarray(base, dtype=np.float64) * scale)
+    refuse_non_finite(base, path)
+    images = _Images()
+    laid = _primitives(len(base), np.asarray(triangles), materials, look, images)
+    source = laid.source
+    position_data = base[source].astype(np.float32)
+    n = len(source)
+    color = np.column_stack([colors, np.ones(len(colors))])[source].astype(np.float32)
+    animated = frames is not None
+    key_times = np.ascontiguousarray(times if animated else [], dtype=np.float32)
     count = len(key_times)
 
     layout = _Layout()
-    position_view, position_at = layout.view(base.nbytes, _ARRAY_BUFFER)
+    position_view, position_at = layout.view(position_data.nbytes, _ARRAY_BUFFER)
     position = layout.accessor(bufferView=position_view, componentType=_FLOAT, count=n,
-                               type="VEC3", min=base.min(axis=0).tolist(),
-                               max=base.max(axis=0).tolist())
+                               type="VEC3", min=position_data.min(axis=0).tolist(),
+                               max=position_data.max(axis=0).tolist())
     colour_view, colour_at = layout.view(color.nbytes, _ARRAY_BUFFER)
     colour = layout.accessor(bufferView=colour_view, componentType=_FLOAT, count=n,
                              type="VEC4")
-    index_view, index_at = layout.view(indices.nbytes, _ELEMENT_ARRAY_BUFFER)
+    normal_data = _normals(base, np.asarray(triangles))[source]
+    normal_view, normal_at = layout.view(normal_data.nbytes, _ARRAY_BUFFER)
+    normal = layout.accessor(bufferView=normal_view, componentType=_FLOAT, count=n,
+                             type="VEC3")
+    attributes = {"POSITION": position, "NORMAL": normal, "COLOR_0": colour}
+    if laid.uv is not None:
+        uv_view, uv_at = layout.view(laid.uv.nbytes, _ARRAY_BUFFER)
+        attributes["TEXCOORD_0"] = layout.accessor(bufferView=uv_view, componentType=_FLOAT,
+                                                   count=n, type="VEC2")
+    index_view, index_at = layout.view(laid.indices.nbytes, _ELEMENT_ARRAY_BUFFER)
     index_accessors, first = [], 0
-    for count_g in counts:
+    for _material_of, count_g in laid.groups:
         index_accessors.append(layout.accessor(bufferView=index_view, byteOffset=4 * 3 * first,
                                                componentType=_UINT, count=3 * count_g,
                                                type="SCALAR"))
         first += count_g
-    target_views = [layout.view(base.nbytes, _ARRAY_BUFFER) for _ in range(count)]
-    time_view, time_at = layout.view(key_times.nbytes)
-    sparse_index_view, sparse_index_at = layout.view(4 * count)
-    sparse_value_view, sparse_value_at = layout.view(4 * count)
+    image_views = [layout.view(len(data)) for data, _mime in images.blobs]
+    target_views = [layout.view(position_data.nbytes, _ARRAY_BUFFER) for _ in range(count)]
+    if animated:
+        time_view, time_at = layout.view(key_times.nbytes)
+        sparse_index_view, sparse_index_at = layout.view(4 * count)
+        sparse_value_view, sparse_value_at = layout.view(4 * count)
 
     blob = np.zeros(layout.size, dtype=np.uint8)
 
-    def put(offset: int, array: np.ndarray) -> None:
-        raw = np.ascontiguousarray(array).view(np.uint8).reshape(-1)
+    def put(offset: int, array) -> None:
+        raw = np.frombuffer(array, np.uint8) if isinstance(array, bytes) else \
+            np.ascontiguousarray(array).view(np.uint8).reshape(-1)
         blob[offset:offset + raw.size] = raw
 
-    put(position_at, base)
+    put(position_at, position_data)
+    put(normal_at, normal_data)
     put(colour_at, color)
-    put(index_at, indices)
-    put(time_at, key_times)
-    put(sparse_index_at, np.arange(count, dtype=np.uint32) * np.uint32(count + 1))
-    put(sparse_value_at, np.ones(count, dtype=np.float32))
+    if laid.uv is not None:
+        put(uv_at, laid.uv)
+    put(index_at, laid.indices)
+    for (view, offset), (data, _mime) in zip(image_views, images.blobs):
+        put(offset, data)
+    targets = []
+    if animated:
+        put(time_at, key_times)
+        put(sparse_index_at, np.arange(count, dtype=np.uint32) * np.uint32(count + 1))
+        put(sparse_value_at, np.ones(count, dtype=np.float32))
+        targets = _targets(frames, base, source, scale, target_views, layout, put, count)
+    primitives = []
+    for k, (material, _count) in enumerate(laid.groups):
+        own = dict(attributes)
+        if _textured(material):               # the texture carries the colour
+            own.pop("COLOR_0")
+        primitive = {"attributes": own, "indices": index_accessors[k], "material": k}
+        if animated:
+            primitive["targets"] = targets
+        primitives.append(primitive)
+    mesh = {"name": name, "primitives": primitives}
+    document = {
+        "asset": {"generator": "structface", "version": "2.0"},
+        "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0, "name": name}],
+        "meshes": [mesh], "materials": [material for material, _count in laid.groups],
+        "accessors": layout.accessors, "bufferViews": layout.views,
+        "buffers": [{"byteLength": layout.size}],
+    }
+    if images.blobs:
+        document["images"] = [{"bufferView": view, "mimeType": mime}
+                              for (view, _offset), (_data, mime) in
+                              zip(image_views, images.blobs)]
+        document["textures"] = [{"source": i} for i in range(len(images.blobs))]
+    if animated:
+        time_accessor = layout.accessor(bufferView=time_view, componentType=_FLOAT,
+                                        count=count, type="SCALAR",
+                                        min=[float(key_times.min())],
+                                        max=[float(key_times.max())])
+        weights = layout.accessor(componentType=_FLOAT, count=count * count, type="SCALAR",
+                                  sparse={"count": count,
+                                          "indices": {"bufferView": sparse_index_view,
+                                                      "componentType": _UINT},
+                                          "values": {"bufferView": sparse_value_view}})
+        mesh["weights"] = [0.0] * count
+        mesh["extras"] = {"targetNames": [f"frame_{i:05d}" for i in range(count)]}
+        document["animations"] = [{
+            "name": name, "samplers": [{"input": time_accessor, "output": weights,
+                                        "interpolation": "LINEAR"}],
+            "channels": [{"sampler": 0, "target": {"node": 0, "path": "weights"}}]}]
+    _write_container(Path(path), document, blob)
+
+
+def _normals(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """Smooth unit normals of the mesh as it stands (float32; +z where a vertex is in no
+    triangle): without them a glTF viewer draws every triangle flat. A split vertex's copies
+    share their vertex's normal, so a UV seam does not show in the shading."""
+    from structface.geometry.kernels import vertex_normals
+
+    normals = vertex_normals(vertices, triangles) if len(triangles) else \
+        np.zeros((len(vertices), 3))
+    lost = np.linalg.norm(normals, axis=1) < 0.5
+    normals[lost] = (0.0, 0.0, 1.0)
+    return normals.astype(np.float32)
+
+
+def _targets(frames, base, source, scale, views, layout, put, count) -> list:
+    """Each frame's morph target (its offsets from ``base``, at the laid-out vertices
+    ``source``) written into its view; their accessors, in order."""
     targets, done = [], 0
     for block in _blocks(frames):
         for frame in block:
             if done >= count:
                 raise ValueError(f"more frames than the {count} times")
-            delta = (np.asarray(frame, dtype=np.float64) * scale).astype(np.float32) - base
-            view, offset = target_views[done]
+            delta = ((np.asarray(frame, dtype=np.float64) * scale) - base)[source]
+            delta = delta.astype(np.float32)
+            view, offset = views[done]
             put(offset, delta)
             targets.append({"POSITION": layout.accessor(
-                bufferView=view, componentType=_FLOAT, count=n, type="VEC3",
+                bufferView=view, componentType=_FLOAT, count=len(source), type="VEC3",
                 min=delta.min(axis=0).tolist(), max=delta.max(axis=0).tolist())})
             done += 1
     if done != count:
         raise ValueError(f"{done} frames for {count} times")
-    time_accessor = layout.accessor(bufferView=time_view, componentType=_FLOAT, count=count,
-                                    type="SCALAR", min=[float(key_times.min())],
-                                    max=[float(key_times.max())])
-    weights = layout.accessor(componentType=_FLOAT, count=count * count, type="SCALAR",
-                              sparse={"count": count,
-                                      "indices": {"bufferView": sparse_index_view,
-                                                  "componentType": _UINT},
-                                      "values": {"bufferView": sparse_value_view}})
-    document = {
-        "asset": {"generator": "structface", "version": "2.0"},
-        "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0, "name": name}],
-        "meshes": [{"name": name, "weights": [0.0] * count,
-                    "extras": {"targetNames": [f"frame_{i:05d}" for i in range(count)]},
-                    "primitives": [{"attributes": {"POSITION": position, "COLOR_0": colour},
-                                    "indices": index_accessors[k], "material": k,
-                                    "targets": targets} for k in range(len(groups))]}],
-        "materials": [_material(int(g)) for g in groups],
-        "accessors": layout.accessors, "bufferViews": layout.views,
-        "buffers": [{"byteLength": layout.size}],
-        "animations": [{"name": name,
-                        "samplers": [{"input": time_accessor, "output": weights,
-                                      "interpolation": "LINEAR"}],
-                        "channels": [{"sampler": 0, "target": {"node": 0, "path": "weights"}}]}],
-    }
+    return targets
+
+
+def _write_container(path: Path, document: dict, blob: np.ndarray) -> None:
+    """A .glb (the JSON and the binary chunk), or a .gltf (the JSON, its buffer embedded as
+    a base64 data URI), whole or not at all."""
+    if path.suffix.lower() == ".gltf":
+        import base64
+        document["buffers"][0]["uri"] = "data:application/octet-stream;base64," + \
+            base64.b64encode(memoryview(blob)).decode("ascii")
+        with atomic_output(path) as handle:
+            handle.write(json.dumps(document, separators=(",", ":")).encode("utf-8"))
+        return
     text = json.dumps(document, separators=(",", ":")).encode("utf-8")
     text += b" " * ((-len(text)) % 4)
-    total = 12 + 8 + len(text) + 8 + layout.size
-    with atomic_output(Path(path)) as handle:
+    total = 12 + 8 + len(text) + 8 + len(blob)
+    with atomic_output(path) as handle:
         handle.write(struct.pack("<4sII", b"glTF", 2, total))
         handle.write(struct.pack("<I4s", len(text), b"JSON"))
         handle.write(text)
-        handle.write(struct.pack("<I4s", layout.size, b"BIN\x00"))
+        handle.write(struct.pack("<I4s", len(blob), b"BIN\x00"))
         handle.write(memoryview(blob))
 
 
@@ -172,18 +363,37 @@ def _material(material: int) -> dict:
 
 def write_animation(path: Path, animation) -> None:
     """An Animation as glTF, streamed block by block: a built-in head in metres, a user's mesh
-    in its own units and frame (the face's)."""
+    in its own units and frame (the face's), with its own materials, texture coordinates and
+    textures."""
     face = animation.face
     mesh = face.mesh
     write_glb(path, face.own(mesh.vertices), mesh.triangles, mesh.colors,
               (face.own(block.vertices) for block in animation.blocks()), animation.times,
-              scale=MM if face.frame is None else 1.0, materials=mesh.material)
+              scale=MM if face.frame is None else 1.0, materials=mesh.material,
+              look=face.appearance)
+
+
+def write_surface(path: Path, surface, **_options) -> None:
+    """A posed mesh (exchange.Surface) as glTF: a built-in head in metres, a user's mesh in
+    its own units, with its materials (and a user's own texture coordinates and textures)."""
+    colors = surface.colors if surface.colors is not None else \
+        np.ones((len(surface.vertices), 3))
+    write_glb(path, surface.vertices, surface.triangles, colors, None, None,
+              scale=MM if surface.millimetres else 1.0, materials=surface.materials,
+              look=surface.appearance)
 
 
 def _write(path: Path, animation, **_options) -> None:
     write_animation(path, animation)
 
 
+def _read(path: Path):
+    return read_mesh_file(path)
+
+
 FORMATS = (Format("glb", (".glb",), "animation",
                   "a binary glTF: the mesh with a morph target per frame (Blender, three.js)",
-                  write=_write),)
+                  write=_write),
+           Format("gltf", (".glb", ".gltf"), "mesh",
+                  "a glTF mesh with its materials, texture coordinates and textures (.gltf: "
+                  "one JSON file, its data embedded)", read=_read, write=write_surface))

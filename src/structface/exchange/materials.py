@@ -1,8 +1,10 @@
 """A user mesh's colours from what its file says of them, as linear RGB per vertex: an OBJ's
 `v x y z r g b` colours, or its MTL materials (`Kd`, and `map_Kd` sampled at the corners'
-texture coordinates); a PLY's vertex colours; a glTF's base colours and textures (through
-trimesh). The renderer shades by vertex, so a texture is sampled at the vertices: a dense scan
-keeps its detail, a coarse mesh gets its texture's colours blurred between vertices.
+texture coordinates); a PLY's vertex colours; a glTF's vertex colours, or its base colour
+factors (linear, as glTF defines them) times its embedded textures, sampled as an OBJ's are.
+The renderer shades by vertex, so a texture is sampled at the vertices: a dense scan keeps its
+detail, a coarse mesh gets its texture's colours blurred between vertices. The texture
+coordinates, materials and textures are kept (``Appearance``) and written back on export.
 
 What a file names but cannot be had (a missing library or texture, a material no library
 defines) is said once as a warning, and the rest of the mesh keeps its colours."""
@@ -25,12 +27,15 @@ class Material(NamedTuple):
     diffuse: np.ndarray              # Kd, linear RGB 0-1 (MTL colours are stored linear)
     texture: Path | None             # map_Kd, resolved beside the library
     line: int
+    image: object = None             # the texture itself where the file embeds it (a glTF's,
+                                     # a PIL image)
 
 
 class Appearance(NamedTuple):
-    """An OBJ's own look, written back when the face is exported as an OBJ: each triangle's
-    corners' texture coordinates (NaN where none), its material (an index into ``names``, -1
-    for none) and the materials its libraries give (name: Material)."""
+    """A mesh file's own look, written back when the face is exported (OBJ, glTF): each
+    triangle's corners' texture coordinates (v up, as OBJ has them; NaN where none), its
+    material (an index into ``names``, -1 for none) and the materials its file gives (name:
+    Material)."""
 
     corner_uv: np.ndarray
     triangle_material: np.ndarray
@@ -67,21 +72,65 @@ def obj_colours(path: Path, obj, library: dict | None = None) -> np.ndarray | No
     missing = [n for n in obj.material_names if n not in library]
     if missing:
         _warn(path, f"materials not in its libraries, drawn in skin colour: {', '.join(missing)}")
-    corner = np.full(obj.corner_uv.shape[:2] + (3,), np.nan)
-    for index, name in enumerate(obj.material_names):
-        material = library.get(name)
+    return look_colours(path, len(obj.vertices), obj.triangles,
+                        Appearance(obj.corner_uv, obj.triangle_material, obj.material_names,
+                                   library))
+
+
+def look_colours(path: Path, count: int, triangles: np.ndarray,
+                 look: Appearance) -> np.ndarray:
+    """Per-vertex linear colours of a mesh of ``count`` vertices from its look: each corner
+    its material's diffuse colour times its texture sampled at the corner's coordinates, each
+    vertex the mean of its corners (a vertex without a material's corner: the skin's)."""
+    corner = np.full(look.corner_uv.shape[:2] + (3,), np.nan)
+    for index, name in enumerate(look.names):
+        material = look.library.get(name)
         if material is None:
             continue
-        faces = obj.triangle_material == index
+        faces = look.triangle_material == index
         corner[faces] = material.diffuse
         image = _texture(path, material, name)
         if image is not None:
-            uv = obj.corner_uv[faces]
+            uv = look.corner_uv[faces]
             has = ~np.isnan(uv).any(axis=-1)
             sampled = corner[faces]
             sampled[has] = material.diffuse * _sample(image, uv[has])
             corner[faces] = sampled
-    return _per_vertex(len(obj.vertices), obj.triangles, corner)
+    return _per_vertex(count, triangles, corner)
+
+
+def gltf_look(pieces) -> Appearance | None:
+    """The look of a glTF's primitives (trimesh meshes, in the order their vertices are
+    joined): their texture coordinates per corner and their materials (base colour factor and
+    texture; one without a name is named ``material-K``), or None where they have neither."""
+    corners, material, names, library = [], [], [], {}
+    for piece in pieces:
+        faces = np.asarray(piece.faces, dtype=np.int64)
+        visual = getattr(piece, "visual", None)
+        uv = getattr(visual, "uv", None) if getattr(visual, "kind", None) == "texture" else None
+        if uv is not None and len(uv) == len(piece.vertices):
+            corners.append(np.asarray(uv, dtype=float)[faces])
+        else:
+            corners.append(np.full(faces.shape + (2,), np.nan))
+        found = getattr(visual, "material", None)
+        if found is None or not hasattr(found, "baseColorFactor"):
+            material.append(np.full(len(faces), -1))
+            continue
+        name = found.name or f"material-{len(names)}"
+        if name not in library:
+            factor = found.baseColorFactor
+            diffuse = np.ones(3) if factor is None else \
+                np.clip(np.asarray(factor, dtype=float)[:3] / 255.0, 0.0, 1.0)
+            library[name] = Material(diffuse, None, 0, found.baseColorTexture)
+            names.append(name)
+        material.append(np.full(len(faces), names.index(name)))
+    if not corners:
+        return None
+    corner_uv = np.concatenate(corners)
+    if not names and np.isnan(corner_uv).all():
+        return None
+    return Appearance(corner_uv, np.concatenate(material).astype(np.int64), tuple(names),
+                      library)
 
 
 def trimesh_colours(loaded) -> np.ndarray | None:
@@ -154,23 +203,31 @@ def _libraries(path: Path, libraries) -> dict[str, Material]:
 
 
 def _texture(path: Path, material: Material, name: str) -> np.ndarray | None:
-    """The material's texture as linear RGB (h, w, 3), or None (with a warning where it
-    cannot be read)."""
-    if material.texture is None:
+    """The material's texture (its file's, or the image its mesh's file embeds) as linear RGB
+    (h, w, 3), or None (with a warning where it cannot be read)."""
+    if material.texture is None and material.image is None:
         return None
     from PIL import Image
 
     try:
-        with Image.open(material.texture) as image:
+        with Image.open(material.texture) if material.image is None else \
+                _borrowed(material.image) as image:
             if image.width * image.height > MAX_TEXTURE_PIXELS:
                 raise ValueError(f"{image.width}x{image.height} is over "
                                  f"{MAX_TEXTURE_PIXELS // 2 ** 20} megapixels")
             pixels = np.asarray(image.convert("RGB"), dtype=float) / 255.0
     except (OSError, ValueError) as exc:
-        _warn(path, f"material {name}'s texture {material.texture.name} cannot be read "
-                    f"({exc}); its Kd colour is used")
+        which = material.texture.name if material.image is None else "(embedded)"
+        _warn(path, f"material {name}'s texture {which} cannot be read ({exc}); its base "
+                    f"colour is used")
         return None
     return _linear(pixels)
+
+
+def _borrowed(image):
+    """A context for an image that is not ours to close."""
+    import contextlib
+    return contextlib.nullcontext(image)
 
 
 def _sample(image: np.ndarray, uv: np.ndarray) -> np.ndarray:

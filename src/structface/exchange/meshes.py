@@ -103,18 +103,29 @@ def _obj_head(vertices: np.ndarray, colors, comment: str, library: str) -> io.St
 
 
 def _write_with_library(path: Path, data: bytes, mtl: Path | None, library_text: str,
-                        shared: bool) -> None:
-    """A mesh file and its MTL (where ``mtl``), each whole or not at all: the MTL first, and
-    taken back if the mesh cannot be written, unless it is ``shared`` by other files."""
-    if mtl is not None:
-        with atomic_output(mtl) as handle:
-            handle.write(library_text.encode("utf-8"))
+                        shared: bool, images=()) -> None:
+    """A mesh file and its MTL (where ``mtl``) and the texture ``images`` it names ((path,
+    PIL image) pairs), each whole or not at all: the MTL and images first, and taken back if
+    the mesh cannot be written, unless they are ``shared`` by other files (a shared library's
+    image already written stays as it is)."""
+    written = []
     try:
+        for image_path, image in images:
+            if shared and image_path.exists():
+                continue
+            with atomic_output(image_path) as handle:
+                image.save(handle, format="PNG")
+            written.append(image_path)
+        if mtl is not None:
+            with atomic_output(mtl) as handle:
+                handle.write(library_text.encode("utf-8"))
+            written.append(mtl)
         with atomic_output(path) as handle:
             handle.write(data)
     except BaseException:
-        if mtl is not None and not shared:      # the file's own library, not a shared one
-            mtl.unlink(missing_ok=True)
+        if not shared:                          # the file's own library, not a shared one
+            for made in written:
+                made.unlink(missing_ok=True)
         raise
 
 
@@ -164,11 +175,12 @@ class MeshFile(NamedTuple):
     colours: np.ndarray | None
     triangle_material: np.ndarray | None = None
     material_names: tuple[str, ...] = ()
-    appearance: object = None          # an OBJ's texture coordinates and materials (materials.Appearance)
+    appearance: object = None          # its texture coordinates and materials (materials.Appearance)
 
 
 def read_mesh_file(path: Path, *, colours: bool = True) -> MeshFile:
-    """An OBJ, PLY or glTF file's shape, colours (with ``colours``) and (OBJ) materials."""
+    """An OBJ, PLY or glTF file's shape, colours, and (OBJ, glTF) materials and texture
+    coordinates (with ``colours``)."""
     from structface.exchange import materials
 
     path = Path(path)
@@ -204,8 +216,10 @@ def read_mesh_file(path: Path, *, colours: bool = True) -> MeshFile:
 def _gltf_mesh(scene, path: Path, colours: bool) -> MeshFile:
     """A glTF scene's primitives as one mesh, in trimesh's order (its merged mesh's, so that a
     landmark file's vertex indices mean what they meant): each triangle's material by its
-    primitive's material name (which names its parts, as an OBJ's `usemtl` does), each
-    primitive's colours (those without: the skin's)."""
+    primitive's material name (which names its parts, as an OBJ's `usemtl` does); each
+    primitive's colours its vertex colours (COLOR_0), or its material's base colour times its
+    texture at its corners' coordinates, as an OBJ's are sampled (those without: the skin's);
+    its look (materials.gltf_look), to be written back."""
     import trimesh
 
     from structface.exchange import materials
@@ -226,12 +240,20 @@ def _gltf_mesh(scene, path: Path, colours: bool) -> MeshFile:
     triangle_material = np.concatenate([np.full(len(p.faces), names.index(n) if n else -1)
                                         for p, n in zip(pieces, named)]) if pieces else \
         np.zeros(0, dtype=np.int64)
-    found = [materials.trimesh_colours(p) for p in pieces] if colours else []
-    vertex_colours = None
-    if any(c is not None for c in found):
-        vertex_colours = np.concatenate([c if c is not None else np.tile(SKIN, (n, 1))
-                                         for c, n in zip(found, sizes)])
-    return MeshFile(vertices, faces, vertex_colours, triangle_material.astype(np.int64), names)
+    if not colours:
+        return MeshFile(vertices, faces, None, triangle_material.astype(np.int64), names)
+    look = materials.gltf_look(pieces)
+    vertex_colours = None if look is None or not look.names else \
+        materials.look_colours(path, len(vertices), faces, look)
+    for piece, first in zip(pieces, offsets):       # COLOR_0 where a primitive has it
+        if getattr(getattr(piece, "visual", None), "kind", None) == "vertex":
+            if vertex_colours is None:
+                vertex_colours = np.tile(SKIN, (len(vertices), 1))
+            given = materials.trimesh_colours(piece)
+            if given is not None:
+                vertex_colours[first:first + len(piece.vertices)] = given
+    return MeshFile(vertices, faces, vertex_colours, triangle_material.astype(np.int64), names,
+                    look)
 
 
 class ObjFile(NamedTuple):
@@ -418,16 +440,20 @@ def write_obj_look(path: Path, surface: Surface, library: str | None = None) -> 
                 out.write(f"f {a}/{ta} {b}/{tb} {c}/{tc}\n")
             else:
                 out.write(f"f {a} {b} {c}\n")
-    _write_with_library(path, out.getvalue().encode("utf-8"), mtl,
-                        _library_text(used, look.library, path.parent), bool(library))
+    text, images = _library_text(used, look.library, mtl)
+    _write_with_library(path, out.getvalue().encode("utf-8"), mtl, text, bool(library), images)
 
 
-def _library_text(names, library: dict, folder: Path) -> str:
-    """An MTL of the materials ``names`` as ``library`` (name: Material) gives them, their
-    texture maps by paths from ``folder``."""
+def _library_text(names, library: dict, mtl: Path) -> tuple[str, list]:
+    """An MTL (to be written at ``mtl``) of the materials ``names`` as ``library`` (name:
+    Material) gives them, their texture maps by paths from its folder; a texture the mesh's
+    file embedded (a glTF's) is named as a PNG beside it (MTL-STEM_MATERIAL.png), to be
+    written: the text and those (path, image) pairs."""
     import os
 
+    folder = mtl.parent
     lines = ["# structface: the materials of the mesh posed, as its own library gave them"]
+    images = []
     for name in names:
         lines.append(f"newmtl {name}")
         material = library.get(name)
@@ -436,8 +462,18 @@ def _library_text(names, library: dict, folder: Path) -> str:
             if material.texture is not None:
                 relative = os.path.relpath(Path(material.texture).resolve(), folder.resolve())
                 lines.append(f"map_Kd {Path(relative).as_posix()}")
+            elif material.image is not None:
+                image_path = folder / f"{mtl.stem}_{_file_name(name)}.png"
+                images.append((image_path, material.image))
+                lines.append(f"map_Kd {image_path.name}")
         lines.append("")
-    return "\n".join(lines)
+    return "\n".join(lines), images
+
+
+def _file_name(name: str) -> str:
+    """A material's name as a safe part of a file name."""
+    import re
+    return re.sub(r"[^A-Za-z0-9._-]+", "_", name).strip("._") or "texture"
 
 
 def _read(path: Path) -> MeshFile:
@@ -449,5 +485,4 @@ FORMATS = (
            read=_read, write=_write_surface),
     Format("ply", (".ply",), "mesh", "a PLY mesh with vertex colours", read=_read,
            write=_write_surface),
-    Format("gltf", (".glb", ".gltf"), "mesh", "a glTF mesh", read=_read),
 )
