@@ -399,5 +399,6 @@ def test_lids_are_kept_outside_the_eyes_in_many_frames_at_once():
     from structface.geometry.kernels import LID_REACH_RAMP
     far = np.abs(frames[:, lids] - face.mesh.vertices[lids]).max(axis=-1)
     distance = np.linalg.norm(together[:, lids] - centre, axis=-1)
-    assert np.all((distance >= reach[:, 1] - 1e-9)[far >= LID_REACH_RAMP])
-    assert np.all(distance >= reach.min(axis=1) - 1e-9)
+    open_reach = reach[:, 1] - reach[:, 3]          # a tucked rim keeps its depth
+    assert np.all((distance >= open_reach - 1e-9)[far >= LID_REACH_RAMP])
+    assert np.all(distance >= np.minimum(reach[:, 0], open_reach) - 1e-9)

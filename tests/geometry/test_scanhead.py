@@ -19,10 +19,14 @@ def person(model):
 
 def test_the_scan_head_is_bound_with_its_parts_and_materials(person):
     mesh = person.mesh
-    # the scan's 24,591 points and their triangles, its corneas cut, then the hairs grown on it
-    scan = mesh.part_mask("lashes") | mesh.part_mask("brow-hairs")
-    assert (~scan).sum() == 24591 and not scan[:24591].any()
-    assert mesh.points == 27807 and len(mesh.triangles) == 49356
+    # the scan's 24,591 points and their triangles, its corneas cut, then the hairs and the
+    # iris caps (of their eyeballs) grown on it
+    hairs = mesh.part_mask("lashes") | mesh.part_mask("brow-hairs")
+    caps = mesh.part_mask("left-eyeball") | mesh.part_mask("right-eyeball")
+    caps[:24591] = False
+    assert (~(hairs | caps)).sum() == 24591 and not hairs[:24591].any()
+    assert caps.sum() == 2 * 15 * 64
+    assert mesh.points == 29727 and len(mesh.triangles) == 52940
     expected = {"skin": MATERIAL_SKIN, "mouth": MATERIAL_MOUTH, "upper-teeth": MATERIAL_TEETH,
                 "lower-teeth": MATERIAL_TEETH, "left-eyeball": MATERIAL_EYE,
                 "right-eyeball": MATERIAL_EYE, "upper-gums": MATERIAL_MOUTH,
@@ -31,7 +35,7 @@ def test_the_scan_head_is_bound_with_its_parts_and_materials(person):
         members = mesh.part_mask(part)
         assert members.sum() > 300 and (mesh.material[members] == material).all(), part
     # the left eye is the subject's left: +x, as the head frame's landmarks have it
-    left = mesh.vertices[mesh.part_mask("left-eyeball")].mean(axis=0)
+    left = mesh.vertices[:24591][mesh.part_mask("left-eyeball")[:24591]].mean(axis=0)
     centre = person.landmark_positions["left-eyeball-centre"]
     assert left[0] > 20 and abs(left - centre)[:2].max() < 1.0 and abs(left - centre)[2] < 4.0
     assert person.frame is None                    # exports in the head frame, as any head
@@ -89,6 +93,59 @@ def test_its_eyes_and_teeth_render_with_their_own_colours(person, model):
 
 def _luminance(pixels):
     return np.asarray(pixels, dtype=float).reshape(-1, 3).mean(axis=1)
+
+
+def _edge_off_circle(luminance, centre, dark_below):
+    """Where the dark disc about ``centre`` (its pixels under ``dark_below``) ends along 48
+    rays, and how far those points lie from the circle that fits them best: (radius, RMS,
+    worst), pixels."""
+    ends = []
+    for angle in np.linspace(0, 2 * np.pi, 48, endpoint=False):
+        steps = np.arange(0, 15, 0.25)
+        xs, ys = centre[0] + steps * np.cos(angle), centre[1] + steps * np.sin(angle)
+        values = luminance[np.round(ys).astype(int), np.round(xs).astype(int)]
+        dark = np.flatnonzero(values < dark_below)
+        ends.append((xs[dark.max()], ys[dark.max()]))
+    ends = np.array(ends)
+    solution = np.linalg.lstsq(np.c_[2 * ends, np.ones(len(ends))], (ends ** 2).sum(axis=1),
+                               rcond=None)[0]
+    middle = solution[:2]
+    radius = np.sqrt(solution[2] + middle @ middle)
+    off = np.linalg.norm(ends - middle, axis=1) - radius
+    return radius, np.sqrt(np.mean(off ** 2)), np.abs(off).max()
+
+
+def test_its_pupils_are_round(person, model):
+    """ICT colours its iris at its vertices, a few dozen round the pupil, and at 1024 px the
+    pupil was a ragged star (its edge 0.75 and 1.15 px RMS off a circle, 2.1 and 4.3 px at
+    worst); the iris caps' rings follow the pupil's edge (0.26-0.28, at worst 0.6)."""
+    settings = RenderSettings(width=1024, height=1024)
+    luminance = _luminance(api.render(api.pose("0", model=model, face=person), settings)
+                           ).reshape(1024, 1024)
+    for side in ("left", "right"):
+        centre = project([person.landmark_positions[f"{side}-pupil"]], settings)[0]
+        radius, rms, worst = _edge_off_circle(luminance, centre, 45)
+        assert 6.0 < radius < 11.0 and rms < 0.45 and worst < 1.2, (side, radius, rms, worst)
+
+
+def test_its_iris_caps_turn_with_the_eyes(person, model):
+    """Looking left (61), each iris cap (the eyeball's points after the scan's) turns rigidly
+    with ICT's eyeball, about its centre, by the same rotation."""
+    pose = api.pose("61E", model=model, face=person)
+    for side in ("left", "right"):
+        centre = person.landmark_positions[f"{side}-eyeball-centre"]
+        ball = person.mesh.part_mask(f"{side}-eyeball")
+        cap = ball.copy()
+        cap[:24591], ball[24591:] = False, False
+        turns = []
+        for members in (cap, ball):
+            before = person.mesh.vertices[members] - centre
+            after = pose.deformed.vertices[members] - centre
+            turn = np.linalg.lstsq(before, after, rcond=None)[0]
+            assert np.abs(after - before @ turn).max() < 0.05, side
+            assert np.abs(after - before).max() > 1.0, side
+            turns.append(turn)
+        assert cap.sum() == 15 * 64 and np.abs(turns[0] - turns[1]).max() < 0.01
 
 
 def test_its_pupils_are_dark_through_and_through(person, model):
@@ -247,3 +304,27 @@ def test_inside_its_mouth_the_light_falls_off(person):
     assert np.median(red[on_seam]) < 0.5 * np.median(red[lip_front])
     throat = mesh.part_mask("upper-gums") & (depth > 20)
     assert throat.sum() > 100 and np.median(red[throat]) < 0.35 * head.GUM[0]
+
+
+def test_its_lower_lids_inner_rims_stay_tucked_in_a_smile(person, model):
+    """The lower lid's inner rim (the first ring of skin from the eye socket) lies inside the
+    eyeball's shell at rest. Risen in a smile, the lid was pushed out to the cornea's reach,
+    the rim with it, flush with the lid's front (the third ring): a dark band over the eye
+    under the iris (under the pupil, the rim out to 15.1 mm from the eye's centre, the front
+    at 14.8). The rim keeps its depth under the reach while the eye is open (14.5, 14.6)."""
+    from structface.geometry.scanhead import _about_socket, _arrays
+    arrays = _arrays()
+    rings = [np.zeros(person.mesh.points, bool) for _ in range(3)]
+    for k, ring in enumerate(rings):
+        ring[:24591] = _about_socket(arrays, k + 1)
+    rim, front = rings[0], rings[2] & ~rings[1]
+    rest = person.mesh.vertices
+    for facs in ("6E+12E", "6C+12C"):
+        moved = api.pose(facs, model=model, face=person).deformed.vertices
+        for side in ("left", "right"):
+            centre = person.landmark_positions[f"{side}-eyeball-centre"]
+            pupil = person.landmark_positions[f"{side}-pupil"]
+            under = (np.abs(rest[:, 0] - pupil[0]) < 3.0) & (rest[:, 1] < pupil[1])
+            depth = np.linalg.norm(moved - centre, axis=1)
+            assert (under & rim).sum() >= 2 and (under & front).sum() >= 2
+            assert depth[under & rim].max() < depth[under & front].min(), (facs, side)

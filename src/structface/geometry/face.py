@@ -108,9 +108,10 @@ def make_face(mesh: Mesh, model: Model, landmark_positions: Mapping[str, np.ndar
         lids = np.flatnonzero(near & mesh.part_mask("skin"))
         rest = np.linalg.norm(mesh.vertices[lids] - centre, axis=1)
         drop = _lid_drop(mesh.vertices[lids], landmark_positions, side)
-        reach = _lower_lid_reach(mesh.vertices[lids], rest, _lid_reach(longest[lids], radius),
-                                 mesh.vertices[part], centre, radius)
-        eyes.append((centre, radius, lids, np.column_stack([rest, reach, drop])))
+        reach, tuck = _lower_lid_reach(mesh.vertices[lids], rest,
+                                       _lid_reach(longest[lids], radius), mesh.vertices[part],
+                                       centre, radius)
+        eyes.append((centre, radius, lids, np.column_stack([rest, reach, drop, tuck])))
     return Face(mesh, dict(landmark_positions), homes, pivots, binding, tuple(eyes),
                 model=model)
 
@@ -132,8 +133,10 @@ def _front_radius(ball: np.ndarray, centre: np.ndarray, pupil) -> float:
 def _lower_lid_reach(lids: np.ndarray, rest: np.ndarray, reach: np.ndarray, ball: np.ndarray,
                      centre: np.ndarray, radius: float) -> np.ndarray:
     """``reach``, but for lower-lid points (below the centre) over a part of the eyeball that
-    lies more than LOWER_LID_SLACK inside its ``radius``: those are kept outside the ball as it is beneath
-    them (within LOWER_LID_CONE), at least at rest. A lower lid rises a few millimetres over
+    lies more than LOWER_LID_SLACK inside its ``radius``: those are kept outside the ball as it
+    is beneath them (within LOWER_LID_CONE), at least at rest; and each point's tuck: how far
+    a lower-lid point lies inside the ball beneath it and the clearance at rest (0 for the
+    others), which it keeps under its reach while its eye is open. A lower lid rises a few millimetres over
     the sclera, not over the cornea, and a scan's lower lid held out at the cornea's reach
     (ICT's: 14.4 mm, its sclera 12-13.9) rolled its margin out over the eye in a smile. The
     generated heads' eyes (sclera 12 mm, cornea 12.7) keep ``reach``."""
@@ -144,9 +147,14 @@ def _lower_lid_reach(lids: np.ndarray, rest: np.ndarray, reach: np.ndarray, ball
     within = cosines > np.cos(np.radians(LOWER_LID_CONE))
     beneath = np.where(within, ball_distance, 0.0).max(axis=1)
     local = np.maximum(rest, beneath + EYE_CLEARANCE)
-    lower = (offsets[:, 1] < 0) & within.any(axis=1) & (radius - beneath > LOWER_LID_SLACK) & \
-        (local < reach)
-    return np.where(lower, local, reach)
+    below = (offsets[:, 1] < 0) & within.any(axis=1)
+    lower = below & (radius - beneath > LOWER_LID_SLACK) & (local < reach)
+    # its margin's inner rim, tucked under the ball's surface at rest, stays as deep under
+    # the reach while the lids are open: pushed out to it with the rest of a lower lid risen
+    # in a smile, a scan's rim (ICT's lies up to 1.0 mm inside) came out flush with
+    # the lid's front, a dark band over the eye below the iris
+    tuck = np.maximum(np.where(below, beneath + EYE_CLEARANCE - rest, 0.0), 0.0)
+    return np.where(lower, local, reach), tuck
 
 
 LOWER_LID_CONE = 6.0            # degrees about a lower-lid point: the ball beneath it
@@ -285,9 +293,9 @@ def _make_creases(face: Face, model: Model) -> np.ndarray:
 def keep_lids_outside(face: Face, vertices: np.ndarray) -> np.ndarray:
     """Lids slide over the eyeballs: skin near an eye stays outside it (the cornea included).
     Each lid point's reach (``face.eyes``: its distance from the centre at rest, and the reach
-    a closed lid needs) grows from the first to the second as the point moves
-    (``LID_REACH_RAMP``) or its eye's lids close (``LID_CLOSING``), so that a point that
-    barely moved stays where it was.
+    a closed lid needs, less its tuck while the eye is open) grows from the first to the
+    second as the point moves (``LID_REACH_RAMP``) or its eye's lids close (``LID_CLOSING``),
+    so that a point that barely moved stays where it was.
     ``vertices`` (..., n, 3) are in the head frame, before any head turn."""
     out = np.array(vertices, dtype=float)
     rest = face.mesh.vertices
@@ -299,7 +307,7 @@ def keep_lids_outside(face: Face, vertices: np.ndarray) -> np.ndarray:
         closing = travel.max(axis=-1, keepdims=True)
         closing = np.clip((closing - LID_CLOSING[0]) / (LID_CLOSING[1] - LID_CLOSING[0]), 0, 1)
         grow = np.maximum(np.minimum(far / LID_REACH_RAMP, 1.0), closing)
-        at_rest, full = reach[:, 0], reach[:, 1]
+        at_rest, full = reach[:, 0], reach[:, 1] - reach[:, 3] * (1.0 - closing)
         radius = np.where(at_rest < full, at_rest + grow * (full - at_rest), full)
         out[..., lids, :] = _outside_sphere(lid, centre, radius[..., None])
     return out
@@ -537,7 +545,7 @@ def _make_batch_plan(face: Face, model: Model) -> _BatchPlan:
               np.concatenate(lids + [np.zeros(0, dtype=np.int64)]),
               np.array([c for c, _, _, _ in face.eyes], dtype=float).reshape(-1, 3),
               np.concatenate([np.asarray(r, dtype=float) for _, _, _, r in face.eyes] +
-                             [np.zeros((0, 3))])),
+                             [np.zeros((0, 4))])),
         head_class=np.round(head_shares(face, model) * HEAD_SHARE_STEPS).astype(np.int64),
         bend=neck_bend(face, model),
         motion=_frame_solver(face, model).motion_table)

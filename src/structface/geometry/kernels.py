@@ -32,10 +32,10 @@ def deform_frames(rest, soft, displacement, figures, figure_moves, eyes, head, o
     ``figure_moves`` (matrices (F, G, 3, 3), offsets (F, G, 3), moving (F, G)); each point
     takes, per axis, the share ``up`` (m, 3) of its figure's motion from rest where that
     motion is positive, ``down`` where it is negative. ``eyes`` (start, vertices, centres,
-    reach (m, 3): rest distance, full reach, the most it may drop)): lid points go down at
-    most their drop (``eased_travel``), and those nearer an eyeball's centre than their
-    reach go out to it, the reach growing with how far they moved (``LID_REACH_RAMP``) or as
-    their eye's lids close (``LID_CLOSING``). ``head`` (class per point, matrices
+    reach (m, 4): rest distance, full reach, the most it may drop, its tuck)): lid points go
+    down at most their drop (``eased_travel``), and those nearer an eyeball's centre than
+    their reach go out to it, the reach (less the tuck while the lids are open) growing with
+    how far they moved (``LID_REACH_RAMP``) or as their eye's lids close (``LID_CLOSING``). ``head`` (class per point, matrices
     (F, K, 3, 3), offsets (F, K, 3), moving (F,)): the head's pose, a share of it per point
     class."""
     indptr, indices, weights = soft
@@ -91,7 +91,7 @@ def deform_frames(rest, soft, displacement, figures, figure_moves, eyes, head, o
                 dx, dy, dz = (out[v, j] - centres[k, 0], out[v, j + 1] - centres[k, 1],
                               out[v, j + 2] - centres[k, 2])
                 dist = np.sqrt(dx * dx + dy * dy + dz * dz)
-                radius = reach[e, 1]
+                radius = reach[e, 1] - reach[e, 3] * (1.0 - closing[j // 3])
                 if reach[e, 0] < radius:
                     grow = max(min(far / LID_REACH_RAMP, 1.0), closing[j // 3])
                     radius = reach[e, 0] + grow * (radius - reach[e, 0])

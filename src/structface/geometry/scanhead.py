@@ -115,13 +115,12 @@ def colours_for(face, who: person.Person, model) -> np.ndarray:
 
 
 def counts() -> tuple[int, int]:
-    """The scan head's points and triangles, its lashes and brows' hairs counted, without
-    binding it."""
+    """The scan head's points and triangles, its lashes, brows' hairs and iris caps counted,
+    without binding it."""
     vertices, triangles = _scan()
-    (lash_points, lash_triangles), (brow_points, brow_triangles) = \
-        head.lash_count(), head.brow_hair_count()
-    return (len(vertices) + lash_points + brow_points,
-            len(triangles) + lash_triangles + brow_triangles)
+    grown = (head.lash_count(), head.brow_hair_count(), iris_cap_count())
+    return (len(vertices) + sum(points for points, _ in grown),
+            len(triangles) + sum(faces for _, faces in grown))
 
 
 def scan_points() -> int:
@@ -233,8 +232,9 @@ def _dress(head_vertices: np.ndarray, *, arrays: dict, looks: person.Looks, cata
     if looks.photo is not None:                  # a fitted face: its skin as photographed
         colours[skin] = looks.photo[skin]
     _paint_eyes(head_vertices, colours, arrays, looks)
-    return colours, material, part, tuple(names), _hairs(head_vertices, arrays, painted, looks,
-                                                         colours)
+    grown = _hairs(head_vertices, arrays, painted, looks, colours) + \
+        _iris_caps(head_vertices, arrays, looks)
+    return colours, material, part, tuple(names), grown
 
 
 # a fitted face's brows' hairs take the photo's colour under them, this much darker (a pixel
@@ -490,15 +490,117 @@ def _open_corneas(vertices: np.ndarray, triangles: np.ndarray, arrays: dict) -> 
 
 def _paint_eyes(vertices: np.ndarray, colours: np.ndarray, arrays: dict,
                 looks: person.Looks) -> None:
-    """The inner balls' iris (darker at its rim) and pupil about the axis, their backs (past
-    BACK_DEGREES) the pupil's dark (ICT's iris has a hole at the pupil, through which the
-    ball's far side showed as a white disc in every eye); the rest sclera."""
-    iris = head.IRIS if looks.iris is None else looks.iris
-    outer = head.IRIS_OUTER if looks.rim is None else looks.rim
+    """The inner balls' iris and pupil about the axis (``_eye_colours``; the iris caps cover
+    them), their backs (past BACK_DEGREES) the pupil's dark (ICT's iris has a hole at the
+    pupil, through which the ball's far side showed as a white disc in every eye)."""
     for inner, _, centre, axis in _eyes(vertices, arrays):
         angle = _angle(vertices[inner], centre, axis)
-        rim = np.clip((angle - 0.7 * IRIS_DEGREES) / (0.3 * IRIS_DEGREES), 0, 1)[:, None]
-        colour = np.where((angle < IRIS_DEGREES)[:, None], iris + rim * (outer - iris),
-                          head.SCLERA)
-        colour[(angle < PUPIL_DEGREES) | (angle > BACK_DEGREES)] = head.PUPIL
-        colours[inner] = colour
+        colours[inner] = _eye_colours(angle, looks)
+        colours[np.flatnonzero(inner)[angle > BACK_DEGREES]] = head.PUPIL
+
+
+def _eye_colours(angle: np.ndarray, looks: person.Looks,
+                 azimuth: np.ndarray | None = None) -> np.ndarray:
+    """An eye's colours by the angle from its axis (degrees): the pupil's dark, the iris
+    (darker toward its rim; with ``azimuth``, the angle round the axis in radians, its radial
+    streaks and the paler ring of its collarette), then sclera."""
+    iris = head.IRIS if looks.iris is None else looks.iris
+    outer = head.IRIS_OUTER if looks.rim is None else looks.rim
+    rim = np.clip((angle - 0.7 * IRIS_DEGREES) / (0.3 * IRIS_DEGREES), 0, 1)[:, None]
+    colour = iris + rim * (outer - iris)
+    if azimuth is not None:
+        colour = colour * _iris_texture(angle, azimuth)[:, None]
+    colour = np.where((angle < IRIS_DEGREES)[:, None], colour, head.SCLERA)
+    colour[angle < PUPIL_DEGREES] = head.PUPIL
+    return colour
+
+
+# the iris's streaks: sines round it of these many cycles (under half the cap's columns), each
+# a quarter strong, seeded; its collarette this far out (degrees) [design, judged on renders]
+IRIS_STREAKS, IRIS_STREAK_SEED, COLLARETTE_DEGREES = (9, 14, 23, 29), 1961, 14.0
+
+
+def _iris_texture(angle: np.ndarray, azimuth: np.ndarray) -> np.ndarray:
+    """A factor on the iris's colour: radial streaks, fading to nothing at the pupil and the
+    rim, and a paler collarette."""
+    rng = np.random.default_rng(IRIS_STREAK_SEED)
+    streaks = sum(np.sin(k * azimuth + rng.uniform(0, 2 * np.pi)) / 4 for k in IRIS_STREAKS)
+    radial = np.clip((angle - PUPIL_DEGREES) / (IRIS_DEGREES - PUPIL_DEGREES), 0, 1)
+    return (1.0 + 0.3 * streaks * np.sin(np.pi * radial)) * \
+        (1.0 + 0.3 * np.exp(-((angle - COLLARETTE_DEGREES) / 2.0) ** 2))
+
+
+# ICT's iris is coloured at its vertices, a few dozen round the pupil: from 1024 px up the
+# pupil showed as a ragged star and the iris's rim as a zigzag. Each eye grows a fine cap over
+# it, IRIS_CAP_LIFT mm above ICT's surface and as ICT shapes it, its rings at the pupil's and
+# the iris's edges (two rings a hair apart at each, so that the colour changes at a circle),
+# a part of its eyeball (so turning with it). Its polar angles (degrees), columns and lift: [design]
+IRIS_CAP_RINGS = (0.0, 4.0, 7.0, PUPIL_DEGREES - 0.05, PUPIL_DEGREES + 0.05, 12.0, 14.0, 16.5,
+                  19.5, 22.5, IRIS_DEGREES - 0.3, IRIS_DEGREES + 0.3, 29.0, 34.0, 40.0)
+IRIS_CAP_COLUMNS = 64
+IRIS_CAP_LIFT = 0.1
+IRIS_CAP_PARTS = ("left-eyeball", "right-eyeball")     # the caps are of their eyeballs
+
+
+def iris_cap_count() -> tuple[int, int]:
+    """The points and triangles of the two iris caps."""
+    rings, columns = len(IRIS_CAP_RINGS), IRIS_CAP_COLUMNS
+    return 2 * rings * columns, 2 * 2 * (rings - 1) * columns
+
+
+def _iris_caps(vertices: np.ndarray, arrays: dict, looks: person.Looks) -> tuple:
+    """Each eye's iris cap (IRIS_CAP_RINGS) as ``userface.user_face`` grows parts: its points
+    along rays from the inner ball's centre, lifted off ICT's iris where the rays meet it
+    (through ICT's hole at the pupil, at the radius of the ring's hits)."""
+    from structface.geometry.mesh import uv_sphere
+
+    triangles = np.asarray(arrays["triangles"], dtype=np.int64)
+    out = []
+    for name, (inner, _, centre, axis) in zip(IRIS_CAP_PARTS, _eyes(vertices, arrays)):
+        local, faces, polar = uv_sphere(np.zeros(3), 1.0, 0, IRIS_CAP_COLUMNS,
+                                        np.radians(IRIS_CAP_RINGS))
+        directions = local @ _turning_z_to(axis).T
+        near = inner[triangles].all(axis=1)
+        near &= _angle(vertices[triangles[:, 0]], centre, axis) < IRIS_CAP_RINGS[-1] + 15.0
+        reach = _ray_hits(centre, directions, vertices[triangles[near]])
+        reach = _filled_by_ring(reach.reshape(len(IRIS_CAP_RINGS), -1)).reshape(-1)
+        points = centre + directions * (reach + IRIS_CAP_LIFT)[:, None]
+        azimuth = np.arctan2(local[:, 1], local[:, 0])
+        out.append((name, points, faces, _eye_colours(np.degrees(polar), looks, azimuth),
+                    MATERIAL_EYE))
+    return tuple(out)
+
+
+def _turning_z_to(axis: np.ndarray) -> np.ndarray:
+    """A rotation matrix taking +z to the unit vector ``axis``."""
+    z = np.array([0.0, 0.0, 1.0])
+    v, c = np.cross(z, axis), float(z @ axis)
+    skew = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+    return np.eye(3) + skew + skew @ skew / (1.0 + c)
+
+
+def _ray_hits(origin: np.ndarray, directions: np.ndarray, corners: np.ndarray) -> np.ndarray:
+    """How far along each of ``directions`` (k, 3, unit) from ``origin`` it meets the
+    farthest of the triangles ``corners`` (t, 3, 3); NaN where it meets none (Moller-Trumbore)."""
+    a, e1, e2 = corners[:, 0], corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]
+    p = np.cross(directions[:, None, :], e2[None])
+    det = np.einsum("tj,ktj->kt", e1, p)
+    inverse = np.divide(1.0, det, out=np.zeros_like(det), where=np.abs(det) > 1e-12)
+    s = origin - a
+    u = np.einsum("tj,ktj->kt", s, p) * inverse
+    q = np.cross(s, e1)
+    v = directions @ q.T * inverse
+    t = np.einsum("tj,tj->t", e2, q)[None] * inverse
+    hit = (inverse != 0) & (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 0)
+    far = np.where(hit, t, -np.inf).max(axis=1)
+    return np.where(np.isfinite(far), far, np.nan)
+
+
+def _filled_by_ring(reach: np.ndarray) -> np.ndarray:
+    """Each ring's misses (NaN) filled with the mean of its hits, a ring without any with
+    the nearest ring's that has."""
+    hits = ~np.isnan(reach)
+    means = np.where(hits, reach, 0.0).sum(axis=1) / np.maximum(hits.sum(axis=1), 1)
+    known = np.flatnonzero(hits.any(axis=1))
+    means = means[known[np.abs(np.arange(len(reach))[:, None] - known[None]).argmin(axis=1)]]
+    return np.where(np.isnan(reach), means[:, None], reach)

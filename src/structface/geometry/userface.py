@@ -115,17 +115,19 @@ OFF_SKIN = ("eyeball",)          # landmarks.yaml regions whose landmarks are no
 
 def _with_grown(vertices, triangles, colours, material, part, part_names, grown=()):
     """The mesh's arrays with the parts ``dress`` grew on it appended (``grown``: name, head-
-    frame points, triangles over them, colours and material, each)."""
+    frame points, triangles over them, colours and material, each; a name the mesh has
+    already, such as an eyeball's, adds to that part)."""
     part_names = tuple(part_names)
     for name, points, faces, tint, kind in grown:
         if not len(points):
             continue
+        if name not in part_names:
+            part_names += (name,)
         triangles = np.concatenate([triangles, np.asarray(faces) + len(vertices)])
         vertices = np.concatenate([vertices, points])
         colours = np.concatenate([colours, tint])
         material = np.concatenate([material, np.full(len(points), kind)])
-        part = np.concatenate([part, np.full(len(points), len(part_names))])
-        part_names += (name,)
+        part = np.concatenate([part, np.full(len(points), part_names.index(name))])
     return vertices, triangles, colours, material, part, part_names
 
 
