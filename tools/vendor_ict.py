@@ -3,10 +3,13 @@ Vision and Graphics Lab, MIT licence; github.com/ICT-VGL/ICT-FaceKit, FaceXModel
 arrays, with its licence.
 
 Kept: the face, head and neck, mouth socket, eye sockets, gums and tongue, teeth and
-eyeballs (sclera and iris), by the vertex ranges of its README's topology table; left out:
-the lacrimal fluid, eye blend and eye occlusion meshes, which are transparent overlays for
-Unreal Engine's eye shaders, and the eyelashes, strips drawn through an alpha texture: drawn
-opaque here, each was a band of grey across the lid (seen on renders).
+eyeballs (sclera and iris), by the vertex ranges of its README's topology table; and, apart
+(lacrimal.npz, grown on the head as a part of its own), the lacrimal fluid: the wet film
+along the lids' margins and the lake at each eye's inner corner, which Unreal Engine's eye
+shaders draw clear and is drawn opaque here as wet tissue. Left out: the eye blend and eye
+occlusion meshes, transparent overlays for those shaders, and the eyelashes, strips drawn
+through an alpha texture: drawn opaque here, each was a band of grey across the lid (seen on
+renders).
 The identity modes (``identityNNN.obj``: a face one standard deviation along the mode, as
 ICT's ``randomize_identity`` draws N(0, 1) weights) are kept as deltas from the neutral mesh,
 the first MODES of the 100 (98% of the variance of all 100; mode 40's RMS is 0.18 mm against
@@ -39,6 +42,7 @@ IBUG68 = (1225, 1888, 1052, 367, 1719, 1722, 2199, 1447, 966, 3661, 4390, 3927, 
           5957, 5841, 5702, 5711, 5533, 6216, 6207, 6470, 5517, 5966)
 # sclera and iris of each eyeball: README, "Eyeball Details"
 IRIS = ((22221, 23021), (23791, 24591))
+LACRIMAL = (24591, 24999)              # lacrimal fluid, left and right: README, topology
 MODES = 40
 
 
@@ -63,20 +67,40 @@ def main(repository: Path) -> None:
                         parts=np.array([name for name, _, _ in KEPT]),
                         ibug68=renumber[np.array(IBUG68)].astype(np.int32))
     _write_modes(folder, vertices, keep)
+    _write_lacrimal(folder, vertices, triangles)
     shutil.copy(repository / "LICENSE", TARGET / "LICENSE")
-    for name in ("neutral.npz", "identity.npz"):
+    for name in ("neutral.npz", "identity.npz", "lacrimal.npz"):
         print(f"{TARGET / name}: {(TARGET / name).stat().st_size / 1e6:.2f} MB")
     print(f"{int(keep.sum())} of {len(vertices)} vertices, {len(kept_triangles)} triangles")
 
 
 def _write_modes(folder: Path, neutral: np.ndarray, keep: np.ndarray) -> None:
+    steps, scales = _mode_steps(folder, neutral, keep)
+    np.savez_compressed(TARGET / "identity.npz", steps=steps, scales=scales)
+
+
+def _mode_steps(folder: Path, neutral: np.ndarray, keep: np.ndarray) -> tuple:
+    """The first MODES identity modes at the ``keep`` vertices, as int8 steps of each mode's
+    own scale (cm)."""
     deltas = np.array([read_obj(folder / f"identity{mode:03d}.obj")[0][keep] - neutral[keep]
                        for mode in range(MODES)])
     scales = np.abs(deltas).reshape(MODES, -1).max(axis=1) / 127.0
     steps = np.round(deltas / scales[:, None, None]).astype(np.int8)
     error = np.abs(steps * scales[:, None, None] - deltas).max()
-    print(f"{MODES} identity modes, largest int8 error {error * 10:.3f} mm")
-    np.savez_compressed(TARGET / "identity.npz", steps=steps, scales=scales.astype(np.float32))
+    print(f"{MODES} identity modes of {int(keep.sum())} vertices, largest int8 error "
+          f"{error * 10:.3f} mm")
+    return steps, scales.astype(np.float32)
+
+
+def _write_lacrimal(folder: Path, vertices: np.ndarray, triangles: np.ndarray) -> None:
+    """The lacrimal fluid's vertices (cm), triangles (its own numbering) and identity modes."""
+    first, stop = LACRIMAL
+    keep = np.zeros(len(vertices), bool)
+    keep[first:stop] = True
+    steps, scales = _mode_steps(folder, vertices, keep)
+    np.savez_compressed(TARGET / "lacrimal.npz", vertices=vertices[keep].astype(np.float32),
+                        triangles=(triangles[keep[triangles].all(axis=1)] - first).astype(
+                            np.int32), steps=steps, scales=scales)
 
 
 if __name__ == "__main__":

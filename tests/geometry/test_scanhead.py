@@ -19,14 +19,15 @@ def person(model):
 
 def test_the_scan_head_is_bound_with_its_parts_and_materials(person):
     mesh = person.mesh
-    # the scan's 24,591 points and their triangles, its corneas cut, then the hairs and the
-    # iris caps (of their eyeballs) grown on it
+    # the scan's 24,591 points and their triangles, its corneas cut, then the hairs, the iris
+    # caps (of their eyeballs) and the lacrimal fluid grown on it
     hairs = mesh.part_mask("lashes") | mesh.part_mask("brow-hairs")
+    fluid = mesh.part_mask("lacrimal-fluid")
     caps = mesh.part_mask("left-eyeball") | mesh.part_mask("right-eyeball")
     caps[:24591] = False
-    assert (~(hairs | caps)).sum() == 24591 and not hairs[:24591].any()
+    assert (~(hairs | caps | fluid)).sum() == 24591 and not (hairs | fluid)[:24591].any()
     assert caps.sum() == 2 * 15 * 64
-    assert mesh.points == 29727 and len(mesh.triangles) == 52940
+    assert mesh.points == 29973 and len(mesh.triangles) == 53320
     expected = {"skin": MATERIAL_SKIN, "mouth": MATERIAL_MOUTH, "upper-teeth": MATERIAL_TEETH,
                 "lower-teeth": MATERIAL_TEETH, "left-eyeball": MATERIAL_EYE,
                 "right-eyeball": MATERIAL_EYE, "upper-gums": MATERIAL_MOUTH,
@@ -328,3 +329,25 @@ def test_its_lower_lids_inner_rims_stay_tucked_in_a_smile(person, model):
             depth = np.linalg.norm(moved - centre, axis=1)
             assert (under & rim).sum() >= 2 and (under & front).sum() >= 2
             assert depth[under & rim].max() < depth[under & front].min(), (facs, side)
+
+
+def test_its_inner_corners_are_pink_and_its_lower_lids_wet(person, model):
+    """ICT's lacrimal fluid, left out as a clear overlay, left the white of the eye running
+    dry into each inner corner, skin beside it (a millimetre out from the corner: 246, 195,
+    170). Its lower lids' film and corner lakes, drawn as wet tissue, make the corners pink
+    (226, 177, 172); the film is the eye's material and follows the lower lid as a smile
+    raises it."""
+    settings = RenderSettings(width=1024, height=1024)
+    image = api.render(api.pose("0", model=model, face=person), settings).astype(int)
+    fluid = person.mesh.part_mask("lacrimal-fluid")
+    points = person.mesh.vertices[fluid]
+    assert (person.mesh.material[fluid] == MATERIAL_EYE).all()
+    for on_side in (points[:, 0] > 0, points[:, 0] < 0):
+        inner = points[on_side][np.argmin(np.abs(points[on_side, 0]))]
+        lake = inner + [np.sign(inner[0]) * 1.0, 0.0, 0.0]
+        x, y = np.round(project([lake], settings)[0]).astype(int)
+        r, g, b = image[y - 1:y + 2, x - 1:x + 2].reshape(-1, 3).mean(axis=0)
+        assert r > g + 25 and g - b < 12, (r, g, b)     # pink, not skin (g - b 24-25)
+    smile = api.pose("6E+12E", model=model, face=person).deformed.vertices[fluid]
+    lower = points[:, 1] < person.landmark_positions["left-pupil"][1] - 3.0
+    assert (smile[lower, 1] - points[lower, 1]).mean() > 1.5

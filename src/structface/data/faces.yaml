@@ -27,4 +27,4 @@ faces:
     points: 116967
     triangles: 227876
     source_key: b8281ccc440ab838244a
-    prepare_s: 24
+    prepare_s: 25

@@ -270,15 +270,18 @@ def bind_mesh(mesh: Mesh, regions: RegionDB, landmark_positions, homes, *,
                        centroids, crease.tocsr())
 
 
-# parts that grow from the skin (the brows' hairs, the lashes): each of their points follows the
-# skin under it or at its strand's root, the blend of the ATTACH_NEIGHBOURS skin points nearest
-# by inverse distance, instead of being bound as an island of its own (whose blend
-# differed from the skin's: hairs would sink into the brow or float off it as it moved; a
-# lash's tip would follow the brow, not the lid)
-ATTACHED_PARTS = ("brow-hairs", "lashes")
+# parts that grow from the skin (the brows' hairs, the lashes) or lie on it (a scan's lacrimal
+# fluid, along the lids' margins): each of their points follows the skin under it or at its
+# strand's root, the blend of the ATTACH_NEIGHBOURS skin points nearest by inverse distance,
+# instead of being bound as an island of its own (whose blend differed from the skin's: hairs
+# would sink into the brow or float off it as it moved; a lash's tip would follow the brow,
+# not the lid)
+ATTACHED_PARTS = ("brow-hairs", "lashes", "lacrimal-fluid")
+HAIR_PARTS = ("brow-hairs", "lashes")
 ATTACH_NEIGHBOURS = 4
-# a point this near the skin (mm) follows the skin under itself (a hair lying on the brow, so
-# that it stretches and bunches with it); one farther out, the skin at its strand's root
+# a hair's point this near the skin (mm) follows the skin under itself (a hair lying on the
+# brow, so that it stretches and bunches with it); one farther out, the skin at its strand's
+# root. A point of a part that is not hair follows the skin nearest it.
 ATTACH_ON_SKIN = 1.0
 
 
@@ -300,7 +303,8 @@ def _attach(mesh: Mesh, attached: np.ndarray, regions, landmark_positions, homes
     on = np.flatnonzero(attached)
     tree = cKDTree(base.vertices[skin])
     gap, _ = tree.query(mesh.vertices[on])
-    anchor = np.where((gap < ATTACH_ON_SKIN)[:, None], mesh.vertices[on],
+    hair = np.isin(mesh.part[on], [i for i, p in enumerate(mesh.part_names) if p in HAIR_PARTS])
+    anchor = np.where(((gap < ATTACH_ON_SKIN) | ~hair)[:, None], mesh.vertices[on],
                       mesh.vertices[_roots(mesh, on)])
     distance, nearest = tree.query(anchor, k=ATTACH_NEIGHBOURS)
     weight = 1.0 / np.maximum(distance, 1e-6)

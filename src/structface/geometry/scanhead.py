@@ -23,6 +23,7 @@ from structface.geometry.mesh import (MATERIAL_EYE, MATERIAL_HAIR, MATERIAL_MOUT
 NAME = "person"
 DATA = Path(__file__).parents[1] / "data" / "ict" / "neutral.npz"
 MODES = DATA.with_name("identity.npz")
+LACRIMAL = DATA.with_name("lacrimal.npz")
 CM = 10.0                                   # the scan's unit, in mm
 # ICT's parts (tools/vendor_ict.py) as the binding's and the renderer's
 MATERIALS = {"skin": MATERIAL_SKIN, "mouth": MATERIAL_MOUTH, "socket": MATERIAL_MOUTH,
@@ -67,7 +68,8 @@ def scan_face(model, who: person.Person = person.Person()):
     given.update(_eye_landmarks(vertices, arrays))
     face = user_face(who.name, vertices, triangles, given, model, source=str(DATA),
                      dress=functools.partial(_dress, arrays=arrays, looks=person.looks(who),
-                                             catalogue=model.landmarks))
+                                             catalogue=model.landmarks,
+                                             own=(vertices, _lacrimal_points(weights))))
     return dataclasses.replace(face, frame=None, binding=_lid_edges_whole(face))
 
 
@@ -109,16 +111,17 @@ def _lid_edges_whole(face):
 def colours_for(face, who: person.Person, model) -> np.ndarray:
     """The colours person ``who`` wears on ``face``, the scan head bound as a person of the
     same shape (without binding it again), its grown hairs' included."""
-    dressed = _dress(face.mesh.vertices[:scan_points()], arrays=_arrays(),
-                     looks=person.looks(who), catalogue=model.landmarks)
+    scan = face.mesh.vertices[:scan_points()]
+    dressed = _dress(scan, arrays=_arrays(), looks=person.looks(who), catalogue=model.landmarks,
+                     own=(scan, face.mesh.vertices[face.mesh.part_mask(LACRIMAL_PART)]))
     return np.concatenate([dressed[0], *(tint for _, _, _, tint, _ in dressed[4])])
 
 
 def counts() -> tuple[int, int]:
-    """The scan head's points and triangles, its lashes, brows' hairs and iris caps counted,
-    without binding it."""
+    """The scan head's points and triangles, its lashes, brows' hairs, iris caps and lacrimal
+    fluid counted, without binding it."""
     vertices, triangles = _scan()
-    grown = (head.lash_count(), head.brow_hair_count(), iris_cap_count())
+    grown = (head.lash_count(), head.brow_hair_count(), iris_cap_count(), lacrimal_count())
     return (len(vertices) + sum(points for points, _ in grown),
             len(triangles) + sum(faces for _, faces in grown))
 
@@ -198,11 +201,13 @@ def _modes() -> tuple[np.ndarray, np.ndarray]:
         return data["steps"].astype(np.float32), data["scales"].astype(float)
 
 
-def _dress(head_vertices: np.ndarray, *, arrays: dict, looks: person.Looks, catalogue
-           ) -> tuple:
+def _dress(head_vertices: np.ndarray, *, arrays: dict, looks: person.Looks, catalogue,
+           own: tuple) -> tuple:
     """Colours, materials, parts and part names of the scan's points in the head frame (the
     eyeballs, sockets and their sides by which side of the face they lie on; skin, hair and
-    irises as ``looks`` has them), and the hairs grown on it (``_hairs``)."""
+    irises as ``looks`` has them), and the parts grown on it: the hairs (``_hairs``), the iris
+    caps and the lacrimal fluid (``own``: the scan's points and the fluid's in the scan's own
+    frame, which ``head_vertices`` is a similarity of)."""
     ict_parts = [str(p) for p in arrays["parts"]]
     part_of = np.asarray(arrays["part"], dtype=np.int64)
     x = head_vertices[:, 0]
@@ -232,9 +237,77 @@ def _dress(head_vertices: np.ndarray, *, arrays: dict, looks: person.Looks, cata
     if looks.photo is not None:                  # a fitted face: its skin as photographed
         colours[skin] = looks.photo[skin]
     _paint_eyes(head_vertices, colours, arrays, looks)
+    from structface.geometry.userface import umeyama
+
+    scan, fluid = own
+    lacrimal = umeyama(scan, head_vertices).to_head(fluid) if len(fluid) else fluid
     grown = _hairs(head_vertices, arrays, painted, looks, colours) + \
-        _iris_caps(head_vertices, arrays, looks)
+        _iris_caps(head_vertices, arrays, looks) + _lacrimal_fluid(lacrimal)
     return colours, material, part, tuple(names), grown
+
+
+# ICT's lacrimal fluid: the wet film along both lids' margins, between them and the eyeball,
+# and the lake at each eye's inner corner. Unreal's eye shaders draw it clear; left out, the
+# lids met the white of the eye at a dry edge and the inner corners had no pink (where the
+# generated heads have a caruncle). Drawn opaque as wet tissue: a pale pink with the eye's
+# gloss, the caruncle's pink within CARUNCLE_MM of the inner corner [design, judged on renders]
+LACRIMAL_PART = "lacrimal-fluid"
+LACRIMAL_WET = np.array([0.80, 0.56, 0.52])
+CARUNCLE_MM = 3.5
+
+
+@functools.lru_cache(maxsize=1)
+def _lacrimal() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The part of ICT's lacrimal fluid grown (its lower lids' film, below the line between
+    each eye's corners, and its inner corners' lakes, within CARUNCLE_MM of them: the upper
+    lid's, dragged down by a closing lid from its ends, hung in shards over the closed eye's
+    outer corner), chosen on the neutral scan so that every person has the same points: their
+    neutral points (cm), triangles, identity steps and the steps' scales."""
+    with np.load(LACRIMAL) as data:
+        points, triangles = data["vertices"].astype(float), data["triangles"].astype(np.int64)
+        steps, scales = data["steps"], data["scales"].astype(float)
+    kept = np.zeros(len(points), bool)
+    for on_side in (points[:, 0] > 0, points[:, 0] <= 0):
+        ours = points[on_side]
+        inner, outer = ours[np.argmin(np.abs(ours[:, 0]))], ours[np.argmax(np.abs(ours[:, 0]))]
+        t = (np.abs(ours[:, 0]) - abs(inner[0])) / (abs(outer[0]) - abs(inner[0]))
+        below = ours[:, 1] < inner[1] + t * (outer[1] - inner[1])
+        kept[on_side] = below | (np.linalg.norm(ours - inner, axis=1) * CM < CARUNCLE_MM)
+    triangles = triangles[kept[triangles].all(axis=1)]
+    used = np.unique(triangles)
+    renumber = np.full(len(points), -1)
+    renumber[used] = np.arange(len(used))
+    return points[used], renumber[triangles], steps[:, used], scales
+
+
+def lacrimal_count() -> tuple[int, int]:
+    """The points and triangles of the lacrimal fluid grown."""
+    points, triangles, _, _ = _lacrimal()
+    return len(points), len(triangles)
+
+
+def _lacrimal_points(weights) -> np.ndarray:
+    """The lacrimal fluid's points grown (mm, the scan's own frame) for the identity
+    ``weights`` (None: the neutral scan's)."""
+    points, _, steps, scales = _lacrimal()
+    if weights is not None:
+        weights = np.asarray(weights, dtype=float)
+        points = points + np.tensordot(weights * scales[:len(weights)],
+                                       steps[:len(weights)].astype(np.float32), axes=1)
+    return points * CM
+
+
+def _lacrimal_fluid(points: np.ndarray) -> tuple:
+    """The lacrimal fluid at head-frame ``points`` as ``userface.user_face`` grows parts: wet,
+    pink toward each eye's inner corner (its point nearest the midline on its side)."""
+    colours = np.tile(LACRIMAL_WET, (len(points), 1))
+    for on_side in (points[:, 0] > 0, points[:, 0] <= 0):
+        if on_side.any():
+            inner = points[on_side][np.argmin(np.abs(points[on_side, 0]))]
+            near = np.clip(1.0 - np.linalg.norm(points[on_side] - inner, axis=1) / CARUNCLE_MM,
+                           0.0, 1.0)[:, None]
+            colours[on_side] = LACRIMAL_WET + near * (head.CARUNCLE - LACRIMAL_WET)
+    return ((LACRIMAL_PART, points, _lacrimal()[1], colours, MATERIAL_EYE),)
 
 
 # a fitted face's brows' hairs take the photo's colour under them, this much darker (a pixel
