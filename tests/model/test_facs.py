@@ -45,6 +45,8 @@ def test_coder_strings_parse(text, expected):
 def test_neutral_is_zero_both_ways():
     assert parse_facs("0", CAT) == ()
     assert format_facs((), CAT) == "0"
+    for spelling in ("neutral", "Neutral", " NEUTRAL ", "AU0", "au 0"):
+        assert parse_facs(spelling, CAT) == ()
 
 
 def test_letters_map_to_documented_numbers():

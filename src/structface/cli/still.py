@@ -73,7 +73,7 @@ def formats(as_json: bool = typer.Option(False, "--json", help="Print a JSON lis
 @options.with_data_files
 def pose(
     expression: str = typer.Argument(..., help="A FACS event, e.g. 1+2+5B+26, R12A+L14, 12@0.4, "
-                                     "or 0 for neutral."),
+                                     "or 0 (neutral) for the neutral face."),
     as_json: bool = typer.Option(False, "--json", help="Print the full result as JSON."),
     output: Optional[Path] = typer.Option(None, "-o", "--output", help="Write the posed face: "
                                           "an image (.png) or a mesh (.obj, .ply); see "

@@ -58,8 +58,13 @@ class AUTerm:
         return f"{self.side or ''}{self.au}"
 
 
+# the neutral face as coders and new users write it (upper case; "neutral" was a new user's
+# first try, refused as an unknown term)
+NEUTRAL = ("0", "AU0", "AU 0", "NEUTRAL")
+
+
 def parse_facs(text: str, catalog: AUCatalog) -> tuple[AUTerm, ...]:
-    """Parse a coder string; ``0`` gives the empty (neutral) event.
+    """Parse a coder string; ``0`` (or ``AU0``, ``neutral``) gives the empty (neutral) event.
 
     Raises StructfaceError naming the term and its position for unknown AUs, sides an AU cannot
     take, intensities outside [0, 1], repeated AUs and FACS's mutually exclusive pairs.
@@ -70,7 +75,7 @@ def parse_facs(text: str, catalog: AUCatalog) -> tuple[AUTerm, ...]:
     if not cleaned:
         raise StructfaceError("empty FACS string (write 0 for the neutral face)", source=SOURCE,
                               value=text)
-    if cleaned == "0":
+    if cleaned.upper() in NEUTRAL:
         return ()
     if len(cleaned) > MAX_CHARS:
         raise StructfaceError(f"a FACS string of {len(cleaned):,} characters; one event is at "
