@@ -53,7 +53,7 @@ def test_faces_lists_the_faces_and_with_all_the_point_sets(capsys):
     assert code == 0
     assert [f["name"] for f in listing] == ["head-5000", "head-30000", "head-100000", "person"]
     assert all(set(f) == {"name", "points", "triangles", "point_set", "default"} for f in listing)
-    assert listing[-1]["points"] == 29973 and listing[-1]["triangles"] == 53320
+    assert listing[-1]["points"] == 29957 and listing[-1]["triangles"] == 53296
     code, out, _ = run(capsys, "faces", "--json", "--all")
     listing = json.loads(out)
     assert [f["name"] for f in listing][:2] == ["head-400", "head-1200"]
@@ -76,7 +76,7 @@ def test_faces_answers_from_the_stored_counts_without_building_a_head(capsys, mo
 
 def test_the_scan_head_is_the_default_face_for_stills_meshes_and_videos(tmp_path, capsys):
     """Named nowhere, a face is the scan-derived head: `faces` marks it, and a pose written as
-    a mesh or an image, like an animation, is of its 29,973 points (the scan's 24,591 and its
+    a mesh or an image, like an animation, is of its 29,957 points (the scan's 24,591 and its
     lashes, brows' hairs, iris caps and lacrimal fluid)."""
     from structface import api
     from structface.geometry.builtin import DEFAULT_FACE
@@ -87,12 +87,12 @@ def test_the_scan_head_is_the_default_face_for_stills_meshes_and_videos(tmp_path
     assert f"default {DEFAULT_FACE}," in FaceOpt.help
     assert run(capsys, "pose", "6+12", "-o", str(tmp_path / "smile.obj"), "-q")[0] == 0
     text = (tmp_path / "smile.obj").read_text()
-    assert sum(line.startswith("v ") for line in text.splitlines()) == 29973
+    assert sum(line.startswith("v ") for line in text.splitlines()) == 29957
     for name, face in (("smile.png", ()), ("person.png", ("--face", "person"))):
         assert run(capsys, "pose", "6+12", *face, "-o", str(tmp_path / name), "-q")[0] == 0
     assert (tmp_path / "smile.png").read_bytes() == (tmp_path / "person.png").read_bytes()
     example = Path(__file__).resolve().parents[2] / "examples" / "smile-and-blink.json"
-    assert api.animate(example).face.mesh.points == 29973
+    assert api.animate(example).face.mesh.points == 29957
 
 
 def test_export_data_writes_every_data_file_and_each_loads_back(tmp_path, capsys):

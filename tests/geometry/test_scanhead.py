@@ -27,7 +27,7 @@ def test_the_scan_head_is_bound_with_its_parts_and_materials(person):
     caps[:24591] = False
     assert (~(hairs | caps | fluid)).sum() == 24591 and not (hairs | fluid)[:24591].any()
     assert caps.sum() == 2 * 15 * 64
-    assert mesh.points == 29973 and len(mesh.triangles) == 53320
+    assert mesh.points == 29957 and len(mesh.triangles) == 53296
     expected = {"skin": MATERIAL_SKIN, "mouth": MATERIAL_MOUTH, "upper-teeth": MATERIAL_TEETH,
                 "lower-teeth": MATERIAL_TEETH, "left-eyeball": MATERIAL_EYE,
                 "right-eyeball": MATERIAL_EYE, "upper-gums": MATERIAL_MOUTH,

@@ -123,7 +123,7 @@ def test_model_and_face(client):
 def test_a_person_is_a_face_the_studio_serves_and_poses(client):
     spec = "person:3?skin=8&eyes=blue"
     face = client.get(f"/api/face/{quote(spec, safe='')}")
-    assert face.status_code == 200 and face.json()["points"] == 29973
+    assert face.status_code == 200 and face.json()["points"] == 29957
     posed = client.post("/api/pose", json={"facs": "6+12", "face": spec})
     assert posed.status_code == 200 and posed.json()["facs"] == "6+12"
     bad = client.get(f"/api/face/{quote('person:3?skin=12', safe='')}")
@@ -158,12 +158,12 @@ def test_a_fitted_face_given_to_the_studio_is_in_its_picker(tmp_path):
     app = create_app(output=tmp_path / "out", faces=[folder])
     client = TestClient(app, base_url="http://127.0.0.1:8765")
     listed = {f["name"]: f for f in client.get("/api/model").json()["faces"]}
-    assert listed["sitter.face"]["points"] == listed["person"]["points"] == 29973
+    assert listed["sitter.face"]["points"] == listed["person"]["points"] == 29957
     assert listed["sitter.face"]["fitted"] == str(folder)
     # the page opens on the one face marked default: the scan head, not a fitted copy of it
     assert [name for name, f in listed.items() if f["default"]] == ["person"]
     face = client.get("/api/face/sitter.face")
-    assert face.status_code == 200 and face.json()["points"] == 29973
+    assert face.status_code == 200 and face.json()["points"] == 29957
     posed = client.post("/api/pose", json={"facs": "6+12", "face": "sitter.face"})
     assert posed.status_code == 200
     import tempfile
@@ -372,7 +372,7 @@ def test_the_studio_in_a_browser(live, tmp_path):
             "--no-first-run", "--autoplay-policy=no-user-gesture-required"])
         page = browser.new_page(viewport={"width": 1400, "height": 860})
         # software WebGL on a busy 2-core machine can hold the page for tens of seconds while
-        # it draws a 29,973-point person: a query waits for it rather than fail at 30 s
+        # it draws a 29,957-point person: a query waits for it rather than fail at 30 s
         page.set_default_timeout(90000)
         errors = []
         page.on("pageerror", lambda e: errors.append(str(e)))
@@ -484,7 +484,7 @@ def test_the_studio_in_a_browser(live, tmp_path):
         before = page.locator("#view").screenshot()
         page.fill("#person", "3?skin=8&eyes=blue")
         page.dispatch_event("#person", "change")
-        _status(page, "person:3?skin=8&eyes=blue: 29973 points", timeout=60000)
+        _status(page, "person:3?skin=8&eyes=blue: 29957 points", timeout=60000)
         assert page.input_value("#face") == "person"
         _status(page, "posed", timeout=30000)
         assert _changed(page, before)

@@ -254,14 +254,15 @@ def _dress(head_vertices: np.ndarray, *, arrays: dict, looks: person.Looks, cata
 LACRIMAL_PART = "lacrimal-fluid"
 LACRIMAL_WET = np.array([0.80, 0.56, 0.52])
 CARUNCLE_MM = 3.5
+OUTER_CORNER_MM = 5.0       # none this near the outer corner: it showed past a closed lid there
 
 
 @functools.lru_cache(maxsize=1)
 def _lacrimal() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The part of ICT's lacrimal fluid grown (its lower lids' film, below the line between
-    each eye's corners, and its inner corners' lakes, within CARUNCLE_MM of them: the upper
-    lid's, dragged down by a closing lid from its ends, hung in shards over the closed eye's
-    outer corner), chosen on the neutral scan so that every person has the same points: their
+    each eye's corners but for OUTER_CORNER_MM at the outer, and its inner corners' lakes,
+    within CARUNCLE_MM of them: the upper lid's, dragged down by a closing lid from its ends,
+    hung in shards over the closed eye's outer corner), chosen on the neutral scan so that every person has the same points: their
     neutral points (cm), triangles, identity steps and the steps' scales."""
     with np.load(LACRIMAL) as data:
         points, triangles = data["vertices"].astype(float), data["triangles"].astype(np.int64)
@@ -272,7 +273,9 @@ def _lacrimal() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         inner, outer = ours[np.argmin(np.abs(ours[:, 0]))], ours[np.argmax(np.abs(ours[:, 0]))]
         t = (np.abs(ours[:, 0]) - abs(inner[0])) / (abs(outer[0]) - abs(inner[0]))
         below = ours[:, 1] < inner[1] + t * (outer[1] - inner[1])
-        kept[on_side] = below | (np.linalg.norm(ours - inner, axis=1) * CM < CARUNCLE_MM)
+        inward = np.linalg.norm(ours - outer, axis=1) * CM > OUTER_CORNER_MM
+        kept[on_side] = (below & inward) | (np.linalg.norm(ours - inner, axis=1) * CM <
+                                            CARUNCLE_MM)
     triangles = triangles[kept[triangles].all(axis=1)]
     used = np.unique(triangles)
     renumber = np.full(len(points), -1)

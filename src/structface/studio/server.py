@@ -39,7 +39,7 @@ MAX_SCRIPT_BYTES = 512 * 1024
 MAX_DURATION = 30.0
 MAX_IMAGE = 2048
 # frames x points one request may make: 324 MB of float32 points, so that the default face
-# (person, 29,973 points with its lashes, brows' hairs, iris caps and lacrimal fluid) animates
+# (person, 29,957 points with its lashes, brows' hairs, iris caps and lacrimal fluid) animates
 # for the whole MAX_DURATION at 30 fps (head-30000: 22.3 s; head-100000: 7.7 s). One GLB of 30 s on
 # head-100000 once took 9.8 GB.
 MAX_FRAME_POINTS = 27_000_000
