@@ -351,3 +351,19 @@ def test_its_inner_corners_are_pink_and_its_lower_lids_wet(person, model):
     smile = api.pose("6E+12E", model=model, face=person).deformed.vertices[fluid]
     lower = points[:, 1] < person.landmark_positions["left-pupil"][1] - 3.0
     assert (smile[lower, 1] - points[lower, 1]).mean() > 1.5
+
+
+def test_a_blink_closes_to_the_outer_corners(person, model):
+    """In a blink the scan's lower lid goes down a little toward the outer corner (1.5 mm),
+    and with the upper lid held 1 mm past the lower's rest margin a sliver of eyeball showed
+    at each outer corner (the upper edge stopped up to 1.3 mm above the lower); allowed 2 mm
+    there (1 at the inner corner, where more folded the lid), it closes."""
+    from structface.geometry.scanhead import _arrays, _lid_edges
+    edges = _lid_edges(person.mesh.vertices, _arrays())
+    closed = api.pose("43E", model=model, face=person).deformed.vertices
+    for side in ("left", "right"):
+        upper = closed[edges[f"{side}-upper-lid"][-4:]]
+        lower = closed[edges[f"{side}-lower-lid"]]
+        order = np.argsort(lower[:, 0])
+        below = np.interp(upper[:, 0], lower[order, 0], lower[order, 1])
+        assert (upper[:, 1] - below).max() < 0.8, (side, upper[:, 1] - below)
