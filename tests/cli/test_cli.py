@@ -45,6 +45,15 @@ def test_help_lists_each_command_with_its_whole_summary(capsys, monkeypatch):
     assert "behaviour rules, and the talking face with the sound in sync" in say_line
 
 
+def test_help_shows_the_fit_extra_s_install_command_whole(capsys, monkeypatch):
+    """Typer's rich help read [fit] as a style tag and dropped it: `structface --help` and
+    `fit --help` told a new user to pip install 'structface', without the extra."""
+    monkeypatch.setenv("COLUMNS", "200")
+    for args in (("--help",), ("fit", "--help")):
+        code, out, _ = run(capsys, *args)
+        assert code == 0 and "pip install 'structface[fit]'" in out, args
+
+
 @pytest.mark.slow
 def test_a_first_run_compiles_the_renderer_in_a_helper_beside_the_command(tmp_path):
     """With empty caches, a still's renderer kernels come from the helper: the command loads

@@ -185,7 +185,7 @@ def fit(
 ):
     """Fit a face to one photo: the scan head's identity, the photo's pose and expression
     solved together (a smiling photo gives a neutral face), and the photo's colours on the
-    seen skin. Needs the fit extra: pip install 'structface[fit]'.
+    seen skin. Needs the fit extra: pip install 'structface\\[fit]'.
 
     Example:
 
