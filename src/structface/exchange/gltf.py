@@ -11,6 +11,7 @@ of one value per key instead of the dense frames x frames table.
 
 from __future__ import annotations
 
+import functools
 import json
 import struct
 from pathlib import Path
@@ -193,76 +194,46 @@ def write_glb(path: Path, base: np.ndarray, triangles: np.ndarray, colors: np.nd
     base = (np.asarray(base, dtype=np.float64) * scale)
     refuse_non_finite(base, path)
     images = _Images()
-    laid = _primitives(len(base), np.asarray(triangles), materials, look, images)
-    source = laid.source
-    position_data = base[source].astype(np.float32)
-    n = len(source)
-    color = np.column_stack([colors, np.ones(len(colors))])[source].astype(np.float32)
-    animated = frames is not None
-    key_times = np.ascontiguousarray(times if animated else [], dtype=np.float32)
-    count = len(key_times)
-
+    triangles = np.asarray(triangles)
+    laid = _primitives(len(base), triangles, materials, look, images)
+    count = len(times) if frames is not None else 0
     layout = _Layout()
-    position_view, position_at = layout.view(position_data.nbytes, _ARRAY_BUFFER)
-    position = layout.accessor(bufferView=position_view, componentType=_FLOAT, count=n,
-                               type="VEC3", min=position_data.min(axis=0).tolist(),
-                               max=position_data.max(axis=0).tolist())
-    colour_view, colour_at = layout.view(color.nbytes, _ARRAY_BUFFER)
-    colour = layout.accessor(bufferView=colour_view, componentType=_FLOAT, count=n,
-                             type="VEC4")
-    normal_data = _normals(base, np.asarray(triangles))[source]
-    normal_view, normal_at = layout.view(normal_data.nbytes, _ARRAY_BUFFER)
-    normal = layout.accessor(bufferView=normal_view, componentType=_FLOAT, count=n,
-                             type="VEC3")
-    attributes = {"POSITION": position, "NORMAL": normal, "COLOR_0": colour}
+    arrays = {"POSITION": base[laid.source].astype(np.float32),
+              "NORMAL": _normals(base, triangles)[laid.source],
+              "COLOR_0": np.column_stack([colors, np.ones(len(colors))])[laid.source].astype(
+                  np.float32)}
     if laid.uv is not None:
-        uv_view, uv_at = layout.view(laid.uv.nbytes, _ARRAY_BUFFER)
-        attributes["TEXCOORD_0"] = layout.accessor(bufferView=uv_view, componentType=_FLOAT,
-                                                   count=n, type="VEC2")
+        arrays["TEXCOORD_0"] = laid.uv
+    placed = {key: layout.view(array.nbytes, _ARRAY_BUFFER) for key, array in arrays.items()}
+    attributes = {key: layout.accessor(bufferView=placed[key][0], componentType=_FLOAT,
+                                       count=len(array), type=_TYPES[array.shape[1]],
+                                       **_bounds(key, array))
+                  for key, array in arrays.items()}
     index_view, index_at = layout.view(laid.indices.nbytes, _ELEMENT_ARRAY_BUFFER)
-    index_accessors, first = [], 0
-    for _material_of, count_g in laid.groups:
-        index_accessors.append(layout.accessor(bufferView=index_view, byteOffset=4 * 3 * first,
-                                               componentType=_UINT, count=3 * count_g,
-                                               type="SCALAR"))
-        first += count_g
+    first = np.cumsum([0] + [chosen for _, chosen in laid.groups])
+    index_accessors = [layout.accessor(bufferView=index_view, byteOffset=12 * int(first[k]),
+                                       componentType=_UINT, count=3 * chosen, type="SCALAR")
+                       for k, (_, chosen) in enumerate(laid.groups)]
     image_views = [layout.view(len(data)) for data, _mime in images.blobs]
-    target_views = [layout.view(position_data.nbytes, _ARRAY_BUFFER) for _ in range(count)]
-    if animated:
-        time_view, time_at = layout.view(key_times.nbytes)
-        sparse_index_view, sparse_index_at = layout.view(4 * count)
-        sparse_value_view, sparse_value_at = layout.view(4 * count)
-
+    target_views = [layout.view(arrays["POSITION"].nbytes, _ARRAY_BUFFER) for _ in range(count)]
+    keys = _Keys(layout, np.asarray(times, dtype=np.float32)) if frames is not None else None
     blob = np.zeros(layout.size, dtype=np.uint8)
-
-    def put(offset: int, array) -> None:
-        raw = np.frombuffer(array, np.uint8) if isinstance(array, bytes) else \
-            np.ascontiguousarray(array).view(np.uint8).reshape(-1)
-        blob[offset:offset + raw.size] = raw
-
-    put(position_at, position_data)
-    put(normal_at, normal_data)
-    put(colour_at, color)
-    if laid.uv is not None:
-        put(uv_at, laid.uv)
+    put = functools.partial(_put, blob)
+    for key, array in arrays.items():
+        put(placed[key][1], array)
     put(index_at, laid.indices)
-    for (view, offset), (data, _mime) in zip(image_views, images.blobs):
+    for (_view, offset), (data, _mime) in zip(image_views, images.blobs):
         put(offset, data)
     targets = []
-    if animated:
-        put(time_at, key_times)
-        put(sparse_index_at, np.arange(count, dtype=np.uint32) * np.uint32(count + 1))
-        put(sparse_value_at, np.ones(count, dtype=np.float32))
-        targets = _targets(frames, base, source, scale, target_views, layout, put, count)
+    if keys is not None:
+        keys.fill(put)
+        targets = _targets(frames, base, laid.source, scale, target_views, layout, put, count)
     primitives = []
     for k, (material, _count) in enumerate(laid.groups):
-        own = dict(attributes)
-        if _textured(material):               # the texture carries the colour
-            own.pop("COLOR_0")
-        primitive = {"attributes": own, "indices": index_accessors[k], "material": k}
-        if animated:
-            primitive["targets"] = targets
-        primitives.append(primitive)
+        own = {key: accessor for key, accessor in attributes.items()
+               if not (key == "COLOR_0" and _textured(material))}   # the texture colours it
+        primitives.append({"attributes": own, "indices": index_accessors[k], "material": k,
+                           **({"targets": targets} if keys is not None else {})})
     mesh = {"name": name, "primitives": primitives}
     document = {
         "asset": {"generator": "structface", "version": "2.0"},
@@ -276,23 +247,61 @@ def write_glb(path: Path, base: np.ndarray, triangles: np.ndarray, colors: np.nd
                               for (view, _offset), (_data, mime) in
                               zip(image_views, images.blobs)]
         document["textures"] = [{"source": i} for i in range(len(images.blobs))]
-    if animated:
-        time_accessor = layout.accessor(bufferView=time_view, componentType=_FLOAT,
-                                        count=count, type="SCALAR",
-                                        min=[float(key_times.min())],
-                                        max=[float(key_times.max())])
+    if keys is not None:
+        keys.animate(document, mesh, name)
+    _write_container(Path(path), document, blob)
+
+
+_TYPES = {2: "VEC2", 3: "VEC3", 4: "VEC4"}
+
+
+def _bounds(key: str, array: np.ndarray) -> dict:
+    """The min and max glTF requires of POSITION."""
+    if key != "POSITION":
+        return {}
+    return {"min": array.min(axis=0).tolist(), "max": array.max(axis=0).tolist()}
+
+
+def _put(blob: np.ndarray, offset: int, array) -> None:
+    raw = np.frombuffer(array, np.uint8) if isinstance(array, bytes) else \
+        np.ascontiguousarray(array).view(np.uint8).reshape(-1)
+    blob[offset:offset + raw.size] = raw
+
+
+class _Keys:
+    """The animation of the morph weights: its key times and a sparse weights accessor (one
+    frame's target at 1, the rest 0: one value per key, not the frames x frames table)."""
+
+    def __init__(self, layout: _Layout, times: np.ndarray):
+        self.times, self.layout = np.ascontiguousarray(times), layout
+        count = len(times)
+        self.time_view, self.time_at = layout.view(self.times.nbytes)
+        self.index_view, self.index_at = layout.view(4 * count)
+        self.value_view, self.value_at = layout.view(4 * count)
+
+    def fill(self, put) -> None:
+        count = len(self.times)
+        put(self.time_at, self.times)
+        put(self.index_at, np.arange(count, dtype=np.uint32) * np.uint32(count + 1))
+        put(self.value_at, np.ones(count, dtype=np.float32))
+
+    def animate(self, document: dict, mesh: dict, name: str) -> None:
+        """The mesh's weights, their target names and the animation, into ``document``."""
+        count, layout = len(self.times), self.layout
+        times = layout.accessor(bufferView=self.time_view, componentType=_FLOAT, count=count,
+                                type="SCALAR", min=[float(self.times.min())],
+                                max=[float(self.times.max())])
         weights = layout.accessor(componentType=_FLOAT, count=count * count, type="SCALAR",
                                   sparse={"count": count,
-                                          "indices": {"bufferView": sparse_index_view,
+                                          "indices": {"bufferView": self.index_view,
                                                       "componentType": _UINT},
-                                          "values": {"bufferView": sparse_value_view}})
+                                          "values": {"bufferView": self.value_view}})
         mesh["weights"] = [0.0] * count
         mesh["extras"] = {"targetNames": [f"frame_{i:05d}" for i in range(count)]}
         document["animations"] = [{
-            "name": name, "samplers": [{"input": time_accessor, "output": weights,
+            "name": name, "samplers": [{"input": times, "output": weights,
                                         "interpolation": "LINEAR"}],
             "channels": [{"sampler": 0, "target": {"node": 0, "path": "weights"}}]}]
-    _write_container(Path(path), document, blob)
 
 
 def _normals(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
