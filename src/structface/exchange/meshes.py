@@ -175,7 +175,7 @@ class MeshFile(NamedTuple):
     colours: np.ndarray | None
     triangle_material: np.ndarray | None = None
     material_names: tuple[str, ...] = ()
-    appearance: object = None          # its texture coordinates and materials (materials.Appearance)
+    appearance: object = None          # its texture coordinates and materials (an Appearance)
 
 
 def read_mesh_file(path: Path, *, colours: bool = True) -> MeshFile:

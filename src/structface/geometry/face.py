@@ -136,10 +136,10 @@ def _lower_lid_reach(lids: np.ndarray, rest: np.ndarray, reach: np.ndarray, ball
     lies more than LOWER_LID_SLACK inside its ``radius``: those are kept outside the ball as it
     is beneath them (within LOWER_LID_CONE), at least at rest; and each point's tuck: how far
     a lower-lid point lies inside the ball beneath it and the clearance at rest (0 for the
-    others), which it keeps under its reach while its eye is open. A lower lid rises a few millimetres over
-    the sclera, not over the cornea, and a scan's lower lid held out at the cornea's reach
-    (ICT's: 14.4 mm, its sclera 12-13.9) rolled its margin out over the eye in a smile. The
-    generated heads' eyes (sclera 12 mm, cornea 12.7) keep ``reach``."""
+    others), which it keeps under its reach while its eye is open. A lower lid rises a few
+    millimetres over the sclera, not over the cornea, and a scan's lower lid held out at the
+    cornea's reach (ICT's: 14.4 mm, its sclera 12-13.9) rolled its margin out over the eye in
+    a smile. The generated heads' eyes (sclera 12 mm, cornea 12.7) keep ``reach``."""
     ball_offsets = ball - centre
     ball_distance = np.linalg.norm(ball_offsets, axis=1)
     offsets = lids - centre

@@ -36,9 +36,9 @@ def deform_frames(rest, soft, displacement, figures, figure_moves, eyes, head, o
     reach (m, 4): rest distance, full reach, the most it may drop, its tuck)): lid points go
     down at most their drop (``eased_travel``), and those nearer an eyeball's centre than
     their reach go out to it, the reach (less the tuck while the lids are open) growing with
-    how far they moved (``LID_REACH_RAMP``) or as their eye's lids close (``LID_CLOSING``). ``head`` (class per point, matrices
-    (F, K, 3, 3), offsets (F, K, 3), moving (F,)): the head's pose, a share of it per point
-    class."""
+    how far they moved (``LID_REACH_RAMP``) or as their eye's lids close (``LID_CLOSING``).
+    ``head`` (class per point, matrices (F, K, 3, 3), offsets (F, K, 3), moving (F,)): the
+    head's pose, a share of it per point class."""
     indptr, indices, weights = soft
     fig_start, fig_vertices, fig_up, fig_down = figures
     fig_matrix, fig_offset, fig_moving = figure_moves

@@ -262,8 +262,9 @@ def _lacrimal() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The part of ICT's lacrimal fluid grown (its lower lids' film, below the line between
     each eye's corners but for OUTER_CORNER_MM at the outer, and its inner corners' lakes,
     within CARUNCLE_MM of them: the upper lid's, dragged down by a closing lid from its ends,
-    hung in shards over the closed eye's outer corner), chosen on the neutral scan so that every person has the same points: their
-    neutral points (cm), triangles, identity steps and the steps' scales."""
+    hung in shards over the closed eye's outer corner), chosen on the neutral scan so that
+    every person has the same points: their neutral points (cm), triangles, identity steps
+    and the steps' scales."""
     with np.load(LACRIMAL) as data:
         points, triangles = data["vertices"].astype(float), data["triangles"].astype(np.int64)
         steps, scales = data["steps"], data["scales"].astype(float)
@@ -610,7 +611,8 @@ def _iris_texture(angle: np.ndarray, azimuth: np.ndarray) -> np.ndarray:
 # pupil showed as a ragged star and the iris's rim as a zigzag. Each eye grows a fine cap over
 # it, IRIS_CAP_LIFT mm above ICT's surface and as ICT shapes it, its rings at the pupil's and
 # the iris's edges (two rings a hair apart at each, so that the colour changes at a circle),
-# a part of its eyeball (so turning with it). Its polar angles (degrees), columns and lift: [design]
+# a part of its eyeball (so turning with it). Its polar angles (degrees), columns and lift:
+# [design]
 IRIS_CAP_RINGS = (0.0, 4.0, 7.0, PUPIL_DEGREES - 0.05, PUPIL_DEGREES + 0.05, 12.0, 14.0, 16.5,
                   19.5, 22.5, IRIS_DEGREES - 0.3, IRIS_DEGREES + 0.3, 29.0, 34.0, 40.0)
 IRIS_CAP_COLUMNS = 64
