@@ -6,7 +6,8 @@ Kept: the face, head and neck, mouth socket, eye sockets, gums and tongue, teeth
 eyeballs (sclera and iris), by the vertex ranges of its README's topology table; and, apart
 (lacrimal.npz, grown on the head as a part of its own), the lacrimal fluid: the wet film
 along the lids' margins and the lake at each eye's inner corner, which Unreal Engine's eye
-shaders draw clear and is drawn opaque here as wet tissue. Left out: the eye blend and eye
+shaders draw clear and is drawn opaque here as wet tissue; and (uv.npz) the kept triangles'
+texture coordinates, where a fitted face's photo is laid. Left out: the eye blend and eye
 occlusion meshes, transparent overlays for those shaders, and the eyelashes, strips drawn
 through an alpha texture: drawn opaque here, each was a band of grey across the lid (seen on
 renders).
@@ -27,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from structface.exchange.meshes import read_obj
+from structface.exchange.meshes import parse_obj, read_obj
 
 TARGET = Path(__file__).parents[1] / "src" / "structface" / "data" / "ict"
 # (part, first vertex, last vertex + 1): README, "Face Model Topology"
@@ -68,8 +69,9 @@ def main(repository: Path) -> None:
                         ibug68=renumber[np.array(IBUG68)].astype(np.int32))
     _write_modes(folder, vertices, keep)
     _write_lacrimal(folder, vertices, triangles)
+    _write_uv(folder, keep)
     shutil.copy(repository / "LICENSE", TARGET / "LICENSE")
-    for name in ("neutral.npz", "identity.npz", "lacrimal.npz"):
+    for name in ("neutral.npz", "identity.npz", "lacrimal.npz", "uv.npz"):
         print(f"{TARGET / name}: {(TARGET / name).stat().st_size / 1e6:.2f} MB")
     print(f"{int(keep.sum())} of {len(vertices)} vertices, {len(kept_triangles)} triangles")
 
@@ -90,6 +92,18 @@ def _mode_steps(folder: Path, neutral: np.ndarray, keep: np.ndarray) -> tuple:
     print(f"{MODES} identity modes of {int(keep.sum())} vertices, largest int8 error "
           f"{error * 10:.3f} mm")
     return steps, scales.astype(np.float32)
+
+
+UV_STEPS = 16000            # uv.npz's steps per unit: ICT's tiles run u 0-4 (0.06 px at 1024)
+
+
+def _write_uv(folder: Path, keep: np.ndarray) -> None:
+    """The kept triangles' corners' texture coordinates (ICT's UDIM tiles: the skin's u runs
+    0-2), in the order of neutral.npz's triangles, as uint16 steps of 1 / UV_STEPS."""
+    obj = parse_obj(folder / "generic_neutral_mesh.obj")
+    kept = keep[obj.triangles].all(axis=1)
+    steps = np.round(obj.corner_uv[kept] * UV_STEPS).astype(np.uint16)
+    np.savez_compressed(TARGET / "uv.npz", corner_uv=steps, steps=np.float32(UV_STEPS))
 
 
 def _write_lacrimal(folder: Path, vertices: np.ndarray, triangles: np.ndarray) -> None:

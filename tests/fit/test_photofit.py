@@ -46,6 +46,35 @@ def test_a_damaged_fitted_face_is_named(tmp_path, capsys):
     assert str(folder / "face.json") in error and not (tmp_path / "p.png").exists()
 
 
+def test_a_fitted_face_s_texture_goes_out_with_it_and_an_older_folder_still_reads(tmp_path,
+                                                                                   model):
+    """A fitted face's folder with texture.jpg: the face's skin triangles carry it (the
+    scan's layout) into a posed OBJ's MTL; a folder fitted before textures were written
+    reads as before, its colours per vertex."""
+    from structface.geometry import person, scanhead
+    from structface.geometry.builtin import get_face
+    folder = tmp_path / "sitter.face"
+    folder.mkdir()
+    who = person.parse("person:5")
+    (folder / "face.json").write_text(json.dumps({
+        "format": "structface-face/1", "identity": [float(w) for w in person.weights_of(who)],
+        "skin": "a07e56", "eyes": "green", "hair": "3b2a20"}))
+    colours = scanhead.colours_for(get_face("person:5", model), who, model)
+    np.savez(folder / "colours.npz", colours=colours[:scanhead.scan_points()].astype(np.float32))
+    assert api.face(str(folder), model=model).appearance is None
+    import shutil
+    folder = Path(shutil.copytree(folder, tmp_path / "textured" / "sitter.face"))
+    Image.new("RGB", (64, 32), (180, 120, 100)).save(folder / "texture.jpg")
+    face = api.face(str(folder), model=model)
+    skin = face.appearance.triangle_material == 0
+    corners = face.appearance.corner_uv[skin]
+    assert skin.sum() > 20000 and 0.0 <= corners.min() and corners.max() <= 1.0
+    assert np.isnan(face.appearance.corner_uv[~skin]).all()
+    out = tmp_path / "textured" / "out.obj"
+    assert main(["pose", "12", "--face", str(folder), "-q", "-o", str(out)]) == 0
+    assert "map_Kd sitter.face/texture.jpg" in (tmp_path / "textured" / "out.mtl").read_text()
+
+
 @pytest.fixture(scope="module")
 def fitted(tmp_path_factory):
     folder = tmp_path_factory.mktemp("fit") / "astronaut.face"
@@ -99,6 +128,46 @@ def test_the_fitted_face_wears_the_photo_s_colours_and_poses_everywhere(fitted, 
     near = np.linalg.norm(face.mesh.vertices[:, None] - marks[None], axis=2).min(axis=1) < 2.0
     luminance = face.mesh.colors @ np.array([0.2126, 0.7152, 0.0722])
     assert np.percentile(luminance[near & skin], 90) < np.median(luminance[skin])
+
+
+@mediapipe
+def test_the_photo_is_laid_on_the_skin_in_its_texture_layout_and_exports_carry_it(
+        fitted, tmp_path, model):
+    """The fitted face's folder holds the photo laid on the skin in the scan's texture layout
+    (texture.jpg, both of ICT's skin tiles side by side); sampled at the skin's corners it
+    gives the skin's colours as photographed; a posed OBJ names it in its MTL with the
+    corners' `vt`, a .glb embeds it, byte for byte."""
+    from structface.exchange.materials import look_colours
+    from structface.geometry.fitted import TEXTURE
+    texture = fitted / TEXTURE
+    assert Image.open(texture).size == (2048, 1024)
+    face = api.face(str(fitted), model=model)
+    look = face.appearance
+    assert look.names == ("skin",) and look.library["skin"].texture == texture
+    laid = look.triangle_material == 0
+    assert laid.sum() > 20000 and (face.mesh.material[face.mesh.triangles[laid]] == 0).all()
+    sampled = look_colours(texture, face.mesh.points, face.mesh.triangles, look)
+    seen = np.zeros(face.mesh.points)
+    seen[:len(np.load(fitted / "colours.npz")["seen"])] = np.load(fitted / "colours.npz")["seen"]
+    well = seen > 0.9
+    assert well.sum() > 2000
+    assert np.median(np.abs(sampled[well] - face.mesh.colors[well])) < 0.02
+    out = tmp_path / "smile.obj"
+    assert main(["pose", "6+12", "--face", str(fitted), "-q", "-o", str(out)]) == 0
+    import os
+    library = (tmp_path / "smile.mtl").read_text()
+    assert "newmtl skin" in library
+    assert f"map_Kd {Path(os.path.relpath(texture, tmp_path)).as_posix()}" in library
+    assert "\nvt " in out.read_text()
+    glb = tmp_path / "smile.glb"
+    assert main(["pose", "6+12", "--face", str(fitted), "-q", "-o", str(glb)]) == 0
+    import pygltflib
+    gltf = pygltflib.GLTF2().load(str(glb))
+    [image] = gltf.images
+    view = gltf.bufferViews[image.bufferView]
+    assert image.mimeType == "image/jpeg"
+    assert gltf.binary_blob()[view.byteOffset:view.byteOffset + view.byteLength] == \
+        texture.read_bytes()
 
 
 @mediapipe

@@ -68,7 +68,7 @@ class Surface:
     colors: np.ndarray | None = None
     materials: np.ndarray | None = None
     comment: str = ""
-    appearance: object = None        # a user mesh's own look (materials.Appearance)
+    appearance: object = None        # a mesh's own look (geometry.look.Appearance)
     millimetres: bool = False        # a built-in head's (glTF is written in metres)
 
 

@@ -50,6 +50,7 @@ class Fit:
     skin: str                    # the seen skin's median colour, hex (lit)
     hair: str | None             # the photo's hair colour over the forehead, hex (lit)
     faces_found: int
+    texture: np.ndarray | None = None    # (h, w, 3) linear albedo of the skin, in its layout
 
 
 def read_photo(path: Path) -> np.ndarray:
@@ -124,8 +125,9 @@ def fit_photo(path: Path, model, *, face_index: int | None = None) -> Fit:
     weights, intensities = solution[:modes], solution[modes:]
     expression = _scorable({au: float(round(i, 3)) for au, i in zip(EXPRESSION_AUS, intensities)
                             if i > 0.05}, model)
-    colours, seen, skin, hair, rms = _colours(image, target, weights, expression, model)
-    return Fit(weights, expression, rms, size, colours, seen, skin, hair, count)
+    colours, seen, skin, hair, rms, texture = _colours(image, target, weights, expression,
+                                                       model)
+    return Fit(weights, expression, rms, size, colours, seen, skin, hair, count, texture)
 
 
 def _scorable(expression: dict, model) -> dict:
@@ -195,7 +197,8 @@ def _correspondence() -> dict:
 
 def _colours(image, target, weights, expression, model):
     """The photo's colours on the fitted face as posed, each vertex's weight of them, the seen
-    skin's median (hex), and the fitted landmarks' RMS distance from the photo's (px)."""
+    skin's median (hex), the fitted landmarks' RMS distance from the photo's (px), and the
+    skin's texture (``_texture``)."""
     from structface.geometry import person
     from structface.geometry.scanhead import colours_for, scan_face, scan_points
     from structface.geometry.userface import umeyama
@@ -229,7 +232,63 @@ def _colours(image, target, weights, expression, model):
     colours = np.where(skin[:, None], seen[:, None] * sampled / lit_gain +
                        (1 - seen[:, None]) * base, base)
     own = scan_points()                 # the scan's points: its grown hairs are dressed anew
-    return colours[:own], seen[:own], hex_colour, hair, rms
+    texture = _texture(photo, face, projected, seen, base, lit_gain)
+    return colours[:own], seen[:own], hex_colour, hair, rms, texture
+
+
+# the skin's texture: both of its tiles side by side, each this many texels square [design:
+# a face photographed 1,000 px across fills about half of one]
+TEXTURE_TILE = 1024
+
+
+def _texture(photo, face, projected, seen, base, lit_gain) -> np.ndarray:
+    """The photo laid on the fitted face's skin in the scan's texture layout (linear albedo,
+    TEXTURE_TILE high and twice as wide): each texel of a skin triangle the photo where its
+    point is seen (weighted as the vertices are), the skin's own colour where not; the texels
+    between the layout's islands, the nearest island's (so that filtering at an island's edge
+    takes no stray colour)."""
+    from scipy.ndimage import distance_transform_edt
+    from structface.geometry.scanhead import _arrays, scan_points, skin_texture_coordinates
+
+    corners = skin_texture_coordinates(face.mesh.vertices[:scan_points()], _arrays())
+    laid = ~np.isnan(corners).any(axis=(1, 2))
+    vertex = face.mesh.triangles[:len(corners)][laid]
+    values = np.concatenate([projected[:, :2], seen[:, None], base], axis=1)[vertex]
+    height, width = TEXTURE_TILE, 2 * TEXTURE_TILE
+    texel = corners[laid] * [width, -height] + [0.0, height]     # x right, y down the image
+    out, filled = _rasterised(texel, values, (height, width))
+    nearest = distance_transform_edt(~filled, return_distances=False, return_indices=True)
+    out = out[nearest[0], nearest[1]]
+    sampled = _bilinear(photo, out[..., 0].ravel(), -out[..., 1].ravel()).reshape(height, width,
+                                                                                   3)
+    weight = np.clip(out[..., 2:3], 0.0, 1.0)
+    return np.clip(weight * sampled / lit_gain + (1.0 - weight) * out[..., 3:6], 0.0, 1.0)
+
+
+def _rasterised(corners: np.ndarray, values: np.ndarray, shape) -> tuple:
+    """Triangles (t, 3, 2: x, y in texels) drawn into an image of ``shape`` with their
+    corners' ``values`` (t, 3, k) interpolated: the image and which texels a triangle
+    covers (each texel's centre inside it)."""
+    height, width = shape
+    out = np.zeros((height, width, values.shape[2]))
+    filled = np.zeros((height, width), bool)
+    low = np.clip(np.floor(corners.min(axis=1) - 0.5).astype(int), 0, [width - 1, height - 1])
+    high = np.clip(np.ceil(corners.max(axis=1) - 0.5).astype(int), 0, [width - 1, height - 1])
+    for (a, b, c), value, (x0, y0), (x1, y1) in zip(corners, values, low, high):
+        ys, xs = np.mgrid[y0:y1 + 1, x0:x1 + 1]
+        px, py = xs + 0.5, ys + 0.5
+        area = (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1])
+        if abs(area) < 1e-12:
+            continue
+        wb = ((px - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (py - a[1])) / area
+        wc = ((b[0] - a[0]) * (py - a[1]) - (px - a[0]) * (b[1] - a[1])) / area
+        wa = 1.0 - wb - wc
+        inside = (wa >= 0) & (wb >= 0) & (wc >= 0)
+        if inside.any():
+            weights = np.stack([wa[inside], wb[inside], wc[inside]], axis=1)
+            out[ys[inside], xs[inside]] = weights @ value
+            filled[ys[inside], xs[inside]] = True
+    return out, filled
 
 
 def _hair(sampled: np.ndarray, seen: np.ndarray, projected: np.ndarray, target: np.ndarray
@@ -351,9 +410,20 @@ def write_face(folder: Path, fit: Fit, photo: Path, *, eyes: str | None, hair: s
                     "faces_in_photo": fit.faces_found}}, indent=1) + "\n")
         np.savez_compressed(temp / "colours.npz", colours=fit.colours.astype(np.float32),
                             seen=fit.seen.astype(np.float16))
+        if fit.texture is not None:
+            _write_texture(temp / fitted.TEXTURE, fit.texture)
         if folder.exists():
             shutil.rmtree(folder)
         temp.rename(folder)
     except BaseException:
         shutil.rmtree(temp, ignore_errors=True)
         raise
+
+
+def _write_texture(path: Path, texture: np.ndarray) -> None:
+    """The texture (linear) as an sRGB JPEG."""
+    from PIL import Image
+    from structface.colour import srgb
+
+    pixels = np.round(srgb(np.clip(texture, 0.0, 1.0)) * 255).astype(np.uint8)
+    Image.fromarray(pixels).save(path, quality=92)

@@ -53,8 +53,8 @@ class Face:
     # back to it), which its exports are written in; None for a built-in head
     frame: object = None
     model: object = None             # the Model its binding was made for
-    # a user's OBJ's texture coordinates and materials, written back on export
-    # (exchange.materials.Appearance); None for others
+    # a user mesh's texture coordinates and materials, or a fitted face's skin texture,
+    # written back on export (geometry.look.Appearance); None for others
     appearance: object = None
 
     def derived(self, name: str, model, make):

@@ -1,8 +1,9 @@
 """A face fitted to a photo (``structface fit``, fit/photofit.py): its folder, NAME.face/,
 holds face.json (the identity modes' weights, the skin and hair colours the photo shows, the
-fit's report) and colours.npz (each vertex's colour as photographed, and how well it was
-seen); ``--face NAME.face/`` takes it everywhere a face is taken, as a person of the scan head
-(geometry/person.py) in those colours."""
+fit's report), colours.npz (each vertex's colour as photographed, and how well it was seen)
+and texture.jpg (the photo laid on the skin in the scan's texture layout, which exports
+carry); ``--face NAME.face/`` takes it everywhere a face is taken, as a person of the scan
+head (geometry/person.py) in those colours."""
 
 from __future__ import annotations
 
@@ -41,3 +42,13 @@ def read_face(folder: Path) -> tuple[dict, np.ndarray]:
                               f"the scan head has {scan_points()})",
                               source=str(folder / "colours.npz"))
     return data, colours
+
+
+TEXTURE = "texture.jpg"
+
+
+def texture_path(folder) -> Path | None:
+    """A fitted face's skin texture, or None where its folder has none (fitted before
+    textures were written)."""
+    path = Path(folder) / TEXTURE
+    return path if path.is_file() else None

@@ -24,6 +24,7 @@ NAME = "person"
 DATA = Path(__file__).parents[1] / "data" / "ict" / "neutral.npz"
 MODES = DATA.with_name("identity.npz")
 LACRIMAL = DATA.with_name("lacrimal.npz")
+SCAN_UV = DATA.with_name("uv.npz")
 CM = 10.0                                   # the scan's unit, in mm
 # ICT's parts (tools/vendor_ict.py) as the binding's and the renderer's
 MATERIALS = {"skin": MATERIAL_SKIN, "mouth": MATERIAL_MOUTH, "socket": MATERIAL_MOUTH,
@@ -70,7 +71,8 @@ def scan_face(model, who: person.Person = person.Person()):
                      dress=functools.partial(_dress, arrays=arrays, looks=person.looks(who),
                                              catalogue=model.landmarks,
                                              own=(vertices, _lacrimal_points(weights))))
-    return dataclasses.replace(face, frame=None, binding=_lid_edges_whole(face))
+    return dataclasses.replace(face, frame=None, binding=_lid_edges_whole(face),
+                               appearance=_photo_look(who, vertices, arrays, face))
 
 
 # The scan's upper lid's edge moves wholly with its lid within LID_EDGE_MM of the line through
@@ -557,12 +559,61 @@ def _angle(points: np.ndarray, centre: np.ndarray, axis: np.ndarray) -> np.ndarr
 
 
 def _open_corneas(vertices: np.ndarray, triangles: np.ndarray, arrays: dict) -> np.ndarray:
-    """The triangles without each eye's cornea (the outer shell within CORNEA_DEGREES of its
-    axis): it is clear, and drawn opaque it hid the iris."""
+    """The triangles without each eye's cornea (``_uncut``)."""
+    return triangles[_uncut(vertices, triangles, arrays)]
+
+
+def _uncut(vertices: np.ndarray, triangles: np.ndarray, arrays: dict) -> np.ndarray:
+    """Which triangles are not of an eye's cornea (the outer shell within CORNEA_DEGREES of
+    its axis): it is clear, and drawn opaque it hid the iris."""
     drop = np.zeros(len(vertices), bool)
     for _, outer, centre, axis in _eyes(vertices, arrays):
         drop[outer] = _angle(vertices[outer], centre, axis) < CORNEA_DEGREES
-    return triangles[~drop[triangles].all(axis=1)]
+    return ~drop[triangles].all(axis=1)
+
+
+# A fitted face's photo is laid on the skin in ICT's texture layout: its skin's coordinates
+# run u 0-2 (two tiles, the face's and the head's), kept side by side in one image twice as
+# wide as high (u halved); the other parts keep their colours per vertex
+SKIN_TILES = 2.0
+SKIN_MATERIAL = "skin"
+
+
+@functools.lru_cache(maxsize=1)
+def _corner_uv() -> np.ndarray:
+    """ICT's texture coordinates of the scan's triangles' corners (neutral.npz's order)."""
+    with np.load(SCAN_UV) as data:
+        return data["corner_uv"].astype(float) / float(data["steps"])
+
+
+def skin_texture_coordinates(vertices: np.ndarray, arrays: dict) -> np.ndarray:
+    """The corners' texture coordinates (m, 3, 2) of the scan's triangles as cut (by
+    ``vertices``, the scan's points, whose corneas are cut), in the one image of the skin's
+    two tiles; NaN for the triangles of the other parts."""
+    triangles = np.asarray(arrays["triangles"], dtype=np.int64)
+    uncut = _uncut(vertices, triangles, arrays)
+    corners = _corner_uv()[uncut] / [SKIN_TILES, 1.0]
+    skin = _in_parts(arrays, "skin")[triangles[uncut]].all(axis=1)
+    corners[~skin] = np.nan
+    return corners
+
+
+def _photo_look(who: person.Person, vertices: np.ndarray, arrays: dict, face):
+    """A fitted face's skin texture (its folder's, where it has one) as the face's
+    Appearance, exports carry it; None for the others."""
+    from structface.geometry.fitted import texture_path
+
+    texture = texture_path(who.fitted) if who.fitted is not None else None
+    if texture is None:
+        return None
+    from structface.geometry.look import Appearance, Material
+
+    scan = skin_texture_coordinates(vertices, arrays)
+    corners = np.full((len(face.mesh.triangles), 3, 2), np.nan)
+    corners[:len(scan)] = scan
+    material = np.where(~np.isnan(corners).any(axis=(1, 2)), 0, -1)
+    return Appearance(corners, material, (SKIN_MATERIAL,),
+                      {SKIN_MATERIAL: Material(np.ones(3), texture, 0)})
 
 
 def _paint_eyes(vertices: np.ndarray, colours: np.ndarray, arrays: dict,
