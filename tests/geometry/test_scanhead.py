@@ -367,3 +367,30 @@ def test_a_blink_closes_to_the_outer_corners(person, model):
         order = np.argsort(lower[:, 0])
         below = np.interp(upper[:, 0], lower[order, 0], lower[order, 1])
         assert (upper[:, 1] - below).max() < 0.8, (side, upper[:, 1] - below)
+
+
+def test_its_lower_lids_inner_margins_stay_whole_in_a_smile(person, model):
+    """The lower lid's furrow ran over the scan's thin inner margin, and its groove, cut along
+    the normals there, lifted the rim (the first ring from the eye socket) out past the lid's
+    edge (the second) by up to 0.77 mm in 6E+12E: a dark wedge under the inner side of each
+    iris. The margins are in no furrow; the rim stays behind the edge (within 0.2 mm)."""
+    from structface.geometry.scanhead import LASH_RINGS, _about_socket, _arrays
+    arrays = _arrays()
+    margin = _about_socket(arrays, LASH_RINGS)
+    assert (person.binding.furrow_region[:24591][margin] == -1).all()
+    rim, edge = (np.zeros(person.mesh.points, bool) for _ in range(2))
+    rim[:24591] = _about_socket(arrays, 1)
+    edge[:24591] = _about_socket(arrays, 2) & ~_about_socket(arrays, 1)
+    rest = person.mesh.vertices
+    moved = api.pose("6E+12E", model=model, face=person).deformed.vertices
+    for side in ("left", "right"):
+        centre = person.landmark_positions[f"{side}-eyeball-centre"]
+        pupil = person.landmark_positions[f"{side}-pupil"]
+        inner = (rest[:, 1] < centre[1]) & ((rest[:, 0] > 0) == (side == "left")) & \
+            (np.abs(rest[:, 0]) < abs(pupil[0]))
+        depth = np.linalg.norm(moved - centre, axis=1)
+        edges = np.flatnonzero(edge & inner)
+        for i in np.flatnonzero(rim & inner):
+            near = edges[np.abs(rest[edges, 0] - rest[i, 0]) < 1.5]
+            if len(near):
+                assert depth[i] - depth[near].max() < 0.2, (side, rest[i])

@@ -71,8 +71,21 @@ def scan_face(model, who: person.Person = person.Person()):
                      dress=functools.partial(_dress, arrays=arrays, looks=person.looks(who),
                                              catalogue=model.landmarks,
                                              own=(vertices, _lacrimal_points(weights))))
-    return dataclasses.replace(face, frame=None, binding=_lid_edges_whole(face),
+    return dataclasses.replace(face, frame=None,
+                               binding=_margins_ungrooved(_lid_edges_whole(face), arrays),
                                appearance=_photo_look(who, vertices, arrays, face))
+
+
+def _margins_ungrooved(binding, arrays: dict):
+    """``binding`` with the lids' margins (LASH_RINGS rings of skin from the eye socket) in no
+    furrow. The lower lid's furrow ran over the scan's thin inner margin, and its groove, cut
+    along the normals there (down and back), lifted the rim out in front of the lid's edge in
+    a smile: a dark wedge under the inner side of each iris."""
+    margin = np.zeros(len(binding.labels), bool)
+    margin[:scan_points()] = _about_socket(arrays, LASH_RINGS)
+    region = np.where(margin, -1, binding.furrow_region)
+    profile = np.where(margin, 0.0, binding.furrow_profile)
+    return dataclasses.replace(binding, furrow_region=region, furrow_profile=profile)
 
 
 # The scan's upper lid's edge moves wholly with its lid within LID_EDGE_MM of the line through
