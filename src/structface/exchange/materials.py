@@ -182,11 +182,13 @@ def _texture(path: Path, material: Material, name: str) -> np.ndarray | None:
     (h, w, 3), or None (with a warning where it cannot be read)."""
     if material.texture is None and material.image is None:
         return None
+    import contextlib
+
     from PIL import Image
 
     try:
         with Image.open(material.texture) if material.image is None else \
-                _borrowed(material.image) as image:
+                contextlib.nullcontext(material.image) as image:      # not ours to close
             if image.width * image.height > MAX_TEXTURE_PIXELS:
                 raise ValueError(f"{image.width}x{image.height} is over "
                                  f"{MAX_TEXTURE_PIXELS // 2 ** 20} megapixels")
@@ -197,12 +199,6 @@ def _texture(path: Path, material: Material, name: str) -> np.ndarray | None:
                     f"colour is used")
         return None
     return _linear(pixels)
-
-
-def _borrowed(image):
-    """A context for an image that is not ours to close."""
-    import contextlib
-    return contextlib.nullcontext(image)
 
 
 def _sample(image: np.ndarray, uv: np.ndarray) -> np.ndarray:
