@@ -238,6 +238,13 @@ def test_downloads(client):
     assert client.get(png["url"]).content[:4] == b"\x89PNG"
     obj = client.post("/api/export?kind=obj", json={"facs": "12", "face": "head-400"}).json()
     assert client.get(obj["url"]).text.startswith("# structface")
+    glb = client.post("/api/export?kind=glb", json={"facs": "12", "face": "head-400"}).json()
+    body = client.get(glb["url"]).content
+    assert body[:4] == b"glTF"
+    import struct
+    length = struct.unpack_from("<I", body, 12)[0]
+    document = json.loads(body[20:20 + length])
+    assert {"skin", "eye", "teeth"} <= {m["name"] for m in document["materials"]}
 
 
 def test_a_script_plays_through_the_api(client):
@@ -441,6 +448,12 @@ def test_the_studio_in_a_browser(live, tmp_path):
         _assert_drawn_as_rendered(page, Image.open(io.BytesIO(urllib.request.urlopen(url).read())),
                                   texture=True)
         page.evaluate("() => { state.distance = 720; draw(); }")
+        # the GLB download is the posed mesh as glTF
+        page.click("#dl-glb")
+        page.wait_for_function("document.querySelectorAll('#downloads a').length === 3",
+                               timeout=60000)
+        url = page.eval_on_selector_all("#downloads a", "links => links[2].href")
+        assert url.endswith(".glb") and urllib.request.urlopen(url).read()[:4] == b"glTF"
         # a script through the file chooser plays: the face changes over time
         page.set_input_files("#script-file", str(EXAMPLE))
         _status(page, "loaded smile-and-blink.json")

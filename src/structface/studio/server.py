@@ -361,8 +361,9 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1", faces=())
         face = face_of(request.face)
         posed = api.pose(request.facs, model=model, face=face)
         name = f"pose-{uuid.uuid4().hex[:12]}.{kind}"
-        # one download: a mesh without its MTL
-        exchange.write(out_dir / name, api.surface(posed, materials=False), "mesh")
+        # one download: an OBJ without its MTL; a glTF holds its materials itself
+        exchange.write(out_dir / name,
+                       api.surface(posed, materials=kind in ("glb", "gltf")), "mesh")
         return written(name)
 
     @app.post("/api/export-animation")

@@ -496,10 +496,12 @@ $("dl-png").addEventListener("click", async () => {
   try { const d = await call("/api/render", { facs: $("facs").value, face: state.face, ...shownView() }); offer(d.url, "pose.png").click(); }
   catch (err) { status(err.message); }
 });
-$("dl-obj").addEventListener("click", async () => {
-  try { const d = await call("/api/export", { facs: $("facs").value, face: state.face }, "?kind=obj"); offer(d.url, "pose.obj").click(); }
-  catch (err) { status(err.message); }
-});
+for (const kind of ["obj", "glb"]) {      // the posed mesh: an OBJ, or a glTF with its materials
+  $(`dl-${kind}`).addEventListener("click", async () => {
+    try { const d = await call("/api/export", { facs: $("facs").value, face: state.face }, `?kind=${kind}`); offer(d.url, `pose.${kind}`).click(); }
+    catch (err) { status(err.message); }
+  });
+}
 // one button per format an animation can be written in (the server's format registry)
 function buildAnimationDownloads() {
   for (const kind of state.model.animation_formats) {
