@@ -1,8 +1,10 @@
-"""glTF 2.0 binary (.glb) with the animation: one morph target per frame, their weights keyed.
+"""glTF 2.0 (.glb, or .gltf with its data embedded): a posed mesh, or an animation with one
+morph target per frame, their weights keyed.
 
 Blender imports the targets as shape keys with their animation; three.js plays them with an
 AnimationMixer. The built-in heads are written in metres (glTF's unit, ``scale=MM``), a user's
-mesh in its own units and frame (``scale=1``), in the head frame's axes (+y up, +z forward).
+mesh in its own units and frame (``scale=1``), in the head frame's axes (+y up, +z forward);
+with smooth normals, and with a user mesh's own materials, texture coordinates and textures.
 
 Memory and size grow linearly with the frames: the binary chunk is laid out once and filled
 block by block, and the weights (one frame's target at 1, the rest 0) are a sparse accessor
