@@ -5,7 +5,9 @@ from light-stage scans, with its teeth, gums and tongue and eyeballs.
 It is bound to the regions like any mesh with landmarks (``userface.user_face``: its 68 iBUG
 landmarks are the vertex indices its README gives), in the head frame, and dressed here: each
 part its material and colour (skin, lips, sclera, iris and pupil, teeth, gums, the mouth's
-lining), so that nothing but skin is shaded as skin.
+lining), so that nothing but skin is shaded as skin; and grown on: lashes and brows' hairs,
+a cap over each iris, and ICT's lacrimal fluid where it shows. A fitted face's photo is laid
+on its skin in ICT's texture layout (data/ict/uv.npz) for exports.
 """
 
 from __future__ import annotations
