@@ -174,9 +174,16 @@ def _identity_scan(weights: tuple) -> tuple[np.ndarray, np.ndarray]:
     weights = np.asarray(weights, dtype=float)
     if len(weights) > len(steps):
         raise ValueError(f"people.yaml draws {len(weights)} modes; {MODES} holds {len(steps)}")
-    offsets = np.tensordot(weights * scales[:len(weights)], steps[:len(weights)], axes=1)
+    offsets = _identity_offsets(weights, steps, scales)
     vertices = _sealed_lips((arrays["vertices"].astype(float) + offsets) * CM, arrays)
     return vertices, _open_corneas(vertices, arrays["triangles"].astype(np.int64), arrays)
+
+
+def _identity_offsets(weights: np.ndarray, steps: np.ndarray, scales: np.ndarray) -> np.ndarray:
+    """The offsets (cm) of the identity modes by ``weights``, from their int8 ``steps``
+    (modes, points, 3) and each mode's step ``scales`` (the first ``len(weights)`` modes)."""
+    count = len(weights)
+    return np.tensordot(weights * scales[:count], steps[:count].astype(np.float32), axes=1)
 
 
 # ICT's neutral lips stand apart (0.8 mm between their inner edges at the midline), and the
@@ -312,9 +319,7 @@ def _lacrimal_points(weights) -> np.ndarray:
     ``weights`` (None: the neutral scan's)."""
     points, _, steps, scales = _lacrimal()
     if weights is not None:
-        weights = np.asarray(weights, dtype=float)
-        points = points + np.tensordot(weights * scales[:len(weights)],
-                                       steps[:len(weights)].astype(np.float32), axes=1)
+        points = points + _identity_offsets(np.asarray(weights, dtype=float), steps, scales)
     return points * CM
 
 

@@ -138,7 +138,8 @@ def user_face(name: str, vertices: np.ndarray, triangles: np.ndarray,
     regions in the head frame, from the landmarks ``given`` on it (their file is ``source``,
     for messages); ``Face.frame`` maps it back. ``dress(head_vertices)`` gives its colours,
     materials, parts and part names (default: all skin), and optionally the parts it grows on
-    the skin (``_with_grown``: the scan head's lashes and brows' hairs)."""
+    the skin (``_with_grown``: the scan head's lashes, brows' hairs, iris caps and lacrimal
+    fluid)."""
     catalogue = model.landmarks
     canonical = {n: np.array(lm.position) for n, lm in catalogue.landmarks.items()}
     names = list(given)

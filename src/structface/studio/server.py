@@ -40,8 +40,8 @@ MAX_DURATION = 30.0
 MAX_IMAGE = 2048
 # frames x points one request may make: 324 MB of float32 points, so that the default face
 # (person, 29,957 points with its lashes, brows' hairs, iris caps and lacrimal fluid) animates
-# for the whole MAX_DURATION at 30 fps (head-30000: 22.3 s; head-100000: 7.7 s). One GLB of 30 s on
-# head-100000 once took 9.8 GB.
+# for the whole MAX_DURATION at 30 fps (head-30000: 22.3 s; head-100000: 7.7 s). One GLB of
+# 30 s on head-100000 once took 9.8 GB.
 MAX_FRAME_POINTS = 27_000_000
 MAX_JOBS_BYTES = 1536 * 1024 * 1024   # what all running long jobs together may hold
 BYTES_PER_FRAME_POINT = 60            # an animation answer per frame and point, estimated:
