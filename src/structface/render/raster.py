@@ -458,11 +458,13 @@ def _sin_cos_turns(turns):
 EMPTY, ONE_SURFACE, PER_SAMPLE = 0, 1, 2
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _pixel_kind(tid, wbuf, tri_material, s, y, x, merge):
     """What pixel (x, y)'s s x s samples see: nothing; one surface (one triangle, or
     neighbouring triangles of one material within ``merge`` of one inverse depth), shaded once;
-    or more, shaded per sample. The default 2 x 2 samples are tested unrolled."""
+    or more, shaded per sample. The default 2 x 2 samples are tested unrolled. Inlined: called,
+    its array arguments' reference counting took 0.5 ms of a 13-ms frame (head-5000,
+    512 x 512, one thread)."""
     if s == 2:
         t0, t1 = tid[2 * y, 2 * x], tid[2 * y, 2 * x + 1]
         t2, t3 = tid[2 * y + 1, 2 * x], tid[2 * y + 1, 2 * x + 1]
