@@ -278,19 +278,35 @@ def test_head_turns_tilts_and_nods_bend_the_neck_without_folding_it(model, name)
         assert not _turned_over(face.mesh.vertices, moved, triangles).any(), expression
 
 
-def test_lashes_close_with_their_lids(model):
-    """Each lash moves as the lid margin at its root: at 43E its tip comes down as far as its
-    root, within a millimetre, and the upper lashes end below where they began (bound as
-    islands of their own, a lash's tip, 8 mm out from the lid, followed other skin)."""
-    from structface.geometry.binding import _roots
-    face = get_face("head-5000", model)
-    lashes = np.flatnonzero(face.mesh.part_mask("lashes"))
-    roots = _roots(face.mesh, lashes)
+@pytest.mark.parametrize("name", ["head-5000", "person"])
+def test_lashes_close_with_their_lids_and_turn_with_them(model, name):
+    """Each lash's root comes down with the lid margin it grows on, and the lash turns with the
+    lid about the eye: at 43E the upper lashes, which point up and forward at rest (about 32
+    degrees above the forward direction), turn down by more than 25 degrees, each as a rigid
+    strand (its length kept), and the lower lashes, whose lids barely move, by less than 5.
+    Carried along by the skin alone they kept their rest direction: on the closed lid they
+    stood up like a brush."""
+    from structface.geometry.head import LASH_CORNERS
+    face = get_face(name, model)
+    rest = face.mesh.vertices
+    strands = np.flatnonzero(face.mesh.part_mask("lashes")).reshape(-1, LASH_CORNERS)
+    root, tip = strands[:, 0], strands[:, -1]
+    upper = rest[root, 1] > face.pivots["left-eyeball"][1]
+
+    def pitch(v):
+        d = v[tip] - v[root]
+        return np.degrees(np.arctan2(d[:, 1], d[:, 2]))
+
+    assert np.median(pitch(rest)[upper]) > 20.0
     closed = api.pose("43E", model=model, face=face).deformed.vertices
-    moved = closed - face.mesh.vertices
-    assert np.linalg.norm(moved[lashes] - moved[roots], axis=1).max() < 1.0
-    upper = face.mesh.vertices[roots, 1] > face.pivots["left-eyeball"][1]
-    assert np.median(moved[lashes[upper], 1]) < -6.0
+    assert np.median(closed[root[upper], 1] - rest[root[upper], 1]) < -6.0
+    turned = pitch(closed) - pitch(rest)
+    assert np.median(turned[upper]) < -25.0
+    assert np.abs(np.median(turned[~upper])) < 5.0
+    length = lambda v: np.linalg.norm(v[tip] - v[root], axis=1)
+    assert np.allclose(length(closed), length(rest), atol=1e-6)
+    at_rest = api.pose("0", model=model, face=face).deformed.vertices
+    assert np.abs(at_rest[strands] - rest[strands]).max() < 1e-6
 
 
 def test_eyes_rotate_with_gaze(model):

@@ -1,7 +1,7 @@
 """A face: a mesh bound to the region database, which the region solve deforms.
 
 Post-animation (paper 7.4): skin stretching moves every vertex from the region centroids; lids are
-kept outside the eyeballs; furrow strips sink by their depth; wrinkles become shading; then the
+kept outside the eyeballs, and their lashes turn with them; furrow strips sink by their depth; wrinkles become shading; then the
 head's own rotation (AU51-58) turns everything, the neck bending between the head and its base.
 """
 
@@ -14,7 +14,8 @@ import numpy as np
 
 from structface import sharing
 from structface.geometry import meshcache
-from structface.geometry.binding import MeshBinding, bind_mesh, mesh_edges
+from structface.geometry.binding import (ATTACH_NEIGHBOURS, MeshBinding, _roots, bind_mesh,
+                                         mesh_edges)
 from structface.geometry.mesh import MATERIAL_SKIN, Mesh
 from structface.model.load import Model
 from structface.geometry.kernels import (LID_CLOSING, LID_KNEE, LID_OVERLAP, LID_REACH_RAMP,
@@ -240,6 +241,7 @@ def deform(face: Face, state: RegionState, model: Model | None = None) -> Deform
         delta = target - v[verts]
         moved[verts] += np.where(delta > 0, delta * up, delta * down)
     moved = keep_lids_outside(face, moved)
+    moved = lashes_on_lids(face, model, moved)
     # surface attributes from the regions' scalars, blended by the crease weights; furrows: a
     # groove along each strip, as deep as the solve says, softly edged
     one_step = {name: np.asarray(getattr(state, name))[None] for name in SURFACE_STATES}
@@ -315,6 +317,72 @@ def keep_lids_outside(face: Face, vertices: np.ndarray) -> np.ndarray:
         radius = np.where(at_rest < full, at_rest + grow * (full - at_rest), full)
         out[..., lids, :] = _outside_sphere(lid, centre, radius[..., None])
     return out
+
+
+def lashes_on_lids(face: Face, model: Model, vertices: np.ndarray) -> np.ndarray:
+    """Each lash turns with its lid: its points keep their rest offsets from its root, turned
+    about its eye's centre as the lid at the root turned (from its rest direction from the
+    centre to its moved one), and the root goes where the lid skin under it went, lids kept
+    outside the eyes (``keep_lids_outside``). Carried along by the skin alone, a closed upper
+    lid's lashes kept pointing up and forward, a brush standing on the closed lid; turned, they
+    hang over the lower lid as a closed eye's do. ``vertices`` (..., n, 3), head frame."""
+    start, points, eye, anchors, weights = _lash_plan(face, model)
+    if not len(points):
+        return vertices
+    out = np.array(vertices, dtype=float)
+    rest = face.mesh.vertices
+    centres = np.array([c for c, _, _, _ in face.eyes], dtype=float)[eye]
+    strand = np.repeat(np.arange(len(eye)), np.diff(start))
+    root_rest = np.einsum("sk,skd->sd", weights, rest[anchors])
+    root = np.einsum("sk,...skd->...sd", weights, out[..., anchors, :])
+    out[..., points, :] = root[..., strand, :] + _turned(
+        (root_rest - centres)[strand], (root - centres)[..., strand, :],
+        rest[points] - root_rest[strand])
+    return out
+
+
+def _turned(a: np.ndarray, b: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """``v`` turned by the least rotation that takes direction ``a`` to ``b`` (rows; a and b
+    never opposite here): with u = a x b and c = a . b of the unit directions,
+    v c + u x v + u (u . v) / (1 + c)."""
+    a = a / np.linalg.norm(a, axis=-1, keepdims=True)
+    b = b / np.linalg.norm(b, axis=-1, keepdims=True)
+    u = np.cross(a, b)
+    c = np.sum(a * b, axis=-1, keepdims=True)
+    return v * c + np.cross(u, v) + u * np.sum(u * v, axis=-1, keepdims=True) / (1.0 + c)
+
+
+def _lash_plan(face: Face, model: Model) -> tuple:
+    return face.derived("lashes", model, _make_lash_plan)
+
+
+def _make_lash_plan(face: Face, model: Model) -> tuple:
+    """The lashes strand by strand: where each strand's points start (S + 1,) in the list of
+    points (m,), each strand's eye (index into ``face.eyes``), and its root's skin anchors
+    (S, ATTACH_NEIGHBOURS) with their inverse-distance weights, as the binding attaches the
+    root; all empty for a face without lashes or eyes."""
+    mesh = face.mesh
+    empty = (np.zeros(1, np.int64), np.zeros(0, np.int64), np.zeros(0, np.int64),
+             np.zeros((0, ATTACH_NEIGHBOURS), np.int64), np.zeros((0, ATTACH_NEIGHBOURS)))
+    if "lashes" not in mesh.part_names or not face.eyes:
+        return empty
+    points = np.flatnonzero(mesh.part_mask("lashes"))
+    skin = np.flatnonzero(mesh.part_mask("skin"))
+    if not len(points) or len(skin) < ATTACH_NEIGHBOURS:
+        return empty
+    from scipy.spatial import cKDTree
+
+    roots, strand = np.unique(_roots(mesh, points), return_inverse=True)
+    order = np.argsort(strand, kind="stable")
+    start = np.r_[0, np.cumsum(np.bincount(strand, minlength=len(roots)))].astype(np.int64)
+    distance, nearest = cKDTree(mesh.vertices[skin]).query(mesh.vertices[roots],
+                                                           k=ATTACH_NEIGHBOURS)
+    weights = 1.0 / np.maximum(distance, 1e-6)
+    weights /= weights.sum(axis=1, keepdims=True)
+    centres = np.array([c for c, _, _, _ in face.eyes], dtype=float)
+    eye = np.linalg.norm(mesh.vertices[roots][:, None] - centres[None], axis=2).argmin(axis=1)
+    return (start, points[order].astype(np.int64), eye.astype(np.int64),
+            skin[nearest].astype(np.int64), weights)
 
 
 def _eased_travel(travel: np.ndarray, drop: np.ndarray) -> np.ndarray:
@@ -595,7 +663,7 @@ def deform_batch(face: Face, arrays: dict, model: Model | None = None,
                          f"{(face.mesh.points, frames, 3)}")
     per_region = np.ascontiguousarray(disp.transpose(1, 0, 2)).reshape(len(names), 3 * frames)
     deform_frames(face.mesh.vertices, plan.soft, per_region, plan.figures, figure_moves,
-                  plan.eyes, head, out.reshape(-1, 3 * frames))
+                  plan.eyes, _lash_plan(face, model), head, out.reshape(-1, 3 * frames))
     return out.transpose(1, 0, 2)
 
 

@@ -24,7 +24,7 @@ LID_KNEE = 0.75
 
 
 @njit(cache=True, nogil=True)
-def deform_frames(rest, soft, displacement, figures, figure_moves, eyes, head, out):
+def deform_frames(rest, soft, displacement, figures, figure_moves, eyes, lashes, head, out):
     """Write deformed points into ``out`` (n, 3F: each point's frames as x, y, z runs), point-major
     so that the inner loops run over a point's frames and vectorise.
 
@@ -37,7 +37,8 @@ def deform_frames(rest, soft, displacement, figures, figure_moves, eyes, head, o
     down at most their drop (``eased_travel``), and those nearer an eyeball's centre than
     their reach go out to it, the reach (less the tuck while the lids are open) growing with
     how far they moved (``LID_REACH_RAMP``) or as their eye's lids close (``LID_CLOSING``).
-    ``head`` (class per point, matrices (F, K, 3, 3), offsets (F, K, 3), moving (F,)): the
+    ``lashes`` (start, points, eye, anchors, weights): each lash turns with its lid
+    (``lashes_on_lids``). ``head`` (class per point, matrices (F, K, 3, 3), offsets (F, K, 3), moving (F,)): the
     head's pose, a share of it per point class."""
     indptr, indices, weights = soft
     fig_start, fig_vertices, fig_up, fig_down = figures
@@ -49,6 +50,11 @@ def deform_frames(rest, soft, displacement, figures, figure_moves, eyes, head, o
     for v in fig_vertices:
         late[v] = True
     for v in eye_vertices:
+        late[v] = True
+    lash_start, lash_points, lash_eye, lash_anchors, lash_weights = lashes
+    for v in lash_points:
+        late[v] = True
+    for v in lash_anchors.ravel():        # read unturned by the lashes
         late[v] = True
     turning = _where(head_moving)
     for v in range(points):
@@ -101,8 +107,46 @@ def deform_frames(rest, soft, displacement, figures, figure_moves, eyes, head, o
                     out[v, j] = centres[k, 0] + dx * scale
                     out[v, j + 1] = centres[k, 1] + dy * scale
                     out[v, j + 2] = centres[k, 2] + dz * scale
+    lashes_on_lids(rest, centres, lash_start, lash_points, lash_eye, lash_anchors, lash_weights,
+                   out)
     for v in _where(late):
         _pose(out, v, turning, head_matrix, head_offset, head_class[v])
+
+
+@njit(cache=True, nogil=True)
+def lashes_on_lids(rest, centres, start, points, eye, anchors, weights, out):
+    """``face.lashes_on_lids`` on ``out`` (n, 3F), its lids already outside the eyes: per
+    strand s (its points ``points[start[s]:start[s + 1]]``), its root (the blend of its skin
+    anchors) and the turn about its eye's centre (``centres``) that took the root's rest
+    direction to its moved one; each point at the root plus its rest offset, turned."""
+    frames = out.shape[1] // 3
+    for s in range(start.shape[0] - 1):
+        k = eye[s]
+        x0 = y0 = z0 = 0.0
+        for i in range(anchors.shape[1]):
+            a, w = anchors[s, i], weights[s, i]
+            x0, y0, z0 = x0 + w * rest[a, 0], y0 + w * rest[a, 1], z0 + w * rest[a, 2]
+        ax, ay, az = x0 - centres[k, 0], y0 - centres[k, 1], z0 - centres[k, 2]
+        q = 1.0 / np.sqrt(ax * ax + ay * ay + az * az)
+        ax, ay, az = ax * q, ay * q, az * q
+        for j in range(0, 3 * frames, 3):
+            rx = ry = rz = 0.0
+            for i in range(anchors.shape[1]):
+                a, w = anchors[s, i], weights[s, i]
+                rx, ry, rz = rx + w * out[a, j], ry + w * out[a, j + 1], rz + w * out[a, j + 2]
+            bx, by, bz = rx - centres[k, 0], ry - centres[k, 1], rz - centres[k, 2]
+            q = 1.0 / np.sqrt(bx * bx + by * by + bz * bz)
+            bx, by, bz = bx * q, by * q, bz * q
+            ux, uy, uz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+            c = ax * bx + ay * by + az * bz
+            lean = 1.0 / (1.0 + c)
+            for e in range(start[s], start[s + 1]):
+                v = points[e]
+                ox, oy, oz = rest[v, 0] - x0, rest[v, 1] - y0, rest[v, 2] - z0
+                along = (ux * ox + uy * oy + uz * oz) * lean
+                out[v, j] = rx + ox * c + (uy * oz - uz * oy) + ux * along
+                out[v, j + 1] = ry + oy * c + (uz * ox - ux * oz) + uy * along
+                out[v, j + 2] = rz + oz * c + (ux * oy - uy * ox) + uz * along
 
 
 @njit(cache=True, nogil=True)
