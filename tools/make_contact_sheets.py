@@ -1,6 +1,6 @@
 """Contact sheets in docs/aus/: every AU at C and E (front and three-quarter), the six emotion
 prototypes at C and E (front, three-quarter, profile), and the head positions 51-58 at C and E
-with the whole head and neck in view (front, three-quarter, profile), on the still-image head,
+with the whole head and neck in view (front, three-quarter, profile), on the default face,
 each tile labelled. Run after a change to how the face moves or looks, and look at them:
 
     python tools/make_contact_sheets.py [--face head-30000] [--out docs/aus]
@@ -24,7 +24,7 @@ from PIL import Image, ImageDraw
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from structface import api  # noqa: E402
-from structface.geometry.builtin import STILL_FACE, get_face  # noqa: E402
+from structface.geometry.builtin import DEFAULT_FACE, get_face  # noqa: E402
 from structface.model.load import load_model  # noqa: E402
 from structface.render import RenderSettings  # noqa: E402
 from structface.render.base import project  # noqa: E402
@@ -87,7 +87,7 @@ def sheet(tiles: list[Image.Image], path: Path, columns: int = COLUMNS) -> None:
 
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--face", default=STILL_FACE)
+    parser.add_argument("--face", default=DEFAULT_FACE)
     parser.add_argument("--out", type=Path, default=ROOT / "docs" / "aus")
     parser.add_argument("--before", type=Path, help="an earlier emotions sheet to compare with")
     parser.add_argument("--compare", default="before-after.jpg",
