@@ -357,7 +357,8 @@ def test_a_blink_closes_to_the_outer_corners(person, model):
     """In a blink the scan's lower lid goes down a little toward the outer corner (1.5 mm),
     and with the upper lid held 1 mm past the lower's rest margin a sliver of eyeball showed
     at each outer corner (the upper edge stopped up to 1.3 mm above the lower); allowed 2 mm
-    there (1 at the inner corner, where more folded the lid), it closes."""
+    there (1 at the inner corner, where more folded the lid), it closed but for the corner
+    itself (0.64 mm), seen from the side; allowed 3 mm at the corner, 0.4."""
     from structface.geometry.scanhead import _arrays, _lid_edges
     edges = _lid_edges(person.mesh.vertices, _arrays())
     closed = api.pose("43E", model=model, face=person).deformed.vertices
@@ -366,7 +367,7 @@ def test_a_blink_closes_to_the_outer_corners(person, model):
         lower = closed[edges[f"{side}-lower-lid"]]
         order = np.argsort(lower[:, 0])
         below = np.interp(upper[:, 0], lower[order, 0], lower[order, 1])
-        assert (upper[:, 1] - below).max() < 0.8, (side, upper[:, 1] - below)
+        assert (upper[:, 1] - below).max() < 0.45, (side, upper[:, 1] - below)
 
 
 def test_its_lower_lids_inner_margins_stay_whole_in_a_smile(person, model):

@@ -184,14 +184,17 @@ def _lid_drop(points: np.ndarray, landmark_positions: Mapping[str, np.ndarray],
     as one region, its full 13 mm at a blink even beside the inner corner, where the opening
     is 2 mm high: those points went past the lower lid and folded (a dark notch and the
     caruncle standing out at every blink). Toward the outer corner the lower lid itself goes
-    down a little in a blink (the scan's 1.5 mm), and 1 mm there left a sliver of eyeball."""
+    down a little in a blink (the scan's 1.5 mm), and 1 mm there left a sliver of eyeball; 2
+    mm, growing along the margin, still left one at the corner itself, seen from the side (21
+    eyeball pixels at 1024 in profile); 3 mm there, growing as the cube of the way along so
+    that the rest of the lid keeps its overlap, leaves 9."""
     names = [f"{side}-{name}" for name in LOWER_MARGIN]
     if not all(n in landmark_positions for n in names):
         return np.full(len(points), np.inf)
     margin = np.array([landmark_positions[n] for n in names], dtype=float)
     inner, outer = margin[0, 0], margin[-1, 0]
     along = np.clip((points[:, 0] - inner) / (outer - inner), 0.0, 1.0)
-    overlap = LID_OVERLAP[0] + along * (LID_OVERLAP[1] - LID_OVERLAP[0])
+    overlap = LID_OVERLAP[0] + along ** 3 * (LID_OVERLAP[1] - LID_OVERLAP[0])
     margin = margin[np.argsort(margin[:, 0])]
     above = points[:, 1] - np.interp(points[:, 0], margin[:, 0], margin[:, 1])
     return np.where(above > 0.0, above + overlap, np.inf)

@@ -17,9 +17,10 @@ from structface.solve.kernels import motion_offset
 LID_REACH_RAMP = 2.0
 LID_CLOSING = (3.0, 8.0)
 # an upper lid's point goes at most this far (mm) past the lower lid's rest margin below it,
-# at the inner corner and at the outer, in between by how far along the margin it lies, its
-# travel easing into that limit over the last LID_KNEE (``face._lid_drop``)
-LID_OVERLAP = (1.0, 2.0)
+# at the inner corner and at the outer, in between by the cube of how far along the margin it
+# lies (the outer corner's own), its travel easing into that limit over the last LID_KNEE
+# (``face._lid_drop``)
+LID_OVERLAP = (1.0, 3.0)
 LID_KNEE = 0.75
 
 
