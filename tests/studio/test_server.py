@@ -383,6 +383,11 @@ def test_the_studio_in_a_browser(live, tmp_path):
         page.set_default_timeout(90000)
         errors = []
         page.on("pageerror", lambda e: errors.append(str(e)))
+        # what the browser fetches for the page that the server does not have (the icon a tab
+        # asks for was one: a 404 in the console of every new user); the 400s of the bad
+        # input the test gives are answers, not missing files
+        page.on("console", lambda m: errors.append(m.text)
+                if m.type == "error" and "status of 404" in m.text else None)
         page.goto(live)
         page.wait_for_selector("body[data-ready='1']", timeout=90000)
         _status(page, "posed")
