@@ -1,7 +1,7 @@
 # A small stimulus set: `structface batch examples/stimuli.yaml -o stimuli/`
 format: structface-batch/1
 seed: 0
-faces: [head-5000]
+faces: [person]
 expressions:
   - {name: neutral, facs: "0"}
   - {name: surprise, facs: 1+2+5B+26}
