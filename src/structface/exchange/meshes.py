@@ -30,12 +30,12 @@ def obj_text(vertices: np.ndarray, triangles: np.ndarray, colors: np.ndarray | N
     the MTL file ``library``."""
     out = _obj_head(vertices, colors, comment, library)
     if materials is None:
-        np.savetxt(out, triangles + 1, fmt="f %d %d %d")
+        _write_rows(out, triangles + 1, "f %d %d %d")
         return out.getvalue()
     per_face = triangle_materials(materials, triangles)
     for material in np.unique(per_face):
         out.write(f"usemtl {MATERIAL_NAMES[material]}\n")
-        np.savetxt(out, triangles[per_face == material] + 1, fmt="f %d %d %d")
+        _write_rows(out, triangles[per_face == material] + 1, "f %d %d %d")
     return out.getvalue()
 
 
@@ -95,11 +95,19 @@ def _obj_head(vertices: np.ndarray, colors, comment: str, library: str) -> io.St
     if library:
         out.write(f"mtllib {library}\n")
     if colors is not None:
-        np.savetxt(out, np.column_stack([vertices, _srgb8(colors) / 255.0]),
-                   fmt="v %.5f %.5f %.5f %.4f %.4f %.4f")
+        _write_rows(out, np.column_stack([vertices, _srgb8(colors) / 255.0]),
+                    "v %.5f %.5f %.5f %.4f %.4f %.4f")
     else:
-        np.savetxt(out, vertices, fmt="v %.5f %.5f %.5f")
+        _write_rows(out, vertices, "v %.5f %.5f %.5f")
     return out
+
+
+def _write_rows(out: io.StringIO, rows: np.ndarray, fmt: str) -> None:
+    """Each row of ``rows`` as a line of ``fmt``, as ``np.savetxt`` writes them, character
+    for character, but in one formatting of the whole block (savetxt formats row by row in
+    Python: 0.37 s of a 30,000-point OBJ against 0.11)."""
+    rows = np.asarray(rows)
+    out.write(((fmt + "\n") * len(rows)) % tuple(rows.ravel().tolist()))
 
 
 def _write_with_library(path: Path, data: bytes, mtl: Path | None, library_text: str,
@@ -423,7 +431,7 @@ def write_obj_look(path: Path, surface: Surface, library: str | None = None) -> 
     corner = look.corner_uv.reshape(-1, 2)
     known = ~np.isnan(corner).any(axis=1)
     uv, uv_index = np.unique(corner[known], axis=0, return_inverse=True)
-    np.savetxt(out, uv, fmt="vt %.6f %.6f")
+    _write_rows(out, uv, "vt %.6f %.6f")
     index = np.full(len(corner), -1, dtype=np.int64)
     index[known] = uv_index.ravel()
     index = index.reshape(-1, 3)
