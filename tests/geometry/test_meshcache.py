@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from structface.geometry import meshcache
 from structface.geometry.head import build_head
 
 
@@ -85,3 +86,19 @@ def test_a_binding_is_found_wherever_the_region_file_lies(tmp_path, model):
     homes = model.regions.homes(positions)
     assert meshcache._binding_key(mesh, model.regions, positions, homes, True) == \
         meshcache._binding_key(mesh, moved.regions, positions, homes, True)
+
+
+def test_the_cache_lives_in_the_users_cache_folder(monkeypatch, tmp_path):
+    """STRUCTFACE_CACHE where it is set (and not empty), else structface in XDG_CACHE_HOME,
+    else in ~/.cache: the folder ignored XDG_CACHE_HOME, and a cluster's users who point it
+    at scratch space found their home's quota filled by generated heads."""
+    monkeypatch.setenv("STRUCTFACE_CACHE", str(tmp_path / "chosen"))
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    assert meshcache.folder() == tmp_path / "chosen"
+    monkeypatch.setenv("STRUCTFACE_CACHE", "")
+    assert meshcache.folder() == tmp_path / "xdg" / "structface"
+    monkeypatch.delenv("STRUCTFACE_CACHE")
+    assert meshcache.folder() == tmp_path / "xdg" / "structface"
+    monkeypatch.delenv("XDG_CACHE_HOME")
+    monkeypatch.setenv("HOME", str(tmp_path / "home"))
+    assert meshcache.folder() == tmp_path / "home" / ".cache" / "structface"

@@ -1,7 +1,8 @@
 """A disk cache for generated meshes, keyed by the generator's own source and data, and for
 meshes' bindings to a region database, keyed by the binding's source and everything it reads.
 
-Set STRUCTFACE_CACHE to choose the folder (default: ~/.cache/structface); delete it at will.
+Set STRUCTFACE_CACHE to choose the folder (default: structface in the user's cache folder,
+$XDG_CACHE_HOME or ~/.cache); delete it at will.
 """
 
 from __future__ import annotations
@@ -38,7 +39,8 @@ SHIPPED = Path(__file__).parents[1] / "data" / "heads"
 
 
 def folder() -> Path:
-    return Path(os.environ.get("STRUCTFACE_CACHE", Path.home() / ".cache" / "structface"))
+    from structface import user_cache_folder
+    return Path(os.environ.get("STRUCTFACE_CACHE") or user_cache_folder() / "structface")
 
 
 def _through(path: Path, load, make, save):
