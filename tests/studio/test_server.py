@@ -107,6 +107,9 @@ def test_the_page_and_its_own_scripts(client):
     # works offline: nothing is loaded from elsewhere
     for text in (page.text, script.text, client.get("/static/studio.css").text):
         assert "http://" not in text and "https://" not in text
+    # and the icon a browser asks for is the page's own
+    icon = client.get("/static/icon.svg")
+    assert icon.status_code == 200 and icon.headers["content-type"].startswith("image/svg")
 
 
 def test_model_and_face(client):
