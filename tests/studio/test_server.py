@@ -405,6 +405,14 @@ def test_the_studio_in_a_browser(live, tmp_path):
         page.wait_for_function("document.getElementById('facs').value === '12E'", timeout=10000)
         _status(page, "posed 12E")
         assert _slider(page, "R12") == 1.0
+        # the region tree: a group tells its regions and how far they moved, a region its state
+        page.hover('#tree span[data-region="left-cheek"]')
+        info = page.text_content("#region-info")
+        assert info.startswith("left-cheek: a group of 3 regions") and "left-malar" in info, info
+        assert float(info.split("largest displacement: ")[1].split(" mm")[0]) > 2.0, info
+        page.hover('#tree span[data-region="left-malar"]')
+        info = page.text_content("#region-info")
+        assert info.startswith("left-malar (") and "displacement: 0.00, 2.80" in info, info
         assert _changed(page, before)
         # type a FACS string: the sliders move
         page.fill("#facs", "1+2+5B+26")

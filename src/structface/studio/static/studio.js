@@ -376,7 +376,9 @@ function buildTree() {
   const names = state.model.regions.map((r) => r.name);
   state.regionIndex = Object.fromEntries(names.map((n, i) => [n, i]));
   for (const r of state.model.regions) state.regions[r.name] = r;
+  state.groups = {};
   const render = (node) => {
+    if (node.children.length) state.groups[node.name] = leaves(node);
     const li = document.createElement("li"); const span = document.createElement("span");
     span.textContent = node.name; span.dataset.region = node.name; li.appendChild(span);
     span.addEventListener("mouseenter", () => { state.current = node.name; highlight(node); showRegion(node.name); span.classList.add("active"); });
@@ -392,13 +394,23 @@ function highlight(node) {
   state.highlight = state.highlightSet.size ? [...state.highlightSet][0] : -1; uploadColors();
 }
 function showRegion(name) {
-  const r = state.regions[name]; if (!r) { $("region-info").textContent = name ? `${name}: a group` : ""; return; }
+  const r = state.regions[name]; if (!r) { $("region-info").textContent = name ? groupInfo(name) : ""; return; }
   const d = state.lastPose && state.lastPose.regions[name];
   const motion = Object.entries(r.max_motion).map(([k, v]) => `${k} ${v}`).join(", ");
   $("region-info").textContent = `${name} (${r.type}${r.furrow ? ", furrow" : ""}${r.rigid ? ", rigid" : ""})\n` +
     `displacement: ${d ? d.map((x) => x.toFixed(2)).join(", ") : "0, 0, 0"} mm\n` +
     (state.lastPose && state.lastPose.furrows[name] !== undefined ? `furrow depth: ${state.lastPose.furrows[name]} mm\n` : "") +
     `maximal motion: ${motion}\nconnections: ${r.connections.join(", ") || "none"}`;
+}
+
+function groupInfo(name) {
+  // a group moves by its regions: which they are, and how far the farthest moved
+  const members = (state.groups && state.groups[name]) || [];
+  const moved = members.map((n) => state.lastPose && state.lastPose.regions[n]).filter(Boolean)
+    .map((d) => Math.hypot(...d));
+  const most = moved.length ? Math.max(...moved) : 0;
+  return `${name}: a group of ${members.length} region${members.length === 1 ? "" : "s"}\n` +
+    `largest displacement: ${most.toFixed(2)} mm\nregions: ${members.join(", ")}`;
 }
 
 // ---------------------------------------------------------------- faces
