@@ -71,9 +71,37 @@ def test_the_classifier_s_check_never_loses_to_the_phones_alone(audio, grid, mod
         a, b, speech = _scored(phones, aligned, model.tables)
         kappas.append(_kappa(a[speech], b[speech]))
     assert kappas[1] >= kappas[0] - 0.01
-    # the check changes only the class of speech: never speech into rest or rest into speech
-    assert [p for p in checked if acoustic.mouth_class(p, model.tables) == 0] == \
-        [p for p in alone if acoustic.mouth_class(p, model.tables) == 0]
+    # the check never turns speech into rest, and turns rest into speech only where the
+    # classifier hears loud speech: against the alignment, speech and rest agree within
+    # 0.015 of the phones alone (acoustic_corpus: 0.938 -> 0.928)
+    a, before, _ = _scored(alone, aligned, model.tables)
+    _, after, _ = _scored(checked, aligned, model.tables)
+    assert not np.any((before != "rest") & (after == "rest"))
+    agree = lambda b: np.mean((a != "rest") == (b != "rest"))
+    assert agree(after) >= agree(before) - 0.015
+
+
+@pytest.mark.parametrize("voice", ["en-us", "en-us+m3"])
+def test_speech_the_phone_decoder_hears_as_silence_still_moves_the_lips(voice, tmp_path,
+                                                                       model):
+    """PocketSphinx heard silence over much of espeak-ng's US English speech ("Hello, I am
+    glad to see you." with half a second of silence each side: 64% of its speech frames, 55%
+    in the +m3 variant; a synthesiser's recording is what an agent feeds `say --audio`): the
+    mouth stayed shut while it spoke. Where the classifier hears loud speech in a heard
+    silence, it shapes the mouth there: 13% and 10% missed, the silence around it kept (87%
+    of its frames), kappa 0.22 -> 0.66 and 0.24 -> 0.62."""
+    from structface.speech.utterance import padded
+    spoken = padded(from_text("Hello, I am glad to see you.", voice=voice, tables=model.tables),
+                    0.5, 0.5)
+    wav = tmp_path / "x.wav"
+    write_wav(wav, spoken)
+    times = np.arange(0.0, spoken.duration, 0.01) + 0.005
+    truth = _mouth(spoken.phones, times, model.tables)
+    heard = _mouth(from_audio(wav, tables=model.tables).phones, times, model.tables)
+    speech = truth != "rest"
+    assert np.mean(heard[speech] == "rest") < 0.2
+    assert np.mean(heard[~speech] == "rest") > 0.8
+    assert _kappa(truth[speech], heard[speech]) > 0.5
 
 
 @pytest.mark.parametrize("audio,grid,floor", [
@@ -91,14 +119,17 @@ def test_the_acoustic_classifier_alone_hears_the_mouth(audio, grid, floor, model
 
 
 @pytest.mark.parametrize("voice,text", [
-    ("de", "Wir treffen uns um acht Uhr vor dem Bahnhof."),            # 0.76; phones 0.34
-    ("fr-fr", "Mon oncle habite une maison bleue près du port."),     # 0.47; phones 0.07
+    # the classifier alone 0.76; the English decoder's phones 0.34 unchecked, 0.59 checked
+    ("de", "Wir treffen uns um acht Uhr vor dem Bahnhof."),
+    # 0.47; 0.07 unchecked, 0.59 checked
+    ("fr-fr", "Mon oncle habite une maison bleue près du port."),
 ])
 def test_the_classifier_hears_speech_the_english_decoder_does_not(voice, text, tmp_path,
                                                                   model):
     """espeak-ng's German and French, sentences the classifier was not trained on, with
-    espeak-ng's phone timings as the truth: the classifier alone hears their mouths far better
-    than PocketSphinx's English phones."""
+    espeak-ng's phone timings as the truth: the classifier alone hears their mouths well, and
+    the English decoder's phones, which miss much of their speech, do once it fills in what
+    they heard as silence."""
     spoken = from_text(text, voice=voice, tables=model.tables)
     wav = tmp_path / "x.wav"
     write_wav(wav, spoken)
@@ -108,7 +139,7 @@ def test_the_classifier_hears_speech_the_english_decoder_does_not(voice, text, t
     kappas = [_kappa(truth[speech], _mouth(from_audio(wav, recogniser=r, tables=model.tables)
                                            .phones, times, model.tables)[speech])
               for r in ("acoustic", "phones")]
-    assert kappas[0] >= 0.4 and kappas[0] > kappas[1] + 0.2
+    assert kappas[0] >= 0.4 and kappas[1] >= 0.5
 
 
 def test_say_with_the_acoustic_recogniser_animates_the_lips(tmp_path, capsys):

@@ -144,6 +144,12 @@ ROUNDED = {"rounded-vowel", "back-rounded-vowel", "rounded-consonant", "postalve
 # (0-1), and how sure a phone's class is taken to be: of 0.3, 0.5 and 0.7, 0.5 gave the most
 # agreement with the real recordings' alignments (tools/train_acoustic.py's report)
 PHONE_WEIGHT, PHONE_SURE = 0.5, 0.85
+# where the phone decoder hears silence, the classifier alone decides stretches of speech at
+# least this long and, at their median, at most this far (dB) under the recording's loud
+# speech: PocketSphinx heard silence over 15-62% of the speech of espeak-ng's US English
+# voices (a mouth shut while it spoke) and over 2-8% of MFA's real recordings' [measured:
+# tests/speech/test_recognise.py]; quieter stretches (breath, a room's noise) stay rest
+MISSED_SPEECH_S, MISSED_SPEECH_DB = 0.08, 20.0
 
 
 def mouth_class(phone: Phone, tables) -> int:
@@ -191,22 +197,47 @@ def refine(phones, audio: np.ndarray, rate: int, tables) -> list[Phone]:
     """Recognised phones checked against the classifier: per frame, the phones' class and
     the classifier's probabilities weighed together (PHONE_WEIGHT) and smoothed into a path;
     where a phone is heard as speech and the path gives another class of speech, that
-    stretch of it becomes the path's class (its symbol in SYMBOLS). Pauses and the phones'
-    speech and rest stay as recognised."""
+    stretch of it becomes the path's class (its symbol in SYMBOLS). Where a silence was
+    heard, the classifier's own path keeps the loud stretches of speech it hears there
+    (``_missed_speech``); the rest of it stays silence."""
     p, under = _heard(resampled(audio, rate))
     heard = frame_classes(phones, len(p), tables)
     sure = PHONE_SURE * np.eye(len(CLASSES))[heard] + (1 - PHONE_SURE) / len(CLASSES)
     path = best_path((1 - PHONE_WEIGHT) * p + PHONE_WEIGHT * sure)
+    alone = best_path(p)
     out = []
     for phone in phones:
         own = mouth_class(phone, tables)
         first = max(0, int(np.ceil((phone.start - WINDOW_S / 2) / HOP_S)))
         last = min(len(path), int(np.ceil((phone.end - WINDOW_S / 2) / HOP_S)))
-        if own == 0 or last <= first:
+        if last <= first:
             out.append(phone)
             continue
-        classes = np.where(path[first:last] == 0, own, path[first:last])
-        out.extend(_split(phone, own, classes, first, under))
+        if own == 0:
+            classes = _missed_speech(alone[first:last], under[first:last])
+        else:
+            classes = np.where(path[first:last] == 0, own, path[first:last])
+        out.extend(_split(phone, own, classes, first, under) if classes.any() else [phone])
+    return out
+
+
+def _missed_speech(classes: np.ndarray, under: np.ndarray) -> np.ndarray:
+    """A heard silence's frames: the classifier's classes where it hears a run of speech at
+    least MISSED_SPEECH_S long whose median loudness is within MISSED_SPEECH_DB of the
+    recording's loud speech, rest (0) elsewhere."""
+    out = np.zeros_like(classes)
+    shortest = int(round(MISSED_SPEECH_S / HOP_S))
+    start = 0
+    while start < len(classes):
+        if classes[start] == 0:
+            start += 1
+            continue
+        end = start
+        while end < len(classes) and classes[end] != 0:
+            end += 1
+        if end - start >= shortest and np.median(under[start:end]) <= MISSED_SPEECH_DB:
+            out[start:end] = classes[start:end]
+        start = end
     return out
 
 
