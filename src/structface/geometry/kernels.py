@@ -39,8 +39,8 @@ def deform_frames(rest, soft, displacement, figures, figure_moves, eyes, lashes,
     their reach go out to it, the reach (less the tuck while the lids are open) growing with
     how far they moved (``LID_REACH_RAMP``) or as their eye's lids close (``LID_CLOSING``).
     ``lashes`` (start, points, eye, anchors, weights): each lash turns with its lid
-    (``lashes_on_lids``). ``head`` (class per point, matrices (F, K, 3, 3), offsets (F, K, 3), moving (F,)): the
-    head's pose, a share of it per point class."""
+    (``lashes_on_lids``). ``head`` (class per point, matrices (F, K, 3, 3), offsets (F, K, 3),
+    moving (F,)): the head's pose, a share of it per point class."""
     indptr, indices, weights = soft
     fig_start, fig_vertices, fig_up, fig_down = figures
     fig_matrix, fig_offset, fig_moving = figure_moves
@@ -140,11 +140,11 @@ def lashes_on_lids(rest, centres, start, points, eye, anchors, weights, out):
             bx, by, bz = bx * q, by * q, bz * q
             ux, uy, uz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
             c = ax * bx + ay * by + az * bz
-            lean = 1.0 / (1.0 + c)
+            scale = 1.0 / (1.0 + c)          # a and b are never opposite here
             for e in range(start[s], start[s + 1]):
                 v = points[e]
                 ox, oy, oz = rest[v, 0] - x0, rest[v, 1] - y0, rest[v, 2] - z0
-                along = (ux * ox + uy * oy + uz * oz) * lean
+                along = (ux * ox + uy * oy + uz * oz) * scale
                 out[v, j] = rx + ox * c + (uy * oz - uz * oy) + ux * along
                 out[v, j + 1] = ry + oy * c + (uz * ox - ux * oz) + uy * along
                 out[v, j + 2] = rz + oz * c + (ux * oy - uy * ox) + uz * along
