@@ -97,11 +97,17 @@ def test_speech_the_phone_decoder_hears_as_silence_still_moves_the_lips(voice, t
     write_wav(wav, spoken)
     times = np.arange(0.0, spoken.duration, 0.01) + 0.005
     truth = _mouth(spoken.phones, times, model.tables)
-    heard = _mouth(from_audio(wav, tables=model.tables).phones, times, model.tables)
+    utterance = from_audio(wav, tables=model.tables)
+    heard = _mouth(utterance.phones, times, model.tables)
     speech = truth != "rest"
     assert np.mean(heard[speech] == "rest") < 0.2
     assert np.mean(heard[~speech] == "rest") > 0.8
     assert _kappa(truth[speech], heard[speech]) > 0.5
+    # and it is speech to the behaviour rules: in words (87% and 90% of its frames), not in
+    # pauses, which cue blinks and nods (left as the silence's, it was one)
+    within = lambda spans: np.array([any(a <= t < b for a, b in spans) for t in times])
+    assert within([(w.start, w.end) for w in utterance.words])[speech].mean() > 0.8
+    assert within(utterance.pauses)[speech].mean() < 0.2
 
 
 @pytest.mark.parametrize("audio,grid,floor", [

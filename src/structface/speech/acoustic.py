@@ -221,6 +221,40 @@ def refine(phones, audio: np.ndarray, rate: int, tables) -> list[Phone]:
     return out
 
 
+def regrouped(phones, tables, min_gap: float = MIN_WORD_GAP_S) -> tuple[list[Phone], list[Word]]:
+    """Refined phones and their pseudo-words again: runs of speech between silences of
+    ``min_gap`` seconds or more are words (written "·"), each phone of a run (a stop's
+    shorter gap in it too) taking its index, every other silence -1. Speech the classifier
+    found in a heard silence (``refine``) joins or makes a word: left as the silence's, it
+    counted as a pause (a blink's and a nod's cue), and a recording heard by the classifier
+    alone had no words at all."""
+    import dataclasses
+
+    out, words, run, gap = [], [], [], []
+
+    def close_run():
+        if run:
+            words.append(Word("·", run[0].start, run[-1].end))
+            out.extend(dataclasses.replace(p, word=len(words) - 1) for p in run)
+            run.clear()
+        out.extend(dataclasses.replace(p, word=-1) for p in gap)
+        gap.clear()
+
+    for phone in sorted(phones, key=lambda p: p.start):
+        if mouth_class(phone, tables) != 0:
+            run.extend(gap)
+            gap.clear()
+            run.append(phone)
+        elif phone.end - phone.start >= min_gap or not run:
+            gap.append(phone)
+            close_run()
+        else:
+            gap.append(phone)
+    close_run()
+    out.sort(key=lambda p: p.start)
+    return out, words
+
+
 def _missed_speech(classes: np.ndarray, under: np.ndarray) -> np.ndarray:
     """A heard silence's frames: the classifier's classes where it hears a run of speech at
     least MISSED_SPEECH_S long whose median loudness is within MISSED_SPEECH_DB of the

@@ -161,8 +161,9 @@ def from_audio(wav: Path, *, rate: str = "normal", recogniser: str = "phones",
         if tables is None:
             from structface.model.load import load_model
             tables = load_model().tables
-        phones, words = recognise(audio, sample_rate)
-        phones = acoustic.refine(phones, audio, sample_rate, tables)
+        phones, _ = recognise(audio, sample_rate)
+        phones, words = acoustic.regrouped(acoustic.refine(phones, audio, sample_rate, tables),
+                                           tables)
     if not words:
         raise StructfaceError("no speech was heard in the recording", source=str(wav))
     return _finish(phones, words, audio, sample_rate, rate)
