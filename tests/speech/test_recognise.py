@@ -174,3 +174,26 @@ def test_a_damaged_classifier_is_named(tmp_path, monkeypatch):
     monkeypatch.setattr(acoustic, "MODEL", junk)
     with pytest.raises(StructfaceError, match="acoustic lip-sync model"):
         acoustic.probabilities(np.zeros(16000))
+
+
+def test_a_hiss_under_the_speech_does_not_move_the_lips_in_its_pauses(tmp_path, model):
+    """The classifier hears a steady hiss 15 dB under the speech as speech everywhere; filling
+    the decoder's silences from it moved the mouth through every pause (1% of the silence
+    kept). Only stretches well above the recording's own floor count: 99% kept, and the
+    speech still heard (8% of it at rest)."""
+    import dataclasses
+
+    from structface.speech.utterance import padded
+    spoken = padded(from_text("Could you tell me the way to the station, please?",
+                              voice="en-us", tables=model.tables), 1.0, 1.0)
+    audio = spoken.audio.astype(float)
+    loud = np.percentile(np.abs(audio[audio != 0]), 95)
+    hiss = np.random.default_rng(0).normal(0.0, loud / 10 ** (15 / 20), size=audio.shape)
+    noisy = np.clip(audio + hiss, -32768, 32767).astype(np.int16)
+    wav = tmp_path / "hiss.wav"
+    write_wav(wav, dataclasses.replace(spoken, audio=noisy))
+    times = np.arange(0.0, spoken.duration, 0.01) + 0.005
+    truth = _mouth(spoken.phones, times, model.tables)
+    heard = _mouth(from_audio(wav, tables=model.tables).phones, times, model.tables)
+    assert np.mean(heard[truth == "rest"] == "rest") > 0.9
+    assert np.mean(heard[truth != "rest"] == "rest") < 0.2

@@ -150,6 +150,10 @@ PHONE_WEIGHT, PHONE_SURE = 0.5, 0.85
 # voices (a mouth shut while it spoke) and over 2-8% of MFA's real recordings' [measured:
 # tests/speech/test_recognise.py]; quieter stretches (breath, a room's noise) stay rest
 MISSED_SPEECH_S, MISSED_SPEECH_DB = 0.08, 20.0
+# and at least this far (dB) above the recording's floor (its quietest tenth of frames): in a
+# hiss 15 dB under the speech the classifier hears speech everywhere, and the mouth moved
+# through every pause
+NOISE_MARGIN_DB = 10.0
 
 
 def mouth_class(phone: Phone, tables) -> int:
@@ -205,6 +209,8 @@ def refine(phones, audio: np.ndarray, rate: int, tables) -> list[Phone]:
     sure = PHONE_SURE * np.eye(len(CLASSES))[heard] + (1 - PHONE_SURE) / len(CLASSES)
     path = best_path((1 - PHONE_WEIGHT) * p + PHONE_WEIGHT * sure)
     alone = best_path(p)
+    # loud against the recording's speech, and well above its own floor (its quietest tenth)
+    loud_enough = min(MISSED_SPEECH_DB, float(np.percentile(under, 90)) - NOISE_MARGIN_DB)
     out = []
     for phone in phones:
         own = mouth_class(phone, tables)
@@ -214,7 +220,7 @@ def refine(phones, audio: np.ndarray, rate: int, tables) -> list[Phone]:
             out.append(phone)
             continue
         if own == 0:
-            classes = _missed_speech(alone[first:last], under[first:last])
+            classes = _missed_speech(alone[first:last], under[first:last], loud_enough)
         else:
             classes = np.where(path[first:last] == 0, own, path[first:last])
         out.extend(_split(phone, own, classes, first, under) if classes.any() else [phone])
@@ -255,9 +261,9 @@ def regrouped(phones, tables, min_gap: float = MIN_WORD_GAP_S) -> tuple[list[Pho
     return out, words
 
 
-def _missed_speech(classes: np.ndarray, under: np.ndarray) -> np.ndarray:
+def _missed_speech(classes: np.ndarray, under: np.ndarray, loud_enough: float) -> np.ndarray:
     """A heard silence's frames: the classifier's classes where it hears a run of speech at
-    least MISSED_SPEECH_S long whose median loudness is within MISSED_SPEECH_DB of the
+    least MISSED_SPEECH_S long whose median loudness is at most ``loud_enough`` dB under the
     recording's loud speech, rest (0) elsewhere."""
     out = np.zeros_like(classes)
     shortest = int(round(MISSED_SPEECH_S / HOP_S))
@@ -269,7 +275,7 @@ def _missed_speech(classes: np.ndarray, under: np.ndarray) -> np.ndarray:
         end = start
         while end < len(classes) and classes[end] != 0:
             end += 1
-        if end - start >= shortest and np.median(under[start:end]) <= MISSED_SPEECH_DB:
+        if end - start >= shortest and np.median(under[start:end]) <= loud_enough:
             out[start:end] = classes[start:end]
         start = end
     return out
