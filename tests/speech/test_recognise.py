@@ -73,7 +73,7 @@ def test_the_classifier_s_check_never_loses_to_the_phones_alone(audio, grid, mod
     assert kappas[1] >= kappas[0] - 0.01
     # the check never turns speech into rest, and turns rest into speech only where the
     # classifier hears loud speech: against the alignment, speech and rest agree within
-    # 0.015 of the phones alone (acoustic_corpus: 0.938 -> 0.928)
+    # 0.015 of the phones alone (0.978 and 0.938 both ways)
     a, before, _ = _scored(alone, aligned, model.tables)
     _, after, _ = _scored(checked, aligned, model.tables)
     assert not np.any((before != "rest") & (after == "rest"))
