@@ -1,8 +1,9 @@
 """A face: a mesh bound to the region database, which the region solve deforms.
 
 Post-animation (paper 7.4): skin stretching moves every vertex from the region centroids; lids are
-kept outside the eyeballs, and their lashes turn with them; furrow strips sink by their depth; wrinkles become shading; then the
-head's own rotation (AU51-58) turns everything, the neck bending between the head and its base.
+kept outside the eyeballs, and their lashes turn with them; furrow strips sink by their depth;
+wrinkles become shading; then the head's own rotation (AU51-58) turns everything, the neck
+bending between the head and its base.
 """
 
 from __future__ import annotations
