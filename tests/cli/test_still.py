@@ -50,6 +50,19 @@ def test_human_readable_summary(capsys):
     assert "right-lip-corner" in out and "left-lip-corner" in out
 
 
+def test_the_summary_shows_the_regions_that_moved_most_and_counts_the_rest(capsys):
+    """A whole expression moves about a hundred regions: the table showed every one (97 rows
+    for 1+4+15B+54+64). It shows the farthest moved and says how many more moved how far."""
+    from structface.cli.still import TABLE_ROWS
+    code, out, _ = run(capsys, "pose", "1+4+15B+54+64")
+    assert code == 0
+    rows = [line for line in out.splitlines() if line.startswith("│")]
+    assert len(rows) == TABLE_ROWS
+    assert "above-brow-medial" in rows[0]
+    more = next(line for line in out.splitlines() if line.startswith("and "))
+    assert more.startswith("and 73 more regions moved") and "--json" in more
+
+
 @pytest.mark.parametrize("args,fragment", [
     (["pose", "26+27"], "mutually exclusive"),
     (["pose", "1+2+99"], "AU99"),

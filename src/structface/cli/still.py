@@ -140,6 +140,11 @@ def pose(
         raise typer.Exit(EXIT_STRICT)
 
 
+# the regions the summary's table shows, the farthest moved first: a whole expression moves
+# about a hundred, which ran the table off a terminal's screen
+TABLE_ROWS = 24
+
+
 def _print_summary(result) -> None:
     from rich.console import Console
     from rich.table import Table
@@ -152,11 +157,16 @@ def _print_summary(result) -> None:
     for column in ("region", "dx", "dy", "dz", "|d| mm"):
         table.add_column(column, justify="right" if column != "region" else "left")
     state = result.state
-    moved = [(n, state.displacement[i]) for i, n in enumerate(state.names)
-             if np.linalg.norm(state.displacement[i]) >= 0.05]
-    for name, d in sorted(moved, key=lambda item: -np.linalg.norm(item[1])):
+    moved = sorted(((n, state.displacement[i]) for i, n in enumerate(state.names)
+                    if np.linalg.norm(state.displacement[i]) >= 0.05),
+                   key=lambda item: -np.linalg.norm(item[1]))
+    for name, d in moved[:TABLE_ROWS]:
         table.add_row(name, *(f"{v:+.2f}" for v in d), f"{np.linalg.norm(d):.2f}")
     console.print(table)
+    if len(moved) > TABLE_ROWS:
+        rest = [np.linalg.norm(d) for _, d in moved[TABLE_ROWS:]]
+        console.print(f"and {len(rest)} more regions moved {min(rest):.2f}-{max(rest):.2f} mm "
+                      f"(--json lists every region)")
     furrows = {n: state.furrow[i] for i, n in enumerate(state.names) if abs(state.furrow[i]) > 0.05}
     if furrows:
         console.print("furrows (mm deeper): " + ", ".join(f"{n} {v:+.2f}" for n, v in furrows.items()))
@@ -167,8 +177,6 @@ def _print_summary(result) -> None:
             f"{n} [{', '.join(f'{v:+.1f}' for v in r)}]" for n, r in rigid.items()))
     if not moved:
         console.print("neutral face: no region moves")
-
-
 
 
 @app.command()
