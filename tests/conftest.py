@@ -160,20 +160,21 @@ def textgrid_of(tmp_path, utterance, end=None):
     return path
 
 
-def growth(read, make, n: int) -> float:
+def growth(read, make, n: int, runs: int = 5) -> float:
     """How many times longer ``read(make(4 * n))`` takes than ``read(make(n))``, each the best
-    of three runs in this one test run: about 4 for linear work, 16 for quadratic."""
+    of ``runs`` runs taken by turns (a slow spell of the machine then slows both sizes, not
+    one: best of three, each size's in a row, once read 8.03 for linear work on a clean CI
+    run): about 4 for linear work, 16 for quadratic."""
     import time
 
-    def best(size):
-        made = make(size)
-        runs = []
-        for _ in range(3):
+    inputs = (make(n), make(4 * n))
+    best = [float("inf"), float("inf")]
+    for _ in range(runs):
+        for k, made in enumerate(inputs):
             start = time.perf_counter()
             read(made)
-            runs.append(time.perf_counter() - start)
-        return min(runs)
-    return best(4 * n) / best(n)
+            best[k] = min(best[k], time.perf_counter() - start)
+    return best[1] / best[0]
 
 
 def write_obj(path, vertices, triangles, *, header="", uv=None, material_of=None):
