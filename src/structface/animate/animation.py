@@ -77,9 +77,8 @@ class Animation:
         key_times = self.keyframes.times[knots]
         vertices = inbetween(key_times, keyed[inner], times)
         if self._lids_apart_from_the_head:
-            from structface.geometry.face import keep_lids_outside, lashes_on_lids
-            vertices = lashes_on_lids(self.face, self.model,
-                                      keep_lids_outside(self.face, vertices))
+            from structface.geometry.face import keep_lids_outside
+            vertices = keep_lids_outside(self.face, vertices)
         attrs = {}
         for name in ("wrinkle", "shade"):
             values = inbetween(key_times, getattr(deformed, name)[inner], times)

@@ -245,7 +245,6 @@ def deform(face: Face, state: RegionState, model: Model | None = None) -> Deform
         delta = target - v[verts]
         moved[verts] += np.where(delta > 0, delta * up, delta * down)
     moved = keep_lids_outside(face, moved)
-    moved = lashes_on_lids(face, model, moved)
     # surface attributes from the regions' scalars, blended by the crease weights; furrows: a
     # groove along each strip, as deep as the solve says, softly edged
     one_step = {name: np.asarray(getattr(state, name))[None] for name in SURFACE_STATES}
@@ -305,8 +304,9 @@ def keep_lids_outside(face: Face, vertices: np.ndarray) -> np.ndarray:
     Each lid point's reach (``face.eyes``: its distance from the centre at rest, and the reach
     a closed lid needs, less its tuck while the eye is open) grows from the first to the
     second as the point moves (``LID_REACH_RAMP``) or its eye's lids close (``LID_CLOSING``),
-    so that a point that barely moved stays where it was.
-    ``vertices`` (..., n, 3) are in the head frame, before any head turn."""
+    so that a point that barely moved stays where it was; then each lash turns with its lid
+    (``_turn_lashes``). ``vertices`` (..., n, 3) are in the head frame, before any head
+    turn."""
     out = np.array(vertices, dtype=float)
     rest = face.mesh.vertices
     for centre, _, lids, reach in face.eyes:
@@ -320,20 +320,21 @@ def keep_lids_outside(face: Face, vertices: np.ndarray) -> np.ndarray:
         at_rest, full = reach[:, 0], reach[:, 1] - reach[:, 3] * (1.0 - closing)
         radius = np.where(at_rest < full, at_rest + grow * (full - at_rest), full)
         out[..., lids, :] = _outside_sphere(lid, centre, radius[..., None])
+    _turn_lashes(face, out)
     return out
 
 
-def lashes_on_lids(face: Face, model: Model, vertices: np.ndarray) -> np.ndarray:
-    """Each lash turns with its lid: its points keep their rest offsets from its root, turned
-    about its eye's centre as the lid at the root turned (from its rest direction from the
-    centre to its moved one), and the root goes where the lid skin under it went, lids kept
-    outside the eyes (``keep_lids_outside``). Carried along by the skin alone, a closed upper
-    lid's lashes kept pointing up and forward, a brush standing on the closed lid; turned, they
-    hang over the lower lid as a closed eye's do. ``vertices`` (..., n, 3), head frame."""
-    start, points, eye, anchors, weights = _lash_plan(face, model)
+def _turn_lashes(face: Face, out: np.ndarray) -> None:
+    """Each lash turned with its lid, in ``out`` (..., n, 3, its lids already outside the
+    eyes): its points keep their rest offsets from its root, turned about its eye's centre as
+    the lid at the root turned (from its rest direction from the centre to its moved one), and
+    the root goes where the lid skin under it went. Carried along by the skin alone, a closed
+    upper lid's lashes kept pointing up and forward, a brush standing on the closed lid;
+    turned, they hang over the lower lid as a closed eye's do (``kernels.lashes_on_lids``
+    for the batch deformation)."""
+    start, points, eye, anchors, weights = _lash_plan(face, face.model)
     if not len(points):
-        return vertices
-    out = np.array(vertices, dtype=float)
+        return
     rest = face.mesh.vertices
     centres = np.array([c for c, _, _, _ in face.eyes], dtype=float)[eye]
     strand = np.repeat(np.arange(len(eye)), np.diff(start))
@@ -342,7 +343,6 @@ def lashes_on_lids(face: Face, model: Model, vertices: np.ndarray) -> np.ndarray
     out[..., points, :] = root[..., strand, :] + _turned(
         (root_rest - centres)[strand], (root - centres)[..., strand, :],
         rest[points] - root_rest[strand])
-    return out
 
 
 def _turned(a: np.ndarray, b: np.ndarray, v: np.ndarray) -> np.ndarray:

@@ -116,7 +116,7 @@ def deform_frames(rest, soft, displacement, figures, figure_moves, eyes, lashes,
 
 @njit(cache=True, nogil=True)
 def lashes_on_lids(rest, centres, start, points, eye, anchors, weights, out):
-    """``face.lashes_on_lids`` on ``out`` (n, 3F), its lids already outside the eyes: per
+    """``face._turn_lashes`` on ``out`` (n, 3F), its lids already outside the eyes: per
     strand s (its points ``points[start[s]:start[s + 1]]``), its root (the blend of its skin
     anchors) and the turn about its eye's centre (``centres``) that took the root's rest
     direction to its moved one; each point at the root plus its rest offset, turned."""
