@@ -239,5 +239,7 @@ def contact_sheet(out: Path, spec: BatchSpec, rows: dict, *, columns: int | None
         draw.text((x, y + THUMB + 13), f"{item.face[:10]} {shown}"[:22], fill=(110, 110, 110))
     path = out / SHEET
     with atomic_output(path) as handle:
-        sheet.save(handle, format="PNG")
+        # zlib's fastest level: a sheet of 160 stills in 0.2 s instead of 0.44 at the default
+        # level (6), 18% larger; at its end the run waits on this encoding alone
+        sheet.save(handle, format="PNG", compress_level=1)
     return path
