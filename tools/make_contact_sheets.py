@@ -1,5 +1,5 @@
 """Contact sheets in docs/aus/: every AU at C and E (front and three-quarter), the six emotion
-prototypes at C and E (front, three-quarter, profile), and the head positions 51-58 at C and E
+prototypes at half and full intensity (front, three-quarter, profile), and the head positions 51-58 at C and E
 with the whole head and neck in view (front, three-quarter, profile), on the default face,
 each tile labelled. Run after a change to how the face moves or looks, and look at them:
 
@@ -32,11 +32,25 @@ from structface.render.base import project  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 TILE = 192                      # pixels of each tile (rendered at twice, then cropped)
 COLUMNS = 8
-PROTOTYPES = {"happiness": ("6C+12C", "6E+12E+25"), "sadness": ("1C+4C+15C", "1E+4E+15E+17C"),
-              "fear": ("1C+2C+4C+5C+20C+26C", "1E+2E+4E+5E+20E+26E"),
-              "anger": ("4C+5C+7C+23C", "4E+5E+7D+23E"),
-              "surprise": ("1C+2C+5B+26C", "1E+2E+5B+26E"),
-              "disgust": ("9C+15C+16C", "9E+10E+15E+16E+25")}
+# the six emotions' posed prototypes (behaviour.yaml's `posed`, what a batch's `emotion:` entry
+# shows at intensity 1), at half intensity (about C) and whole (about E)
+EMOTIONS = ("happiness", "sadness", "fear", "anger", "surprise", "disgust")
+
+
+def prototypes(model) -> dict[str, tuple]:
+    """Each emotion's posed prototype at intensity 0.5 and 1: (label, AU terms) each, the
+    label a FACS string (its letters the bands the intensities fall in)."""
+    import dataclasses
+
+    from structface.model.facs import format_facs
+    from structface.model.tables import posed, table_terms, tables
+
+    out = {}
+    for name in EMOTIONS:
+        whole = table_terms(posed(tables().emotion(name)))
+        out[name] = tuple((format_facs(terms, model.aus), terms) for terms in (
+            [dataclasses.replace(t, value=t.value * 0.5) for t in whole], whole))
+    return out
 
 
 def au_terms(model) -> list[str]:
@@ -107,11 +121,11 @@ def main(argv=None) -> None:
                 tiles.append(tile(api.pose(expr, model=model, face=face), view, expr))
         sheet(tiles, args.out / f"aus-{view}.jpg")
     tiles = []
-    for name, (c, e) in PROTOTYPES.items():
-        for expr in (c, e):
-            posed = api.pose(expr, model=model, face=face)
+    for name, shown in prototypes(model).items():
+        for label, terms in shown:
+            posed = api.pose(terms, model=model, face=face)
             for view in ("front", "three-quarter", "profile"):
-                tiles.append(tile(posed, view, f"{name} {expr}" if view == "front" else view))
+                tiles.append(tile(posed, view, f"{name} {label}" if view == "front" else view))
     sheet(tiles, args.out / "emotions.jpg", columns=6)
     tiles = []
     for au in range(51, 59):
@@ -129,7 +143,7 @@ def main(argv=None) -> None:
 
 
 def compare(before: Image.Image, after: Image.Image, path: Path, *,
-            rows=range(len(PROTOTYPES)), columns=(0, 3, 4)) -> None:
+            rows=range(len(EMOTIONS)), columns=(0, 3, 4)) -> None:
     """Per row of two sheets of six columns (by default the emotions': C front, E front, E
     three-quarter), those columns' tiles, each old then new, labelled."""
     tiles = []

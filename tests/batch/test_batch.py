@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 from pathlib import Path
@@ -120,6 +121,17 @@ def test_workers_fork_only_beside_idle_sharing_threads(monkeypatch):
     finally:
         gate.set()
         busy.join()
+
+
+def test_an_emotion_still_is_its_posed_prototype_scaled_by_intensity(spec, tmp_path):
+    """A psychologist's `emotion: happiness` at intensity 1 is the full prototype (6E+12E with
+    the lips apart), not the light display held under speech (6C+12C, a smile that hardly
+    reads); 0.5 halves every AU."""
+    smiles = [i for i in spec.items if i.expression.name == "smile" and i.format == "json"]
+    run_batch(dataclasses.replace(spec, items=tuple(smiles)), tmp_path / "out", workers=1)
+    shown = {r["intensity"]: r for r in _rows(tmp_path / "out")}
+    assert shown[1.0]["facs"] == "6E+12E+25C" and shown[1.0]["aus"]["12"] == 1.0
+    assert shown[0.5]["facs"] == "6C+12C+25B" and shown[0.5]["aus"]["25"] == 0.25
 
 
 def test_a_second_run_skips_what_is_complete_and_redoes_what_is_not(spec, tmp_path):

@@ -33,6 +33,7 @@ def test_a_viseme_key_with_an_intensity_letter_is_refused(data_copy):
     ("visemes.yaml", "aus: {24: 0.45}", "aus: {24: 4.5}", "at most 1"),
     ("behaviour.yaml", "aus: {6: 0.45, 12: 0.6}", "aus: {6: 0.45, 99: 0.6}", "AU99"),
     ("behaviour.yaml", "voice: {pitch: 60,", "voice: {pitch: loud,", "must be a number"),
+    ("behaviour.yaml", "posed: {6: 1.0, 12: 1.0,", "posed: {6: 1.0, 12: 1.5,", "at most 1"),
 ])
 def test_a_bad_viseme_or_behaviour_table_names_its_line(tmp_path, capsys, file, old, new,
                                                         fragment):
@@ -45,3 +46,19 @@ def test_a_bad_viseme_or_behaviour_table_names_its_line(tmp_path, capsys, file, 
     code, _, err = run(capsys, "say", "Hi.", "-o", str(tmp_path / "x.json"), flag, str(path))
     assert code == EXIT_INPUT and fragment in err and f"{file}, line " in err, err
     assert "Traceback" not in err and not (tmp_path / "x.json").exists()
+
+
+def test_an_emotion_without_a_posed_prototype_poses_its_affect_display(data_copy):
+    """`posed` is optional: a user's behaviour table from before it existed still loads, and a
+    still of its emotion shows the display held under speech."""
+    from structface.model.landmarks import default_path
+    from structface.model.tables import load_tables, posed
+
+    path = data_copy / "behaviour.yaml"
+    text = default_path("behaviour.yaml").read_text()
+    assert "    posed: {6: 1.0, 12: 1.0, 25: 0.5}\n" in text
+    path.write_text(text.replace("    posed: {6: 1.0, 12: 1.0, 25: 0.5}\n", ""))
+    as_read = lambda emotion: {str(au): value for au, value in posed(emotion).items()}
+    assert as_read(load_tables(behaviour_path=path).emotion("happiness")) == {"6": 0.45,
+                                                                              "12": 0.6}
+    assert as_read(load_tables().emotion("happiness")) == {"6": 1.0, "12": 1.0, "25": 0.5}

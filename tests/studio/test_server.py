@@ -116,6 +116,9 @@ def test_model_and_face(client):
     model = client.get("/api/model").json()
     assert {a["au"] for a in model["aus"]} >= {1, 2, 12, 26, 45, 51, 61}
     assert model["tree"]["children"]
+    # an emotion button poses the posed prototype, not the light display held under speech
+    assert model["prototypes"]["happiness"] == "6E+12E+25C"
+    assert model["prototypes"]["neutral"] == "0"
     face = client.get("/api/face/head-400").json()
     assert face["points"] > 300 and face["vertices"]
     # the page draws as the renderer does: the mouth's cavity a lining seen only from within

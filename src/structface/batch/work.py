@@ -64,17 +64,16 @@ def _make(item: Item):
 
 def _terms(item: Item):
     """The still expression's AU terms at the item's intensity."""
-    from structface.model.tables import tables
-    from structface.model.facs import AUTerm, parse_facs
+    from structface.model.tables import posed, table_terms, tables
+    from structface.model.facs import parse_facs
 
     catalog = _model().aus
     if item.expression.kind == "facs":
         terms = parse_facs(item.expression.value, catalog)
         return [dataclasses.replace(t, letter=None, value=min(1.0, t.intensity(catalog) *
                                                              item.intensity)) for t in terms]
-    display = tables().emotion(item.expression.value)["aus"]
-    return [AUTerm(int(au), None, None, min(1.0, float(v) * item.intensity))
-            for au, v in sorted(display.items(), key=lambda kv: int(kv[0]))]
+    return [dataclasses.replace(t, value=min(1.0, t.value * item.intensity))
+            for t in table_terms(posed(tables().emotion(item.expression.value)))]
 
 
 def _still(item: Item):

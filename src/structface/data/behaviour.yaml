@@ -30,6 +30,12 @@ gaze_away: {intensity: 0.25, length: 0.8}                    # regulator: look a
 #   amplitude how large they are; speed: how long their onsets take (1.5 = slower)
 #   blink     blink-rate factor; baton: the brow action on accents; accent: extra AUs on accents
 #   voice     espeak pitch and range (0-100) and a rate factor
+#   posed     the posed prototype at its apex (optional; without it, `aus`): what a still of the
+#             emotion shows at intensity 1 (a batch's `emotion:` entries, the studio's emotion
+#             buttons), scaled by a lower intensity. FACS_REFERENCE.md 4.1 (FIG 2002): happiness
+#             6+12, sadness 1+4+15 (+17), fear 1+2+4+5+20+26, anger 4+5+7+23, surprise
+#             1+2+5B+26 (5 kept slight), disgust 9+10+16 with 15 and 25; at E (1.0) but where
+#             the source keeps an AU low, and 25 (lips apart) at its unscored 0.5
 emotions:
   neutral:
     aus: {}
@@ -49,6 +55,7 @@ emotions:
     baton: {1: 0.4, 2: 0.4}
     accent: {12: 0.15, 6: 0.1}
     voice: {pitch: 60, range: 70, rate: 1.05}
+    posed: {6: 1.0, 12: 1.0, 25: 0.5}
   sadness:
     aus: {1: 0.5, 4: 0.4, 15: 0.45, 54: 0.25, 64: 0.35}
     signals: 0.5
@@ -58,6 +65,7 @@ emotions:
     baton: {1: 0.4, 4: 0.2}
     accent: {}
     voice: {pitch: 38, range: 20, rate: 0.8}
+    posed: {1: 1.0, 4: 1.0, 15: 1.0, 17: 0.5}
   fear:
     aus: {1: 0.55, 2: 0.5, 4: 0.35, 5: 0.55, 20: 0.45, 25: 0.25}
     signals: 1.2
@@ -67,6 +75,7 @@ emotions:
     baton: {1: 0.35, 2: 0.35, 4: 0.2}
     accent: {5: 0.2}
     voice: {pitch: 70, range: 35, rate: 1.15}
+    posed: {1: 1.0, 2: 1.0, 4: 1.0, 5: 1.0, 20: 1.0, 26: 1.0}
   anger:
     aus: {4: 0.6, 5: 0.3, 7: 0.5, 23: 0.45}
     signals: 1.0
@@ -76,6 +85,7 @@ emotions:
     baton: {4: 0.35, 7: 0.2}
     accent: {}
     voice: {pitch: 45, range: 65, rate: 1.1}
+    posed: {4: 1.0, 5: 1.0, 7: 0.75, 23: 1.0}
   surprise:
     aus: {1: 0.6, 2: 0.6, 5: 0.35, 26: 0.15}
     signals: 1.5
@@ -85,6 +95,7 @@ emotions:
     baton: {1: 0.5, 2: 0.5, 5: 0.2}
     accent: {}
     voice: {pitch: 64, range: 80, rate: 1.0}
+    posed: {1: 1.0, 2: 1.0, 5: 0.25, 26: 1.0}
   disgust:
     aus: {9: 0.5, 10: 0.4, 17: 0.25}
     signals: 0.7
@@ -94,3 +105,4 @@ emotions:
     baton: {4: 0.25}
     accent: {9: 0.2, 10: 0.15}
     voice: {pitch: 42, range: 40, rate: 0.95}
+    posed: {9: 1.0, 10: 1.0, 15: 1.0, 16: 1.0, 25: 0.5}

@@ -132,10 +132,10 @@ class Tables:
             raise StructfaceError("the weights of a blend add up to at most 1", value=name)
         parts.append((emotions["neutral"], 1.0 - total))
         blend = {}
-        for key in ("aus", "baton", "accent"):
+        for key in ("aus", "baton", "accent", "posed"):
             mixed: dict = {}
             for table, w in parts:
-                for au, value in table[key].items():
+                for au, value in (posed(table) if key == "posed" else table[key]).items():
                     mixed[au] = mixed.get(au, 0.0) + w * value
             blend[key] = mixed
         for key in ("signals", "amplitude", "speed", "blink"):
@@ -143,6 +143,24 @@ class Tables:
         blend["voice"] = {k: sum(w * table["voice"][k] for table, w in parts)
                           for k in ("pitch", "range", "rate")}
         return blend
+
+
+def posed(emotion: Mapping) -> Mapping[str, float]:
+    """An emotion's posed prototype at intensity 1 (what a still of it shows): its table's
+    ``posed`` terms, or its affect display where the table gives none."""
+    return emotion.get("posed", emotion["aus"])
+
+
+def table_terms(aus: Mapping[str, float]) -> list:
+    """A table's AU mapping (``{"L12": 0.5, "25": 0.3}``) as AU terms with those intensities,
+    by AU code."""
+    from structface.model.facs import _TERM, AUTerm
+    terms = []
+    for key, value in aus.items():
+        match = _TERM.match(str(key))
+        side = match["side"].upper() if match["side"] else None
+        terms.append(AUTerm(int(match["au"]), side, None, float(value)))
+    return sorted(terms, key=lambda t: (t.au, t.side or ""))
 
 
 def _check_terms(aus, what: str, source: str) -> None:
@@ -169,6 +187,7 @@ VISEME_KEYS = {"rate", "visual_lead_s", "closure_search_s", "deformable_rank", "
 CLUSTER_KEYS = {"rank", "aus", "closure", "vowel", "silence", *PHONE_SETS}
 BEHAVIOUR_KEYS = {"blink", "accent_brows", "question_brows", "head", "gaze_away", "emotions"}
 EMOTION_KEYS = {"aus", "signals", "amplitude", "speed", "blink", "baton", "accent", "voice"}
+OPTIONAL_EMOTION_KEYS = {"posed"}
 
 
 def load_tables(visemes_path: Path | None = None, behaviour_path: Path | None = None, *,
@@ -280,13 +299,15 @@ def _check_emotions(behaviour, source: str, catalog) -> None:
     for name, body in emotions.items():
         what = f"emotion {name}"
         body = validate.mapping(body, what=what, source=source, line=emotions.line_of(name))
-        validate.known_keys(body, EMOTION_KEYS, what=what, source=source)
+        validate.known_keys(body, EMOTION_KEYS | OPTIONAL_EMOTION_KEYS, what=what,
+                            source=source)
         missing = EMOTION_KEYS - set(body)
         if missing:
             raise StructfaceError(f"{what}: give {', '.join(sorted(missing))}", source=source,
                                   line=emotions.line_of(name))
-        for key in ("aus", "baton", "accent"):
-            _aus(body[key], f"{what} {key}", source, catalog, line=body.line_of(key))
+        for key in ("aus", "baton", "accent", "posed"):
+            if key in body:
+                _aus(body[key], f"{what} {key}", source, catalog, line=body.line_of(key))
         for key in ("signals", "amplitude", "speed", "blink"):
             validate.number(body[key], what=f"{what} {key}", source=source,
                             line=body.line_of(key), low=0, high=5)

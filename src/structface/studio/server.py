@@ -238,7 +238,7 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1", faces=())
                      "unilateral": info.unilateral, "bilateral": info.bilateral,
                      "lips": info.lips} for code, info in sorted(model.aus.aus.items())],
             "letters": dict(model.aus.letters),
-            # the emotions the behaviour table knows, each shown as the display `say` holds
+            # the emotions the behaviour table knows, each as its posed prototype
             "emotions": list(tables().emotions),
             "prototypes": {name: _display(name, model) for name in tables().emotions},
             # what an animation can be downloaded as (the format registry's suffixes)
@@ -411,12 +411,10 @@ def create_app(*, output: Path | None = None, host: str = "127.0.0.1", faces=())
 
 
 def _display(emotion: str, model) -> str:
-    """An emotion's affect display (behaviour.yaml) as a FACS string ("0" for none)."""
-    from structface.model.facs import AUTerm, format_facs
-    shown = tables().emotion(emotion)["aus"]
-    terms = [AUTerm(int(au), None, None, float(v))
-             for au, v in sorted(shown.items(), key=lambda kv: int(kv[0]))]
-    return format_facs(terms, model.aus) or "0"
+    """An emotion's posed prototype (behaviour.yaml) as a FACS string ("0" for none)."""
+    from structface.model.facs import format_facs
+    from structface.model.tables import posed, table_terms
+    return format_facs(table_terms(posed(tables().emotion(emotion))), model.aus) or "0"
 
 
 def _names(kinds) -> tuple[str, ...]:
