@@ -34,8 +34,9 @@ gaze_away: {intensity: 0.25, length: 0.8}                    # regulator: look a
 #             emotion shows at intensity 1 (a batch's `emotion:` entries, the studio's emotion
 #             buttons), scaled by a lower intensity. FACS_REFERENCE.md 4.1 (FIG 2002): happiness
 #             6+12, sadness 1+4+15 (+17), fear 1+2+4+5+20+26, anger 4+5+7+23, surprise
-#             1+2+5B+26 (5 kept slight), disgust 9+10+16 with 15 and 25; at E (1.0) but where
-#             the source keeps an AU low, and 25 (lips apart) at its unscored 0.5
+#             1+2+5B+26, disgust 9+10+16 with 15 and 25; each AU at E (1.0), save surprise's 5
+#             (B, as the source keeps it), anger's 7 (D) and sadness's 17 (C) [design], and 25
+#             (lips apart) at its unscored 0.5
 emotions:
   neutral:
     aus: {}
