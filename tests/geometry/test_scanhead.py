@@ -307,6 +307,40 @@ def test_inside_its_mouth_the_light_falls_off(person):
     assert throat.sum() > 100 and np.median(red[throat]) < 0.35 * head.GUM[0]
 
 
+def test_its_back_teeth_are_in_the_mouth_s_shade(person, model):
+    """Lit as the incisors, the far side's row of teeth of an open mouth seen at three-quarters
+    stood as a white chip in the dark cavity (fear at E): the teeth darken with their depth
+    behind their arch's front, so that those the cheeks shade are grey, the front ones white."""
+    import dataclasses
+
+    from structface.geometry.face import creases
+    from structface.render import get_renderer
+    from structface.render.base import Scene
+
+    settings = RenderSettings(width=512, height=512, view="three-quarter")
+    d = api.pose("1E+2E+4E+5E+20E+26E", model=model, face=person).deformed
+    mesh = person.mesh
+    marks = np.zeros_like(mesh.colors)             # the teeth over 16 mm back white, all else black
+    for part in ("upper-teeth", "lower-teeth"):
+        teeth = np.flatnonzero(mesh.part_mask(part))
+        marks[teeth[mesh.vertices[teeth, 2].max() - mesh.vertices[teeth, 2] > 16.0]] = 1.0
+    marked = get_renderer().render(Scene(d.vertices, mesh.triangles, marks, mesh.material,
+                                         d.wrinkle, d.wrinkle_angle, d.shade, mesh.cull_mask(),
+                                         creases(person, model)),
+                                   dataclasses.replace(settings, background=(0, 0, 0)))
+    deep = _luminance(marked) > 200
+    assert deep.sum() > 30, deep.sum()                 # the far side's back teeth are in view
+    shown = _luminance(api.render(api.pose("1E+2E+4E+5E+20E+26E", model=model, face=person),
+                                  settings))
+    assert np.median(shown[deep]) < 135, np.median(shown[deep])    # 219 when lit as the front
+    front = RenderSettings(width=512, height=512)
+    smile = api.pose("6E+12E+25", model=model, face=person)
+    image = api.render(smile, front)
+    lip = smile.deformed.vertices[[mesh.landmarks["inner-upper-lip-mid"]]]
+    x, y = np.round(project(lip, front)[0]).astype(int)
+    assert np.median(_luminance(image[y + 1:y + 5, x - 6:x + 7])) > 150     # the incisors white
+
+
 def test_its_lower_lids_inner_rims_stay_tucked_in_a_smile(person, model):
     """The lower lid's inner rim (the first ring of skin from the eye socket) lies inside the
     eyeball's shell at rest. Risen in a smile, the lid was pushed out to the cornea's reach,

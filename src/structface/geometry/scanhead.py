@@ -422,11 +422,18 @@ SOFTEN_BEHIND, SOFTEN_PASSES = -45.0, 3
 MOUTH_LIT, MOUTH_DARK, MOUTH_DEEP = 1.5, 9.0, 0.3
 SEAM_MM, SEAM_DEEP = 3.0, 0.35
 INSIDE_MOUTH = ("mouth", "gums-and-tongue")
+# The teeth by their depth behind their arch's front: the incisors and canines fully lit to
+# TEETH_LIT mm, the premolars and molars, which the cheeks shade, down to TEETH_DEEP of their
+# colour from TEETH_DARK mm. Lit alike, the far side's row of an open mouth seen at three-
+# quarters stood as a white chip in the dark cavity [design, judged on renders of 26E and
+# fear at E]
+TEETH_LIT, TEETH_DARK, TEETH_DEEP = 8.0, 20.0, 0.2
+TEETH = ("upper-teeth", "lower-teeth")
 
 
 def _mouth_shade(vertices: np.ndarray, arrays: dict) -> np.ndarray:
     """Per point, the share of its colour the mouth's shade leaves it (``MOUTH_*``,
-    ``SEAM_*``)."""
+    ``SEAM_*``, ``TEETH_*``)."""
     marks = vertices[np.asarray(arrays["ibug68"])]
     upper = marks[list(UPPER_INNER)]
     x, y, z = vertices.T
@@ -435,6 +442,11 @@ def _mouth_shade(vertices: np.ndarray, arrays: dict) -> np.ndarray:
     inside = _in_parts(arrays, *INSIDE_MOUTH)
     shade[inside] = 1.0 - (1.0 - MOUTH_DEEP) * _smooth((depth[inside] - MOUTH_LIT) /
                                                        (MOUTH_DARK - MOUTH_LIT))
+    for arch in TEETH:
+        teeth = _in_parts(arrays, arch)
+        behind = z[teeth].max() - z[teeth]
+        shade[teeth] = 1.0 - (1.0 - TEETH_DEEP) * _smooth((behind - TEETH_LIT) /
+                                                          (TEETH_DARK - TEETH_LIT))
     corners = marks[[48, 54], 0]                         # iBUG 68: the mouth's corners
     lips = _in_parts(arrays, "skin") & (x > corners.min() - 2.0) & \
         (x < corners.max() + 2.0) & (depth > -2.0)
