@@ -265,30 +265,52 @@ def _texture(photo, face, projected, seen, base, lit_gain) -> np.ndarray:
     return np.clip(weight * sampled / lit_gain + (1.0 - weight) * out[..., 3:6], 0.0, 1.0)
 
 
+# texels tested at once by ``_rasterised`` (its work arrays: about 80 bytes a texel, 84 MB)
+RASTER_BLOCK = 1 << 20
+
+
 def _rasterised(corners: np.ndarray, values: np.ndarray, shape) -> tuple:
     """Triangles (t, 3, 2: x, y in texels) drawn into an image of ``shape`` with their
     corners' ``values`` (t, 3, k) interpolated: the image and which texels a triangle
-    covers (each texel's centre inside it)."""
+    covers (each texel's centre inside it; where several do, the last). Every texel of each
+    triangle's box at once, a block of triangles at a time (a loop over the triangles took
+    2.5 s of a fit's 10)."""
     height, width = shape
-    out = np.zeros((height, width, values.shape[2]))
-    filled = np.zeros((height, width), bool)
+    out = np.zeros((height * width, values.shape[2]))
+    filled = np.zeros(height * width, bool)
     low = np.clip(np.floor(corners.min(axis=1) - 0.5).astype(int), 0, [width - 1, height - 1])
     high = np.clip(np.ceil(corners.max(axis=1) - 0.5).astype(int), 0, [width - 1, height - 1])
-    for (a, b, c), value, (x0, y0), (x1, y1) in zip(corners, values, low, high):
-        ys, xs = np.mgrid[y0:y1 + 1, x0:x1 + 1]
-        px, py = xs + 0.5, ys + 0.5
-        area = (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1])
-        if abs(area) < 1e-12:
-            continue
-        wb = ((px - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (py - a[1])) / area
-        wc = ((b[0] - a[0]) * (py - a[1]) - (px - a[0]) * (b[1] - a[1])) / area
+    a, b, c = corners[:, 0], corners[:, 1], corners[:, 2]
+    area = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (c[:, 0] - a[:, 0]) * (b[:, 1] - a[:, 1])
+    across = high[:, 0] - low[:, 0] + 1
+    counts = np.where(np.abs(area) < 1e-12, 0, across * (high[:, 1] - low[:, 1] + 1))
+    ends = np.cumsum(counts)
+    first = 0
+    while first < len(corners):
+        last = max(int(np.searchsorted(ends, ends[first] - counts[first] + RASTER_BLOCK,
+                                       side="right")), first + 1)
+        tri = np.repeat(np.arange(first, last), counts[first:last])
+        offset = np.arange(len(tri)) - np.repeat(ends[first:last] - counts[first:last] -
+                                                 (ends[first] - counts[first]),
+                                                 counts[first:last])
+        xs = low[tri, 0] + offset % across[tri]
+        ys = low[tri, 1] + offset // across[tri]
+        px, py = xs + 0.5 - a[tri, 0], ys + 0.5 - a[tri, 1]
+        wb = (px * (c[tri, 1] - a[tri, 1]) - (c[tri, 0] - a[tri, 0]) * py) / area[tri]
+        wc = ((b[tri, 0] - a[tri, 0]) * py - px * (b[tri, 1] - a[tri, 1])) / area[tri]
         wa = 1.0 - wb - wc
-        inside = (wa >= 0) & (wb >= 0) & (wc >= 0)
-        if inside.any():
-            weights = np.stack([wa[inside], wb[inside], wc[inside]], axis=1)
-            out[ys[inside], xs[inside]] = weights @ value
-            filled[ys[inside], xs[inside]] = True
-    return out, filled
+        inside = np.flatnonzero((wa >= 0) & (wb >= 0) & (wc >= 0))
+        texel = ys[inside] * width + xs[inside]
+        # the last triangle at each texel wins, as when they were drawn one after another
+        _, from_end = np.unique(texel[::-1], return_index=True)
+        kept = inside[len(inside) - 1 - from_end]
+        t = tri[kept]
+        out[ys[kept] * width + xs[kept]] = (wa[kept, None] * values[t, 0] +
+                                            wb[kept, None] * values[t, 1] +
+                                            wc[kept, None] * values[t, 2])
+        filled[ys[kept] * width + xs[kept]] = True
+        first = last
+    return out.reshape(height, width, -1), filled.reshape(height, width)
 
 
 def _hair(sampled: np.ndarray, seen: np.ndarray, projected: np.ndarray, target: np.ndarray
