@@ -218,3 +218,32 @@ def test_the_photo_s_expression_keeps_the_stronger_of_exclusive_aus(model):
     kept = _scorable({5: 0.56, 43: 0.09, 12: 1.0}, model)
     assert kept == {5: 0.56, 12: 1.0}
     api.pose("+".join(f"{au}:{5 * i:.2f}" for au, i in kept.items()), model=model)
+
+
+@pytest.mark.parametrize("block", [1, 700, 1 << 20])
+def test_the_texture_rasteriser_draws_each_texel_from_the_last_triangle_over_it(monkeypatch,
+                                                                                block):
+    """Drawn a block of texels at a time, as one after another: a texel whose centre lies in
+    several triangles takes the last one's corner values, interpolated; a degenerate triangle
+    draws nothing; and the blocks' size changes nothing."""
+    from structface.fit import photofit
+
+    rng = np.random.default_rng(7)
+    corners = rng.uniform(0, [40, 20], size=(60, 1, 2)) + rng.normal(0, 5, size=(60, 3, 2))
+    corners[3] = corners[3, :1]                          # all three corners at one point
+    values = rng.normal(size=(60, 3, 2))
+    monkeypatch.setattr(photofit, "RASTER_BLOCK", block)
+    out, filled = photofit._rasterised(corners, values, (20, 40))
+    expected, covered = np.zeros((20, 40, 2)), np.zeros((20, 40), bool)
+    for (a, b, c), value in zip(corners, values):
+        area = (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1])
+        for y in range(20):
+            for x in range(40):
+                px, py = x + 0.5 - a[0], y + 0.5 - a[1]
+                wb = (px * (c[1] - a[1]) - (c[0] - a[0]) * py) / area if area else -1.0
+                wc = ((b[0] - a[0]) * py - px * (b[1] - a[1])) / area if area else -1.0
+                if min(wb, wc, 1.0 - wb - wc) >= 0:
+                    expected[y, x] = (1.0 - wb - wc) * value[0] + wb * value[1] + wc * value[2]
+                    covered[y, x] = True
+    assert covered.sum() > 300 and (filled == covered).all()
+    assert np.abs(out - expected).max() < 1e-12
