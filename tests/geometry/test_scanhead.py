@@ -341,6 +341,33 @@ def test_its_back_teeth_are_in_the_mouth_s_shade(person, model):
     assert np.median(_luminance(image[y + 1:y + 5, x - 6:x + 7])) > 150     # the incisors white
 
 
+def test_its_lips_inner_faces_go_with_their_own_lips(person, model):
+    """The closed lips put the upper and lower lips' landmarks at one point: nearest alone,
+    both lateral ones fell on one vertex, the lower lip's inner regions grew over the upper
+    lip's inner face, and an open mouth hung that face down with the jaw in torn curtains
+    beside the teeth (66 skin triangles turned over at 26E). Each takes a vertex of its own
+    lip's surface now."""
+    from structface.geometry.userface import vertex_normals
+
+    mesh = person.mesh
+    up = vertex_normals(mesh.vertices, mesh.triangles)[:, 1]
+    for side in ("left", "right"):
+        for where in ("", "-lateral"):
+            upper = mesh.landmarks[f"{side}-inner-upper-lip{where}"]
+            lower = mesh.landmarks[f"{side}-inner-lower-lip{where}"]
+            assert upper != lower and up[upper] < 0 < up[lower], (side, where)
+    triangles = mesh.triangles[mesh.part_mask("skin")[mesh.triangles].all(axis=1)]
+
+    def normals(v):
+        n = np.cross(v[triangles[:, 1]] - v[triangles[:, 0]], v[triangles[:, 2]] - v[triangles[:, 0]])
+        return n / np.linalg.norm(n, axis=1, keepdims=True)
+
+    for facs, most in (("26E", 5), ("22E+25", 0), ("25", 0)):
+        posed = api.pose(facs, model=model, face=person).deformed.vertices
+        turned = int(((normals(mesh.vertices) * normals(posed)).sum(axis=1) < 0).sum())
+        assert turned <= most, (facs, turned)
+
+
 def test_its_lower_lids_inner_rims_stay_tucked_in_a_smile(person, model):
     """The lower lid's inner rim (the first ring of skin from the eye socket) lies inside the
     eyeball's shell at rest. Risen in a smile, the lid was pushed out to the cornea's reach,

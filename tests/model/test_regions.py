@@ -198,3 +198,21 @@ def test_a_type_chain_too_deep_is_refused_naming_it(data_copy):
     path.write_text(text)
     with pytest.raises(StructfaceError, match="types inherit over 32 deep: deep0 -> deep1"):
         load_model(regions=path)
+
+
+def test_a_landmark_faces_up_or_down_and_a_mistake_names_its_line(data_copy):
+    """The closed lips' landmarks say which way their lip's surface faces; anything else is
+    refused at its line."""
+    landmarks = load_landmarks()
+    assert landmarks.landmarks["left-inner-upper-lip-lateral"].faces == "down"
+    assert landmarks.landmarks["right-inner-lower-lip-lateral"].faces == "up"
+    assert landmarks.landmarks["left-mouth-corner"].faces is None
+    path = data_copy / "landmarks.yaml"
+    text = path.read_text()
+    path.write_text(text.replace("region: upper-lip-red-medial-inner, faces: down",
+                                 "region: upper-lip-red-medial-inner, faces: inward"))
+    with pytest.raises(StructfaceError) as err:
+        load_landmarks(path)
+    assert "faces is up or down" in str(err.value) and err.value.value == "inward"
+    assert err.value.line == next(i for i, line in enumerate(text.splitlines(), 1)
+                                  if "inner-upper-lip:" in line)

@@ -9,6 +9,12 @@
 # `right-NAME` (x mirrored); `midline` entries keep their name. Region names are written without the
 # side prefix; the landmark's own side is used.
 #
+# `faces` (up or down, optional) marks the landmarks that the closed lips put at one point, the
+# upper lip's underside facing down and the lower lip's top up: on a scan or a user's mesh each
+# takes the nearest skin vertex whose normal points its way. Without it, the upper and lower
+# lips' lateral landmarks fell on one vertex of the scan head, one lip's inner regions grew over
+# the other's inner face, and an open mouth hung that face down with the jaw in torn curtains.
+#
 # Proportions (approximate adult averages; Farkas, "Anthropometry of the Head and Face", 1994;
 # DESIGN.md): interpupillary 63 mm, eye fissure about 30 mm, intercanthal about 33 mm, nose width at
 # the alae 34 mm, mouth width 50 mm, nasion to menton 121 mm, head breadth 150 mm. The lid opening's
@@ -66,10 +72,10 @@ bilateral:
   upper-lip-lateral:   {at: [  15.0,  -60.0,   11.7], region: upper-lip-red-lateral-outer}
   mouth-corner:        {at: [  25.0,  -66.8,    4.0], region: lip-corner}
   inner-mouth-corner:  {at: [  22.0,  -66.6,    5.8], region: lip-corner}
-  inner-upper-lip:     {at: [   9.0,  -66.1,   10.9], region: upper-lip-red-medial-inner}
-  inner-lower-lip:     {at: [   9.0,  -66.1,   10.9], region: lower-lip-red-medial-inner}
-  inner-upper-lip-lateral: {at: [  18.0,  -66.4,    7.9], region: upper-lip-red-lateral-inner}
-  inner-lower-lip-lateral: {at: [  18.0,  -66.4,    7.9], region: lower-lip-red-lateral-inner}
+  inner-upper-lip:     {at: [   9.0,  -66.1,   10.9], region: upper-lip-red-medial-inner, faces: down}
+  inner-lower-lip:     {at: [   9.0,  -66.1,   10.9], region: lower-lip-red-medial-inner, faces: up}
+  inner-upper-lip-lateral: {at: [  18.0,  -66.4,    7.9], region: upper-lip-red-lateral-inner, faces: down}
+  inner-lower-lip-lateral: {at: [  18.0,  -66.4,    7.9], region: lower-lip-red-lateral-inner, faces: up}
   # the middle of each lip's red front, between its border and the meeting line: the outer
   # bands of the red grow from here and from the border
   upper-lip-front:     {at: [   7.5,  -61.8,   13.6], region: upper-lip-red-medial-outer}
@@ -111,9 +117,9 @@ midline:
   subnasale:           {at: [   0.0,  -46.0,   15.8], region: nose-tip}
   philtrum:            {at: [   0.0,  -51.0,   11.5], region: upper-lip-central}
   upper-lip-top:       {at: [   0.0,  -58.0,   13.3], region: upper-lip-red-central-outer}
-  inner-upper-lip-mid: {at: [   0.0,  -66.0,   11.8], region: upper-lip-red-central-inner}
+  inner-upper-lip-mid: {at: [   0.0,  -66.0,   11.8], region: upper-lip-red-central-inner, faces: down}
   stomion:             {at: [   0.0,  -66.0,   11.8], region: upper-lip-red-central-inner}
-  inner-lower-lip-mid: {at: [   0.0,  -66.0,   11.8], region: lower-lip-red-central-inner}
+  inner-lower-lip-mid: {at: [   0.0,  -66.0,   11.8], region: lower-lip-red-central-inner, faces: up}
   upper-lip-front-mid: {at: [   0.0,  -62.2,   14.0], region: upper-lip-red-central-outer}
   lower-lip-front-mid: {at: [   0.0,  -71.0,   12.6], region: lower-lip-red-central-outer}
   lower-lip-bottom:    {at: [   0.0,  -76.0,    9.8], region: lower-lip-red-central-outer}

@@ -201,7 +201,7 @@ def _colours(image, target, weights, expression, model):
     skin's texture (``_texture``)."""
     from structface.geometry import person
     from structface.geometry.scanhead import colours_for, scan_face, scan_points
-    from structface.geometry.userface import umeyama
+    from structface.geometry.userface import umeyama, vertex_normals
     from structface.colour import linear
 
     face = scan_face(model, person.Person(weights=tuple(float(w) for w in weights)))
@@ -213,7 +213,7 @@ def _colours(image, target, weights, expression, model):
     seen_points = pose.to_head(points)
     rms = float(np.sqrt(np.mean(np.sum((seen_points[use, :2] - target[use, :2]) ** 2, axis=1))))
     projected = pose.to_head(posed)
-    normals = _vertex_normals(posed, face.mesh.triangles) @ pose.rotation.T
+    normals = vertex_normals(posed, face.mesh.triangles) @ pose.rotation.T
     facing = np.clip((normals[:, 2] - SEEN_COSINE[0]) / (SEEN_COSINE[1] - SEEN_COSINE[0]), 0, 1)
     skin = face.mesh.part_mask("skin")
     region = _face_region(target[:, :2], projected[:, :2]) * \
@@ -372,15 +372,6 @@ def _posed(face, facs: str, model) -> np.ndarray:
     state = resolve_terms(parse_facs(facs, model.aus), model, dict(face.homes),
                           dict(face.pivots))[0]
     return deform(face, state, model).vertices
-
-
-def _vertex_normals(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
-    a, b, c = (vertices[triangles[:, k]] for k in range(3))
-    face_normals = np.cross(b - a, c - a)
-    normals = np.zeros_like(vertices)
-    for k in range(3):
-        np.add.at(normals, triangles[:, k], face_normals)
-    return normals / np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-12)
 
 
 def _unhidden(points: np.ndarray, shape, cell: float = 3.0, slack: float = 4.0) -> np.ndarray:

@@ -96,18 +96,48 @@ def _skin_of(part: np.ndarray, part_names: tuple) -> np.ndarray:
     return np.asarray(part) == part_names.index("skin")
 
 
-def _nearest_on(vertices: np.ndarray, skin: np.ndarray, catalogue):
+def _nearest_on(vertices: np.ndarray, triangles: np.ndarray, skin: np.ndarray, catalogue):
     """``nearest(landmark, point)``: the vertex nearest ``point``, among the skin's for a
-    landmark of the skin. A scan's lids lie a millimetre over its eyeballs: the warped
-    lid landmarks fell on the eyeball, and the lower lids did not rise in a smile."""
+    landmark of the skin, and among those whose normal points the landmark's way for one that
+    ``faces`` up or down (the closed lips' two sides: nearest alone, the upper and lower lips'
+    lateral landmarks fell on one vertex of the scan head). A scan's lids lie a millimetre over
+    its eyeballs: the warped lid landmarks fell on the eyeball, and the lower lids did not rise
+    in a smile."""
     skin_indices = np.flatnonzero(skin)
+    upward = vertex_normals(vertices, triangles)[:, 1]
+    facing = {"up": skin_indices[upward[skin_indices] > FACING],
+              "down": skin_indices[upward[skin_indices] < -FACING]}
 
     def nearest(landmark: str, point: np.ndarray) -> int:
-        if catalogue.landmarks[landmark].region in OFF_SKIN or not len(skin_indices):
+        entry = catalogue.landmarks[landmark]
+        if entry.region in OFF_SKIN or not len(skin_indices):
             return int(np.argmin(np.linalg.norm(vertices - point, axis=1)))
+        among = facing.get(entry.faces, ())
+        if len(among):
+            gap = np.linalg.norm(vertices[among] - point, axis=1)
+            if gap.min() <= FACING_REACH:
+                return int(among[np.argmin(gap)])
         return int(skin_indices[np.argmin(np.linalg.norm(vertices[skin_indices] - point,
                                                          axis=1))])
     return nearest
+
+
+# a vertex faces up (or down) for a landmark that `faces` so where its unit normal's upward
+# part is above FACING (the lips' contact surfaces are near level, their fronts near upright),
+# and is taken where one lies within FACING_REACH mm of the landmark: a mesh whose lips are
+# one smooth surface (no contact faces) keeps its nearest vertex, not one under the chin
+FACING, FACING_REACH = 0.3, 2.0
+
+
+def vertex_normals(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """Unit vertex normals, each the area-weighted sum of its triangles' (zero where none)."""
+    t = np.asarray(triangles, dtype=np.int64)
+    a, b, c = vertices[t[:, 0]], vertices[t[:, 1]], vertices[t[:, 2]]
+    face = np.cross(b - a, c - a)
+    normals = np.zeros_like(vertices, dtype=float)
+    for k in range(3):
+        np.add.at(normals, t[:, k], face)
+    return normals / np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-12)
 
 
 OFF_SKIN = ("eyeball",)          # landmarks.yaml regions whose landmarks are not on the skin
@@ -166,7 +196,7 @@ def user_face(name: str, vertices: np.ndarray, triangles: np.ndarray,
     warped = canonical_array = np.array([canonical[n] for n in others])
     if others:
         warped = canonical_array + warp(canonical_array)
-    nearest = _nearest_on(head_vertices, _skin_of(part, part_names), catalogue)
+    nearest = _nearest_on(head_vertices, triangles, _skin_of(part, part_names), catalogue)
     for landmark, point in zip(others, warped):
         if _interior(landmark, catalogue):
             positions[landmark] = point

@@ -27,6 +27,9 @@ class Landmark:
     region: str          # as written, without side; resolved against the region database
     side: int
     line: int
+    # which way the surface under it faces ("up", "down"), where the closed lips put two
+    # landmarks at one point: a mesh's vertex for it is one whose normal points that way
+    faces: str | None = None
 
 
 @dataclass(frozen=True)
@@ -61,19 +64,24 @@ def load_landmarks(path: Path | None = None) -> LandmarkSet:
             line = entries.line_of(raw_name)
             base = validate.name(raw_name, what="a landmark name", source=source, line=line)
             entry = validate.mapping(entry, what=f"landmark {base}", source=source, line=line)
-            validate.known_keys(entry, {"at", "region"}, what=f"landmark {base}", source=source)
+            validate.known_keys(entry, {"at", "region", "faces"}, what=f"landmark {base}",
+                                source=source)
             if "at" not in entry or "region" not in entry:
                 raise StructfaceError(f"landmark {base} needs `at` and `region`", source=source,
                                       line=line)
             at = validate.vector3(entry["at"], what=f"landmark {base} position", source=source,
                                   line=line)
             region = validate.name(entry["region"], what="a region name", source=source, line=line)
+            faces = entry.get("faces")
+            if faces not in (None, "up", "down"):
+                raise StructfaceError(f"landmark {base}: faces is up or down", source=source,
+                                      line=line, value=faces)
             for side in sides:
                 full = base if side == 0 else f"{SIDE_NAMES[side]}-{base}"
                 pos = at if side >= 0 else (-at[0], at[1], at[2])
                 if full in found:
                     raise StructfaceError("duplicate landmark", source=source, line=line, value=full)
-                found[full] = Landmark(full, pos, region, side, line)
+                found[full] = Landmark(full, pos, region, side, line, faces)
     ibug = data.get("ibug68")
     if not isinstance(ibug, list) or len(ibug) != 68:
         raise StructfaceError("`ibug68` must list exactly 68 landmark names", source=source,
