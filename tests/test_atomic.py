@@ -39,3 +39,24 @@ def test_a_frames_folder_is_made_as_the_umask_says(tmp_path, capsys):
         assert out.stat().st_mode & 0o777 == 0o755
     finally:
         os.umask(old)
+
+
+def test_a_folder_is_swept_once_of_dead_writers_leftovers_only(tmp_path):
+    """A batch sweeps its folders once (per file, sweeping listed the folder at each write:
+    a cost that grew with the square of the batch): the files and folders a killed run left
+    go; a live writer's, and hidden files that only look alike, stay."""
+    from structface.atomic import sweep_folder
+
+    live = temporary_path(tmp_path / "a.b.png")
+    live_folder = temporary_path(tmp_path / "frames", folder=True)
+    dead = live.with_name(live.name.replace(f".{os.getpid()}.", ".999999999.", 1))
+    dead.write_text("left by a killed run")
+    dead_folder = live_folder.with_name(live_folder.name.replace(f".{os.getpid()}.",
+                                                                 ".999999999.", 1))
+    dead_folder.mkdir()
+    (dead_folder / "frame-0001.png").write_text("x")
+    lookalike = tmp_path / ".notes.999999999.x.partial"
+    lookalike.write_text("mine")
+    assert sorted(sweep_folder(tmp_path)) == sorted([dead, dead_folder])
+    assert live.exists() and live_folder.exists() and lookalike.exists()
+    assert not dead.exists() and not dead_folder.exists()

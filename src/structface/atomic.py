@@ -41,13 +41,15 @@ def check_folder_writable(folder: Path) -> None:
 PART = ".part"
 
 
-def temporary_path(path: Path, *, folder: bool = False) -> Path:
+def temporary_path(path: Path, *, folder: bool = False, sweep: bool = True) -> Path:
     """A new hidden file (or folder) beside ``path`` for its contents while they are written:
     ``.NAME.PID.RANDOM.part`` (with ``path``'s suffix after it, for tools that need one). Leftovers
-    of runs that were killed outright (their process is gone) are swept away first."""
+    of runs that were killed outright (their process is gone) are swept away first, unless
+    ``sweep`` is false (a writer of many files that swept their folder once, ``sweep_folder``)."""
     path = Path(path)
     parent = path.parent if str(path.parent) else Path(".")
-    sweep_leftovers(path)
+    if sweep:
+        sweep_leftovers(path)
     prefix, suffix = f".{_stem(path)}.{os.getpid()}.", PART + path.suffix
     umask = os.umask(0)
     os.umask(umask)
@@ -95,6 +97,27 @@ def sweep_leftovers(path: Path) -> list[Path]:
     return removed
 
 
+def sweep_folder(folder: Path) -> list[Path]:
+    """Remove every temporary file or folder in ``folder`` whose writing process no longer
+    runs: once for a writer of many files (sweeping per file listed the folder at each, a
+    cost that grew with the square of a batch's size)."""
+    import re
+
+    # as temporary_path names them: .STEM.PID.RANDOM.part[.SUFFIX], RANDOM being mkstemp's
+    made = re.compile(r"\.(.+)\.(\d+)\.([a-z0-9_]{8})" + re.escape(PART) + r"(\..*)?")
+    removed = []
+    for old in Path(folder).glob(f".*{PART}*"):
+        match = made.fullmatch(old.name)
+        if match is not None and not _running(int(match[2])):
+            if old.is_dir():
+                shutil.rmtree(old, ignore_errors=True)
+            else:
+                with contextlib.suppress(FileNotFoundError):
+                    old.unlink()
+            removed.append(old)
+    return removed
+
+
 def _running(pid: int) -> bool:
     try:
         os.kill(pid, 0)
@@ -106,11 +129,12 @@ def _running(pid: int) -> bool:
 
 
 @contextlib.contextmanager
-def atomic_path(path: Path):
+def atomic_path(path: Path, *, sweep: bool = True):
     """Yield a temporary path to write ``path``'s contents to (by any means, e.g. ffmpeg); on
-    success it replaces ``path`` in one step, on failure or interruption it vanishes."""
+    success it replaces ``path`` in one step, on failure or interruption it vanishes.
+    ``sweep``: as ``temporary_path``'s."""
     path = Path(path)
-    temp = temporary_path(path)
+    temp = temporary_path(path, sweep=sweep)
     try:
         yield temp
         os.replace(temp, path)
@@ -129,7 +153,8 @@ DISK_ERRORS = {errno.ENOSPC, errno.EFBIG, errno.EDQUOT, errno.EROFS, errno.EIO}
 
 
 @contextlib.contextmanager
-def atomic_output(path: Path, mode: str = "wb"):
-    """Yield a file object; on success it replaces ``path`` in one step, on failure it vanishes."""
-    with atomic_path(path) as temp, open(temp, mode) as handle:
+def atomic_output(path: Path, mode: str = "wb", *, sweep: bool = True):
+    """Yield a file object; on success it replaces ``path`` in one step, on failure it vanishes.
+    ``sweep``: as ``temporary_path``'s."""
+    with atomic_path(path, sweep=sweep) as temp, open(temp, mode) as handle:
         yield handle

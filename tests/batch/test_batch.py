@@ -148,6 +148,19 @@ def test_a_second_run_skips_what_is_complete_and_redoes_what_is_not(spec, tmp_pa
     assert hashlib.sha256((out / victim).read_bytes()).hexdigest() == first.rows[0]["sha256"]
 
 
+def test_a_run_sweeps_what_a_killed_run_left_half_written(spec, tmp_path):
+    """The output folder and its thumbnails are swept once as a run starts (each file's write
+    no longer lists the folder): a killed run's temporary files go."""
+    out = tmp_path / "out"
+    run_batch(dataclasses.replace(spec, items=spec.items[:2]), out, workers=1)
+    left = [out / ".a.png.999999999.abcd1234.part.png",
+            out / ".thumbs" / ".a.png.png.999999999.abcd1234.part.png"]
+    for path in left:
+        path.write_bytes(b"half")
+    run_batch(dataclasses.replace(spec, items=spec.items[:3]), out, workers=1)
+    assert not any(path.exists() for path in left)
+
+
 def test_a_failing_item_is_retried_then_reported_without_stopping_the_rest(spec, tmp_path,
                                                                            monkeypatch):
     import structface.batch.work as work

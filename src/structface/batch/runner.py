@@ -15,7 +15,7 @@ from pathlib import Path
 from structface import __version__
 from structface.batch.spec import BatchSpec, Item
 from structface.errors import StructfaceError
-from structface.atomic import atomic_output
+from structface.atomic import atomic_output, sweep_folder
 
 MANIFEST = "manifest"
 THUMBS = ".thumbs"
@@ -53,6 +53,8 @@ def run_batch(spec: BatchSpec, out: Path, *, workers: int | None = None,
     last_write = time.monotonic()
     with _executor(workers, scheduler) as submit:
         (out / THUMBS).mkdir(parents=True, exist_ok=True)     # once the workers are there
+        for folder in (out, out / THUMBS):      # killed runs' leftovers, once, not per file
+            sweep_folder(folder)
         pending = list(todo)
         while pending:
             retry = []
@@ -79,9 +81,9 @@ def _store(out: Path, item: Item, result: dict, attempts: int) -> dict:
     row = {**item.to_json(), "file": item.file, "attempts": attempts, "version": __version__}
     if "error" in result:
         return {**row, "status": "failed", "error": result["error"]}
-    with atomic_output(out / item.file) as handle:
+    with atomic_output(out / item.file, sweep=False) as handle:
         handle.write(result["data"])
-    with atomic_output(out / THUMBS / f"{item.file}.png") as handle:
+    with atomic_output(out / THUMBS / f"{item.file}.png", sweep=False) as handle:
         handle.write(result["thumb"])
     return {**row, "status": "ok", "error": "",
             **{k: result[k] for k in ("facs", "aus", "points", "sha256", "bytes")}}
