@@ -279,6 +279,11 @@ LASHES = {"upper": (70, 8.5, 0.7), "lower": (32, 5.0, -0.4)}    # count, length 
 # fringe at 512 and at 1024 [judged on 1+2+5B+26 renders]
 LASH_WIDTH = 0.22
 LASH_SEED = 4242
+# how far a lash's curl sweeps toward the outer corner, by where it grows along the lid (those
+# before 0.35 of the way a little toward the nose): curling straight up, the upper lashes
+# stood over an open eye as a comb of parallel hairs in a front view [design, judged on renders
+# at 2048 px]
+LASH_FAN = 0.9
 
 
 def _lashes(builder: MeshBuilder, vertices: np.ndarray, margins: dict) -> None:
@@ -337,7 +342,7 @@ def _lash_strip(root, side, t, length, curl, lid) -> np.ndarray:
     out = np.array([side * 0.9 * (t - 0.45), up, 0.0])
     first = out / np.linalg.norm(out) * 0.3 + np.array([0.0, 0.0, 0.95])
     first /= np.linalg.norm(first)
-    bent = first + np.array([0.0, curl, -0.15 * abs(curl)])
+    bent = first + np.array([side * LASH_FAN * (t - 0.35) * abs(curl), curl, -0.15 * abs(curl)])
     bent /= np.linalg.norm(bent)
     mid = root + first * 0.55 * length
     tip = mid + bent * 0.45 * length
