@@ -154,3 +154,20 @@ def test_the_upper_lip_border_has_no_saw_teeth(name, roughness):
     smooth = np.polyval(np.polyfit(xs, heights, 8), xs)
     assert np.ptp(heights) > 1.0          # the border was found, bow and all
     assert np.sqrt(np.mean((heights - smooth) ** 2)) < roughness
+
+
+def test_the_upper_lashes_fan_toward_the_outer_corner():
+    """Curling straight up, the upper lashes stood over an open eye as a comb of parallel
+    hairs in a front view: the outer ones' tips now lie well out from their roots, the inner
+    ones' a little toward the nose (0.38 mm out at the outer quarter, before)."""
+    from structface.geometry.head import lash_strands
+
+    margin = np.column_stack([np.linspace(17, 46, 30), np.full(30, 4.0), np.linspace(4, -8, 30)])
+    corners, _ = lash_strands(margin, {"left-upper-lid": list(range(30))}, ordered=True)
+    strands = corners.reshape(-1, 9, 3)
+    root, tip = strands[:, :2].mean(axis=1), strands[:, 8]
+    order = np.argsort(root[:, 0])
+    lean = (tip[:, 0] - root[:, 0])[order]
+    quarter = len(order) // 4
+    assert lean[-quarter:].mean() > 0.6 and lean[:quarter].mean() < 0.0
+    assert (tip[:, 1] > root[:, 1] + 1.5).all()          # and still up
