@@ -300,15 +300,13 @@ def _rasterised(corners: np.ndarray, values: np.ndarray, shape) -> tuple:
         wc = ((b[tri, 0] - a[tri, 0]) * py - px * (b[tri, 1] - a[tri, 1])) / area[tri]
         wa = 1.0 - wb - wc
         inside = np.flatnonzero((wa >= 0) & (wb >= 0) & (wc >= 0))
-        texel = ys[inside] * width + xs[inside]
         # the last triangle at each texel wins, as when they were drawn one after another
-        _, from_end = np.unique(texel[::-1], return_index=True)
+        texels, from_end = np.unique((ys[inside] * width + xs[inside])[::-1], return_index=True)
         kept = inside[len(inside) - 1 - from_end]
         t = tri[kept]
-        out[ys[kept] * width + xs[kept]] = (wa[kept, None] * values[t, 0] +
-                                            wb[kept, None] * values[t, 1] +
-                                            wc[kept, None] * values[t, 2])
-        filled[ys[kept] * width + xs[kept]] = True
+        out[texels] = (wa[kept, None] * values[t, 0] + wb[kept, None] * values[t, 1] +
+                       wc[kept, None] * values[t, 2])
+        filled[texels] = True
         first = last
     return out.reshape(height, width, -1), filled.reshape(height, width)
 
