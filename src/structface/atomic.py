@@ -87,12 +87,7 @@ def sweep_leftovers(path: Path) -> list[Path]:
     stem = _stem(path)
     for old in parent.glob(f".{glob.escape(stem)}.*.*{PART}*"):
         pid = old.name[len(stem) + 2:].split(".", 1)[0]
-        if pid.isdigit() and not _running(int(pid)):
-            if old.is_dir():
-                shutil.rmtree(old, ignore_errors=True)
-            else:
-                with contextlib.suppress(FileNotFoundError):
-                    old.unlink()
+        if pid.isdigit() and _removed_if_dead(old, int(pid)):
             removed.append(old)
     return removed
 
@@ -108,14 +103,21 @@ def sweep_folder(folder: Path) -> list[Path]:
     removed = []
     for old in Path(folder).glob(f".*{PART}*"):
         match = made.fullmatch(old.name)
-        if match is not None and not _running(int(match[2])):
-            if old.is_dir():
-                shutil.rmtree(old, ignore_errors=True)
-            else:
-                with contextlib.suppress(FileNotFoundError):
-                    old.unlink()
+        if match is not None and _removed_if_dead(old, int(match[2])):
             removed.append(old)
     return removed
+
+
+def _removed_if_dead(leftover: Path, pid: int) -> bool:
+    """Remove a temporary file or folder if process ``pid``, its writer, no longer runs."""
+    if _running(pid):
+        return False
+    if leftover.is_dir():
+        shutil.rmtree(leftover, ignore_errors=True)
+    else:
+        with contextlib.suppress(FileNotFoundError):
+            leftover.unlink()
+    return True
 
 
 def _running(pid: int) -> bool:
