@@ -101,6 +101,18 @@ def test_skin_darkens_along_the_monk_scale_and_a_hex_colour_is_shown_where_lit(m
     assert np.abs(cheek - np.array([0xa0, 0x7e, 0x56])).max() < 30
 
 
+def test_the_darkest_tones_are_dark_brown_skin_not_charcoal(model):
+    """The scale's own 9 and 10 are near neutral swatches (CIELAB chroma 6.6 and 3.8): the
+    darkest people rendered charcoal grey (a cheek of 57, 53, 50). Both are a dark, warm brown
+    now, darker than 8 and 10 darker than 9."""
+    cheeks = {tone: _lit_skin(builtin.get_face(f"person:5?skin={tone}", model), model)
+              for tone in (8, 9, 10)}
+    for tone in (9, 10):
+        red, green, blue = cheeks[tone]
+        assert red - blue > 20 and red > green > blue, (tone, cheeks[tone])
+    assert cheeks[8].mean() > cheeks[9].mean() > cheeks[10].mean()
+
+
 def test_eye_colour_paints_the_iris(model):
     blue = builtin.get_face("person:2?eyes=blue", model)
     brown = builtin.get_face("person:2?eyes=brown", model)

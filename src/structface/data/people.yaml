@@ -12,12 +12,18 @@ skin:
   # the albedo is the swatch's linear colour over `lit_gain`, the ratio of rendered to albedo
   # colour on the lit cheeks and forehead of a front render of head-5000 under the default
   # light (the central face's 75th to 90th percentile: 1.22-1.30; its median 1.05, the chin's
-  # 0.98) [measured]. At the scale's ends the swatches are lighter and darker, and greyer, than
-  # skin is measured (its 1 is near white): they are the scale's, as published.
+  # 0.98) [measured]. Tones 1-8 are the scale's, as published (its 1 is lighter than skin is
+  # measured). Its 9 and 10 (#3a312a, #292420: CIELAB 21/2.7/6.0 and 15/1.5/3.5) are near
+  # neutral, darker and far greyer than facial skin is measured: rendered, the darkest people
+  # were charcoal grey, their features lost. Here 9 is the darkest cluster of facial skin
+  # measured by spectroradiometer in "Proposed shade guide for human facial skin" (IADR 2009,
+  # 120 subjects, nose tip and upper lip: L*a*b* 26.7/14.6/14.7, #5a3629) [measured]; 10 is
+  # the scale's own 9's lightness at that cluster's hue and chroma per lightness
+  # (21.1/11.5/11.6, #482c22) [design].
   scale: Monk
   lit_gain: 1.25
   tones: ["#f6ede4", "#f3e7db", "#f7ead0", "#eadaba", "#d7bd96",
-          "#a07e56", "#825c43", "#604134", "#3a312a", "#292420"]
+          "#a07e56", "#825c43", "#604134", "#5a3629", "#482c22"]
 eyes:
   # the iris's colour and its darker rim [design, judged on renders]
   brown: {iris: [0.16, 0.085, 0.04], rim: [0.05, 0.03, 0.02]}
