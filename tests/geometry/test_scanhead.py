@@ -347,7 +347,7 @@ def test_its_lips_inner_faces_go_with_their_own_lips(person, model):
     lip's inner face, and an open mouth hung that face down with the jaw in torn curtains
     beside the teeth (66 skin triangles turned over at 26E). Each takes a vertex of its own
     lip's surface now."""
-    from structface.geometry.userface import vertex_normals
+    from structface.geometry.kernels import vertex_normals
 
     mesh = person.mesh
     up = vertex_normals(mesh.vertices, mesh.triangles)[:, 1]

@@ -201,7 +201,8 @@ def _colours(image, target, weights, expression, model):
     skin's texture (``_texture``)."""
     from structface.geometry import person
     from structface.geometry.scanhead import colours_for, scan_face, scan_points
-    from structface.geometry.userface import umeyama, vertex_normals
+    from structface.geometry.kernels import vertex_normals
+    from structface.geometry.userface import umeyama
     from structface.colour import linear
 
     face = scan_face(model, person.Person(weights=tuple(float(w) for w in weights)))

@@ -103,6 +103,8 @@ def _nearest_on(vertices: np.ndarray, triangles: np.ndarray, skin: np.ndarray, c
     lateral landmarks fell on one vertex of the scan head). A scan's lids lie a millimetre over
     its eyeballs: the warped lid landmarks fell on the eyeball, and the lower lids did not rise
     in a smile."""
+    from structface.geometry.kernels import vertex_normals
+
     skin_indices = np.flatnonzero(skin)
     upward = vertex_normals(vertices, triangles)[:, 1]
     facing = {"up": skin_indices[upward[skin_indices] > FACING],
@@ -127,17 +129,6 @@ def _nearest_on(vertices: np.ndarray, triangles: np.ndarray, skin: np.ndarray, c
 # and is taken where one lies within FACING_REACH mm of the landmark: a mesh whose lips are
 # one smooth surface (no contact faces) keeps its nearest vertex, not one under the chin
 FACING, FACING_REACH = 0.3, 2.0
-
-
-def vertex_normals(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
-    """Unit vertex normals, each the area-weighted sum of its triangles' (zero where none)."""
-    t = np.asarray(triangles, dtype=np.int64)
-    a, b, c = vertices[t[:, 0]], vertices[t[:, 1]], vertices[t[:, 2]]
-    face = np.cross(b - a, c - a)
-    normals = np.zeros_like(vertices, dtype=float)
-    for k in range(3):
-        np.add.at(normals, t[:, k], face)
-    return normals / np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-12)
 
 
 OFF_SKIN = ("eyeball",)          # landmarks.yaml regions whose landmarks are not on the skin
