@@ -21,18 +21,11 @@ from __future__ import annotations
 import numpy as np
 
 from structface.animate.script import AUEvent, AUScript
-from structface.model.tables import Tables, tables as built_in_tables
-from structface.model.facs import _TERM
+from structface.model.tables import Tables, key_term, tables as built_in_tables
 from structface.speech.utterance import Utterance
 
 MOUTH_SHAPE = {18, 20, 22}       # rounding and spreading: what a deformable consonant borrows
 JAW = 26
-
-
-def _term(text: str) -> tuple[int, str | None]:
-    match = _TERM.match(text)
-    side = match["side"].upper() if match["side"] else None
-    return int(match["au"]), side
 
 
 def _cluster(t: Tables, phone):
@@ -82,7 +75,7 @@ def lip_poses(utterance: Utterance, t: Tables) -> list[tuple[float, dict]]:
         cluster = _cluster(t, p)
         aus = {}
         for term, value in cluster.aus.items():
-            au, _ = _term(term)
+            au, _ = key_term(term)
             aus[term] = value * (scale["jaw"] if au in (JAW, 25) else scale["lips"])
         if p.stress == 1 and cluster.vowel:                 # accented vowels open more
             aus = {k: v * 1.15 for k, v in aus.items()}
@@ -102,8 +95,8 @@ def lip_poses(utterance: Utterance, t: Tables) -> list[tuple[float, dict]]:
                           None)
         if source is None:
             continue
-        borrowed = {k: v for k, v in targets[source].items() if _term(k)[0] in MOUTH_SHAPE}
-        own = {k: v for k, v in targets[i].items() if _term(k)[0] not in MOUTH_SHAPE}
+        borrowed = {k: v for k, v in targets[source].items() if key_term(k)[0] in MOUTH_SHAPE}
+        own = {k: v for k, v in targets[i].items() if key_term(k)[0] not in MOUTH_SHAPE}
         jaw = targets[source].get(str(JAW), 0.0) * 0.6
         own[str(JAW)] = max(own.get(str(JAW), 0.0), jaw)
         targets[i] = {**own, **borrowed}
@@ -144,7 +137,7 @@ def lips(utterance: Utterance, t: Tables, emotion) -> list[AUEvent]:
     terms = sorted({k for _, aus in poses for k in aus})
     events = []
     for term in terms:
-        au, side = _term(term)
+        au, side = key_term(term)
         points = []
         for time, aus in poses:
             time = max(0.0, time - lead)

@@ -154,13 +154,17 @@ def posed(emotion: Mapping) -> Mapping[str, float]:
 def table_terms(aus: Mapping[str, float]) -> list:
     """A table's AU mapping (``{"L12": 0.5, "25": 0.3}``) as AU terms with those intensities,
     by AU code."""
-    from structface.model.facs import _TERM, AUTerm
-    terms = []
-    for key, value in aus.items():
-        match = _TERM.match(str(key))
-        side = match["side"].upper() if match["side"] else None
-        terms.append(AUTerm(int(match["au"]), side, None, float(value)))
+    from structface.model.facs import AUTerm
+    terms = [AUTerm(*key_term(key), None, float(value)) for key, value in aus.items()]
     return sorted(terms, key=lambda t: (t.au, t.side or ""))
+
+
+def key_term(key) -> tuple[int, str | None]:
+    """A table's AU key (``L12``, ``B28``, ``25``; checked by ``_check_terms``) as its AU code
+    and side (upper case, or None)."""
+    from structface.model.facs import _TERM
+    match = _TERM.match(str(key))
+    return int(match["au"]), match["side"].upper() if match["side"] else None
 
 
 def _check_terms(aus, what: str, source: str) -> None:
@@ -268,8 +272,7 @@ def _aus(aus, what: str, source: str, catalog, *, line) -> Mapping[str, float]:
         out[str(key)] = validate.number(value, what=f"{what}: AU {key}", source=source, line=at,
                                         low=0, high=1)
         if catalog is not None:
-            from structface.model.facs import _TERM
-            code = int(_TERM.match(str(key))["au"])
+            code, _ = key_term(key)
             if code not in catalog.aus:
                 raise StructfaceError(f"{what}: AU{code} is not in the AU catalogue",
                                       source=source, line=at, value=key)
