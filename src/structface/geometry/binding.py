@@ -306,9 +306,7 @@ def _attach(mesh: Mesh, attached: np.ndarray, regions, landmark_positions, homes
     hair = np.isin(mesh.part[on], [i for i, p in enumerate(mesh.part_names) if p in HAIR_PARTS])
     anchor = np.where(((gap < ATTACH_ON_SKIN) | ~hair)[:, None], mesh.vertices[on],
                       mesh.vertices[_roots(mesh, on)])
-    distance, nearest = tree.query(anchor, k=ATTACH_NEIGHBOURS)
-    weight = 1.0 / np.maximum(distance, 1e-6)
-    weight /= weight.sum(axis=1, keepdims=True)
+    nearest, weight = skin_anchors(tree, anchor)
     blend = sp.csr_matrix((weight.ravel(), (np.repeat(np.arange(len(on)), ATTACH_NEIGHBOURS),
                                             skin[nearest].ravel())),
                           shape=(len(on), base.points))
@@ -325,6 +323,15 @@ def _attach(mesh: Mesh, attached: np.ndarray, regions, landmark_positions, homes
     rigid = tuple((r, kept[verts], w) for r, verts, w in bound.rigid)
     return MeshBinding(labels, furrow, profile, widen(bound.soft), rigid, bound.centroids,
                        widen(bound.crease))
+
+
+def skin_anchors(skin, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """How an attached point follows the skin: for each of ``points``, the ATTACH_NEIGHBOURS
+    skin points nearest it (indices into the skin's points, which ``skin``, a cKDTree, holds)
+    and their inverse-distance weights, each row summing to 1."""
+    distance, nearest = skin.query(points, k=ATTACH_NEIGHBOURS)
+    weight = 1.0 / np.maximum(distance, 1e-6)
+    return nearest, weight / weight.sum(axis=1, keepdims=True)
 
 
 def _roots(mesh: Mesh, points: np.ndarray) -> np.ndarray:

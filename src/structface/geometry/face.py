@@ -16,7 +16,7 @@ import numpy as np
 from structface import sharing
 from structface.geometry import meshcache
 from structface.geometry.binding import (ATTACH_NEIGHBOURS, MeshBinding, _roots, bind_mesh,
-                                         mesh_edges)
+                                         mesh_edges, skin_anchors)
 from structface.geometry.mesh import MATERIAL_SKIN, Mesh
 from structface.model.load import Model
 from structface.geometry.kernels import (LID_CLOSING, LID_KNEE, LID_OVERLAP, LID_REACH_RAMP,
@@ -379,10 +379,7 @@ def _make_lash_plan(face: Face, model: Model) -> tuple:
     roots, strand = np.unique(_roots(mesh, points), return_inverse=True)
     order = np.argsort(strand, kind="stable")
     start = np.r_[0, np.cumsum(np.bincount(strand, minlength=len(roots)))].astype(np.int64)
-    distance, nearest = cKDTree(mesh.vertices[skin]).query(mesh.vertices[roots],
-                                                           k=ATTACH_NEIGHBOURS)
-    weights = 1.0 / np.maximum(distance, 1e-6)
-    weights /= weights.sum(axis=1, keepdims=True)
+    nearest, weights = skin_anchors(cKDTree(mesh.vertices[skin]), mesh.vertices[roots])
     centres = np.array([c for c, _, _, _ in face.eyes], dtype=float)
     eye = np.linalg.norm(mesh.vertices[roots][:, None] - centres[None], axis=2).argmin(axis=1)
     return (start, points[order].astype(np.int64), eye.astype(np.int64),
